@@ -1,0 +1,26 @@
+//! `closedloop-core`: the contracts every other closedloop crate speaks.
+//!
+//! - [`env`]: the Gymnasium environment contract as Rust types (`reset(seed)`, `step`,
+//!   `spec()`, state get/set) and the shared [`check_env`] conformance test.
+//! - [`space`]: named, bounded box spaces.
+//! - [`trajectory`]: recorded rollouts.
+//! - [`cost`]: the thesis' generic loss term l(z) = ½α‖z‖² + β√(γ+‖z‖²) (Eq. A.1).
+//! - [`seed`]: explicit, splittable seeds.
+//!
+//! This crate knows nothing of MuJoCo or Burn; simulators and networks build on it.
+
+pub mod check;
+pub mod cost;
+pub mod env;
+pub mod error;
+pub mod seed;
+pub mod space;
+pub mod trajectory;
+
+pub use check::{CheckEnvError, check_env};
+pub use cost::LossTerm;
+pub use env::{Env, EnvSpec, EnvState, Outcome, Step, StepInfo};
+pub use error::CoreError;
+pub use seed::{SeedSeq, rng_from_seed};
+pub use space::BoxSpace;
+pub use trajectory::{Policy, Rollout, Trajectory};

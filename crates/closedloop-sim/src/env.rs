@@ -1,0 +1,274 @@
+//! [`MujocoEnv`]: the env contract of `closedloop-core` over one MJCF scene and one task.
+//!
+//! Each env owns its `MjData`; it shares the scene's compiled model unless parameter
+//! overrides are given, in which case it gets a private copy with the overrides applied.
+//! A control step holds the action for `frame_skip` simulator steps. Actions are clipped to
+//! the actuators' `ctrlrange`; a non-finite state after a step is an error, not NaNs.
+
+use crate::overrides::{Override, apply_all};
+use crate::probe::Probe;
+use crate::task::{Data, Task, TaskKind};
+use crate::{Scene, SimError};
+use closedloop_core::env::validate_action;
+use closedloop_core::{BoxSpace, CoreError, Env, EnvSpec, EnvState, Outcome, Step, StepInfo, rng_from_seed};
+use mujoco_rs::prelude::{MjData, MjModel, MjtState};
+use std::sync::Arc;
+
+const STATE_SPEC: u32 = MjtState::mjSTATE_INTEGRATION as u32;
+
+/// A MuJoCo environment.
+pub struct MujocoEnv {
+    data: Data,
+    task: Box<dyn Task>,
+    spec: EnvSpec,
+    probes: Vec<Probe>,
+    frame_skip: usize,
+    step_index: usize,
+    running: bool,
+    overrides: Vec<Override>,
+}
+
+impl std::fmt::Debug for MujocoEnv {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MujocoEnv").field("spec", &self.spec).field("overrides", &self.overrides).finish()
+    }
+}
+
+/// The action space of a model: one `ctrl:<actuator>` dimension per actuator, bounded by
+/// `ctrlrange` where the actuator is control-limited.
+pub fn action_space(model: &MjModel) -> BoxSpace {
+    let nu = model.ffi().nu as usize;
+    let names = crate::probe::names(model, crate::probe::ObjKind::Actuator);
+    let names = if names.len() == nu { names } else { (0..nu).map(|i| format!("actuator{i}")).collect() };
+    let (mut low, mut high) = (vec![f64::NEG_INFINITY; nu], vec![f64::INFINITY; nu]);
+    for i in 0..nu {
+        if model.actuator_ctrllimited()[i] {
+            let [l, h] = model.actuator_ctrlrange()[i];
+            low[i] = l;
+            high[i] = h;
+        }
+    }
+    BoxSpace::new(low, high, names.into_iter().map(|n| format!("ctrl:{n}")).collect())
+}
+
+impl MujocoEnv {
+    /// An env of the scene's own task (matched by scene name), with `overrides` applied.
+    pub fn new(scene: &Scene, overrides: &[Override]) -> Result<Self, SimError> {
+        Self::with_task(scene, TaskKind::for_scene(&scene.name), overrides)
+    }
+
+    /// An env of a given task kind.
+    pub fn with_task(scene: &Scene, kind: TaskKind, overrides: &[Override]) -> Result<Self, SimError> {
+        let model = if overrides.is_empty() {
+            Arc::clone(&scene.model)
+        } else {
+            let mut m = (*scene.model).clone();
+            apply_all(&mut m, overrides)?;
+            Arc::new(m)
+        };
+        let task = kind.build(&scene.name, &model)?;
+        let obs_names = task.observation_names();
+        let probes = Probe::parse_all(&model, &obs_names)?;
+        let frame_skip = task.frame_skip().max(1);
+        let spec = EnvSpec {
+            name: scene.name.clone(),
+            observation: BoxSpace::unbounded(obs_names),
+            action: action_space(&model),
+            dt_s: model.opt().timestep * frame_skip as f64,
+            max_episode_steps: task.max_episode_steps(),
+        };
+        let data = MjData::try_new(model).map_err(|e| SimError::Render(format!("MjData allocation: {e}")))?;
+        Ok(Self { data, task, spec, probes, frame_skip, step_index: 0, running: false, overrides: overrides.to_vec() })
+    }
+
+    /// The simulator data (read-only).
+    pub fn data(&self) -> &Data {
+        &self.data
+    }
+
+    /// The simulator data, for tools that perturb the state directly.
+    pub fn data_mut(&mut self) -> &mut Data {
+        &mut self.data
+    }
+
+    /// The compiled model this env steps (with its overrides applied).
+    pub fn model(&self) -> &MjModel {
+        self.data.model()
+    }
+
+    /// The task.
+    pub fn task(&self) -> &dyn Task {
+        self.task.as_ref()
+    }
+
+    /// The overrides applied to this env's model.
+    pub fn overrides(&self) -> &[Override] {
+        &self.overrides
+    }
+
+    /// The task's scripted controller at the current state.
+    pub fn scripted_action(&self) -> Vec<f64> {
+        self.task.scripted_action(&self.data, self.step_index)
+    }
+
+    /// Steps in the current episode.
+    pub fn step_index(&self) -> usize {
+        self.step_index
+    }
+
+    /// Simulator time in seconds.
+    pub fn time_s(&self) -> f64 {
+        self.data.time()
+    }
+
+    fn finite(&self) -> bool {
+        self.data.qpos().iter().chain(self.data.qvel()).all(|v| v.is_finite())
+    }
+}
+
+impl Env for MujocoEnv {
+    fn spec(&self) -> &EnvSpec {
+        &self.spec
+    }
+
+    fn reset(&mut self, seed: u64) -> Result<Vec<f64>, CoreError> {
+        self.data.reset();
+        let mut rng = rng_from_seed(seed);
+        self.task.reset(&mut self.data, &mut rng);
+        self.data.forward();
+        self.step_index = 0;
+        self.running = true;
+        Ok(self.observe())
+    }
+
+    fn step(&mut self, action: &[f64]) -> Result<Step, CoreError> {
+        validate_action(&self.spec.action, action)?;
+        if !self.running {
+            return Err(CoreError::NotRunning(if self.step_index == 0 { "not started" } else { "over" }));
+        }
+        let mut a = action.to_vec();
+        self.spec.action.clip(&mut a);
+        self.data.ctrl_mut().copy_from_slice(&a);
+        for _ in 0..self.frame_skip {
+            self.data.step();
+        }
+        if !self.finite() {
+            self.running = false;
+            return Err(SimError::Diverged { time_s: self.data.time() }.into());
+        }
+        self.step_index += 1;
+        let reward_terms = self.task.reward_terms(&self.data, &a, self.step_index - 1);
+        let reward = reward_terms.iter().map(|(_, v)| v).sum();
+        let success = self.task.success(&self.data);
+        let outcome = if self.task.terminated(&self.data) {
+            Outcome::Terminated
+        } else if self.step_index >= self.spec.max_episode_steps {
+            Outcome::Truncated
+        } else {
+            Outcome::Running
+        };
+        self.running = !outcome.is_done();
+        Ok(Step { obs: self.observe(), reward, outcome, info: StepInfo { reward_terms, success } })
+    }
+
+    fn get_state(&self) -> EnvState {
+        EnvState { values: self.data.state(STATE_SPEC).into_vec(), step_index: self.step_index }
+    }
+
+    fn set_state(&mut self, state: &EnvState) -> Result<(), CoreError> {
+        let expected = self.model().state_size(STATE_SPEC);
+        if state.values.len() != expected {
+            return Err(CoreError::StateDim { expected, got: state.values.len() });
+        }
+        self.data.set_state(&state.values, STATE_SPEC).map_err(|e| CoreError::Simulator(e.to_string()))?;
+        self.data.forward();
+        self.step_index = state.step_index;
+        self.running = self.step_index < self.spec.max_episode_steps;
+        Ok(())
+    }
+
+    fn observe(&self) -> Vec<f64> {
+        self.probes.iter().map(|p| p.read(&self.data)).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use closedloop_core::{Rollout, check_env};
+
+    fn env(name: &str) -> MujocoEnv {
+        MujocoEnv::new(&Scene::load(name).expect("scene"), &[]).expect("env")
+    }
+
+    #[test]
+    fn every_scene_passes_check_env() {
+        for name in ["point_mass_v1", "reacher_v1", "gripper_pusher_v1"] {
+            check_env(&mut env(name)).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+
+    #[test]
+    fn observation_names_match_the_model() {
+        let e = env("reacher_v1");
+        assert_eq!(e.spec().observation.names[0], "qpos:joint0");
+        assert_eq!(e.spec().action.names, vec!["ctrl:joint0", "ctrl:joint1"]);
+        assert!((e.spec().dt_s - 0.02).abs() < 1e-12);
+    }
+
+    /// Learning-free sanity of the scripted controllers: they solve their own tasks.
+    #[test]
+    fn scripted_controllers_solve_their_tasks() {
+        for (name, episodes, need) in [("point_mass_v1", 5, 5), ("reacher_v1", 5, 5)] {
+            let mut e = env(name);
+            let mut solved = 0;
+            for seed in 0..episodes {
+                e.reset(seed).expect("reset");
+                loop {
+                    let a = e.scripted_action();
+                    let s = e.step(&a).expect("step");
+                    if s.outcome.is_done() {
+                        solved += usize::from(s.info.success);
+                        break;
+                    }
+                }
+            }
+            assert!(solved >= need, "{name}: scripted controller solved {solved}/{episodes}");
+        }
+        // The gripper pusher's scripted controller only approaches the pre-push pose.
+        let scene = Scene::load("gripper_pusher_v1").expect("scene");
+        let task = crate::task::GripperPusherTask::new(&scene.model).expect("task");
+        let mut e = env("gripper_pusher_v1");
+        let mut reached = 0;
+        for seed in 0..5 {
+            e.reset(seed).expect("reset");
+            while !e.step(&e.scripted_action()).expect("step").outcome.is_done() {}
+            let p = task.pre_push_point(e.data());
+            let x = e.data().site_xpos()[e.model().name_to_id(mujoco_rs::prelude::MjtObjBase::mjOBJ_SITE, "grip").expect("grip")];
+            reached += usize::from((x[0] - p[0]).hypot(x[1] - p[1]) < 0.03);
+        }
+        // Zero or random controls reach it in none of these episodes.
+        assert!(reached >= 3, "gripper pusher approach reached {reached}/5");
+        let mut e = env("point_mass_v1");
+        let t = Rollout::run(&mut e, &mut |_o: &[f64], _t: usize| vec![0.0, 0.0], 1, Some(10)).expect("rollout");
+        assert_eq!(t.len(), 10);
+        assert_eq!(t.observations.len(), 11);
+    }
+
+    #[test]
+    fn overrides_change_the_dynamics_of_one_instance_only() {
+        let scene = Scene::load("point_mass_v1").expect("scene");
+        let heavy: Override = "joint.damping:x=20".parse().expect("parses");
+        let mut a = MujocoEnv::new(&scene, &[]).expect("env");
+        let mut b = MujocoEnv::new(&scene, &[heavy]).expect("env");
+        a.reset(0).expect("reset");
+        b.reset(0).expect("reset");
+        let (mut sa, mut sb) = (Vec::new(), Vec::new());
+        for _ in 0..10 {
+            sa = a.step(&[1.0, 0.0]).expect("step").obs;
+            sb = b.step(&[1.0, 0.0]).expect("step").obs;
+        }
+        assert!(sa[2] > 2.0 * sb[2], "damped x velocity {} vs {}", sb[2], sa[2]);
+        assert_eq!(scene.model.dof_damping()[0], 0.5, "the shared model is untouched");
+    }
+}

@@ -1,0 +1,41 @@
+//! `closedloop-sim`: the only closedloop crate that links MuJoCo (through `mujoco-rs`).
+//!
+//! - [`scene`]: load any MJCF file (or a versioned scene from `scenes/` by name) with
+//!   MuJoCo's compiler message on failure.
+//! - [`probe`]: named reads of the simulator state (`qpos:<joint>`, `site:<site>:x`, ...),
+//!   the same names datasets use for their features.
+//! - [`task`]: reset distributions, cost/reward terms and success predicates for the scenes
+//!   (`point_mass_v1`, `reacher_v1`, `gripper_pusher_v1`) and a generic task for any MJCF.
+//! - [`env`]: [`MujocoEnv`], the [`closedloop_core::Env`] over a scene and a task, with frame
+//!   skip, action clipping and full state get/set.
+//! - [`overrides`]: per-instance parameter overrides (joint damping/frictionloss/armature/
+//!   stiffness, actuator gain, body mass, geom friction/solref) — the hooks for domain
+//!   randomisation and sim-to-real gap diagnosis.
+//! - [`render`]: EGL offscreen RGB and depth from any named camera, plus the pinhole
+//!   projection that tests use to check image content.
+//! - [`parallel`]: rollouts over cores with rayon, one `MjData` per worker.
+//!
+//! It does not know about Burn, datasets or files other than MJCF.
+
+pub mod bench;
+pub mod env;
+pub mod error;
+pub mod overrides;
+pub mod parallel;
+pub mod probe;
+pub mod render;
+pub mod scene;
+pub mod task;
+
+pub use env::MujocoEnv;
+pub use error::SimError;
+pub use overrides::Override;
+pub use probe::Probe;
+pub use render::{CameraImage, OffscreenCamera};
+pub use scene::Scene;
+pub use task::{Task, TaskKind};
+
+/// The MuJoCo version this crate links (`mj_versionString`).
+pub fn mujoco_version() -> &'static str {
+    mujoco_rs::mujoco_version()
+}

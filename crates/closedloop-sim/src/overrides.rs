@@ -1,0 +1,272 @@
+//! Parameter overrides ("effects"): named changes to an MJCF model's physical parameters,
+//! applied to one env instance's private copy of the model. Domain randomisation (SimOpt,
+//! thesis ch. 7) and sim-to-real gap diagnosis build on these.
+//!
+//! Text form, as on the command line: `<param>:<object>=<value>[,<value>...]`, e.g.
+//! `joint.damping:joint0=0.05`, `geom.friction:block=0.5,0.005,0.0001`,
+//! `actuator.gain:gripper=80`. Values are absolute and in SI units (N·s/m or N·m·s/rad for
+//! damping, N or N·m for frictionloss, kg or kg·m² for armature, kg for mass, MuJoCo's
+//! (timeconst s, dampratio) for solref).
+//!
+//! What it does not do: change sizes or topology (add bodies, joints or contacts).
+
+use crate::SimError;
+use crate::probe::{ObjKind, lookup};
+use mujoco_rs::mujoco_c::mjtBias;
+use mujoco_rs::prelude::{MjData, MjModel};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Which physical parameter an override sets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Param {
+    /// Viscous damping of every dof of a joint.
+    #[serde(rename = "joint.damping")]
+    JointDamping,
+    /// Dry (Coulomb) friction loss of every dof of a joint.
+    #[serde(rename = "joint.frictionloss")]
+    JointFrictionloss,
+    /// Armature (reflected rotor inertia) of every dof of a joint.
+    #[serde(rename = "joint.armature")]
+    JointArmature,
+    /// Spring stiffness of a joint.
+    #[serde(rename = "joint.stiffness")]
+    JointStiffness,
+    /// Actuator gain `gainprm[0]` (for position servos the matching bias term moves with it).
+    #[serde(rename = "actuator.gain")]
+    ActuatorGain,
+    /// Body mass; the inertia tensor is scaled by the same ratio (same shape, new density).
+    #[serde(rename = "body.mass")]
+    BodyMass,
+    /// Geom friction (sliding[, torsional[, rolling]]).
+    #[serde(rename = "geom.friction")]
+    GeomFriction,
+    /// Geom contact solref (timeconst, dampratio).
+    #[serde(rename = "geom.solref")]
+    GeomSolref,
+}
+
+impl Param {
+    /// Every parameter, in a fixed order.
+    pub const ALL: [Param; 8] = [
+        Param::JointDamping,
+        Param::JointFrictionloss,
+        Param::JointArmature,
+        Param::JointStiffness,
+        Param::ActuatorGain,
+        Param::BodyMass,
+        Param::GeomFriction,
+        Param::GeomSolref,
+    ];
+
+    /// The text name (`joint.damping`).
+    pub fn label(self) -> &'static str {
+        match self {
+            Param::JointDamping => "joint.damping",
+            Param::JointFrictionloss => "joint.frictionloss",
+            Param::JointArmature => "joint.armature",
+            Param::JointStiffness => "joint.stiffness",
+            Param::ActuatorGain => "actuator.gain",
+            Param::BodyMass => "body.mass",
+            Param::GeomFriction => "geom.friction",
+            Param::GeomSolref => "geom.solref",
+        }
+    }
+
+    fn object_kind(self) -> ObjKind {
+        match self {
+            Param::JointDamping | Param::JointFrictionloss | Param::JointArmature | Param::JointStiffness => ObjKind::Joint,
+            Param::ActuatorGain => ObjKind::Actuator,
+            Param::BodyMass => ObjKind::Body,
+            Param::GeomFriction | Param::GeomSolref => ObjKind::Geom,
+        }
+    }
+
+    fn arity(self) -> std::ops::RangeInclusive<usize> {
+        match self {
+            Param::GeomFriction => 1..=3,
+            Param::GeomSolref => 2..=2,
+            _ => 1..=1,
+        }
+    }
+}
+
+/// One parameter change on one named object.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Override {
+    /// The parameter.
+    pub param: Param,
+    /// The MJCF name of the joint, actuator, body or geom.
+    pub object: String,
+    /// The new value(s).
+    pub value: Vec<f64>,
+}
+
+impl fmt::Display for Override {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v: Vec<String> = self.value.iter().map(|x| format!("{x}")).collect();
+        write!(f, "{}:{}={}", self.param.label(), self.object, v.join(","))
+    }
+}
+
+impl std::str::FromStr for Override {
+    type Err = SimError;
+
+    fn from_str(spec: &str) -> Result<Self, SimError> {
+        let bad = |reason: String| SimError::BadSpec { what: "override", spec: spec.into(), reason };
+        let (lhs, rhs) = spec.split_once('=').ok_or_else(|| bad("expected <param>:<object>=<value>".into()))?;
+        let (p, object) = lhs.split_once(':').ok_or_else(|| bad("expected <param>:<object> before '='".into()))?;
+        let param = Param::ALL.into_iter().find(|x| x.label() == p).ok_or_else(|| {
+            bad(format!("unknown parameter '{p}' (known: {})", Param::ALL.map(Param::label).join(", ")))
+        })?;
+        let value = rhs
+            .split(',')
+            .map(|t| t.trim().parse::<f64>().map_err(|_| bad(format!("'{t}' is not a number"))))
+            .collect::<Result<Vec<_>, _>>()?;
+        if object.is_empty() {
+            return Err(bad("empty object name".into()));
+        }
+        Ok(Self { param, object: object.to_string(), value })
+    }
+}
+
+impl Override {
+    /// Checks the value's arity and range, independent of any model.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let target = self.to_string();
+        let invalid = |reason: String| SimError::InvalidValue { target: target.clone(), reason };
+        if !self.param.arity().contains(&self.value.len()) {
+            return Err(invalid(format!("expects {:?} values, got {}", self.param.arity(), self.value.len())));
+        }
+        if let Some(v) = self.value.iter().find(|v| !v.is_finite()) {
+            return Err(invalid(format!("{v} is not finite")));
+        }
+        let nonneg = self.value.iter().all(|v| *v >= 0.0);
+        match self.param {
+            Param::BodyMass if self.value[0] <= 0.0 => Err(invalid("mass must be positive".into())),
+            Param::GeomSolref if self.value[0] <= 0.0 => Err(invalid("solref timeconst must be positive".into())),
+            Param::ActuatorGain => Ok(()),
+            _ if !nonneg => Err(invalid("must be non-negative".into())),
+            _ => Ok(()),
+        }
+    }
+
+    /// Applies the override to `model` (call [`apply_all`] to also refresh derived constants).
+    pub fn apply(&self, model: &mut MjModel) -> Result<(), SimError> {
+        self.validate()?;
+        let id = lookup(model, self.param.object_kind(), &self.object)?;
+        let v = &self.value;
+        match self.param {
+            Param::JointDamping | Param::JointFrictionloss | Param::JointArmature => {
+                let (adr, n) = joint_dofs(model, id);
+                let field = match self.param {
+                    Param::JointDamping => model.dof_damping_mut(),
+                    Param::JointFrictionloss => model.dof_frictionloss_mut(),
+                    _ => model.dof_armature_mut(),
+                };
+                field[adr..adr + n].iter_mut().for_each(|x| *x = v[0]);
+            }
+            Param::JointStiffness => model.jnt_stiffness_mut()[id] = v[0],
+            Param::ActuatorGain => set_actuator_gain(model, id, v[0]),
+            Param::BodyMass => {
+                let old = model.body_mass()[id];
+                let ratio = if old > 0.0 { v[0] / old } else { 1.0 };
+                model.body_mass_mut()[id] = v[0];
+                model.body_inertia_mut()[id].iter_mut().for_each(|x| *x *= ratio);
+            }
+            Param::GeomFriction => {
+                let f = &mut model.geom_friction_mut()[id];
+                f[..v.len()].copy_from_slice(v);
+            }
+            Param::GeomSolref => model.geom_solref_mut()[id].copy_from_slice(v),
+        }
+        Ok(())
+    }
+
+    /// Reads the model's current value of this override's parameter and object.
+    pub fn current(&self, model: &MjModel) -> Result<Vec<f64>, SimError> {
+        let id = lookup(model, self.param.object_kind(), &self.object)?;
+        Ok(match self.param {
+            Param::JointDamping => vec![model.dof_damping()[joint_dofs(model, id).0]],
+            Param::JointFrictionloss => vec![model.dof_frictionloss()[joint_dofs(model, id).0]],
+            Param::JointArmature => vec![model.dof_armature()[joint_dofs(model, id).0]],
+            Param::JointStiffness => vec![model.jnt_stiffness()[id]],
+            Param::ActuatorGain => vec![model.actuator_gainprm()[id][0]],
+            Param::BodyMass => vec![model.body_mass()[id]],
+            Param::GeomFriction => model.geom_friction()[id].to_vec(),
+            Param::GeomSolref => model.geom_solref()[id].to_vec(),
+        })
+    }
+}
+
+fn joint_dofs(model: &MjModel, joint: usize) -> (usize, usize) {
+    let adr = model.jnt_dofadr()[joint] as usize;
+    let end = (0..model.ffi().njnt as usize)
+        .map(|j| model.jnt_dofadr()[j] as usize)
+        .filter(|a| *a > adr)
+        .min()
+        .unwrap_or(model.ffi().nv as usize);
+    (adr, end - adr)
+}
+
+#[allow(unsafe_code)]
+fn set_actuator_gain(model: &mut MjModel, id: usize, gain: f64) {
+    let old = model.actuator_gainprm()[id][0];
+    let servo = model.actuator_biastype()[id] == mjtBias::mjBIAS_AFFINE && model.actuator_biasprm()[id][1] == -old;
+    // SAFETY: this writes one finite float into the gain-parameter table; it changes no size,
+    // address or type, so every MuJoCo invariant on the model is kept.
+    unsafe { model.actuator_gainprm_mut()[id][0] = gain };
+    if servo {
+        model.actuator_biasprm_mut()[id][1] = -gain;
+    }
+}
+
+/// Applies every override in order, then recomputes MuJoCo's derived constants
+/// (`mj_setConst`), so that masses and inertias stay consistent.
+pub fn apply_all(model: &mut MjModel, overrides: &[Override]) -> Result<(), SimError> {
+    if overrides.is_empty() {
+        return Ok(());
+    }
+    for o in overrides {
+        o.apply(model)?;
+    }
+    MjData::new(&mut *model).set_const();
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Scene;
+
+    #[test]
+    fn text_round_trip_and_errors() {
+        let o: Override = "geom.friction:block=0.5,0.01".parse().expect("parses");
+        assert_eq!(o.to_string(), "geom.friction:block=0.5,0.01");
+        assert!("joint.viscosity:j1=1".parse::<Override>().unwrap_err().to_string().contains("joint.damping"));
+        assert!("joint.damping:j1=abc".parse::<Override>().is_err());
+        assert!("body.mass:block=-1".parse::<Override>().expect("parses").validate().is_err());
+    }
+
+    #[test]
+    fn applies_to_the_model_and_reads_back() {
+        let scene = Scene::load("gripper_pusher_v1").expect("scene");
+        let mut model = (*scene.model).clone();
+        let ovs: Vec<Override> = ["joint.damping:j2=1.5", "body.mass:block=0.4", "actuator.gain:gripper=80", "geom.solref:block=0.02,1"]
+            .iter()
+            .map(|s| s.parse().expect("parses"))
+            .collect();
+        let inertia0 = model.body_inertia()[lookup(&model, ObjKind::Body, "block").expect("block")];
+        apply_all(&mut model, &ovs).expect("applies");
+        for o in &ovs {
+            assert_eq!(o.current(&model).expect("reads"), o.value, "{o}");
+        }
+        let b = lookup(&model, ObjKind::Body, "block").expect("block");
+        assert!((model.body_inertia()[b][0] - 2.0 * inertia0[0]).abs() < 1e-12);
+        let g = lookup(&model, ObjKind::Actuator, "gripper").expect("gripper");
+        assert_eq!(model.actuator_biasprm()[g][1], -80.0, "servo bias follows the gain");
+        let unknown: Override = "joint.damping:nope=1".parse().expect("parses");
+        let e = unknown.apply(&mut model).unwrap_err().to_string();
+        assert!(e.contains("nope") && e.contains("j1"), "{e}");
+    }
+}

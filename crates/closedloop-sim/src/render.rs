@@ -1,0 +1,139 @@
+//! Offscreen rendering through EGL (mujoco-rs's renderer): RGB and depth images from any
+//! named camera, or MuJoCo's default free camera. On CPU machines EGL is Mesa's software
+//! driver (llvmpipe); on GPU machines the NVIDIA driver's EGL is used, with no code change.
+//!
+//! The renderer holds an OpenGL context, which is bound to the thread that made it, so an
+//! [`OffscreenCamera`] is `!Send`: make one per thread. [`project`] is the pinhole model of
+//! a MuJoCo camera, used to check that objects appear where they should.
+
+use crate::probe::{ObjKind, lookup, model_name};
+use crate::task::Data;
+use crate::SimError;
+use mujoco_rs::prelude::{MjModel, MjvCamera};
+use mujoco_rs::renderer::MjRenderer;
+
+/// Which camera to render from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CameraSel {
+    /// A camera of the model, by id.
+    Fixed(usize),
+    /// MuJoCo's default free camera looking at the model's centre.
+    Free,
+}
+
+impl CameraSel {
+    /// Resolves a camera name; `free` selects the free camera.
+    pub fn by_name(model: &MjModel, name: &str) -> Result<Self, SimError> {
+        if name == "free" {
+            return Ok(CameraSel::Free);
+        }
+        lookup(model, ObjKind::Camera, name).map(CameraSel::Fixed)
+    }
+}
+
+/// One rendered frame. Rows run top to bottom.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CameraImage {
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+    /// RGB bytes, `height × width × 3`.
+    pub rgb: Vec<u8>,
+    /// Depth in metres along the optical axis, `height × width`, when requested.
+    pub depth: Option<Vec<f32>>,
+}
+
+impl CameraImage {
+    /// The RGB triple at pixel column `u`, row `v`.
+    pub fn pixel(&self, u: usize, v: usize) -> [u8; 3] {
+        let i = 3 * (v * self.width + u);
+        [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
+    }
+
+    /// As an `image` buffer, for PNG/GIF encoding.
+    pub fn to_rgb_image(&self) -> image::RgbImage {
+        image::RgbImage::from_raw(self.width as u32, self.height as u32, self.rgb.clone())
+            .unwrap_or_else(|| image::RgbImage::new(self.width as u32, self.height as u32))
+    }
+}
+
+/// An offscreen renderer of a fixed size for one model.
+pub struct OffscreenCamera {
+    renderer: MjRenderer,
+    width: usize,
+    height: usize,
+    depth: bool,
+}
+
+impl std::fmt::Debug for OffscreenCamera {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "OffscreenCamera({}x{}, depth {})", self.width, self.height, self.depth)
+    }
+}
+
+impl OffscreenCamera {
+    /// A renderer of `width × height` pixels; the size must fit the model's offscreen buffer
+    /// (`<visual><global offwidth offheight>`).
+    pub fn new(model: &MjModel, width: usize, height: usize, depth: bool) -> Result<Self, SimError> {
+        let global = &model.vis().global;
+        let (max_w, max_h) = (global.offwidth.max(0) as usize, global.offheight.max(0) as usize);
+        if width == 0 || height == 0 || width > max_w || height > max_h {
+            return Err(SimError::ImageTooLarge { width, height, max_width: max_w, max_height: max_h, model: model_name(model) });
+        }
+        let renderer = MjRenderer::builder()
+            .width(width as u32)
+            .height(height as u32)
+            .rgb(true)
+            .depth(depth)
+            .build(model)
+            .map_err(|e| SimError::Render(format!("{e} ({e:?}); is EGL installed? run scripts/setup.sh")))?;
+        Ok(Self { renderer, width, height, depth })
+    }
+
+    /// Image width.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Image height.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Renders the current state of `data` from `camera`.
+    pub fn render(&mut self, data: &mut Data, camera: CameraSel) -> Result<CameraImage, SimError> {
+        let cam = match camera {
+            CameraSel::Fixed(id) => {
+                if id >= data.model().ffi().ncam as usize {
+                    return Err(SimError::Render(format!("camera id {id} out of range")));
+                }
+                MjvCamera::new_fixed(id)
+            }
+            CameraSel::Free => MjvCamera::new_free(data.model()),
+        };
+        self.renderer.set_camera(cam);
+        self.renderer.sync_data(data).map_err(|e| SimError::Render(e.to_string()))?;
+        self.renderer.render().map_err(|e| SimError::Render(e.to_string()))?;
+        let rgb = self.renderer.rgb_flat().ok_or_else(|| SimError::Render("no RGB buffer".into()))?.to_vec();
+        let depth = if self.depth { self.renderer.depth_flat().map(<[f32]>::to_vec) } else { None };
+        Ok(CameraImage { width: self.width, height: self.height, rgb, depth })
+    }
+}
+
+/// Projects a world point into pixel coordinates (u right, v down, origin top-left) of
+/// camera `cam` for an image of `width × height`; `None` behind the camera. MuJoCo cameras
+/// look along their −z axis with +y up; `fovy` is the vertical field of view in degrees.
+pub fn project(data: &Data, cam: usize, point: [f64; 3], width: usize, height: usize) -> Option<(f64, f64)> {
+    let pos = data.cam_xpos()[cam];
+    let r = data.cam_xmat()[cam];
+    let d = [point[0] - pos[0], point[1] - pos[1], point[2] - pos[2]];
+    let c = |j: usize| r[j] * d[0] + r[3 + j] * d[1] + r[6 + j] * d[2];
+    let (xc, yc, zc) = (c(0), c(1), c(2));
+    if zc >= 0.0 {
+        return None;
+    }
+    let fovy = data.model().cam_fovy()[cam].to_radians();
+    let f = 0.5 * height as f64 / (0.5 * fovy).tan();
+    Some((0.5 * width as f64 + f * xc / -zc, 0.5 * height as f64 - f * yc / -zc))
+}

@@ -1,0 +1,91 @@
+//! The task layer over a generic [`crate::MujocoEnv`]: which numbers are observed, how an
+//! episode starts (reset distribution), what it costs (named terms built from the thesis'
+//! l(z), Eq. A.1), when it succeeds, and a scripted controller used to record
+//! demonstrations. Scenes are matched to tasks by name; any other MJCF gets [`GenericTask`].
+
+mod generic;
+mod gripper_pusher;
+mod point_mass;
+mod reacher;
+mod reach;
+
+pub use generic::GenericTask;
+pub use gripper_pusher::GripperPusherTask;
+pub use point_mass::PointMassTask;
+pub use reacher::ReacherTask;
+
+use crate::SimError;
+use closedloop_core::seed::Rng;
+use mujoco_rs::prelude::{MjData, MjModel};
+use std::sync::Arc;
+
+/// The simulator data type every env and task works on.
+pub type Data = MjData<Arc<MjModel>>;
+
+/// A task: observation, reset distribution, reward terms, success, scripted controller.
+pub trait Task: Send + Sync {
+    /// Task name (the scene's versioned name).
+    fn name(&self) -> &str;
+    /// Simulator steps per control step.
+    fn frame_skip(&self) -> usize;
+    /// Episode length in control steps.
+    fn max_episode_steps(&self) -> usize;
+    /// Probe names (see [`crate::probe`]) making up the observation, in order.
+    fn observation_names(&self) -> Vec<String>;
+    /// Samples the initial state into `data` (qpos, qvel, mocap); `mj_forward` follows.
+    fn reset(&self, data: &mut Data, rng: &mut Rng);
+    /// Named reward terms after a step with `action` (clipped, in control units) at step `t`;
+    /// the reward is their sum.
+    fn reward_terms(&self, data: &Data, action: &[f64], t: usize) -> Vec<(String, f64)>;
+    /// Whether the task is solved in the current state.
+    fn success(&self, data: &Data) -> bool;
+    /// Whether the episode ends here (default: never before the time limit).
+    fn terminated(&self, _data: &Data) -> bool {
+        false
+    }
+    /// A scripted (privileged, full-state) controller: the action at step `t`.
+    fn scripted_action(&self, data: &Data, t: usize) -> Vec<f64>;
+}
+
+/// The tasks this crate knows, by scene name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum TaskKind {
+    /// `point_mass_v1`
+    PointMass,
+    /// `reacher_v1`
+    Reacher,
+    /// `gripper_pusher_v1`
+    GripperPusher,
+    /// Any other MJCF: all joints observed, zero reward, zero scripted action.
+    Generic,
+}
+
+impl TaskKind {
+    /// The task for a scene name.
+    pub fn for_scene(scene_name: &str) -> Self {
+        match scene_name {
+            "point_mass_v1" => TaskKind::PointMass,
+            "reacher_v1" => TaskKind::Reacher,
+            "gripper_pusher_v1" => TaskKind::GripperPusher,
+            _ => TaskKind::Generic,
+        }
+    }
+
+    /// Builds the task, resolving its names against `model`.
+    pub fn build(self, scene_name: &str, model: &MjModel) -> Result<Box<dyn Task>, SimError> {
+        Ok(match self {
+            TaskKind::PointMass => Box::new(PointMassTask::new(model)?),
+            TaskKind::Reacher => Box::new(ReacherTask::new(model)?),
+            TaskKind::GripperPusher => Box::new(GripperPusherTask::new(model)?),
+            TaskKind::Generic => Box::new(GenericTask::new(scene_name, model)),
+        })
+    }
+}
+
+fn dist(a: &[f64], b: &[f64]) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x - y).collect()
+}
+
+fn norm(z: &[f64]) -> f64 {
+    z.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
