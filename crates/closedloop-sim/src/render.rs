@@ -137,3 +137,40 @@ pub fn project(data: &Data, cam: usize, point: [f64; 3], width: usize, height: u
     let f = 0.5 * height as f64 / (0.5 * fovy).tan();
     Some((0.5 * width as f64 + f * xc / -zc, 0.5 * height as f64 - f * yc / -zc))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{MujocoEnv, Scene};
+    use closedloop_core::Env;
+
+    /// The red target is drawn where the pinhole projection of its mocap position says, in
+    /// both cameras, and the depth there matches the camera-to-target distance.
+    #[test]
+    fn target_appears_where_the_camera_model_projects_it() {
+        let scene = Scene::load("reacher_v1").expect("scene");
+        let mut env = MujocoEnv::new(&scene, &[]).expect("env");
+        env.reset(2).expect("reset");
+        let (w, h) = (160, 120);
+        let mut cam = OffscreenCamera::new(env.model(), w, h, true).expect("EGL renderer");
+        let target = env.model().name_to_id(mujoco_rs::prelude::MjtObjBase::mjOBJ_BODY, "target").expect("target");
+        for name in ["top", "side"] {
+            let sel = CameraSel::by_name(env.model(), name).expect("camera");
+            let CameraSel::Fixed(id) = sel else { unreachable!() };
+            let img = cam.render(env.data_mut(), sel).expect("render");
+            assert_eq!(img.rgb.len(), w * h * 3);
+            let p = env.data().xpos()[target];
+            let (u, v) = project(env.data(), id, p, w, h).expect("in front of the camera");
+            let px = img.pixel(u.round() as usize, v.round() as usize);
+            assert!(px[0] > 150 && px[1] < 80 && px[2] < 80, "{name}: pixel at target ({u:.1},{v:.1}) is {px:?}");
+            let depth = img.depth.as_ref().expect("depth")[v.round() as usize * w + u.round() as usize] as f64;
+            let cpos = env.data().cam_xpos()[id];
+            let range = ((p[0] - cpos[0]).powi(2) + (p[1] - cpos[1]).powi(2) + (p[2] - cpos[2]).powi(2)).sqrt();
+            assert!(depth < range && depth > range - 0.05, "{name}: depth {depth} vs range {range}");
+            let red = img.rgb.chunks(3).filter(|c| c[0] > 150 && c[1] < 80 && c[2] < 80).count();
+            assert!(red > 4 && red < w * h / 10, "{name}: {red} red pixels");
+        }
+        assert!(matches!(OffscreenCamera::new(env.model(), 4096, 64, false), Err(SimError::ImageTooLarge { .. })));
+        assert!(CameraSel::by_name(env.model(), "nope").unwrap_err().to_string().contains("top, side"));
+    }
+}

@@ -1,0 +1,35 @@
+//! LeRobot v3.0 datasets.
+//!
+//! Layout (paths relative to the dataset root):
+//!
+//! ```text
+//! meta/info.json                              features, fps, counts, path templates
+//! meta/stats.json                             per-feature min/max/mean/std/count
+//! meta/tasks.parquet                          task (string, pandas index) → task_index
+//! meta/episodes/chunk-000/file-000.parquet    one row per episode: length, index ranges, files
+//! data/chunk-000/file-000.parquet             one row per frame
+//! ```
+//!
+//! Frame columns follow LeRobot's (and Hugging Face `datasets`') arrow types: a feature of
+//! shape `[1]` is a scalar column, shape `[n]` a `fixed_size_list<n>`, and an image
+//! (`dtype: image`) a `struct<bytes: binary, path: string>` holding PNG bytes. The standard
+//! columns `timestamp`, `frame_index`, `episode_index`, `index`, `task_index` are filled by
+//! the writer. Videos (`dtype: video`) are not supported: images are stored inline.
+
+mod columns;
+mod info;
+mod reader;
+mod stats;
+mod tables;
+mod validate;
+mod writer;
+
+pub use columns::Column;
+pub use info::{DatasetInfo, Dtype, Feature, STANDARD_FEATURES};
+pub use reader::{Dataset, EpisodeMeta};
+pub use stats::FeatureStats;
+pub use validate::ValidationReport;
+pub use writer::{DatasetWriter, FeatureValue};
+
+#[cfg(test)]
+mod tests;
