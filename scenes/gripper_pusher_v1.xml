@@ -18,10 +18,10 @@
     <map znear="0.01"/>
   </visual>
   <worldbody>
-    <light name="top" pos="0 0 3" dir="0 0 -1" diffuse="0.8 0.8 0.8"/>
+    <light name="top" pos="0 0 3" dir="0 0 -1" diffuse="0.5 0.5 0.5"/>
     <camera name="top" pos="0.45 0 1.6" xyaxes="1 0 0 0 1 0" fovy="45"/>
     <camera name="front" pos="1.5 0 0.9" xyaxes="0 1 0 -0.5 0 0.866" fovy="45"/>
-    <geom name="table" type="box" pos="0.45 0 -0.02" size="0.7 0.6 0.02" rgba="0.75 0.7 0.6 1"/>
+    <geom name="table" type="box" pos="0.45 0 -0.02" size="0.7 0.6 0.02" rgba="0.5 0.45 0.4 1"/>
     <body name="base" pos="0 0 0">
       <geom name="base" type="cylinder" size="0.05 0.05" rgba="0.3 0.3 0.3 1" contype="0" conaffinity="0"/>
       <body name="link1" pos="0 0 0.03">

@@ -15,10 +15,10 @@
     <map znear="0.01"/>
   </visual>
   <worldbody>
-    <light name="top" pos="0 0 2" dir="0 0 -1" diffuse="0.8 0.8 0.8"/>
+    <light name="top" pos="0 0 2" dir="0 0 -1" diffuse="0.5 0.5 0.5"/>
     <camera name="top" pos="0 0 0.75" xyaxes="1 0 0 0 1 0" fovy="45"/>
     <camera name="side" pos="0 -0.6 0.35" xyaxes="1 0 0 0 0.5 0.866" fovy="50"/>
-    <geom name="ground" type="plane" pos="0 0 -0.01" size="0.3 0.3 0.01" rgba="0.9 0.9 0.9 1"/>
+    <geom name="ground" type="plane" pos="0 0 -0.01" size="0.3 0.3 0.01" rgba="0.45 0.45 0.5 1"/>
     <geom name="root" type="cylinder" fromto="0 0 0 0 0 0.02" size="0.011" rgba="0.9 0.4 0.6 1"/>
     <body name="body0" pos="0 0 0.01">
       <geom name="link0" type="capsule" fromto="0 0 0 0.1 0 0" size="0.01" rgba="0 0.4 0.6 1"/>

@@ -1,1 +1,162 @@
-//! e2e
+//! `closedloop dataset record|info|validate`, and interoperability with Python's pyarrow in
+//! both directions.
+
+use closedloop_e2e::{closedloop, python};
+use predicates::str::contains;
+
+#[test]
+fn recorded_dataset_is_read_by_pyarrow_with_the_documented_schema() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let ds = dir.path().join("reacher_demo");
+    closedloop()
+        .args([
+            "dataset",
+            "record",
+            "--scene",
+            "reacher_v1",
+            "--episodes",
+            "3",
+            "--camera",
+            "top",
+            "--size",
+            "32x24",
+            "--seed",
+            "7",
+        ])
+        .arg("--out")
+        .arg(&ds)
+        .assert()
+        .success()
+        .stdout(contains("3 episodes, 150 frames, 50 fps"))
+        .stdout(contains("success 3/3"));
+    let script = r#"
+import json, sys, io
+import pyarrow.parquet as pq
+root = sys.argv[1]
+info = json.load(open(f"{root}/meta/info.json"))
+assert info["codebase_version"] == "v3.0" and info["fps"] == 50 and info["total_episodes"] == 3, info
+t = pq.read_table(f"{root}/data/chunk-000/file-000.parquet")
+assert t.num_rows == 150
+s = t.schema
+assert str(s.field("observation.state").type) == "fixed_size_list<item: float>[8]", s
+assert str(s.field("action").type) == "fixed_size_list<item: float>[2]", s
+assert str(s.field("observation.images.top").type) == "struct<bytes: binary, path: string>", s
+for c in ["timestamp", "frame_index", "episode_index", "index", "task_index", "next.reward", "next.success"]:
+    assert c in t.column_names, c
+assert info["features"]["observation.state"]["names"][:2] == ["qpos:joint0", "qpos:joint1"]
+assert info["features"]["action"]["names"] == ["ctrl:joint0", "ctrl:joint1"]
+row = t.slice(60, 1).to_pylist()[0]
+assert row["episode_index"] == 1 and row["frame_index"] == 10 and row["index"] == 60
+assert abs(row["timestamp"] - 0.2) < 1e-6
+png = row["observation.images.top"]["bytes"]
+assert png[:8] == b"\x89PNG\r\n\x1a\n"
+ep = pq.read_table(f"{root}/meta/episodes/chunk-000/file-000.parquet").to_pylist()
+assert [e["length"] for e in ep] == [50, 50, 50] and ep[2]["dataset_from_index"] == 100
+tasks = pq.read_table(f"{root}/meta/tasks.parquet").to_pylist()
+assert tasks[0]["task_index"] == 0 and "reacher_v1" in tasks[0]["task"]
+stats = json.load(open(f"{root}/meta/stats.json"))
+assert len(stats["observation.state"]["mean"]) == 8 and stats["observation.images.top"]["mean"][0][0][0] > 0
+print("ok")
+"#;
+    let out = python()
+        .arg("-c")
+        .arg(script)
+        .arg(&ds)
+        .output()
+        .expect("python");
+    assert!(
+        out.status.success(),
+        "pyarrow check failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    closedloop()
+        .args(["dataset", "info", "--json"])
+        .arg(&ds)
+        .assert()
+        .success()
+        .stdout(contains("\"frames\": 150"));
+}
+
+/// A LeRobot-v3-layout dataset written by plain pyarrow (as `lerobot` would) is validated.
+#[test]
+fn python_written_dataset_validates_and_broken_ones_do_not() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let ds = dir.path().join("from_python");
+    let script = r#"
+import json, os, sys
+import numpy as np, pyarrow as pa, pyarrow.parquet as pq
+root, mode = sys.argv[1], sys.argv[2]
+os.makedirs(f"{root}/meta/episodes/chunk-000"); os.makedirs(f"{root}/data/chunk-000")
+fps, lengths = 10, [4, 6]
+n = sum(lengths)
+ep = np.repeat(np.arange(2), lengths); fi = np.concatenate([np.arange(l) for l in lengths])
+state = np.random.default_rng(0).normal(size=(n, 3)).astype(np.float32)
+if mode == "nan": state[7, 1] = np.nan
+st = pa.FixedSizeListArray.from_arrays(pa.array(state.reshape(-1)), 3)
+act = pa.array(np.linspace(-1, 1, n).astype(np.float32))
+t = pa.table({"observation.state": st, "action": act, "timestamp": pa.array((fi / fps).astype(np.float32)),
+              "frame_index": pa.array(fi), "episode_index": pa.array(ep), "index": pa.array(np.arange(n)),
+              "task_index": pa.array(np.zeros(n, dtype=np.int64))})
+if mode == "schema": t = t.drop_columns(["action"])
+pq.write_table(t, f"{root}/data/chunk-000/file-000.parquet")
+from_ = np.cumsum([0] + lengths[:-1])
+pq.write_table(pa.table({"episode_index": [0, 1], "tasks": [["push"], ["push"]], "length": lengths,
+    "data/chunk_index": [0, 0], "data/file_index": [0, 0], "dataset_from_index": from_.tolist(),
+    "dataset_to_index": (from_ + lengths).tolist(), "meta/episodes/chunk_index": [0, 0], "meta/episodes/file_index": [0, 0]}),
+    f"{root}/meta/episodes/chunk-000/file-000.parquet")
+pq.write_table(pa.table({"task_index": [0], "__index_level_0__": ["push"]}), f"{root}/meta/tasks.parquet")
+scalar = lambda d: {"dtype": d, "shape": [1], "names": None}
+info = {"codebase_version": "v3.0", "robot_type": "python", "total_episodes": 2, "total_frames": n, "total_tasks": 1,
+        "chunks_size": 1000, "data_files_size_in_mb": 100, "video_files_size_in_mb": 500, "fps": fps,
+        "splits": {"train": "0:2"}, "data_path": "data/chunk-{chunk_index:03d}/file-{file_index:03d}.parquet",
+        "video_path": None, "features": {
+            "observation.state": {"dtype": "float32", "shape": [3], "names": ["qpos:a", "qpos:b", "qvel:a"]},
+            "action": {"dtype": "float32", "shape": [1], "names": ["ctrl:a"]},
+            "timestamp": scalar("float32"), "frame_index": scalar("int64"), "episode_index": scalar("int64"),
+            "index": scalar("int64"), "task_index": scalar("int64")}}
+json.dump(info, open(f"{root}/meta/info.json", "w"))
+s = {k: {"mean": [0.0]} for k in ["observation.state", "action"]}
+json.dump(s, open(f"{root}/meta/stats.json", "w"))
+"#;
+    let make = |name: &str, mode: &str| {
+        let p = dir.path().join(name);
+        let out = python()
+            .arg("-c")
+            .arg(script)
+            .arg(&p)
+            .arg(mode)
+            .output()
+            .expect("python");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        p
+    };
+    let _ = ds;
+    let good = make("good", "ok");
+    closedloop()
+        .args(["dataset", "validate"])
+        .arg(&good)
+        .assert()
+        .success()
+        .stdout(contains("2 episodes, 10 frames at 10 fps"));
+    let nan = make("nan", "nan");
+    closedloop()
+        .args(["dataset", "validate"])
+        .arg(&nan)
+        .assert()
+        .failure()
+        .code(1)
+        .stderr(contains("observation.state").and(contains("episode 1 frame 3")));
+    let schema = make("schema", "schema");
+    closedloop()
+        .args(["dataset", "validate"])
+        .arg(&schema)
+        .assert()
+        .failure()
+        .stderr(contains("'action'"));
+}
+
+use predicates::prelude::PredicateBooleanExt;

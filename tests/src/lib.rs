@@ -1,1 +1,54 @@
-//! e2e
+//! Helpers for the end-to-end CLI tests: the `closedloop` binary, the project's Python, and
+//! temporary folders.
+
+use std::path::PathBuf;
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// A command running the `closedloop` binary built in this workspace's target folder, in the
+/// workspace root.
+pub fn closedloop() -> assert_cmd::Command {
+    let exe = std::env::current_exe().expect("test exe");
+    let dir = exe
+        .parent()
+        .and_then(|d| d.parent())
+        .expect("target profile dir");
+    let bin = dir.join("closedloop");
+    assert!(
+        bin.exists(),
+        "{} not built: run `cargo build -p closedloop-cli` (scripts/test.sh does)",
+        bin.display()
+    );
+    let mut c = assert_cmd::Command::new(bin);
+    c.current_dir(root());
+    c
+}
+
+/// The project's Python (installed by scripts/setup.sh), with mujoco, pyarrow and numpy.
+pub fn python() -> std::process::Command {
+    let py = std::env::var_os("CLOSEDLOOP_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join(".venv/bin/python"));
+    assert!(
+        py.exists(),
+        "{} missing: run scripts/setup.sh",
+        py.display()
+    );
+    std::process::Command::new(py)
+}
+
+/// The folder's entries (to check that failures leave no partial output).
+pub fn entries(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|r| {
+            r.flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}

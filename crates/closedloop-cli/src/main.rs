@@ -1,1 +1,75 @@
-fn main(){}
+//! `closedloop`: the command-line program. Each subcommand maps its arguments to a library
+//! call (closedloop-sim, closedloop-data) and prints the result; no algorithm lives here.
+
+mod cmd;
+mod progress;
+
+use clap::{Parser, Subcommand};
+
+/// Robot learning with closed-loop skills: MuJoCo scenes, cameras, datasets, checkpoints.
+#[derive(Parser, Debug)]
+#[command(name = "closedloop", version, about, long_about = None)]
+struct Cli {
+    /// Seed of every random draw of the command.
+    #[arg(long, global = true, default_value_t = 0)]
+    seed: u64,
+    /// No progress bars or summaries (errors are still printed).
+    #[arg(long, short, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Render camera frames of a scene to PNG (one frame) or GIF (several).
+    Render(cmd::render::RenderArgs),
+    /// Record, inspect and validate LeRobot v3.0 datasets.
+    #[command(subcommand)]
+    Dataset(cmd::dataset::DatasetCmd),
+    /// Inspect safetensors checkpoints.
+    #[command(subcommand)]
+    Checkpoint(cmd::checkpoint::CheckpointCmd),
+    /// Throughput benchmarks against Python `mujoco` in the same invocation.
+    #[command(subcommand)]
+    Bench(cmd::bench::BenchCmd),
+    /// The versioned scenes in scenes/.
+    #[command(subcommand)]
+    Scenes(cmd::scenes::ScenesCmd),
+}
+
+/// Options every subcommand sees.
+#[derive(Debug, Clone, Copy)]
+pub struct Global {
+    /// `--seed`
+    pub seed: u64,
+    /// `--quiet`
+    pub quiet: bool,
+}
+
+fn main() {
+    let cli = Cli::parse();
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_env("CLOSEDLOOP_LOG")
+                .unwrap_or_else(|_| "warn".into()),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    let g = Global {
+        seed: cli.seed,
+        quiet: cli.quiet,
+    };
+    let result = match cli.command {
+        Command::Render(a) => cmd::render::run(g, a),
+        Command::Dataset(c) => cmd::dataset::run(g, c),
+        Command::Checkpoint(c) => cmd::checkpoint::run(g, c),
+        Command::Bench(c) => cmd::bench::run(g, c),
+        Command::Scenes(c) => cmd::scenes::run(g, c),
+    };
+    if let Err(e) = result {
+        let msg = format!("{e:#}").replace('\n', " ");
+        eprintln!("error: {msg}");
+        std::process::exit(1);
+    }
+}

@@ -22,7 +22,10 @@ pub struct CheckEnvError {
 /// Runs the contract checks on `env`, returning the first violation.
 pub fn check_env<E: Env + ?Sized>(env: &mut E) -> Result<(), CheckEnvError> {
     let spec = env.spec().clone();
-    let fail = |clause: String| CheckEnvError { env: spec.name.clone(), clause };
+    let fail = |clause: String| CheckEnvError {
+        env: spec.name.clone(),
+        clause,
+    };
     let (n_obs, n_act) = (spec.observation.dim(), spec.action.dim());
     if n_act == 0 {
         return Err(fail("action space is empty".into()));
@@ -39,16 +42,23 @@ pub fn check_env<E: Env + ?Sized>(env: &mut E) -> Result<(), CheckEnvError> {
     let o1 = env.reset(11).map_err(|e| err("reset(11)", e))?;
     let o2 = env.reset(11).map_err(|e| err("reset(11) again", e))?;
     if o1 != o2 {
-        return Err(fail("reset with the same seed gave different observations".into()));
+        return Err(fail(
+            "reset with the same seed gave different observations".into(),
+        ));
     }
     if o1.len() != n_obs {
-        return Err(fail(format!("observation has {} values, space has {n_obs}", o1.len())));
+        return Err(fail(format!(
+            "observation has {} values, space has {n_obs}",
+            o1.len()
+        )));
     }
     if o1.iter().any(|v| !v.is_finite()) {
         return Err(fail("initial observation is not finite".into()));
     }
     if env.observe() != o1 {
-        return Err(fail("observe() after reset differs from reset's observation".into()));
+        return Err(fail(
+            "observe() after reset differs from reset's observation".into(),
+        ));
     }
 
     // bad actions are errors, not panics
@@ -67,7 +77,11 @@ pub fn check_env<E: Env + ?Sized>(env: &mut E) -> Result<(), CheckEnvError> {
         (0..n_act)
             .map(|i| {
                 let (l, h) = (spec.action.low[i], spec.action.high[i]);
-                if l.is_finite() && h.is_finite() { rng.random_range(l..=h) } else { rng.random_range(-1.0..=1.0) }
+                if l.is_finite() && h.is_finite() {
+                    rng.random_range(l..=h)
+                } else {
+                    rng.random_range(-1.0..=1.0)
+                }
             })
             .collect()
     };
@@ -82,18 +96,31 @@ pub fn check_env<E: Env + ?Sized>(env: &mut E) -> Result<(), CheckEnvError> {
     env.set_state(&saved).map_err(|e| err("set_state", e))?;
     let again = env.step(&a).map_err(|e| err("step after set_state", e))?;
     if first.obs != again.obs || first.reward != again.reward {
-        return Err(fail("set_state(get_state()) did not reproduce the next step".into()));
+        return Err(fail(
+            "set_state(get_state()) did not reproduce the next step".into(),
+        ));
     }
 
     // clipping: a far out-of-bounds action behaves like its clipped value
     if spec.action.is_bounded() {
-        let far: Vec<f64> = spec.action.high.iter().map(|h| h + 10.0 * (1.0 + h.abs())).collect();
+        let far: Vec<f64> = spec
+            .action
+            .high
+            .iter()
+            .map(|h| h + 10.0 * (1.0 + h.abs()))
+            .collect();
         env.set_state(&saved).map_err(|e| err("set_state", e))?;
-        let s_far = env.step(&far).map_err(|e| err("step with out-of-bounds action", e))?;
+        let s_far = env
+            .step(&far)
+            .map_err(|e| err("step with out-of-bounds action", e))?;
         env.set_state(&saved).map_err(|e| err("set_state", e))?;
-        let s_hi = env.step(&spec.action.high).map_err(|e| err("step at the upper bound", e))?;
+        let s_hi = env
+            .step(&spec.action.high)
+            .map_err(|e| err("step at the upper bound", e))?;
         if s_far.obs != s_hi.obs {
-            return Err(fail("out-of-bounds action was not clipped to the action space".into()));
+            return Err(fail(
+                "out-of-bounds action was not clipped to the action space".into(),
+            ));
         }
     }
 
@@ -102,22 +129,33 @@ pub fn check_env<E: Env + ?Sized>(env: &mut E) -> Result<(), CheckEnvError> {
     let mut last = Outcome::Running;
     let mut steps = 0;
     while !last.is_done() && steps <= spec.max_episode_steps {
-        let s = env.step(&random_action(&mut rng)).map_err(|e| err("step", e))?;
+        let s = env
+            .step(&random_action(&mut rng))
+            .map_err(|e| err("step", e))?;
         steps += 1;
         if s.obs.len() != n_obs || s.obs.iter().any(|v| !v.is_finite()) {
-            return Err(fail(format!("observation at step {steps} is malformed or not finite")));
+            return Err(fail(format!(
+                "observation at step {steps} is malformed or not finite"
+            )));
         }
         if !s.reward.is_finite() {
             return Err(fail(format!("reward at step {steps} is not finite")));
         }
         let sum: f64 = s.info.reward_terms.iter().map(|(_, v)| v).sum();
-        if !s.info.reward_terms.is_empty() && (sum - s.reward).abs() > 1e-9 * (1.0 + s.reward.abs()) {
-            return Err(fail(format!("reward terms sum to {sum}, reward is {}", s.reward)));
+        if !s.info.reward_terms.is_empty() && (sum - s.reward).abs() > 1e-9 * (1.0 + s.reward.abs())
+        {
+            return Err(fail(format!(
+                "reward terms sum to {sum}, reward is {}",
+                s.reward
+            )));
         }
         last = s.outcome;
     }
     if last == Outcome::Truncated && steps != spec.max_episode_steps {
-        return Err(fail(format!("truncated after {steps} steps, limit is {}", spec.max_episode_steps)));
+        return Err(fail(format!(
+            "truncated after {steps} steps, limit is {}",
+            spec.max_episode_steps
+        )));
     }
     if !last.is_done() {
         return Err(fail("episode ran past max_episode_steps".into()));
@@ -153,7 +191,14 @@ mod tests {
                 dt_s: 0.1,
                 max_episode_steps: 20,
             };
-            Self { spec, x: [0.0; 2], t: 0, done: true, reset_noise, calls: 0 }
+            Self {
+                spec,
+                x: [0.0; 2],
+                t: 0,
+                done: true,
+                reset_noise,
+                calls: 0,
+            }
         }
     }
 
@@ -163,7 +208,11 @@ mod tests {
         }
         fn reset(&mut self, seed: u64) -> Result<Vec<f64>, CoreError> {
             self.calls += 1;
-            let jitter = if self.reset_noise { self.calls as f64 } else { 0.0 };
+            let jitter = if self.reset_noise {
+                self.calls as f64
+            } else {
+                0.0
+            };
             self.x = [(seed % 7) as f64 * 0.1 + jitter, 0.0];
             self.t = 0;
             self.done = false;
@@ -178,22 +227,35 @@ mod tests {
             self.x[1] += u * self.spec.dt_s;
             self.x[0] += self.x[1] * self.spec.dt_s;
             self.t += 1;
-            let outcome = if self.t >= self.spec.max_episode_steps { Outcome::Truncated } else { Outcome::Running };
+            let outcome = if self.t >= self.spec.max_episode_steps {
+                Outcome::Truncated
+            } else {
+                Outcome::Running
+            };
             self.done = outcome.is_done();
             let r = -self.x[0].abs();
             Ok(Step {
                 obs: self.observe(),
                 reward: r,
                 outcome,
-                info: StepInfo { reward_terms: vec![("distance".into(), r)], success: false },
+                info: StepInfo {
+                    reward_terms: vec![("distance".into(), r)],
+                    success: false,
+                },
             })
         }
         fn get_state(&self) -> EnvState {
-            EnvState { values: self.x.to_vec(), step_index: self.t }
+            EnvState {
+                values: self.x.to_vec(),
+                step_index: self.t,
+            }
         }
         fn set_state(&mut self, s: &EnvState) -> Result<(), CoreError> {
             if s.values.len() != 2 {
-                return Err(CoreError::StateDim { expected: 2, got: s.values.len() });
+                return Err(CoreError::StateDim {
+                    expected: 2,
+                    got: s.values.len(),
+                });
             }
             self.x = [s.values[0], s.values[1]];
             self.t = s.step_index;

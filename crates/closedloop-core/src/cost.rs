@@ -25,7 +25,11 @@ impl LossTerm {
 
     /// A term with the given weights and the default γ.
     pub fn new(alpha: f64, beta: f64) -> Self {
-        Self { alpha, beta, gamma: Self::DEFAULT_GAMMA }
+        Self {
+            alpha,
+            beta,
+            gamma: Self::DEFAULT_GAMMA,
+        }
     }
 
     /// l(z).
@@ -37,7 +41,9 @@ impl LossTerm {
     /// ∇l(z) = α z + β z / √(γ+‖z‖²).
     pub fn gradient(&self, z: &[f64]) -> Vec<f64> {
         let r = (self.gamma + sq_norm(z)).sqrt();
-        z.iter().map(|zi| self.alpha * zi + self.beta * zi / r).collect()
+        z.iter()
+            .map(|zi| self.alpha * zi + self.beta * zi / r)
+            .collect()
     }
 
     /// ∇²l(z) = α I + β (I/r − z zᵀ/r³), r = √(γ+‖z‖²); row-major n×n.

@@ -99,7 +99,10 @@ pub trait Env {
 /// by the caller.
 pub fn validate_action(space: &BoxSpace, action: &[f64]) -> Result<(), CoreError> {
     if action.len() != space.dim() {
-        return Err(CoreError::ActionDim { expected: space.dim(), got: action.len() });
+        return Err(CoreError::ActionDim {
+            expected: space.dim(),
+            got: action.len(),
+        });
     }
     if let Some((index, value)) = action.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(CoreError::ActionNotFinite {

@@ -45,8 +45,14 @@ mod tests {
 
     #[test]
     fn same_seed_same_numbers() {
-        let a: Vec<f64> = (0..4).map(|_| 0.0).scan(rng_from_seed(7), |r, _| Some(r.random())).collect();
-        let b: Vec<f64> = (0..4).map(|_| 0.0).scan(rng_from_seed(7), |r, _| Some(r.random())).collect();
+        let a: Vec<f64> = (0..4)
+            .map(|_| 0.0)
+            .scan(rng_from_seed(7), |r, _| Some(r.random()))
+            .collect();
+        let b: Vec<f64> = (0..4)
+            .map(|_| 0.0)
+            .scan(rng_from_seed(7), |r, _| Some(r.random()))
+            .collect();
         assert_eq!(a, b);
     }
 

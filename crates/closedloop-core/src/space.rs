@@ -44,8 +44,7 @@ impl BoxSpace {
     /// Whether `x` has the right length and lies inside the bounds.
     pub fn contains(&self, x: &[f64]) -> bool {
         x.len() == self.dim()
-            && x
-                .iter()
+            && x.iter()
                 .zip(self.low.iter().zip(&self.high))
                 .all(|(v, (l, h))| *v >= *l && *v <= *h)
     }
@@ -74,7 +73,11 @@ mod tests {
 
     #[test]
     fn clip_and_contains() {
-        let s = BoxSpace::new(vec![-1.0, 0.0], vec![1.0, 2.0], vec!["a".into(), "b".into()]);
+        let s = BoxSpace::new(
+            vec![-1.0, 0.0],
+            vec![1.0, 2.0],
+            vec!["a".into(), "b".into()],
+        );
         let mut x = [3.0, -1.0];
         assert!(!s.contains(&x));
         s.clip(&mut x);

@@ -1,7 +1,7 @@
 //! Recorded rollouts: what an episode observed, did and earned.
 
-use crate::{Env, Outcome, StepInfo};
 use crate::error::CoreError;
+use crate::{Env, Outcome, StepInfo};
 use serde::{Deserialize, Serialize};
 
 /// One episode: T actions, T+1 observations (the last one after the final step).

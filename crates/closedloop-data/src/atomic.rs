@@ -6,8 +6,18 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 fn temp_sibling(target: &Path) -> PathBuf {
-    let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let unique = format!(".{name}.tmp-{}-{}", std::process::id(), std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos()).unwrap_or(0));
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let unique = format!(
+        ".{name}.tmp-{}-{}",
+        std::process::id(),
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos())
+            .unwrap_or(0)
+    );
     target.with_file_name(unique)
 }
 
@@ -43,14 +53,21 @@ impl AtomicDir {
     /// Starts building `target`. Fails if `target` exists and `overwrite` is false.
     pub fn create(target: &Path, overwrite: bool) -> Result<Self, DataError> {
         if target.exists() && !overwrite {
-            return Err(DataError::Usage(format!("{} already exists (pass --overwrite to replace it)", target.display())));
+            return Err(DataError::Usage(format!(
+                "{} already exists (pass --overwrite to replace it)",
+                target.display()
+            )));
         }
         if let Some(parent) = target.parent().filter(|p| !p.as_os_str().is_empty()) {
             std::fs::create_dir_all(parent).map_err(|e| DataError::io(parent, e))?;
         }
         let tmp = temp_sibling(target);
         std::fs::create_dir_all(&tmp).map_err(|e| DataError::io(&tmp, e))?;
-        Ok(Self { target: target.to_path_buf(), tmp, committed: false })
+        Ok(Self {
+            target: target.to_path_buf(),
+            tmp,
+            committed: false,
+        })
     }
 
     /// Where to write the folder's content now.
@@ -99,11 +116,18 @@ mod tests {
             write_file(&d.path().join("a.txt"), b"x").expect("write");
         }
         assert!(!target.exists());
-        assert_eq!(std::fs::read_dir(root.path()).expect("ls").count(), 0, "temporary folder removed");
+        assert_eq!(
+            std::fs::read_dir(root.path()).expect("ls").count(),
+            0,
+            "temporary folder removed"
+        );
         let d = AtomicDir::create(&target, false).expect("create");
         write_file(&d.path().join("a.txt"), b"y").expect("write");
         d.commit().expect("commit");
         assert_eq!(std::fs::read(target.join("a.txt")).expect("read"), b"y");
-        assert!(AtomicDir::create(&target, false).is_err(), "refuses to clobber");
+        assert!(
+            AtomicDir::create(&target, false).is_err(),
+            "refuses to clobber"
+        );
     }
 }

@@ -4,8 +4,8 @@
 //! of tensors reports every missing, unexpected and mis-shaped tensor by name.
 //! The safetensors file is readable by Python's `safetensors` package (`safe_open`).
 
-use crate::atomic::{AtomicDir, write_file};
 use crate::DataError;
+use crate::atomic::{AtomicDir, write_file};
 use safetensors::tensor::{Dtype as StDtype, SafeTensors, TensorView};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -37,28 +37,49 @@ pub struct Checkpoint {
 }
 
 fn cerr(dir: &Path, message: String) -> DataError {
-    DataError::Checkpoint { path: dir.to_path_buf(), message }
+    DataError::Checkpoint {
+        path: dir.to_path_buf(),
+        message,
+    }
 }
 
 impl Checkpoint {
     /// Writes a checkpoint folder at `dir` (replacing an existing one).
-    pub fn save(dir: &Path, tensors: &BTreeMap<String, (Vec<usize>, Vec<f32>)>, config: &serde_json::Value, metrics: &serde_json::Value) -> Result<PathBuf, DataError> {
+    pub fn save(
+        dir: &Path,
+        tensors: &BTreeMap<String, (Vec<usize>, Vec<f32>)>,
+        config: &serde_json::Value,
+        metrics: &serde_json::Value,
+    ) -> Result<PathBuf, DataError> {
         let mut bytes: Vec<(String, Vec<usize>, Vec<u8>)> = Vec::with_capacity(tensors.len());
         for (name, (shape, values)) in tensors {
             if shape.iter().product::<usize>() != values.len() {
-                return Err(cerr(dir, format!("tensor '{name}': shape {shape:?} but {} values", values.len())));
+                return Err(cerr(
+                    dir,
+                    format!(
+                        "tensor '{name}': shape {shape:?} but {} values",
+                        values.len()
+                    ),
+                ));
             }
-            bytes.push((name.clone(), shape.clone(), values.iter().flat_map(|v| v.to_le_bytes()).collect()));
+            bytes.push((
+                name.clone(),
+                shape.clone(),
+                values.iter().flat_map(|v| v.to_le_bytes()).collect(),
+            ));
         }
         let views = bytes
             .iter()
             .map(|(n, s, b)| TensorView::new(StDtype::F32, s.clone(), b).map(|v| (n.clone(), v)))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| cerr(dir, e.to_string()))?;
-        let meta = std::collections::HashMap::from([("format".to_string(), "closedloop".to_string())]);
+        let meta =
+            std::collections::HashMap::from([("format".to_string(), "closedloop".to_string())]);
         let st = safetensors::serialize(views, Some(meta)).map_err(|e| cerr(dir, e.to_string()))?;
         let out = AtomicDir::create(dir, true)?;
-        let json = |v: &serde_json::Value| serde_json::to_vec_pretty(v).map_err(|e| cerr(dir, e.to_string()));
+        let json = |v: &serde_json::Value| {
+            serde_json::to_vec_pretty(v).map_err(|e| cerr(dir, e.to_string()))
+        };
         write_file(&out.path().join(WEIGHTS_FILE), &st)?;
         write_file(&out.path().join("config.json"), &json(config)?)?;
         write_file(&out.path().join("metrics.json"), &json(metrics)?)?;
@@ -67,27 +88,55 @@ impl Checkpoint {
 
     fn read_json(dir: &Path, file: &'static str) -> Result<serde_json::Value, DataError> {
         let path = dir.join(file);
-        let text = std::fs::read_to_string(&path).map_err(|_| DataError::Missing { what: file, path: path.clone() })?;
-        serde_json::from_str(&text).map_err(|e| DataError::Json { path, message: e.to_string() })
+        let text = std::fs::read_to_string(&path).map_err(|_| DataError::Missing {
+            what: file,
+            path: path.clone(),
+        })?;
+        serde_json::from_str(&text).map_err(|e| DataError::Json {
+            path,
+            message: e.to_string(),
+        })
     }
 
     /// Reads every tensor (f32 only), the config and the metrics.
     pub fn load(dir: &Path) -> Result<Self, DataError> {
         if !dir.is_dir() {
-            return Err(DataError::Missing { what: "checkpoint folder", path: dir.to_path_buf() });
+            return Err(DataError::Missing {
+                what: "checkpoint folder",
+                path: dir.to_path_buf(),
+            });
         }
         let path = dir.join(WEIGHTS_FILE);
-        let bytes = std::fs::read(&path).map_err(|_| DataError::Missing { what: WEIGHTS_FILE, path: path.clone() })?;
-        let st = SafeTensors::deserialize(&bytes).map_err(|e| cerr(dir, format!("{WEIGHTS_FILE}: {e}")))?;
+        let bytes = std::fs::read(&path).map_err(|_| DataError::Missing {
+            what: WEIGHTS_FILE,
+            path: path.clone(),
+        })?;
+        let st = SafeTensors::deserialize(&bytes)
+            .map_err(|e| cerr(dir, format!("{WEIGHTS_FILE}: {e}")))?;
         let mut tensors = BTreeMap::new();
         for (name, view) in st.tensors() {
             if view.dtype() != StDtype::F32 {
-                return Err(cerr(dir, format!("tensor '{name}' is {:?}; only F32 is supported", view.dtype())));
+                return Err(cerr(
+                    dir,
+                    format!(
+                        "tensor '{name}' is {:?}; only F32 is supported",
+                        view.dtype()
+                    ),
+                ));
             }
-            let values = view.data().chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+            let values = view
+                .data()
+                .chunks_exact(4)
+                .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                .collect();
             tensors.insert(name, (view.shape().to_vec(), values));
         }
-        Ok(Self { dir: dir.to_path_buf(), tensors, config: Self::read_json(dir, "config.json")?, metrics: Self::read_json(dir, "metrics.json")? })
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            tensors,
+            config: Self::read_json(dir, "config.json")?,
+            metrics: Self::read_json(dir, "metrics.json")?,
+        })
     }
 
     /// Loads and checks that the tensors are exactly `expected` (names and shapes).
@@ -103,7 +152,10 @@ impl Checkpoint {
         for e in expected {
             match self.tensors.get(&e.name) {
                 None => problems.push(format!("missing tensor '{}' {:?}", e.name, e.shape)),
-                Some((shape, _)) if *shape != e.shape => problems.push(format!("tensor '{}' has shape {shape:?}, expected {:?}", e.name, e.shape)),
+                Some((shape, _)) if *shape != e.shape => problems.push(format!(
+                    "tensor '{}' has shape {shape:?}, expected {:?}",
+                    e.name, e.shape
+                )),
                 _ => {}
             }
         }
@@ -112,12 +164,22 @@ impl Checkpoint {
                 problems.push(format!("unexpected tensor '{name}'"));
             }
         }
-        if problems.is_empty() { Ok(()) } else { Err(cerr(&self.dir, problems.join("; "))) }
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(cerr(&self.dir, problems.join("; ")))
+        }
     }
 
     /// Names and shapes of the tensors.
     pub fn specs(&self) -> Vec<TensorSpec> {
-        self.tensors.iter().map(|(n, (s, _))| TensorSpec { name: n.clone(), shape: s.clone() }).collect()
+        self.tensors
+            .iter()
+            .map(|(n, (s, _))| TensorSpec {
+                name: n.clone(),
+                shape: s.clone(),
+            })
+            .collect()
     }
 
     /// Total number of parameters.
@@ -135,17 +197,51 @@ mod tests {
         let root = tempfile::tempdir().expect("tempdir");
         let dir = root.path().join("run1");
         let mut t = BTreeMap::new();
-        t.insert("fc.weight".to_string(), (vec![2, 3], vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]));
+        t.insert(
+            "fc.weight".to_string(),
+            (vec![2, 3], vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]),
+        );
         t.insert("fc.bias".to_string(), (vec![2], vec![0.5, -0.5]));
-        Checkpoint::save(&dir, &t, &serde_json::json!({"hidden": 3}), &serde_json::json!({"loss": 0.1})).expect("save");
+        Checkpoint::save(
+            &dir,
+            &t,
+            &serde_json::json!({"hidden": 3}),
+            &serde_json::json!({"loss": 0.1}),
+        )
+        .expect("save");
         let ck = Checkpoint::load(&dir).expect("load");
         assert_eq!(ck.tensors, t);
         assert_eq!(ck.config["hidden"], 3);
-        let wrong = [TensorSpec { name: "fc.weight".into(), shape: vec![3, 2] }, TensorSpec { name: "fc.scale".into(), shape: vec![2] }];
-        let e = Checkpoint::load_expecting(&dir, &wrong).unwrap_err().to_string();
-        assert!(e.contains("fc.weight") && e.contains("[3, 2]") && e.contains("missing tensor 'fc.scale'") && e.contains("unexpected tensor 'fc.bias'"), "{e}");
+        let wrong = [
+            TensorSpec {
+                name: "fc.weight".into(),
+                shape: vec![3, 2],
+            },
+            TensorSpec {
+                name: "fc.scale".into(),
+                shape: vec![2],
+            },
+        ];
+        let e = Checkpoint::load_expecting(&dir, &wrong)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("fc.weight")
+                && e.contains("[3, 2]")
+                && e.contains("missing tensor 'fc.scale'")
+                && e.contains("unexpected tensor 'fc.bias'"),
+            "{e}"
+        );
         let bad = BTreeMap::from([("x".to_string(), (vec![2], vec![1.0]))]);
-        assert!(Checkpoint::save(&root.path().join("bad"), &bad, &serde_json::json!({}), &serde_json::json!({})).is_err());
+        assert!(
+            Checkpoint::save(
+                &root.path().join("bad"),
+                &bad,
+                &serde_json::json!({}),
+                &serde_json::json!({})
+            )
+            .is_err()
+        );
         assert!(!root.path().join("bad").exists(), "no partial checkpoint");
     }
 }

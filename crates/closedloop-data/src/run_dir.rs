@@ -14,11 +14,20 @@ impl RunDir {
     /// The run `name` under `checkpoints_root`; names are a single path component of
     /// `[A-Za-z0-9._-]`.
     pub fn new(checkpoints_root: &Path, name: &str) -> Result<Self, DataError> {
-        let ok = !name.is_empty() && name != "." && name != ".." && name.chars().all(|c| c.is_ascii_alphanumeric() || "._-".contains(c));
+        let ok = !name.is_empty()
+            && name != "."
+            && name != ".."
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "._-".contains(c));
         if !ok {
-            return Err(DataError::Usage(format!("invalid run name '{name}': use letters, digits, '.', '_' and '-'")));
+            return Err(DataError::Usage(format!(
+                "invalid run name '{name}': use letters, digits, '.', '_' and '-'"
+            )));
         }
-        Ok(Self { root: checkpoints_root.join(name) })
+        Ok(Self {
+            root: checkpoints_root.join(name),
+        })
     }
 
     /// The run folder.
@@ -46,6 +55,9 @@ mod tests {
         assert!(RunDir::new(Path::new("checkpoints"), "../x").is_err());
         assert!(RunDir::new(Path::new("checkpoints"), "a/b").is_err());
         let r = RunDir::new(Path::new("checkpoints"), "ppo-reacher_1").expect("valid");
-        assert_eq!(r.checkpoint("final"), Path::new("checkpoints/ppo-reacher_1/final"));
+        assert_eq!(
+            r.checkpoint("final"),
+            Path::new("checkpoints/ppo-reacher_1/final")
+        );
     }
 }

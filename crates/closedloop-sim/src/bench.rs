@@ -27,7 +27,12 @@ pub struct Throughput {
 
 impl Throughput {
     fn new(what: String, count: u64, seconds: f64) -> Self {
-        Self { what, count, seconds, per_second: count as f64 / seconds.max(1e-12) }
+        Self {
+            what,
+            count,
+            seconds,
+            per_second: count as f64 / seconds.max(1e-12),
+        }
     }
 }
 
@@ -39,6 +44,7 @@ pub fn bench_control(b: usize, t: usize, u: usize) -> f64 {
 fn rollout_into(data: &mut Data, b: usize, steps: usize, out: &mut [f64]) {
     let spec = MjtState::mjSTATE_FULLPHYSICS as u32;
     let n = data.model().state_size(spec);
+    let ns = data.model().ffi().nsensordata as usize;
     data.reset();
     let nu = data.model().ffi().nu as usize;
     for t in 0..steps {
@@ -46,19 +52,30 @@ fn rollout_into(data: &mut Data, b: usize, steps: usize, out: &mut [f64]) {
             data.ctrl_mut()[u] = bench_control(b, t, u);
         }
         data.step();
-        data.read_state_into(spec, &mut out[t * n..(t + 1) * n]);
+        let row = &mut out[t * (n + ns)..(t + 1) * (n + ns)];
+        data.read_state_into(spec, &mut row[..n]);
+        row[n..].copy_from_slice(data.sensordata());
     }
 }
 
 /// Steps per second of `rollouts` rollouts of `steps` steps on `threads` threads (one
-/// `MjData` per rollout worker), state recorded after every step.
-pub fn sim_throughput(scene: &Scene, rollouts: usize, steps: usize, threads: usize) -> Result<Throughput, SimError> {
+/// `MjData` per rollout worker), state and sensordata recorded after every step.
+pub fn sim_throughput(
+    scene: &Scene,
+    rollouts: usize,
+    steps: usize,
+    threads: usize,
+) -> Result<Throughput, SimError> {
     let model = Arc::clone(&scene.model);
-    let n = model.state_size(MjtState::mjSTATE_FULLPHYSICS as u32);
+    let n =
+        model.state_size(MjtState::mjSTATE_FULLPHYSICS as u32) + model.ffi().nsensordata as usize;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map_err(|e| SimError::InvalidValue { target: "threads".into(), reason: e.to_string() })?;
+        .map_err(|e| SimError::InvalidValue {
+            target: "threads".into(),
+            reason: e.to_string(),
+        })?;
     let mut out = vec![0.0; rollouts * steps * n];
     let start = Instant::now();
     pool.install(|| {
@@ -69,14 +86,29 @@ pub fn sim_throughput(scene: &Scene, rollouts: usize, steps: usize, threads: usi
     });
     let secs = start.elapsed().as_secs_f64();
     if out.iter().any(|v| !v.is_finite()) {
-        return Err(SimError::Diverged { time_s: steps as f64 * model.opt().timestep });
+        return Err(SimError::Diverged {
+            time_s: steps as f64 * model.opt().timestep,
+        });
     }
-    Ok(Throughput::new(format!("{}: {rollouts}x{steps} steps, {threads} thread(s)", scene.name), (rollouts * steps) as u64, secs))
+    Ok(Throughput::new(
+        format!(
+            "{}: {rollouts}x{steps} steps, {threads} thread(s)",
+            scene.name
+        ),
+        (rollouts * steps) as u64,
+        secs,
+    ))
 }
 
 /// Frames per second rendering `frames` frames of `width × height` from `camera`, stepping
 /// the simulation between frames.
-pub fn render_throughput(scene: &Scene, camera: &str, width: usize, height: usize, frames: usize) -> Result<Throughput, SimError> {
+pub fn render_throughput(
+    scene: &Scene,
+    camera: &str,
+    width: usize,
+    height: usize,
+    frames: usize,
+) -> Result<Throughput, SimError> {
     let mut cam = OffscreenCamera::new(&scene.model, width, height, false)?;
     let sel = CameraSel::by_name(&scene.model, camera)?;
     let mut data: Data = MjData::new(Arc::clone(&scene.model));
@@ -95,5 +127,9 @@ pub fn render_throughput(scene: &Scene, camera: &str, width: usize, height: usiz
     }
     let secs = start.elapsed().as_secs_f64();
     std::hint::black_box(checksum);
-    Ok(Throughput::new(format!("{}: {width}x{height} from '{camera}'", scene.name), frames as u64, secs))
+    Ok(Throughput::new(
+        format!("{}: {width}x{height} from '{camera}'", scene.name),
+        frames as u64,
+        secs,
+    ))
 }

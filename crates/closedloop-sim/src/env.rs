@@ -10,7 +10,9 @@ use crate::probe::Probe;
 use crate::task::{Data, Task, TaskKind};
 use crate::{Scene, SimError};
 use closedloop_core::env::validate_action;
-use closedloop_core::{BoxSpace, CoreError, Env, EnvSpec, EnvState, Outcome, Step, StepInfo, rng_from_seed};
+use closedloop_core::{
+    BoxSpace, CoreError, Env, EnvSpec, EnvState, Outcome, Step, StepInfo, rng_from_seed,
+};
 use mujoco_rs::prelude::{MjData, MjModel, MjtState};
 use std::sync::Arc;
 
@@ -30,7 +32,10 @@ pub struct MujocoEnv {
 
 impl std::fmt::Debug for MujocoEnv {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("MujocoEnv").field("spec", &self.spec).field("overrides", &self.overrides).finish()
+        f.debug_struct("MujocoEnv")
+            .field("spec", &self.spec)
+            .field("overrides", &self.overrides)
+            .finish()
     }
 }
 
@@ -39,7 +44,11 @@ impl std::fmt::Debug for MujocoEnv {
 pub fn action_space(model: &MjModel) -> BoxSpace {
     let nu = model.ffi().nu as usize;
     let names = crate::probe::names(model, crate::probe::ObjKind::Actuator);
-    let names = if names.len() == nu { names } else { (0..nu).map(|i| format!("actuator{i}")).collect() };
+    let names = if names.len() == nu {
+        names
+    } else {
+        (0..nu).map(|i| format!("actuator{i}")).collect()
+    };
     let (mut low, mut high) = (vec![f64::NEG_INFINITY; nu], vec![f64::INFINITY; nu]);
     for i in 0..nu {
         if model.actuator_ctrllimited()[i] {
@@ -48,7 +57,11 @@ pub fn action_space(model: &MjModel) -> BoxSpace {
             high[i] = h;
         }
     }
-    BoxSpace::new(low, high, names.into_iter().map(|n| format!("ctrl:{n}")).collect())
+    BoxSpace::new(
+        low,
+        high,
+        names.into_iter().map(|n| format!("ctrl:{n}")).collect(),
+    )
 }
 
 impl MujocoEnv {
@@ -58,7 +71,11 @@ impl MujocoEnv {
     }
 
     /// An env of a given task kind.
-    pub fn with_task(scene: &Scene, kind: TaskKind, overrides: &[Override]) -> Result<Self, SimError> {
+    pub fn with_task(
+        scene: &Scene,
+        kind: TaskKind,
+        overrides: &[Override],
+    ) -> Result<Self, SimError> {
         let model = if overrides.is_empty() {
             Arc::clone(&scene.model)
         } else {
@@ -77,8 +94,18 @@ impl MujocoEnv {
             dt_s: model.opt().timestep * frame_skip as f64,
             max_episode_steps: task.max_episode_steps(),
         };
-        let data = MjData::try_new(model).map_err(|e| SimError::Render(format!("MjData allocation: {e}")))?;
-        Ok(Self { data, task, spec, probes, frame_skip, step_index: 0, running: false, overrides: overrides.to_vec() })
+        let data = MjData::try_new(model)
+            .map_err(|e| SimError::Render(format!("MjData allocation: {e}")))?;
+        Ok(Self {
+            data,
+            task,
+            spec,
+            probes,
+            frame_skip,
+            step_index: 0,
+            running: false,
+            overrides: overrides.to_vec(),
+        })
     }
 
     /// The simulator data (read-only).
@@ -122,7 +149,11 @@ impl MujocoEnv {
     }
 
     fn finite(&self) -> bool {
-        self.data.qpos().iter().chain(self.data.qvel()).all(|v| v.is_finite())
+        self.data
+            .qpos()
+            .iter()
+            .chain(self.data.qvel())
+            .all(|v| v.is_finite())
     }
 }
 
@@ -144,7 +175,11 @@ impl Env for MujocoEnv {
     fn step(&mut self, action: &[f64]) -> Result<Step, CoreError> {
         validate_action(&self.spec.action, action)?;
         if !self.running {
-            return Err(CoreError::NotRunning(if self.step_index == 0 { "not started" } else { "over" }));
+            return Err(CoreError::NotRunning(if self.step_index == 0 {
+                "not started"
+            } else {
+                "over"
+            }));
         }
         let mut a = action.to_vec();
         self.spec.action.clip(&mut a);
@@ -154,7 +189,10 @@ impl Env for MujocoEnv {
         }
         if !self.finite() {
             self.running = false;
-            return Err(SimError::Diverged { time_s: self.data.time() }.into());
+            return Err(SimError::Diverged {
+                time_s: self.data.time(),
+            }
+            .into());
         }
         self.step_index += 1;
         let reward_terms = self.task.reward_terms(&self.data, &a, self.step_index - 1);
@@ -168,19 +206,35 @@ impl Env for MujocoEnv {
             Outcome::Running
         };
         self.running = !outcome.is_done();
-        Ok(Step { obs: self.observe(), reward, outcome, info: StepInfo { reward_terms, success } })
+        Ok(Step {
+            obs: self.observe(),
+            reward,
+            outcome,
+            info: StepInfo {
+                reward_terms,
+                success,
+            },
+        })
     }
 
     fn get_state(&self) -> EnvState {
-        EnvState { values: self.data.state(STATE_SPEC).into_vec(), step_index: self.step_index }
+        EnvState {
+            values: self.data.state(STATE_SPEC).into_vec(),
+            step_index: self.step_index,
+        }
     }
 
     fn set_state(&mut self, state: &EnvState) -> Result<(), CoreError> {
         let expected = self.model().state_size(STATE_SPEC);
         if state.values.len() != expected {
-            return Err(CoreError::StateDim { expected, got: state.values.len() });
+            return Err(CoreError::StateDim {
+                expected,
+                got: state.values.len(),
+            });
         }
-        self.data.set_state(&state.values, STATE_SPEC).map_err(|e| CoreError::Simulator(e.to_string()))?;
+        self.data
+            .set_state(&state.values, STATE_SPEC)
+            .map_err(|e| CoreError::Simulator(e.to_string()))?;
         self.data.forward();
         self.step_index = state.step_index;
         self.running = self.step_index < self.spec.max_episode_steps;
@@ -233,7 +287,10 @@ mod tests {
                     }
                 }
             }
-            assert!(solved >= need, "{name}: scripted controller solved {solved}/{episodes}");
+            assert!(
+                solved >= need,
+                "{name}: scripted controller solved {solved}/{episodes}"
+            );
         }
         // The gripper pusher's scripted controller only approaches the pre-push pose.
         let scene = Scene::load("gripper_pusher_v1").expect("scene");
@@ -242,15 +299,29 @@ mod tests {
         let mut reached = 0;
         for seed in 0..5 {
             e.reset(seed).expect("reset");
-            while !e.step(&e.scripted_action()).expect("step").outcome.is_done() {}
+            while !e
+                .step(&e.scripted_action())
+                .expect("step")
+                .outcome
+                .is_done()
+            {}
             let p = task.pre_push_point(e.data());
-            let x = e.data().site_xpos()[e.model().name_to_id(mujoco_rs::prelude::MjtObjBase::mjOBJ_SITE, "grip").expect("grip")];
+            let x = e.data().site_xpos()[e
+                .model()
+                .name_to_id(mujoco_rs::prelude::MjtObjBase::mjOBJ_SITE, "grip")
+                .expect("grip")];
             reached += usize::from((x[0] - p[0]).hypot(x[1] - p[1]) < 0.03);
         }
         // Zero or random controls reach it in none of these episodes.
         assert!(reached >= 3, "gripper pusher approach reached {reached}/5");
         let mut e = env("point_mass_v1");
-        let t = Rollout::run(&mut e, &mut |_o: &[f64], _t: usize| vec![0.0, 0.0], 1, Some(10)).expect("rollout");
+        let t = Rollout::run(
+            &mut e,
+            &mut |_o: &[f64], _t: usize| vec![0.0, 0.0],
+            1,
+            Some(10),
+        )
+        .expect("rollout");
         assert_eq!(t.len(), 10);
         assert_eq!(t.observations.len(), 11);
     }
@@ -268,7 +339,16 @@ mod tests {
             sa = a.step(&[1.0, 0.0]).expect("step").obs;
             sb = b.step(&[1.0, 0.0]).expect("step").obs;
         }
-        assert!(sa[2] > 2.0 * sb[2], "damped x velocity {} vs {}", sb[2], sa[2]);
-        assert_eq!(scene.model.dof_damping()[0], 0.5, "the shared model is untouched");
+        assert!(
+            sa[2] > 2.0 * sb[2],
+            "damped x velocity {} vs {}",
+            sb[2],
+            sa[2]
+        );
+        assert_eq!(
+            scene.model.dof_damping()[0],
+            0.5,
+            "the shared model is untouched"
+        );
     }
 }

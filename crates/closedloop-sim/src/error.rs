@@ -72,7 +72,9 @@ pub enum SimError {
     #[error("rendering failed: {0}")]
     Render(String),
     /// The physics became non-finite.
-    #[error("simulation diverged at t = {time_s} s (non-finite state); check the controls and the model")]
+    #[error(
+        "simulation diverged at t = {time_s} s (non-finite state); check the controls and the model"
+    )]
     Diverged {
         /// Simulation time of the failure.
         time_s: f64,

@@ -75,7 +75,10 @@ impl Param {
 
     fn object_kind(self) -> ObjKind {
         match self {
-            Param::JointDamping | Param::JointFrictionloss | Param::JointArmature | Param::JointStiffness => ObjKind::Joint,
+            Param::JointDamping
+            | Param::JointFrictionloss
+            | Param::JointArmature
+            | Param::JointStiffness => ObjKind::Joint,
             Param::ActuatorGain => ObjKind::Actuator,
             Param::BodyMass => ObjKind::Body,
             Param::GeomFriction | Param::GeomSolref => ObjKind::Geom,
@@ -113,20 +116,42 @@ impl std::str::FromStr for Override {
     type Err = SimError;
 
     fn from_str(spec: &str) -> Result<Self, SimError> {
-        let bad = |reason: String| SimError::BadSpec { what: "override", spec: spec.into(), reason };
-        let (lhs, rhs) = spec.split_once('=').ok_or_else(|| bad("expected <param>:<object>=<value>".into()))?;
-        let (p, object) = lhs.split_once(':').ok_or_else(|| bad("expected <param>:<object> before '='".into()))?;
-        let param = Param::ALL.into_iter().find(|x| x.label() == p).ok_or_else(|| {
-            bad(format!("unknown parameter '{p}' (known: {})", Param::ALL.map(Param::label).join(", ")))
-        })?;
+        let bad = |reason: String| SimError::BadSpec {
+            what: "override",
+            spec: spec.into(),
+            reason,
+        };
+        let (lhs, rhs) = spec
+            .split_once('=')
+            .ok_or_else(|| bad("expected <param>:<object>=<value>".into()))?;
+        let (p, object) = lhs
+            .split_once(':')
+            .ok_or_else(|| bad("expected <param>:<object> before '='".into()))?;
+        let param = Param::ALL
+            .into_iter()
+            .find(|x| x.label() == p)
+            .ok_or_else(|| {
+                bad(format!(
+                    "unknown parameter '{p}' (known: {})",
+                    Param::ALL.map(Param::label).join(", ")
+                ))
+            })?;
         let value = rhs
             .split(',')
-            .map(|t| t.trim().parse::<f64>().map_err(|_| bad(format!("'{t}' is not a number"))))
+            .map(|t| {
+                t.trim()
+                    .parse::<f64>()
+                    .map_err(|_| bad(format!("'{t}' is not a number")))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         if object.is_empty() {
             return Err(bad("empty object name".into()));
         }
-        Ok(Self { param, object: object.to_string(), value })
+        Ok(Self {
+            param,
+            object: object.to_string(),
+            value,
+        })
     }
 }
 
@@ -134,9 +159,16 @@ impl Override {
     /// Checks the value's arity and range, independent of any model.
     pub fn validate(&self) -> Result<(), SimError> {
         let target = self.to_string();
-        let invalid = |reason: String| SimError::InvalidValue { target: target.clone(), reason };
+        let invalid = |reason: String| SimError::InvalidValue {
+            target: target.clone(),
+            reason,
+        };
         if !self.param.arity().contains(&self.value.len()) {
-            return Err(invalid(format!("expects {:?} values, got {}", self.param.arity(), self.value.len())));
+            return Err(invalid(format!(
+                "expects {:?} values, got {}",
+                self.param.arity(),
+                self.value.len()
+            )));
         }
         if let Some(v) = self.value.iter().find(|v| !v.is_finite()) {
             return Err(invalid(format!("{v} is not finite")));
@@ -144,7 +176,9 @@ impl Override {
         let nonneg = self.value.iter().all(|v| *v >= 0.0);
         match self.param {
             Param::BodyMass if self.value[0] <= 0.0 => Err(invalid("mass must be positive".into())),
-            Param::GeomSolref if self.value[0] <= 0.0 => Err(invalid("solref timeconst must be positive".into())),
+            Param::GeomSolref if self.value[0] <= 0.0 => {
+                Err(invalid("solref timeconst must be positive".into()))
+            }
             Param::ActuatorGain => Ok(()),
             _ if !nonneg => Err(invalid("must be non-negative".into())),
             _ => Ok(()),
@@ -172,7 +206,9 @@ impl Override {
                 let old = model.body_mass()[id];
                 let ratio = if old > 0.0 { v[0] / old } else { 1.0 };
                 model.body_mass_mut()[id] = v[0];
-                model.body_inertia_mut()[id].iter_mut().for_each(|x| *x *= ratio);
+                model.body_inertia_mut()[id]
+                    .iter_mut()
+                    .for_each(|x| *x *= ratio);
             }
             Param::GeomFriction => {
                 let f = &mut model.geom_friction_mut()[id];
@@ -212,7 +248,8 @@ fn joint_dofs(model: &MjModel, joint: usize) -> (usize, usize) {
 #[allow(unsafe_code)]
 fn set_actuator_gain(model: &mut MjModel, id: usize, gain: f64) {
     let old = model.actuator_gainprm()[id][0];
-    let servo = model.actuator_biastype()[id] == mjtBias::mjBIAS_AFFINE && model.actuator_biasprm()[id][1] == -old;
+    let servo = model.actuator_biastype()[id] == mjtBias::mjBIAS_AFFINE
+        && model.actuator_biasprm()[id][1] == -old;
     // SAFETY: this writes one finite float into the gain-parameter table; it changes no size,
     // address or type, so every MuJoCo invariant on the model is kept.
     unsafe { model.actuator_gainprm_mut()[id][0] = gain };
@@ -243,19 +280,36 @@ mod tests {
     fn text_round_trip_and_errors() {
         let o: Override = "geom.friction:block=0.5,0.01".parse().expect("parses");
         assert_eq!(o.to_string(), "geom.friction:block=0.5,0.01");
-        assert!("joint.viscosity:j1=1".parse::<Override>().unwrap_err().to_string().contains("joint.damping"));
+        assert!(
+            "joint.viscosity:j1=1"
+                .parse::<Override>()
+                .unwrap_err()
+                .to_string()
+                .contains("joint.damping")
+        );
         assert!("joint.damping:j1=abc".parse::<Override>().is_err());
-        assert!("body.mass:block=-1".parse::<Override>().expect("parses").validate().is_err());
+        assert!(
+            "body.mass:block=-1"
+                .parse::<Override>()
+                .expect("parses")
+                .validate()
+                .is_err()
+        );
     }
 
     #[test]
     fn applies_to_the_model_and_reads_back() {
         let scene = Scene::load("gripper_pusher_v1").expect("scene");
         let mut model = (*scene.model).clone();
-        let ovs: Vec<Override> = ["joint.damping:j2=1.5", "body.mass:block=0.4", "actuator.gain:gripper=80", "geom.solref:block=0.02,1"]
-            .iter()
-            .map(|s| s.parse().expect("parses"))
-            .collect();
+        let ovs: Vec<Override> = [
+            "joint.damping:j2=1.5",
+            "body.mass:block=0.4",
+            "actuator.gain:gripper=80",
+            "geom.solref:block=0.02,1",
+        ]
+        .iter()
+        .map(|s| s.parse().expect("parses"))
+        .collect();
         let inertia0 = model.body_inertia()[lookup(&model, ObjKind::Body, "block").expect("block")];
         apply_all(&mut model, &ovs).expect("applies");
         for o in &ovs {
@@ -264,7 +318,11 @@ mod tests {
         let b = lookup(&model, ObjKind::Body, "block").expect("block");
         assert!((model.body_inertia()[b][0] - 2.0 * inertia0[0]).abs() < 1e-12);
         let g = lookup(&model, ObjKind::Actuator, "gripper").expect("gripper");
-        assert_eq!(model.actuator_biasprm()[g][1], -80.0, "servo bias follows the gain");
+        assert_eq!(
+            model.actuator_biasprm()[g][1],
+            -80.0,
+            "servo bias follows the gain"
+        );
         let unknown: Override = "joint.damping:nope=1".parse().expect("parses");
         let e = unknown.apply(&mut model).unwrap_err().to_string();
         assert!(e.contains("nope") && e.contains("j1"), "{e}");

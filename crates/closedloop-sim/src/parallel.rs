@@ -23,15 +23,23 @@ where
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map_err(|e| SimError::InvalidValue { target: "threads".into(), reason: e.to_string() })?;
+        .map_err(|e| SimError::InvalidValue {
+            target: "threads".into(),
+            reason: e.to_string(),
+        })?;
     pool.install(|| {
         seeds
             .par_iter()
             .map_init(
                 || MujocoEnv::new(scene, overrides).map(|e| (e, make_policy())),
                 |state, &seed| match state {
-                    Ok((env, policy)) => Rollout::run(env, policy, seed, None).map_err(SimError::from),
-                    Err(e) => Err(SimError::InvalidValue { target: "worker env".into(), reason: e.to_string() }),
+                    Ok((env, policy)) => {
+                        Rollout::run(env, policy, seed, None).map_err(SimError::from)
+                    }
+                    Err(e) => Err(SimError::InvalidValue {
+                        target: "worker env".into(),
+                        reason: e.to_string(),
+                    }),
                 },
             )
             .collect()
@@ -39,18 +47,32 @@ where
 }
 
 /// Runs the task's scripted controller for one episode per seed, in parallel.
-pub fn scripted_rollouts(scene: &Scene, overrides: &[Override], seeds: &[u64], threads: usize) -> Result<Vec<Trajectory>, SimError> {
+pub fn scripted_rollouts(
+    scene: &Scene,
+    overrides: &[Override],
+    seeds: &[u64],
+    threads: usize,
+) -> Result<Vec<Trajectory>, SimError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map_err(|e| SimError::InvalidValue { target: "threads".into(), reason: e.to_string() })?;
+        .map_err(|e| SimError::InvalidValue {
+            target: "threads".into(),
+            reason: e.to_string(),
+        })?;
     pool.install(|| {
         seeds
             .par_iter()
-            .map_init(|| MujocoEnv::new(scene, overrides), |env, &seed| match env {
-                Ok(env) => scripted_episode(env, seed),
-                Err(e) => Err(SimError::InvalidValue { target: "worker env".into(), reason: e.to_string() }),
-            })
+            .map_init(
+                || MujocoEnv::new(scene, overrides),
+                |env, &seed| match env {
+                    Ok(env) => scripted_episode(env, seed),
+                    Err(e) => Err(SimError::InvalidValue {
+                        target: "worker env".into(),
+                        reason: e.to_string(),
+                    }),
+                },
+            )
             .collect()
     })
 }
@@ -60,7 +82,14 @@ pub fn scripted_episode(env: &mut MujocoEnv, seed: u64) -> Result<Trajectory, Si
     use closedloop_core::{Env, Outcome};
     let obs = env.reset(seed)?;
     let limit = env.spec().max_episode_steps;
-    let mut t = Trajectory { seed, observations: vec![obs], actions: vec![], rewards: vec![], infos: vec![], outcome: Outcome::Running };
+    let mut t = Trajectory {
+        seed,
+        observations: vec![obs],
+        actions: vec![],
+        rewards: vec![],
+        infos: vec![],
+        outcome: Outcome::Running,
+    };
     for _ in 0..limit {
         let mut a = env.scripted_action();
         env.spec().action.clip(&mut a);
@@ -88,8 +117,14 @@ mod tests {
         let one = scripted_rollouts(&scene, &[], &seeds, 1).expect("1 thread");
         let two = scripted_rollouts(&scene, &[], &seeds, 2).expect("2 threads");
         assert_eq!(one, two);
-        let zero = rollouts(&scene, &[], &seeds[..2], 2, || |_o: &[f64], _t: usize| vec![0.1, -0.1]).expect("policy rollouts");
+        let zero = rollouts(&scene, &[], &seeds[..2], 2, || {
+            |_o: &[f64], _t: usize| vec![0.1, -0.1]
+        })
+        .expect("policy rollouts");
         assert_eq!(zero.len(), 2);
-        assert_ne!(zero[0].observations, zero[1].observations, "different seeds differ");
+        assert_ne!(
+            zero[0].observations, zero[1].observations,
+            "different seeds differ"
+        );
     }
 }

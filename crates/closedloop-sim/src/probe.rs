@@ -77,29 +77,49 @@ impl ObjKind {
 /// All names of objects of `kind` in the model, in id order (unnamed objects skipped).
 pub fn names(model: &MjModel, kind: ObjKind) -> Vec<String> {
     (0..kind.count(model))
-        .filter_map(|i| model.id_to_name(kind.obj(), i).filter(|n| !n.is_empty()).map(str::to_string))
+        .filter_map(|i| {
+            model
+                .id_to_name(kind.obj(), i)
+                .filter(|n| !n.is_empty())
+                .map(str::to_string)
+        })
         .collect()
 }
 
 /// The id of the object of `kind` called `name`, or an error listing the names there are.
 pub fn lookup(model: &MjModel, kind: ObjKind, name: &str) -> Result<usize, SimError> {
     if name.contains('\0') {
-        return Err(SimError::BadSpec { what: "name", spec: name.escape_debug().to_string(), reason: "contains NUL".into() });
+        return Err(SimError::BadSpec {
+            what: "name",
+            spec: name.escape_debug().to_string(),
+            reason: "contains NUL".into(),
+        });
     }
-    model.name_to_id(kind.obj(), name).ok_or_else(|| SimError::UnknownName {
-        kind: kind.label(),
-        name: name.to_string(),
-        model: model_name(model),
-        available: {
-            let all = names(model, kind);
-            if all.is_empty() { "none".into() } else { all.join(", ") }
-        },
-    })
+    model
+        .name_to_id(kind.obj(), name)
+        .ok_or_else(|| SimError::UnknownName {
+            kind: kind.label(),
+            name: name.to_string(),
+            model: model_name(model),
+            available: {
+                let all = names(model, kind);
+                if all.is_empty() {
+                    "none".into()
+                } else {
+                    all.join(", ")
+                }
+            },
+        })
 }
 
 /// The model's name (`<mujoco model=..>`): the first entry of MuJoCo's names blob.
 pub fn model_name(model: &MjModel) -> String {
-    let bytes: Vec<u8> = model.names().iter().take_while(|c| **c != 0).map(|c| *c as u8).collect();
+    let bytes: Vec<u8> = model
+        .names()
+        .iter()
+        .take_while(|c| **c != 0)
+        .map(|c| *c as u8)
+        .collect();
     String::from_utf8_lossy(&bytes).into_owned()
 }
 
@@ -127,7 +147,11 @@ fn axis(spec: &str, s: Option<&str>) -> Result<usize, SimError> {
         Some("x") => Ok(0),
         Some("y") => Ok(1),
         Some("z") => Ok(2),
-        _ => Err(SimError::BadSpec { what: "probe", spec: spec.into(), reason: "expected a coordinate :x, :y or :z".into() }),
+        _ => Err(SimError::BadSpec {
+            what: "probe",
+            spec: spec.into(),
+            reason: "expected a coordinate :x, :y or :z".into(),
+        }),
     }
 }
 
@@ -135,20 +159,44 @@ fn index(spec: &str, s: Option<&str>, len: usize) -> Result<usize, SimError> {
     let i = match s {
         None if len == 1 => 0,
         None => {
-            return Err(SimError::BadSpec { what: "probe", spec: spec.into(), reason: format!("object has {len} components; add :<index>") });
+            return Err(SimError::BadSpec {
+                what: "probe",
+                spec: spec.into(),
+                reason: format!("object has {len} components; add :<index>"),
+            });
         }
-        Some(t) => t.parse::<usize>().map_err(|_| SimError::BadSpec { what: "probe", spec: spec.into(), reason: format!("'{t}' is not an index") })?,
+        Some(t) => t.parse::<usize>().map_err(|_| SimError::BadSpec {
+            what: "probe",
+            spec: spec.into(),
+            reason: format!("'{t}' is not an index"),
+        })?,
     };
     if i >= len {
-        return Err(SimError::BadSpec { what: "probe", spec: spec.into(), reason: format!("index {i} out of range 0..{len}") });
+        return Err(SimError::BadSpec {
+            what: "probe",
+            spec: spec.into(),
+            reason: format!("index {i} out of range 0..{len}"),
+        });
     }
     Ok(i)
 }
 
 fn joint_width(model: &MjModel, j: usize, vel: bool) -> usize {
     match model.jnt_type()[j] {
-        mjtJoint::mjJNT_FREE => if vel { 6 } else { 7 },
-        mjtJoint::mjJNT_BALL => if vel { 3 } else { 4 },
+        mjtJoint::mjJNT_FREE => {
+            if vel {
+                6
+            } else {
+                7
+            }
+        }
+        mjtJoint::mjJNT_BALL => {
+            if vel {
+                3
+            } else {
+                4
+            }
+        }
         _ => 1,
     }
 }
@@ -158,17 +206,23 @@ impl Probe {
     pub fn parse(model: &MjModel, spec: &str) -> Result<Self, SimError> {
         let mut parts = spec.splitn(3, ':');
         let (kind, name, rest) = (parts.next().unwrap_or(""), parts.next(), parts.next());
-        let name = name.filter(|n| !n.is_empty()).ok_or_else(|| SimError::BadSpec {
-            what: "probe",
-            spec: spec.into(),
-            reason: "expected <kind>:<name>[:<component>]".into(),
-        })?;
+        let name = name
+            .filter(|n| !n.is_empty())
+            .ok_or_else(|| SimError::BadSpec {
+                what: "probe",
+                spec: spec.into(),
+                reason: "expected <kind>:<name>[:<component>]".into(),
+            })?;
         let source = match kind {
             "qpos" | "qvel" => {
                 let j = lookup(model, ObjKind::Joint, name)?;
                 let vel = kind == "qvel";
                 let i = index(spec, rest, joint_width(model, j, vel))?;
-                if vel { Source::Qvel(model.jnt_dofadr()[j] as usize + i) } else { Source::Qpos(model.jnt_qposadr()[j] as usize + i) }
+                if vel {
+                    Source::Qvel(model.jnt_dofadr()[j] as usize + i)
+                } else {
+                    Source::Qpos(model.jnt_qposadr()[j] as usize + i)
+                }
             }
             "sensor" => {
                 let s = lookup(model, ObjKind::Sensor, name)?;
@@ -182,16 +236,24 @@ impl Probe {
                 return Err(SimError::BadSpec {
                     what: "probe",
                     spec: spec.into(),
-                    reason: format!("unknown kind '{other}' (qpos, qvel, sensor, body, site, ctrl)"),
+                    reason: format!(
+                        "unknown kind '{other}' (qpos, qvel, sensor, body, site, ctrl)"
+                    ),
                 });
             }
         };
-        Ok(Self { name: spec.to_string(), source })
+        Ok(Self {
+            name: spec.to_string(),
+            source,
+        })
     }
 
     /// Parses a list of probe names.
     pub fn parse_all<S: AsRef<str>>(model: &MjModel, specs: &[S]) -> Result<Vec<Self>, SimError> {
-        specs.iter().map(|s| Self::parse(model, s.as_ref())).collect()
+        specs
+            .iter()
+            .map(|s| Self::parse(model, s.as_ref()))
+            .collect()
     }
 
     /// Reads the probe's value (positions need `mj_forward`/`mj_step` to be current).

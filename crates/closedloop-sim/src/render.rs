@@ -6,9 +6,9 @@
 //! [`OffscreenCamera`] is `!Send`: make one per thread. [`project`] is the pinhole model of
 //! a MuJoCo camera, used to check that objects appear where they should.
 
+use crate::SimError;
 use crate::probe::{ObjKind, lookup, model_name};
 use crate::task::Data;
-use crate::SimError;
 use mujoco_rs::prelude::{MjModel, MjvCamera};
 use mujoco_rs::renderer::MjRenderer;
 
@@ -68,18 +68,36 @@ pub struct OffscreenCamera {
 
 impl std::fmt::Debug for OffscreenCamera {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "OffscreenCamera({}x{}, depth {})", self.width, self.height, self.depth)
+        write!(
+            f,
+            "OffscreenCamera({}x{}, depth {})",
+            self.width, self.height, self.depth
+        )
     }
 }
 
 impl OffscreenCamera {
     /// A renderer of `width × height` pixels; the size must fit the model's offscreen buffer
     /// (`<visual><global offwidth offheight>`).
-    pub fn new(model: &MjModel, width: usize, height: usize, depth: bool) -> Result<Self, SimError> {
+    pub fn new(
+        model: &MjModel,
+        width: usize,
+        height: usize,
+        depth: bool,
+    ) -> Result<Self, SimError> {
         let global = &model.vis().global;
-        let (max_w, max_h) = (global.offwidth.max(0) as usize, global.offheight.max(0) as usize);
+        let (max_w, max_h) = (
+            global.offwidth.max(0) as usize,
+            global.offheight.max(0) as usize,
+        );
         if width == 0 || height == 0 || width > max_w || height > max_h {
-            return Err(SimError::ImageTooLarge { width, height, max_width: max_w, max_height: max_h, model: model_name(model) });
+            return Err(SimError::ImageTooLarge {
+                width,
+                height,
+                max_width: max_w,
+                max_height: max_h,
+                model: model_name(model),
+            });
         }
         let renderer = MjRenderer::builder()
             .width(width as u32)
@@ -87,8 +105,17 @@ impl OffscreenCamera {
             .rgb(true)
             .depth(depth)
             .build(model)
-            .map_err(|e| SimError::Render(format!("{e} ({e:?}); is EGL installed? run scripts/setup.sh")))?;
-        Ok(Self { renderer, width, height, depth })
+            .map_err(|e| {
+                SimError::Render(format!(
+                    "{e} ({e:?}); is EGL installed? run scripts/setup.sh"
+                ))
+            })?;
+        Ok(Self {
+            renderer,
+            width,
+            height,
+            depth,
+        })
     }
 
     /// Image width.
@@ -113,18 +140,41 @@ impl OffscreenCamera {
             CameraSel::Free => MjvCamera::new_free(data.model()),
         };
         self.renderer.set_camera(cam);
-        self.renderer.sync_data(data).map_err(|e| SimError::Render(e.to_string()))?;
-        self.renderer.render().map_err(|e| SimError::Render(e.to_string()))?;
-        let rgb = self.renderer.rgb_flat().ok_or_else(|| SimError::Render("no RGB buffer".into()))?.to_vec();
-        let depth = if self.depth { self.renderer.depth_flat().map(<[f32]>::to_vec) } else { None };
-        Ok(CameraImage { width: self.width, height: self.height, rgb, depth })
+        self.renderer
+            .sync_data(data)
+            .map_err(|e| SimError::Render(e.to_string()))?;
+        self.renderer
+            .render()
+            .map_err(|e| SimError::Render(e.to_string()))?;
+        let rgb = self
+            .renderer
+            .rgb_flat()
+            .ok_or_else(|| SimError::Render("no RGB buffer".into()))?
+            .to_vec();
+        let depth = if self.depth {
+            self.renderer.depth_flat().map(<[f32]>::to_vec)
+        } else {
+            None
+        };
+        Ok(CameraImage {
+            width: self.width,
+            height: self.height,
+            rgb,
+            depth,
+        })
     }
 }
 
 /// Projects a world point into pixel coordinates (u right, v down, origin top-left) of
 /// camera `cam` for an image of `width × height`; `None` behind the camera. MuJoCo cameras
 /// look along their −z axis with +y up; `fovy` is the vertical field of view in degrees.
-pub fn project(data: &Data, cam: usize, point: [f64; 3], width: usize, height: usize) -> Option<(f64, f64)> {
+pub fn project(
+    data: &Data,
+    cam: usize,
+    point: [f64; 3],
+    width: usize,
+    height: usize,
+) -> Option<(f64, f64)> {
     let pos = data.cam_xpos()[cam];
     let r = data.cam_xmat()[cam];
     let d = [point[0] - pos[0], point[1] - pos[1], point[2] - pos[2]];
@@ -135,7 +185,10 @@ pub fn project(data: &Data, cam: usize, point: [f64; 3], width: usize, height: u
     }
     let fovy = data.model().cam_fovy()[cam].to_radians();
     let f = 0.5 * height as f64 / (0.5 * fovy).tan();
-    Some((0.5 * width as f64 + f * xc / -zc, 0.5 * height as f64 - f * yc / -zc))
+    Some((
+        0.5 * width as f64 + f * xc / -zc,
+        0.5 * height as f64 - f * yc / -zc,
+    ))
 }
 
 #[cfg(test)]
@@ -143,6 +196,10 @@ mod tests {
     use super::*;
     use crate::{MujocoEnv, Scene};
     use closedloop_core::Env;
+
+    fn is_red(p: [u8; 3]) -> bool {
+        p[0] > 100 && p[0] as u16 > 3 * p[1] as u16 && p[0] as u16 > 3 * p[2] as u16
+    }
 
     /// The red target is drawn where the pinhole projection of its mocap position says, in
     /// both cameras, and the depth there matches the camera-to-target distance.
@@ -153,24 +210,50 @@ mod tests {
         env.reset(2).expect("reset");
         let (w, h) = (160, 120);
         let mut cam = OffscreenCamera::new(env.model(), w, h, true).expect("EGL renderer");
-        let target = env.model().name_to_id(mujoco_rs::prelude::MjtObjBase::mjOBJ_BODY, "target").expect("target");
+        let target = env
+            .model()
+            .name_to_id(mujoco_rs::prelude::MjtObjBase::mjOBJ_BODY, "target")
+            .expect("target");
         for name in ["top", "side"] {
             let sel = CameraSel::by_name(env.model(), name).expect("camera");
-            let CameraSel::Fixed(id) = sel else { unreachable!() };
+            let CameraSel::Fixed(id) = sel else {
+                unreachable!()
+            };
             let img = cam.render(env.data_mut(), sel).expect("render");
             assert_eq!(img.rgb.len(), w * h * 3);
             let p = env.data().xpos()[target];
             let (u, v) = project(env.data(), id, p, w, h).expect("in front of the camera");
             let px = img.pixel(u.round() as usize, v.round() as usize);
-            assert!(px[0] > 150 && px[1] < 80 && px[2] < 80, "{name}: pixel at target ({u:.1},{v:.1}) is {px:?}");
-            let depth = img.depth.as_ref().expect("depth")[v.round() as usize * w + u.round() as usize] as f64;
+            assert!(
+                is_red(px),
+                "{name}: pixel at target ({u:.1},{v:.1}) is {px:?}"
+            );
+            let depth = img.depth.as_ref().expect("depth")
+                [v.round() as usize * w + u.round() as usize] as f64;
             let cpos = env.data().cam_xpos()[id];
-            let range = ((p[0] - cpos[0]).powi(2) + (p[1] - cpos[1]).powi(2) + (p[2] - cpos[2]).powi(2)).sqrt();
-            assert!(depth < range && depth > range - 0.05, "{name}: depth {depth} vs range {range}");
-            let red = img.rgb.chunks(3).filter(|c| c[0] > 150 && c[1] < 80 && c[2] < 80).count();
+            let range =
+                ((p[0] - cpos[0]).powi(2) + (p[1] - cpos[1]).powi(2) + (p[2] - cpos[2]).powi(2))
+                    .sqrt();
+            assert!(
+                depth < range && depth > range - 0.05,
+                "{name}: depth {depth} vs range {range}"
+            );
+            let red = img
+                .rgb
+                .chunks(3)
+                .filter(|c| is_red([c[0], c[1], c[2]]))
+                .count();
             assert!(red > 4 && red < w * h / 10, "{name}: {red} red pixels");
         }
-        assert!(matches!(OffscreenCamera::new(env.model(), 4096, 64, false), Err(SimError::ImageTooLarge { .. })));
-        assert!(CameraSel::by_name(env.model(), "nope").unwrap_err().to_string().contains("top, side"));
+        assert!(matches!(
+            OffscreenCamera::new(env.model(), 4096, 64, false),
+            Err(SimError::ImageTooLarge { .. })
+        ));
+        assert!(
+            CameraSel::by_name(env.model(), "nope")
+                .unwrap_err()
+                .to_string()
+                .contains("top, side")
+        );
     }
 }

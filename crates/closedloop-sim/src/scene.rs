@@ -46,13 +46,24 @@ pub struct SceneEntry {
 /// Lists the `*.xml` scenes of the scenes folder, sorted by name.
 pub fn list_scenes() -> Vec<SceneEntry> {
     let mut out = Vec::new();
-    let Ok(entries) = std::fs::read_dir(scenes_dir()) else { return out };
+    let Ok(entries) = std::fs::read_dir(scenes_dir()) else {
+        return out;
+    };
     for entry in entries.flatten() {
         let path = entry.path();
         if path.extension().is_some_and(|e| e == "xml") {
-            let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-            let description = std::fs::read_to_string(&path).map(|t| describe(&t)).unwrap_or_default();
-            out.push(SceneEntry { name, path, description });
+            let name = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let description = std::fs::read_to_string(&path)
+                .map(|t| describe(&t))
+                .unwrap_or_default();
+            out.push(SceneEntry {
+                name,
+                path,
+                description,
+            });
         }
     }
     out.sort_by(|a, b| a.name.cmp(&b.name));
@@ -60,11 +71,16 @@ pub fn list_scenes() -> Vec<SceneEntry> {
 }
 
 fn describe(text: &str) -> String {
-    let Some(start) = text.find("<!--") else { return String::new() };
+    let Some(start) = text.find("<!--") else {
+        return String::new();
+    };
     let rest = &text[start + 4..];
     let body = &rest[..rest.find("-->").unwrap_or(rest.len())];
     let flat = body.split_whitespace().collect::<Vec<_>>().join(" ");
-    let flat = flat.split_once(": ").map(|(_, d)| d.to_string()).unwrap_or(flat);
+    let flat = flat
+        .split_once(": ")
+        .map(|(_, d)| d.to_string())
+        .unwrap_or(flat);
     match flat.find(". ") {
         Some(i) => flat[..=i].to_string(),
         None => flat,
@@ -88,8 +104,15 @@ impl Scene {
         if !looks_like_path && in_dir.is_file() {
             return Ok(in_dir);
         }
-        let known = list_scenes().into_iter().map(|s| s.name).collect::<Vec<_>>().join(", ");
-        Err(SimError::SceneNotFound { path: if looks_like_path { direct } else { in_dir }, known })
+        let known = list_scenes()
+            .into_iter()
+            .map(|s| s.name)
+            .collect::<Vec<_>>()
+            .join(", ");
+        Err(SimError::SceneNotFound {
+            path: if looks_like_path { direct } else { in_dir },
+            known,
+        })
     }
 
     /// Loads a scene by name or path; MuJoCo's compiler message is kept on failure.
@@ -101,7 +124,10 @@ impl Scene {
     /// Loads an MJCF file.
     pub fn load_path(path: &Path) -> Result<Self, SimError> {
         if !path.is_file() {
-            return Err(SimError::SceneNotFound { path: path.to_path_buf(), known: String::new() });
+            return Err(SimError::SceneNotFound {
+                path: path.to_path_buf(),
+                known: String::new(),
+            });
         }
         let model = MjModel::from_xml(path).map_err(|e| SimError::Compile {
             path: path.to_path_buf(),
@@ -110,8 +136,15 @@ impl Scene {
                 other => other.to_string(),
             },
         })?;
-        let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        Ok(Self { name, path: path.to_path_buf(), model: Arc::new(model) })
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        Ok(Self {
+            name,
+            path: path.to_path_buf(),
+            model: Arc::new(model),
+        })
     }
 
     /// Control-free simulator timestep in seconds.
@@ -128,12 +161,19 @@ mod tests {
     fn loads_every_committed_scene() {
         let scenes = list_scenes();
         for required in ["point_mass_v1", "reacher_v1", "gripper_pusher_v1"] {
-            assert!(scenes.iter().any(|s| s.name == required), "{required} missing");
+            assert!(
+                scenes.iter().any(|s| s.name == required),
+                "{required} missing"
+            );
         }
         for s in scenes {
             let scene = Scene::load(&s.name).unwrap_or_else(|e| panic!("{e}"));
             assert!(scene.timestep_s() > 0.0);
-            assert!(!s.description.is_empty(), "{} has no leading comment", s.name);
+            assert!(
+                !s.description.is_empty(),
+                "{} has no leading comment",
+                s.name
+            );
         }
     }
 
@@ -142,10 +182,21 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("cl-scene-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("temp dir");
         let bad = dir.join("bad.xml");
-        std::fs::write(&bad, "<mujoco><worldbody><geom type='sphere'/></worldbody><bogus/></mujoco>").expect("write");
-        let err = Scene::load(bad.to_str().expect("utf8")).expect_err("must fail").to_string();
+        std::fs::write(
+            &bad,
+            "<mujoco><worldbody><geom type='sphere'/></worldbody><bogus/></mujoco>",
+        )
+        .expect("write");
+        let err = Scene::load(bad.to_str().expect("utf8"))
+            .expect_err("must fail")
+            .to_string();
         assert!(err.contains("bad.xml") && err.contains("bogus"), "{err}");
-        let missing = Scene::load("no_such_scene_v9").expect_err("must fail").to_string();
-        assert!(missing.contains("reacher_v1"), "lists known scenes: {missing}");
+        let missing = Scene::load("no_such_scene_v9")
+            .expect_err("must fail")
+            .to_string();
+        assert!(
+            missing.contains("reacher_v1"),
+            "lists known scenes: {missing}"
+        );
     }
 }

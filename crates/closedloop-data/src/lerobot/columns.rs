@@ -5,7 +5,8 @@
 use super::info::{Dtype, Feature};
 use crate::DataError;
 use arrow::array::{
-    Array, ArrayRef, AsArray, BinaryArray, BooleanArray, FixedSizeListArray, Float32Array, Float64Array, Int64Array, StringArray, StructArray,
+    Array, ArrayRef, AsArray, BinaryArray, BooleanArray, FixedSizeListArray, Float32Array,
+    Float64Array, Int64Array, StringArray, StructArray,
 };
 use arrow::datatypes::{DataType, Field, Float32Type, Float64Type, Int64Type};
 use std::path::Path;
@@ -95,7 +96,10 @@ fn item_type(dtype: Dtype) -> Option<DataType> {
 }
 
 fn image_fields() -> Vec<Field> {
-    vec![Field::new("bytes", DataType::Binary, true), Field::new("path", DataType::Utf8, true)]
+    vec![
+        Field::new("bytes", DataType::Binary, true),
+        Field::new("path", DataType::Utf8, true),
+    ]
 }
 
 /// The arrow field a feature is written as.
@@ -103,11 +107,16 @@ pub fn arrow_field(name: &str, feature: &Feature) -> Result<Field, DataError> {
     let dt = match feature.dtype {
         Dtype::Image => DataType::Struct(image_fields().into()),
         d => {
-            let item = item_type(d).ok_or_else(|| DataError::Usage(format!("feature '{name}': dtype {d:?} cannot be written")))?;
+            let item = item_type(d).ok_or_else(|| {
+                DataError::Usage(format!("feature '{name}': dtype {d:?} cannot be written"))
+            })?;
             if feature.shape == [1] {
                 item
             } else {
-                DataType::FixedSizeList(Arc::new(Field::new("item", item, true)), feature.width() as i32)
+                DataType::FixedSizeList(
+                    Arc::new(Field::new("item", item, true)),
+                    feature.width() as i32,
+                )
             }
         }
     };
@@ -118,8 +127,12 @@ pub fn arrow_field(name: &str, feature: &Feature) -> Result<Field, DataError> {
 pub fn to_arrow(name: &str, feature: &Feature, column: &Column) -> Result<ArrayRef, DataError> {
     let scalar = feature.shape == [1];
     let values: ArrayRef = match (feature.dtype, column) {
-        (Dtype::Float32, Column::Float { values, .. }) => Arc::new(Float32Array::from(values.iter().map(|v| *v as f32).collect::<Vec<_>>())),
-        (Dtype::Float64, Column::Float { values, .. }) => Arc::new(Float64Array::from(values.clone())),
+        (Dtype::Float32, Column::Float { values, .. }) => Arc::new(Float32Array::from(
+            values.iter().map(|v| *v as f32).collect::<Vec<_>>(),
+        )),
+        (Dtype::Float64, Column::Float { values, .. }) => {
+            Arc::new(Float64Array::from(values.clone()))
+        }
         (Dtype::Int64, Column::Int { values, .. }) => Arc::new(Int64Array::from(values.clone())),
         (Dtype::Bool, Column::Bool { values, .. }) => Arc::new(BooleanArray::from(values.clone())),
         (Dtype::Image, Column::Image(pngs)) => {
@@ -131,62 +144,163 @@ pub fn to_arrow(name: &str, feature: &Feature, column: &Column) -> Result<ArrayR
                 (Arc::new(fields[1].clone()), Arc::new(paths) as ArrayRef),
             ])));
         }
-        (d, _) => return Err(DataError::Usage(format!("feature '{name}': column does not hold {d:?} values"))),
+        (d, _) => {
+            return Err(DataError::Usage(format!(
+                "feature '{name}': column does not hold {d:?} values"
+            )));
+        }
     };
     if scalar {
         return Ok(values);
     }
     let item = item_type(feature.dtype).unwrap_or(DataType::Float32);
-    let list = FixedSizeListArray::try_new(Arc::new(Field::new("item", item, true)), feature.width() as i32, values, None)
-        .map_err(|e| DataError::Usage(format!("feature '{name}': {e}")))?;
+    let list = FixedSizeListArray::try_new(
+        Arc::new(Field::new("item", item, true)),
+        feature.width() as i32,
+        values,
+        None,
+    )
+    .map_err(|e| DataError::Usage(format!("feature '{name}': {e}")))?;
     Ok(Arc::new(list))
 }
 
 fn schema_err(path: &Path, column: &str, message: String) -> DataError {
-    DataError::Schema { path: path.to_path_buf(), column: column.to_string(), message }
+    DataError::Schema {
+        path: path.to_path_buf(),
+        column: column.to_string(),
+        message,
+    }
 }
 
 /// Reads an arrow array back into a column, checking it against `feature`.
-pub fn from_arrow(path: &Path, name: &str, feature: &Feature, array: &dyn Array) -> Result<Column, DataError> {
+pub fn from_arrow(
+    path: &Path,
+    name: &str,
+    feature: &Feature,
+    array: &dyn Array,
+) -> Result<Column, DataError> {
     if array.null_count() > 0 {
-        return Err(schema_err(path, name, format!("{} null values", array.null_count())));
+        return Err(schema_err(
+            path,
+            name,
+            format!("{} null values", array.null_count()),
+        ));
     }
     if feature.dtype == Dtype::Image {
-        let s = array.as_struct_opt().ok_or_else(|| schema_err(path, name, format!("expected struct<bytes, path> for an image, found {}", array.data_type())))?;
-        let bytes = s.column_by_name("bytes").ok_or_else(|| schema_err(path, name, "image struct has no 'bytes' field".into()))?;
+        let s = array.as_struct_opt().ok_or_else(|| {
+            schema_err(
+                path,
+                name,
+                format!(
+                    "expected struct<bytes, path> for an image, found {}",
+                    array.data_type()
+                ),
+            )
+        })?;
+        let bytes = s
+            .column_by_name("bytes")
+            .ok_or_else(|| schema_err(path, name, "image struct has no 'bytes' field".into()))?;
         let out: Vec<Vec<u8>> = match bytes.data_type() {
-            DataType::Binary => bytes.as_binary::<i32>().iter().map(|b| b.unwrap_or_default().to_vec()).collect(),
-            DataType::LargeBinary => bytes.as_binary::<i64>().iter().map(|b| b.unwrap_or_default().to_vec()).collect(),
-            other => return Err(schema_err(path, name, format!("image bytes are {other}, expected binary"))),
+            DataType::Binary => bytes
+                .as_binary::<i32>()
+                .iter()
+                .map(|b| b.unwrap_or_default().to_vec())
+                .collect(),
+            DataType::LargeBinary => bytes
+                .as_binary::<i64>()
+                .iter()
+                .map(|b| b.unwrap_or_default().to_vec())
+                .collect(),
+            other => {
+                return Err(schema_err(
+                    path,
+                    name,
+                    format!("image bytes are {other}, expected binary"),
+                ));
+            }
         };
         return Ok(Column::Image(out));
     }
     let width = feature.width();
     let (values, row_len): (ArrayRef, Option<usize>) = match array.data_type() {
-        DataType::FixedSizeList(_, n) => (array.as_fixed_size_list().values().clone(), Some(*n as usize)),
+        DataType::FixedSizeList(_, n) => (
+            array.as_fixed_size_list().values().clone(),
+            Some(*n as usize),
+        ),
         DataType::List(_) => {
             let l = array.as_list::<i32>();
-            check_row_lengths(path, name, l.offsets().windows(2).map(|w| (w[1] - w[0]) as usize), width)?;
-            (l.values().slice(l.offsets()[0] as usize, l.offsets()[l.len()] as usize - l.offsets()[0] as usize), Some(width))
+            check_row_lengths(
+                path,
+                name,
+                l.offsets().windows(2).map(|w| (w[1] - w[0]) as usize),
+                width,
+            )?;
+            (
+                l.values().slice(
+                    l.offsets()[0] as usize,
+                    l.offsets()[l.len()] as usize - l.offsets()[0] as usize,
+                ),
+                Some(width),
+            )
         }
         DataType::LargeList(_) => {
             let l = array.as_list::<i64>();
-            check_row_lengths(path, name, l.offsets().windows(2).map(|w| (w[1] - w[0]) as usize), width)?;
-            (l.values().slice(l.offsets()[0] as usize, l.offsets()[l.len()] as usize - l.offsets()[0] as usize), Some(width))
+            check_row_lengths(
+                path,
+                name,
+                l.offsets().windows(2).map(|w| (w[1] - w[0]) as usize),
+                width,
+            )?;
+            (
+                l.values().slice(
+                    l.offsets()[0] as usize,
+                    l.offsets()[l.len()] as usize - l.offsets()[0] as usize,
+                ),
+                Some(width),
+            )
         }
         _ => (arrow::array::make_array(array.to_data()), None),
     };
     match row_len {
-        Some(n) if n != width => return Err(schema_err(path, name, format!("rows have {n} values, info.json declares shape {:?}", feature.shape))),
-        None if width != 1 => return Err(schema_err(path, name, format!("scalar column, info.json declares shape {:?}", feature.shape))),
+        Some(n) if n != width => {
+            return Err(schema_err(
+                path,
+                name,
+                format!(
+                    "rows have {n} values, info.json declares shape {:?}",
+                    feature.shape
+                ),
+            ));
+        }
+        None if width != 1 => {
+            return Err(schema_err(
+                path,
+                name,
+                format!(
+                    "scalar column, info.json declares shape {:?}",
+                    feature.shape
+                ),
+            ));
+        }
         _ => {}
     }
-    let mismatch = |found: &DataType| schema_err(path, name, format!("values are {found}, info.json declares {:?}", feature.dtype));
+    let mismatch = |found: &DataType| {
+        schema_err(
+            path,
+            name,
+            format!("values are {found}, info.json declares {:?}", feature.dtype),
+        )
+    };
     Ok(match feature.dtype {
         Dtype::Float32 | Dtype::Float64 => Column::Float {
             width,
             values: match values.data_type() {
-                DataType::Float32 => values.as_primitive::<Float32Type>().values().iter().map(|v| *v as f64).collect(),
+                DataType::Float32 => values
+                    .as_primitive::<Float32Type>()
+                    .values()
+                    .iter()
+                    .map(|v| *v as f64)
+                    .collect(),
                 DataType::Float64 => values.as_primitive::<Float64Type>().values().to_vec(),
                 other => return Err(mismatch(other)),
             },
@@ -201,18 +315,37 @@ pub fn from_arrow(path: &Path, name: &str, feature: &Feature, array: &dyn Array)
         Dtype::Bool => Column::Bool {
             width,
             values: match values.data_type() {
-                DataType::Boolean => values.as_boolean().iter().map(|b| b.unwrap_or(false)).collect(),
+                DataType::Boolean => values
+                    .as_boolean()
+                    .iter()
+                    .map(|b| b.unwrap_or(false))
+                    .collect(),
                 other => return Err(mismatch(other)),
             },
         },
-        other => return Err(schema_err(path, name, format!("dtype {other:?} is not supported"))),
+        other => {
+            return Err(schema_err(
+                path,
+                name,
+                format!("dtype {other:?} is not supported"),
+            ));
+        }
     })
 }
 
-fn check_row_lengths(path: &Path, name: &str, lens: impl Iterator<Item = usize>, width: usize) -> Result<(), DataError> {
+fn check_row_lengths(
+    path: &Path,
+    name: &str,
+    lens: impl Iterator<Item = usize>,
+    width: usize,
+) -> Result<(), DataError> {
     for (i, n) in lens.enumerate() {
         if n != width {
-            return Err(schema_err(path, name, format!("row {i} has {n} values, expected {width}")));
+            return Err(schema_err(
+                path,
+                name,
+                format!("row {i} has {n} values, expected {width}"),
+            ));
         }
     }
     Ok(())

@@ -54,12 +54,22 @@ pub struct Feature {
 impl Feature {
     /// A float32 vector feature with one name per dimension.
     pub fn vector(names: Vec<String>) -> Self {
-        Self { dtype: Dtype::Float32, shape: vec![names.len()], names: Some(names), info: None }
+        Self {
+            dtype: Dtype::Float32,
+            shape: vec![names.len()],
+            names: Some(names),
+            info: None,
+        }
     }
 
     /// A scalar feature (shape `[1]`).
     pub fn scalar(dtype: Dtype) -> Self {
-        Self { dtype, shape: vec![1], names: None, info: None }
+        Self {
+            dtype,
+            shape: vec![1],
+            names: None,
+            info: None,
+        }
     }
 
     /// An RGB image feature of `height × width`.
@@ -114,13 +124,22 @@ impl DatasetInfo {
     pub fn load(root: &Path) -> Result<Self, DataError> {
         let path = root.join("meta/info.json");
         if !root.is_dir() {
-            return Err(DataError::Missing { what: "dataset folder", path: root.to_path_buf() });
+            return Err(DataError::Missing {
+                what: "dataset folder",
+                path: root.to_path_buf(),
+            });
         }
         let text = std::fs::read_to_string(&path).map_err(|e| match e.kind() {
-            std::io::ErrorKind::NotFound => DataError::Missing { what: "meta/info.json", path: path.clone() },
+            std::io::ErrorKind::NotFound => DataError::Missing {
+                what: "meta/info.json",
+                path: path.clone(),
+            },
             _ => DataError::io(&path, e),
         })?;
-        serde_json::from_str(&text).map_err(|e| DataError::Json { path, message: e.to_string() })
+        serde_json::from_str(&text).map_err(|e| DataError::Json {
+            path,
+            message: e.to_string(),
+        })
     }
 
     /// The data file of chunk `c`, file `f`, relative to the root.
@@ -132,6 +151,8 @@ impl DatasetInfo {
 
     /// Non-standard features (everything but timestamp and the indices).
     pub fn user_features(&self) -> impl Iterator<Item = (&String, &Feature)> {
-        self.features.iter().filter(|(k, _)| !STANDARD_FEATURES.iter().any(|(s, _)| s == k))
+        self.features
+            .iter()
+            .filter(|(k, _)| !STANDARD_FEATURES.iter().any(|(s, _)| s == k))
     }
 }

@@ -44,29 +44,62 @@ pub struct Dataset {
 }
 
 fn int_col(batch: &RecordBatch, path: &Path, name: &str) -> Result<Vec<i64>, DataError> {
-    let col = batch.column_by_name(name).ok_or_else(|| DataError::Schema { path: path.into(), column: name.into(), message: "column missing".into() })?;
+    let col = batch
+        .column_by_name(name)
+        .ok_or_else(|| DataError::Schema {
+            path: path.into(),
+            column: name.into(),
+            message: "column missing".into(),
+        })?;
     match col.data_type() {
         DataType::Int64 => Ok(col.as_primitive::<Int64Type>().values().to_vec()),
-        DataType::Int32 => Ok(col.as_primitive::<arrow::datatypes::Int32Type>().values().iter().map(|v| *v as i64).collect()),
-        other => Err(DataError::Schema { path: path.into(), column: name.into(), message: format!("expected int64, found {other}") }),
+        DataType::Int32 => Ok(col
+            .as_primitive::<arrow::datatypes::Int32Type>()
+            .values()
+            .iter()
+            .map(|v| *v as i64)
+            .collect()),
+        other => Err(DataError::Schema {
+            path: path.into(),
+            column: name.into(),
+            message: format!("expected int64, found {other}"),
+        }),
     }
 }
 
 fn string_col(batch: &RecordBatch, path: &Path, names: &[&str]) -> Result<Vec<String>, DataError> {
-    let col = names.iter().find_map(|n| batch.column_by_name(n)).ok_or_else(|| DataError::Schema {
-        path: path.into(),
-        column: names.join(" or "),
-        message: "column missing".into(),
-    })?;
+    let col = names
+        .iter()
+        .find_map(|n| batch.column_by_name(n))
+        .ok_or_else(|| DataError::Schema {
+            path: path.into(),
+            column: names.join(" or "),
+            message: "column missing".into(),
+        })?;
     match col.data_type() {
-        DataType::Utf8 => Ok(col.as_string::<i32>().iter().map(|s| s.unwrap_or_default().to_string()).collect()),
-        DataType::LargeUtf8 => Ok(col.as_string::<i64>().iter().map(|s| s.unwrap_or_default().to_string()).collect()),
-        other => Err(DataError::Schema { path: path.into(), column: names[0].into(), message: format!("expected string, found {other}") }),
+        DataType::Utf8 => Ok(col
+            .as_string::<i32>()
+            .iter()
+            .map(|s| s.unwrap_or_default().to_string())
+            .collect()),
+        DataType::LargeUtf8 => Ok(col
+            .as_string::<i64>()
+            .iter()
+            .map(|s| s.unwrap_or_default().to_string())
+            .collect()),
+        other => Err(DataError::Schema {
+            path: path.into(),
+            column: names[0].into(),
+            message: format!("expected string, found {other}"),
+        }),
     }
 }
 
 fn to_usize(v: i64, path: &Path, what: &str) -> Result<usize, DataError> {
-    usize::try_from(v).map_err(|_| DataError::Invalid { path: path.into(), message: format!("{what} is negative ({v})") })
+    usize::try_from(v).map_err(|_| DataError::Invalid {
+        path: path.into(),
+        message: format!("{what} is negative ({v})"),
+    })
 }
 
 impl Dataset {
@@ -74,7 +107,13 @@ impl Dataset {
     pub fn open(root: &Path) -> Result<Self, DataError> {
         let info = DatasetInfo::load(root)?;
         if !info.codebase_version.starts_with("v3.") {
-            return Err(DataError::Invalid { path: root.join("meta/info.json"), message: format!("codebase_version {} is not LeRobot v3", info.codebase_version) });
+            return Err(DataError::Invalid {
+                path: root.join("meta/info.json"),
+                message: format!(
+                    "codebase_version {} is not LeRobot v3",
+                    info.codebase_version
+                ),
+            });
         }
         let tasks = Self::read_tasks(root)?;
         let episodes = Self::read_episodes(root)?;
@@ -86,11 +125,13 @@ impl Dataset {
             let path = root.join(info.data_file(chunk, file));
             let batch = tables::read(&path)?;
             for (name, feature) in &info.features {
-                let array = batch.column_by_name(name).ok_or_else(|| DataError::Schema {
-                    path: path.clone(),
-                    column: name.clone(),
-                    message: "declared in info.json but missing from the data file".into(),
-                })?;
+                let array = batch
+                    .column_by_name(name)
+                    .ok_or_else(|| DataError::Schema {
+                        path: path.clone(),
+                        column: name.clone(),
+                        message: "declared in info.json but missing from the data file".into(),
+                    })?;
                 let col = from_arrow(&path, name, feature, array.as_ref())?;
                 match columns.get_mut(name) {
                     Some(c) => c.extend(col)?,
@@ -100,7 +141,13 @@ impl Dataset {
                 }
             }
         }
-        let ds = Self { root: root.to_path_buf(), info, episodes, tasks, columns };
+        let ds = Self {
+            root: root.to_path_buf(),
+            info,
+            episodes,
+            tasks,
+            columns,
+        };
         validate::check_content(&ds)?;
         Ok(ds)
     }
@@ -113,7 +160,10 @@ impl Dataset {
         let mut tasks = vec![String::new(); names.len()];
         for (n, i) in names.into_iter().zip(idx) {
             let i = to_usize(i, &path, "task_index")?;
-            *tasks.get_mut(i).ok_or_else(|| DataError::Invalid { path: path.clone(), message: format!("task_index {i} out of range") })? = n;
+            *tasks.get_mut(i).ok_or_else(|| DataError::Invalid {
+                path: path.clone(),
+                message: format!("task_index {i} out of range"),
+            })? = n;
         }
         Ok(tasks)
     }
@@ -121,24 +171,48 @@ impl Dataset {
     fn read_episodes(root: &Path) -> Result<Vec<EpisodeMeta>, DataError> {
         let dir = root.join("meta/episodes");
         if !dir.is_dir() {
-            return Err(DataError::Missing { what: "meta/episodes folder", path: dir });
+            return Err(DataError::Missing {
+                what: "meta/episodes folder",
+                path: dir,
+            });
         }
         let mut files: Vec<PathBuf> = Vec::new();
-        for chunk in std::fs::read_dir(&dir).map_err(|e| DataError::io(&dir, e))?.flatten() {
+        for chunk in std::fs::read_dir(&dir)
+            .map_err(|e| DataError::io(&dir, e))?
+            .flatten()
+        {
             if let Ok(rd) = std::fs::read_dir(chunk.path()) {
-                files.extend(rd.flatten().map(|f| f.path()).filter(|p| p.extension().is_some_and(|e| e == "parquet")));
+                files.extend(
+                    rd.flatten()
+                        .map(|f| f.path())
+                        .filter(|p| p.extension().is_some_and(|e| e == "parquet")),
+                );
             }
         }
         files.sort();
         if files.is_empty() {
-            return Err(DataError::Missing { what: "episode metadata parquet", path: dir.join("chunk-000/file-000.parquet") });
+            return Err(DataError::Missing {
+                what: "episode metadata parquet",
+                path: dir.join("chunk-000/file-000.parquet"),
+            });
         }
         let mut out = Vec::new();
         for path in files {
             let b = tables::read(&path)?;
-            let (ep, len, from, to) = (int_col(&b, &path, "episode_index")?, int_col(&b, &path, "length")?, int_col(&b, &path, "dataset_from_index")?, int_col(&b, &path, "dataset_to_index")?);
-            let (chunk, file) = (int_col(&b, &path, "data/chunk_index")?, int_col(&b, &path, "data/file_index")?);
-            let tasks = b.column_by_name("tasks").map(|c| list_of_strings(c.as_ref())).unwrap_or_default();
+            let (ep, len, from, to) = (
+                int_col(&b, &path, "episode_index")?,
+                int_col(&b, &path, "length")?,
+                int_col(&b, &path, "dataset_from_index")?,
+                int_col(&b, &path, "dataset_to_index")?,
+            );
+            let (chunk, file) = (
+                int_col(&b, &path, "data/chunk_index")?,
+                int_col(&b, &path, "data/file_index")?,
+            );
+            let tasks = b
+                .column_by_name("tasks")
+                .map(|c| list_of_strings(c.as_ref()))
+                .unwrap_or_default();
             for i in 0..b.num_rows() {
                 out.push(EpisodeMeta {
                     index: to_usize(ep[i], &path, "episode_index")?,
@@ -146,7 +220,10 @@ impl Dataset {
                     from: to_usize(from[i], &path, "dataset_from_index")?,
                     to: to_usize(to[i], &path, "dataset_to_index")?,
                     tasks: tasks.get(i).cloned().unwrap_or_default(),
-                    data_file: (to_usize(chunk[i], &path, "data/chunk_index")?, to_usize(file[i], &path, "data/file_index")?),
+                    data_file: (
+                        to_usize(chunk[i], &path, "data/chunk_index")?,
+                        to_usize(file[i], &path, "data/file_index")?,
+                    ),
                 });
             }
         }
@@ -171,11 +248,19 @@ impl Dataset {
 }
 
 fn list_of_strings(col: &dyn Array) -> Vec<Vec<String>> {
-    let Some(l) = col.as_list_opt::<i32>() else { return vec![] };
+    let Some(l) = col.as_list_opt::<i32>() else {
+        return vec![];
+    };
     (0..l.len())
         .map(|i| {
             let v = l.value(i);
-            v.as_string_opt::<i32>().map(|s| s.iter().map(|x| x.unwrap_or_default().to_string()).collect()).unwrap_or_default()
+            v.as_string_opt::<i32>()
+                .map(|s| {
+                    s.iter()
+                        .map(|x| x.unwrap_or_default().to_string())
+                        .collect()
+                })
+                .unwrap_or_default()
         })
         .collect()
 }

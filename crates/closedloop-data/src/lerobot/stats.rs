@@ -33,7 +33,14 @@ pub struct FeatureStats {
 impl StatsAcc {
     /// Statistics over `width` dimensions (3 channels for images).
     pub fn new(width: usize, image: bool) -> Self {
-        Self { count: 0, sum: vec![0.0; width], sumsq: vec![0.0; width], min: vec![f64::INFINITY; width], max: vec![f64::NEG_INFINITY; width], image }
+        Self {
+            count: 0,
+            sum: vec![0.0; width],
+            sumsq: vec![0.0; width],
+            min: vec![f64::INFINITY; width],
+            max: vec![f64::NEG_INFINITY; width],
+            image,
+        }
     }
 
     /// Adds one frame's values.
@@ -71,15 +78,30 @@ impl StatsAcc {
     pub fn finish(&self) -> FeatureStats {
         let n = self.count.max(1) as f64;
         let mean: Vec<f64> = self.sum.iter().map(|s| s / n).collect();
-        let std = self.sumsq.iter().zip(&mean).map(|(q, m)| (q / n - m * m).max(0.0).sqrt()).collect();
-        FeatureStats { min: self.min.clone(), max: self.max.clone(), mean, std, count: self.count }
+        let std = self
+            .sumsq
+            .iter()
+            .zip(&mean)
+            .map(|(q, m)| (q / n - m * m).max(0.0).sqrt())
+            .collect();
+        FeatureStats {
+            min: self.min.clone(),
+            max: self.max.clone(),
+            mean,
+            std,
+            count: self.count,
+        }
     }
 
     /// As LeRobot's JSON: vectors, or `[3, 1, 1]` nests for images.
     pub fn to_json(&self) -> serde_json::Value {
         let s = self.finish();
         let shape = |v: &[f64]| -> serde_json::Value {
-            if self.image { serde_json::json!(v.iter().map(|x| vec![vec![*x]]).collect::<Vec<_>>()) } else { serde_json::json!(v) }
+            if self.image {
+                serde_json::json!(v.iter().map(|x| vec![vec![*x]]).collect::<Vec<_>>())
+            } else {
+                serde_json::json!(v)
+            }
         };
         serde_json::json!({"min": shape(&s.min), "max": shape(&s.max), "mean": shape(&s.mean), "std": shape(&s.std), "count": [s.count]})
     }

@@ -7,7 +7,10 @@ use std::path::Path;
 
 fn write_small(root: &Path) {
     let mut feats = BTreeMap::new();
-    feats.insert("observation.state".to_string(), Feature::vector(vec!["qpos:a".into(), "qvel:a".into()]));
+    feats.insert(
+        "observation.state".to_string(),
+        Feature::vector(vec!["qpos:a".into(), "qvel:a".into()]),
+    );
     feats.insert("action".to_string(), Feature::vector(vec!["ctrl:a".into()]));
     feats.insert("observation.images.top".to_string(), Feature::image(4, 6));
     let mut w = DatasetWriter::create(root, 20, Some("test".into()), feats, false).expect("create");
@@ -19,7 +22,14 @@ fn write_small(root: &Path) {
                 &[
                     ("observation.state", FeatureValue::Floats(&s)),
                     ("action", FeatureValue::Floats(&[0.5])),
-                    ("observation.images.top", FeatureValue::Rgb { width: 6, height: 4, data: &img }),
+                    (
+                        "observation.images.top",
+                        FeatureValue::Rgb {
+                            width: 6,
+                            height: 4,
+                            data: &img,
+                        },
+                    ),
                 ],
                 if ep == 2 { "other" } else { "reach" },
             )
@@ -42,11 +52,23 @@ fn round_trip() {
     assert_eq!(ds.episodes[1].from..ds.episodes[1].to, 4..9);
     let s = ds.column("observation.state").expect("state");
     assert_eq!(s.float_row(5), Some(&[1.0, 1.0][..]));
-    assert_eq!(ds.column("action").expect("action").len(), 15, "shape-[1] action round-trips");
-    let Column::Image(imgs) = ds.column("observation.images.top").expect("img") else { panic!("not image") };
+    assert_eq!(
+        ds.column("action").expect("action").len(),
+        15,
+        "shape-[1] action round-trips"
+    );
+    let Column::Image(imgs) = ds.column("observation.images.top").expect("img") else {
+        panic!("not image")
+    };
     let decoded = image::load_from_memory(&imgs[0]).expect("png").to_rgb8();
     assert_eq!(decoded.get_pixel(0, 0).0, [200, 200, 200]);
-    assert_eq!(ds.info.features["observation.state"].names.as_ref().expect("names")[1], "qvel:a");
+    assert_eq!(
+        ds.info.features["observation.state"]
+            .names
+            .as_ref()
+            .expect("names")[1],
+        "qvel:a"
+    );
 }
 
 #[test]
@@ -55,7 +77,9 @@ fn writer_rejects_nan_and_leaves_nothing() {
     let root = dir.path().join("ds");
     let feats = BTreeMap::from([("action".to_string(), Feature::vector(vec!["ctrl:a".into()]))]);
     let mut w = DatasetWriter::create(&root, 10, None, feats, false).expect("create");
-    let e = w.add_frame(&[("action", FeatureValue::Floats(&[f64::NAN]))], "t").unwrap_err();
+    let e = w
+        .add_frame(&[("action", FeatureValue::Floats(&[f64::NAN]))], "t")
+        .unwrap_err();
     assert!(e.to_string().contains("NaN"), "{e}");
     drop(w);
     assert!(!root.exists());
@@ -76,26 +100,51 @@ fn corruptions_are_reported() {
     let bytes = std::fs::read(&data).expect("read");
     std::fs::write(&data, &bytes[..bytes.len() / 2]).expect("truncate");
     let e = Dataset::open(&root).unwrap_err();
-    assert!(matches!(e, DataError::Parquet { .. }) && e.to_string().contains("truncated"), "{e}");
+    assert!(
+        matches!(e, DataError::Parquet { .. }) && e.to_string().contains("truncated"),
+        "{e}"
+    );
     // missing info.json
     let root = fresh("noinfo");
     std::fs::remove_file(root.join("meta/info.json")).expect("rm");
-    assert!(matches!(Dataset::open(&root).unwrap_err(), DataError::Missing { .. }));
+    assert!(matches!(
+        Dataset::open(&root).unwrap_err(),
+        DataError::Missing { .. }
+    ));
     // wrong declared shape
     let root = fresh("shape");
     let p = root.join("meta/info.json");
-    let text = std::fs::read_to_string(&p).expect("read").replacen("\"shape\": [\n        2\n      ]", "\"shape\": [\n        3\n      ]", 1);
+    let text = std::fs::read_to_string(&p).expect("read").replacen(
+        "\"shape\": [\n        2\n      ]",
+        "\"shape\": [\n        3\n      ]",
+        1,
+    );
     std::fs::write(&p, text).expect("write");
     let e = Dataset::open(&root).unwrap_err().to_string();
-    assert!(e.contains("observation.state") && e.contains("shape"), "{e}");
+    assert!(
+        e.contains("observation.state") && e.contains("shape"),
+        "{e}"
+    );
     // missing episodes metadata
     let root = fresh("noep");
     std::fs::remove_dir_all(root.join("meta/episodes")).expect("rm");
-    assert!(Dataset::open(&root).unwrap_err().to_string().contains("meta/episodes"));
+    assert!(
+        Dataset::open(&root)
+            .unwrap_err()
+            .to_string()
+            .contains("meta/episodes")
+    );
     // wrong total_frames
     let root = fresh("count");
     let p = root.join("meta/info.json");
-    let text = std::fs::read_to_string(&p).expect("read").replace("\"total_frames\": 15", "\"total_frames\": 16");
+    let text = std::fs::read_to_string(&p)
+        .expect("read")
+        .replace("\"total_frames\": 15", "\"total_frames\": 16");
     std::fs::write(&p, text).expect("write");
-    assert!(Dataset::open(&root).unwrap_err().to_string().contains("total_frames"));
+    assert!(
+        Dataset::open(&root)
+            .unwrap_err()
+            .to_string()
+            .contains("total_frames")
+    );
 }

@@ -43,7 +43,19 @@ impl ValidationReport {
             episodes: ds.episodes.len(),
             frames: ds.num_frames(),
             tasks: ds.tasks.clone(),
-            features: ds.info.features.iter().map(|(k, f)| (k.clone(), f.dtype, f.shape.clone(), f.names.clone().unwrap_or_default())).collect(),
+            features: ds
+                .info
+                .features
+                .iter()
+                .map(|(k, f)| {
+                    (
+                        k.clone(),
+                        f.dtype,
+                        f.shape.clone(),
+                        f.names.clone().unwrap_or_default(),
+                    )
+                })
+                .collect(),
             episode_lengths: ds.episodes.iter().map(|e| e.length).collect(),
         }
     }
@@ -51,41 +63,81 @@ impl ValidationReport {
 
 /// Runs the content checks; the first violation is returned as an error.
 pub fn check_content(ds: &Dataset) -> Result<(), DataError> {
-    let bad = |message: String| DataError::Invalid { path: ds.root.clone(), message };
+    let bad = |message: String| DataError::Invalid {
+        path: ds.root.clone(),
+        message,
+    };
     for (name, _) in STANDARD_FEATURES {
         if !ds.info.features.contains_key(name) {
-            return Err(bad(format!("info.json lacks the standard feature '{name}'")));
+            return Err(bad(format!(
+                "info.json lacks the standard feature '{name}'"
+            )));
         }
     }
     let n = ds.num_frames();
     if n != ds.info.total_frames {
-        return Err(bad(format!("data files hold {n} frames, info.json says total_frames = {}", ds.info.total_frames)));
+        return Err(bad(format!(
+            "data files hold {n} frames, info.json says total_frames = {}",
+            ds.info.total_frames
+        )));
     }
     if ds.episodes.len() != ds.info.total_episodes {
-        return Err(bad(format!("{} episodes in meta/episodes, info.json says total_episodes = {}", ds.episodes.len(), ds.info.total_episodes)));
+        return Err(bad(format!(
+            "{} episodes in meta/episodes, info.json says total_episodes = {}",
+            ds.episodes.len(),
+            ds.info.total_episodes
+        )));
     }
     if ds.tasks.len() != ds.info.total_tasks {
-        return Err(bad(format!("{} tasks in meta/tasks.parquet, info.json says total_tasks = {}", ds.tasks.len(), ds.info.total_tasks)));
+        return Err(bad(format!(
+            "{} tasks in meta/tasks.parquet, info.json says total_tasks = {}",
+            ds.tasks.len(),
+            ds.info.total_tasks
+        )));
     }
-    let ints = |name: &str| ds.column(name).and_then(Column::ints).ok_or_else(|| bad(format!("'{name}' is not an int64 column")));
-    let (ep_col, fi_col, idx_col, task_col) = (ints("episode_index")?, ints("frame_index")?, ints("index")?, ints("task_index")?);
-    let ts = ds.column("timestamp").ok_or_else(|| bad("no timestamp column".into()))?;
+    let ints = |name: &str| {
+        ds.column(name)
+            .and_then(Column::ints)
+            .ok_or_else(|| bad(format!("'{name}' is not an int64 column")))
+    };
+    let (ep_col, fi_col, idx_col, task_col) = (
+        ints("episode_index")?,
+        ints("frame_index")?,
+        ints("index")?,
+        ints("task_index")?,
+    );
+    let ts = ds
+        .column("timestamp")
+        .ok_or_else(|| bad("no timestamp column".into()))?;
     let mut next = 0;
     for (k, e) in ds.episodes.iter().enumerate() {
-        if e.index != k || e.from != next || e.to < e.from || e.to - e.from != e.length || e.to > n {
-            return Err(bad(format!("episode {k}: index/range [{}, {}) length {} does not continue at frame {next}", e.from, e.to, e.length)));
+        if e.index != k || e.from != next || e.to < e.from || e.to - e.from != e.length || e.to > n
+        {
+            return Err(bad(format!(
+                "episode {k}: index/range [{}, {}) length {} does not continue at frame {next}",
+                e.from, e.to, e.length
+            )));
         }
         for row in e.from..e.to {
             let fi = (row - e.from) as i64;
             if ep_col[row] != k as i64 || fi_col[row] != fi || idx_col[row] != row as i64 {
-                return Err(bad(format!("frame {row}: episode_index {} frame_index {} index {}, expected {k}, {fi}, {row}", ep_col[row], fi_col[row], idx_col[row])));
+                return Err(bad(format!(
+                    "frame {row}: episode_index {} frame_index {} index {}, expected {k}, {fi}, {row}",
+                    ep_col[row], fi_col[row], idx_col[row]
+                )));
             }
             if task_col[row] < 0 || task_col[row] as usize >= ds.tasks.len() {
-                return Err(bad(format!("frame {row}: task_index {} has no task", task_col[row])));
+                return Err(bad(format!(
+                    "frame {row}: task_index {} has no task",
+                    task_col[row]
+                )));
             }
             let t = ts.float_row(row).map_or(f64::NAN, |r| r[0]);
             if (t - fi as f64 / ds.info.fps as f64).abs() > 1e-4 {
-                return Err(bad(format!("episode {k} frame {fi}: timestamp {t} s does not match fps {}", ds.info.fps)));
+                return Err(bad(format!(
+                    "episode {k} frame {fi}: timestamp {t} s does not match fps {}",
+                    ds.info.fps
+                )));
             }
         }
         next = e.to;
@@ -93,7 +145,12 @@ pub fn check_content(ds: &Dataset) -> Result<(), DataError> {
     if next != n {
         return Err(bad(format!("episodes cover {next} frames, data has {n}")));
     }
-    let row_episode = |row: usize| ds.episodes.iter().position(|e| (e.from..e.to).contains(&row)).unwrap_or(0);
+    let row_episode = |row: usize| {
+        ds.episodes
+            .iter()
+            .position(|e| (e.from..e.to).contains(&row))
+            .unwrap_or(0)
+    };
     for (name, f) in &ds.info.features {
         match (&ds.columns[name], f.dtype) {
             (Column::Float { width, values }, _) => {
@@ -115,19 +172,36 @@ pub fn check_content(ds: &Dataset) -> Result<(), DataError> {
     check_stats(ds)
 }
 
-fn check_images(ds: &Dataset, name: &str, shape: &[usize], pngs: &[Vec<u8>]) -> Result<(), DataError> {
+fn check_images(
+    ds: &Dataset,
+    name: &str,
+    shape: &[usize],
+    pngs: &[Vec<u8>],
+) -> Result<(), DataError> {
     const PNG_MAGIC: &[u8] = b"\x89PNG\r\n\x1a\n";
-    let bad = |message: String| DataError::Invalid { path: ds.root.clone(), message };
+    let bad = |message: String| DataError::Invalid {
+        path: ds.root.clone(),
+        message,
+    };
     for (row, png) in pngs.iter().enumerate() {
         if !png.starts_with(PNG_MAGIC) {
             return Err(bad(format!("feature '{name}' frame {row}: not PNG bytes")));
         }
     }
     for e in &ds.episodes {
-        let Some(png) = pngs.get(e.from) else { continue };
-        let img = image::load_from_memory_with_format(png, image::ImageFormat::Png).map_err(|err| bad(format!("feature '{name}' episode {}: {err}", e.index)))?;
-        if shape.len() == 3 && (img.height() as usize, img.width() as usize) != (shape[0], shape[1]) {
-            return Err(bad(format!("feature '{name}': image is {}x{}, info.json declares {:?}", img.width(), img.height(), shape)));
+        let Some(png) = pngs.get(e.from) else {
+            continue;
+        };
+        let img = image::load_from_memory_with_format(png, image::ImageFormat::Png)
+            .map_err(|err| bad(format!("feature '{name}' episode {}: {err}", e.index)))?;
+        if shape.len() == 3 && (img.height() as usize, img.width() as usize) != (shape[0], shape[1])
+        {
+            return Err(bad(format!(
+                "feature '{name}': image is {}x{}, info.json declares {:?}",
+                img.width(),
+                img.height(),
+                shape
+            )));
         }
     }
     Ok(())
@@ -135,11 +209,22 @@ fn check_images(ds: &Dataset, name: &str, shape: &[usize], pngs: &[Vec<u8>]) -> 
 
 fn check_stats(ds: &Dataset) -> Result<(), DataError> {
     let path = ds.root.join("meta/stats.json");
-    let text = std::fs::read_to_string(&path).map_err(|_| DataError::Missing { what: "meta/stats.json", path: path.clone() })?;
-    let stats: serde_json::Value = serde_json::from_str(&text).map_err(|e| DataError::Json { path: path.clone(), message: e.to_string() })?;
+    let text = std::fs::read_to_string(&path).map_err(|_| DataError::Missing {
+        what: "meta/stats.json",
+        path: path.clone(),
+    })?;
+    let stats: serde_json::Value = serde_json::from_str(&text).map_err(|e| DataError::Json {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
     for (name, f) in ds.info.user_features() {
-        if matches!(f.dtype, Dtype::Float32 | Dtype::Float64) && stats.get(name).and_then(|s| s.get("mean")).is_none() {
-            return Err(DataError::Invalid { path, message: format!("stats.json has no mean for feature '{name}'") });
+        if matches!(f.dtype, Dtype::Float32 | Dtype::Float64)
+            && stats.get(name).and_then(|s| s.get("mean")).is_none()
+        {
+            return Err(DataError::Invalid {
+                path,
+                message: format!("stats.json has no mean for feature '{name}'"),
+            });
         }
     }
     Ok(())

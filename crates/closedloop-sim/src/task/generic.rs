@@ -18,7 +18,11 @@ pub struct GenericTask {
 impl GenericTask {
     /// Builds the generic task of a model.
     pub fn new(name: &str, model: &MjModel) -> Self {
-        Self { name: name.to_string(), observation: default_observation_names(model), nu: model.ffi().nu as usize }
+        Self {
+            name: name.to_string(),
+            observation: default_observation_names(model),
+            nu: model.ffi().nu as usize,
+        }
     }
 }
 

@@ -32,11 +32,15 @@ impl GripperPusherTask {
     /// Resolves the scene's names.
     pub fn new(model: &MjModel) -> Result<Self, SimError> {
         let joint = |n: &str| lookup(model, ObjKind::Joint, n);
-        let gear = |a: &str| lookup(model, ObjKind::Actuator, a).map(|i| model.actuator_gear()[i][0]);
+        let gear =
+            |a: &str| lookup(model, ObjKind::Actuator, a).map(|i| model.actuator_gear()[i][0]);
         let goal_body = lookup(model, ObjKind::Body, "goal")?;
         let goal_mocap = model.body_mocapid()[goal_body];
         if goal_mocap < 0 {
-            return Err(SimError::InvalidValue { target: "body goal".into(), reason: "must be a mocap body".into() });
+            return Err(SimError::InvalidValue {
+                target: "body goal".into(),
+                reason: "must be a mocap body".into(),
+            });
         }
         let grip = lookup(model, ObjKind::Site, "grip")?;
         let dofs = vec![
@@ -51,8 +55,19 @@ impl GripperPusherTask {
             goal_body,
             goal_mocap: goal_mocap as usize,
             j4_qpos: model.jnt_qposadr()[joint("j4")?] as usize,
-            terms: [(4.0, LossTerm::new(10.0, 0.1)), (1.0, LossTerm::new(10.0, 0.1)), (1.0, LossTerm::new(10.0, 0.0))],
-            reach: JtReach { site: grip, dofs, kp: 60.0, kd: 8.0, kq: 0.3, axes: [true, true, false] },
+            terms: [
+                (4.0, LossTerm::new(10.0, 0.1)),
+                (1.0, LossTerm::new(10.0, 0.1)),
+                (1.0, LossTerm::new(10.0, 0.0)),
+            ],
+            reach: JtReach {
+                site: grip,
+                dofs,
+                kp: 60.0,
+                kd: 8.0,
+                kq: 0.3,
+                axes: [true, true, false],
+            },
         })
     }
 
@@ -88,7 +103,10 @@ impl GripperPusherTask {
     }
 
     fn block_goal(&self, data: &Data) -> Vec<f64> {
-        dist(&data.xpos()[self.block][..2], &data.xpos()[self.goal_body][..2])
+        dist(
+            &data.xpos()[self.block][..2],
+            &data.xpos()[self.goal_body][..2],
+        )
     }
 }
 
@@ -103,9 +121,28 @@ impl Task for GripperPusherTask {
         100
     }
     fn observation_names(&self) -> Vec<String> {
-        let mut n: Vec<String> = ["j1", "j2", "j3", "j4", "finger_l"].iter().map(|j| format!("qpos:{j}")).collect();
-        n.extend(["j1", "j2", "j3", "j4", "finger_l"].iter().map(|j| format!("qvel:{j}")));
-        n.extend(["site:grip:x", "site:grip:y", "site:grip:z", "body:block:x", "body:block:y", "qpos:block_yaw", "body:goal:x", "body:goal:y"].map(String::from));
+        let mut n: Vec<String> = ["j1", "j2", "j3", "j4", "finger_l"]
+            .iter()
+            .map(|j| format!("qpos:{j}"))
+            .collect();
+        n.extend(
+            ["j1", "j2", "j3", "j4", "finger_l"]
+                .iter()
+                .map(|j| format!("qvel:{j}")),
+        );
+        n.extend(
+            [
+                "site:grip:x",
+                "site:grip:y",
+                "site:grip:z",
+                "body:block:x",
+                "body:block:y",
+                "qpos:block_yaw",
+                "body:goal:x",
+                "body:goal:y",
+            ]
+            .map(String::from),
+        );
         n
     }
     fn reset(&self, data: &mut Data, rng: &mut Rng) {

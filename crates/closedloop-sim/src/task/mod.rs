@@ -6,8 +6,8 @@
 mod generic;
 mod gripper_pusher;
 mod point_mass;
-mod reacher;
 mod reach;
+mod reacher;
 
 pub use generic::GenericTask;
 pub use gripper_pusher::GripperPusherTask;

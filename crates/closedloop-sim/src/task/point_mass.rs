@@ -25,7 +25,10 @@ impl PointMassTask {
         let target_body = lookup(model, ObjKind::Body, "target")?;
         let target_mocap = model.body_mocapid()[target_body];
         if target_mocap < 0 {
-            return Err(SimError::InvalidValue { target: "body target".into(), reason: "must be a mocap body".into() });
+            return Err(SimError::InvalidValue {
+                target: "body target".into(),
+                reason: "must be a mocap body".into(),
+            });
         }
         Ok(Self {
             mass: lookup(model, ObjKind::Site, "mass")?,
@@ -36,7 +39,10 @@ impl PointMassTask {
     }
 
     fn error(&self, data: &Data) -> Vec<f64> {
-        dist(&data.site_xpos()[self.mass][..2], &data.xpos()[self.target_body][..2])
+        dist(
+            &data.site_xpos()[self.mass][..2],
+            &data.xpos()[self.target_body][..2],
+        )
     }
 }
 
@@ -51,18 +57,34 @@ impl Task for PointMassTask {
         100
     }
     fn observation_names(&self) -> Vec<String> {
-        ["qpos:x", "qpos:y", "qvel:x", "qvel:y", "body:target:x", "body:target:y"].map(String::from).to_vec()
+        [
+            "qpos:x",
+            "qpos:y",
+            "qvel:x",
+            "qvel:y",
+            "body:target:x",
+            "body:target:y",
+        ]
+        .map(String::from)
+        .to_vec()
     }
     fn reset(&self, data: &mut Data, rng: &mut Rng) {
         for q in data.qpos_mut() {
             *q = rng.random_range(-0.2..0.2);
         }
         data.qvel_mut().fill(0.0);
-        data.mocap_pos_mut()[self.target_mocap] = [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2), 0.02];
+        data.mocap_pos_mut()[self.target_mocap] = [
+            rng.random_range(-0.2..0.2),
+            rng.random_range(-0.2..0.2),
+            0.02,
+        ];
     }
     fn reward_terms(&self, data: &Data, action: &[f64], _t: usize) -> Vec<(String, f64)> {
         let control: f64 = action.iter().map(|u| u * u).sum();
-        vec![("distance".into(), -self.loss.value(&self.error(data))), ("control".into(), -1e-2 * control)]
+        vec![
+            ("distance".into(), -self.loss.value(&self.error(data))),
+            ("control".into(), -1e-2 * control),
+        ]
     }
     fn success(&self, data: &Data) -> bool {
         norm(&self.error(data)) < 0.01
@@ -70,6 +92,8 @@ impl Task for PointMassTask {
     fn scripted_action(&self, data: &Data, _t: usize) -> Vec<f64> {
         // PD on the position error; the slide joints' damping (0.5 N·s/m) helps.
         let e = self.error(data);
-        (0..2).map(|k| (-20.0 * e[k] - 1.0 * data.qvel()[k]).clamp(-1.0, 1.0)).collect()
+        (0..2)
+            .map(|k| (-20.0 * e[k] - 1.0 * data.qvel()[k]).clamp(-1.0, 1.0))
+            .collect()
     }
 }

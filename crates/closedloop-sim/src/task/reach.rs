@@ -32,12 +32,19 @@ impl JtReach {
             *xd = (0..nv).map(|j| jacp[k * nv + j] * data.qvel()[j]).sum();
         }
         let force: Vec<f64> = (0..3)
-            .map(|k| if self.axes[k] { self.kp * (target[k] - x[k]) - self.kd * xdot[k] } else { 0.0 })
+            .map(|k| {
+                if self.axes[k] {
+                    self.kp * (target[k] - x[k]) - self.kd * xdot[k]
+                } else {
+                    0.0
+                }
+            })
             .collect();
         self.dofs
             .iter()
             .map(|&(dof, gear)| {
-                let tau: f64 = (0..3).map(|k| jacp[k * nv + dof] * force[k]).sum::<f64>() - self.kq * data.qvel()[dof];
+                let tau: f64 = (0..3).map(|k| jacp[k * nv + dof] * force[k]).sum::<f64>()
+                    - self.kq * data.qvel()[dof];
                 (tau / gear).clamp(-1.0, 1.0)
             })
             .collect()

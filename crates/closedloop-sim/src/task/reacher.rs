@@ -30,9 +30,13 @@ impl ReacherTask {
         let target_body = lookup(model, ObjKind::Body, "target")?;
         let target_mocap = model.body_mocapid()[target_body];
         if target_mocap < 0 {
-            return Err(SimError::InvalidValue { target: "body target".into(), reason: "must be a mocap body".into() });
+            return Err(SimError::InvalidValue {
+                target: "body target".into(),
+                reason: "must be a mocap body".into(),
+            });
         }
-        let gear = |a: &str| lookup(model, ObjKind::Actuator, a).map(|i| model.actuator_gear()[i][0]);
+        let gear =
+            |a: &str| lookup(model, ObjKind::Actuator, a).map(|i| model.actuator_gear()[i][0]);
         let gears = [gear("joint0")?, gear("joint1")?];
         let body1 = lookup(model, ObjKind::Body, "body1")?;
         let tip_body = lookup(model, ObjKind::Body, "fingertip")?;
@@ -60,9 +64,18 @@ impl Task for ReacherTask {
         50
     }
     fn observation_names(&self) -> Vec<String> {
-        ["qpos:joint0", "qpos:joint1", "qvel:joint0", "qvel:joint1", "site:fingertip:x", "site:fingertip:y", "body:target:x", "body:target:y"]
-            .map(String::from)
-            .to_vec()
+        [
+            "qpos:joint0",
+            "qpos:joint1",
+            "qvel:joint0",
+            "qvel:joint1",
+            "site:fingertip:x",
+            "site:fingertip:y",
+            "body:target:x",
+            "body:target:y",
+        ]
+        .map(String::from)
+        .to_vec()
     }
     fn reset(&self, data: &mut Data, rng: &mut Rng) {
         for q in data.qpos_mut() {
@@ -80,12 +93,21 @@ impl Task for ReacherTask {
         data.mocap_pos_mut()[self.target_mocap] = [goal[0], goal[1], 0.01];
     }
     fn reward_terms(&self, data: &Data, action: &[f64], _t: usize) -> Vec<(String, f64)> {
-        let z = dist(&data.site_xpos()[self.tip][..2], &data.xpos()[self.target_body][..2]);
+        let z = dist(
+            &data.site_xpos()[self.tip][..2],
+            &data.xpos()[self.target_body][..2],
+        );
         let torque: f64 = action.iter().map(|u| u * u).sum();
-        vec![("distance".into(), -self.loss.value(&z)), ("torque".into(), -self.torque_weight * torque)]
+        vec![
+            ("distance".into(), -self.loss.value(&z)),
+            ("torque".into(), -self.torque_weight * torque),
+        ]
     }
     fn success(&self, data: &Data) -> bool {
-        norm(&dist(&data.site_xpos()[self.tip][..2], &data.xpos()[self.target_body][..2])) < 0.02
+        norm(&dist(
+            &data.site_xpos()[self.tip][..2],
+            &data.xpos()[self.target_body][..2],
+        )) < 0.02
     }
     fn scripted_action(&self, data: &Data, _t: usize) -> Vec<f64> {
         // Analytic inverse kinematics of the two links (the elbow branch nearest to the
@@ -93,7 +115,12 @@ impl Task for ReacherTask {
         let g = data.xpos()[self.target_body];
         let q = [data.qpos()[0], data.qpos()[1]];
         let q_star = two_link_ik(self.links, [g[0], g[1]], q);
-        (0..2).map(|i| ((100.0 * (q_star[i] - q[i]) - 20.0 * data.qvel()[i]) / self.gears[i]).clamp(-1.0, 1.0)).collect()
+        (0..2)
+            .map(|i| {
+                ((100.0 * (q_star[i] - q[i]) - 20.0 * data.qvel()[i]) / self.gears[i])
+                    .clamp(-1.0, 1.0)
+            })
+            .collect()
     }
 }
 
@@ -128,8 +155,14 @@ mod tests {
         let l = [0.1, 0.11];
         for goal in [[0.15, 0.05], [-0.1, 0.12], [0.02, -0.19]] {
             let q = two_link_ik(l, goal, [0.0, 0.0]);
-            let tip = [l[0] * q[0].cos() + l[1] * (q[0] + q[1]).cos(), l[0] * q[0].sin() + l[1] * (q[0] + q[1]).sin()];
-            assert!((tip[0] - goal[0]).hypot(tip[1] - goal[1]) < 1e-9, "{goal:?} -> {tip:?}");
+            let tip = [
+                l[0] * q[0].cos() + l[1] * (q[0] + q[1]).cos(),
+                l[0] * q[0].sin() + l[1] * (q[0] + q[1]).sin(),
+            ];
+            assert!(
+                (tip[0] - goal[0]).hypot(tip[1] - goal[1]) < 1e-9,
+                "{goal:?} -> {tip:?}"
+            );
         }
     }
 }

@@ -1,0 +1,83 @@
+//! `closedloop checkpoint inspect`: tensors, parameter count, config and metrics of a
+//! checkpoint folder, optionally checked against the tensors another checkpoint (or a JSON
+//! list of `{"name", "shape"}`) has.
+
+use crate::Global;
+use anyhow::{Context, Result};
+use clap::Subcommand;
+use closedloop_data::{Checkpoint, TensorSpec};
+use std::path::{Path, PathBuf};
+
+/// Checkpoint subcommands.
+#[derive(Subcommand, Debug)]
+pub enum CheckpointCmd {
+    /// Show a checkpoint's tensors, config and metrics.
+    Inspect {
+        /// Checkpoint folder (model.safetensors + config.json + metrics.json).
+        dir: PathBuf,
+        /// Fail unless the tensors match this checkpoint folder or JSON list of {name, shape}.
+        #[arg(long)]
+        expect: Option<PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn expected(path: &Path) -> Result<Vec<TensorSpec>> {
+    if path.is_dir() {
+        return Ok(Checkpoint::load(path)?.specs());
+    }
+    #[derive(serde::Deserialize)]
+    struct Spec {
+        name: String,
+        shape: Vec<usize>,
+    }
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let specs: Vec<Spec> = serde_json::from_str(&text).with_context(|| {
+        format!(
+            "{}: expected a JSON list of {{name, shape}}",
+            path.display()
+        )
+    })?;
+    Ok(specs
+        .into_iter()
+        .map(|s| TensorSpec {
+            name: s.name,
+            shape: s.shape,
+        })
+        .collect())
+}
+
+/// Runs a checkpoint subcommand.
+pub fn run(_g: Global, c: CheckpointCmd) -> Result<()> {
+    let CheckpointCmd::Inspect { dir, expect, json } = c;
+    let ck = Checkpoint::load(&dir)?;
+    if let Some(e) = expect {
+        ck.check(&expected(&e)?)?;
+    }
+    if json {
+        let out = serde_json::json!({
+            "dir": dir.display().to_string(),
+            "tensors": ck.specs(),
+            "parameters": ck.num_parameters(),
+            "config": ck.config,
+            "metrics": ck.metrics,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    println!(
+        "checkpoint {} — {} tensors, {} parameters",
+        dir.display(),
+        ck.tensors.len(),
+        ck.num_parameters()
+    );
+    for s in ck.specs() {
+        println!("  {:<40} {:?}", s.name, s.shape);
+    }
+    println!("config:  {}", ck.config);
+    println!("metrics: {}", ck.metrics);
+    Ok(())
+}
