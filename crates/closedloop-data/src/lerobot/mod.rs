@@ -18,6 +18,7 @@
 
 mod columns;
 mod info;
+mod meta;
 mod reader;
 mod stats;
 mod tables;

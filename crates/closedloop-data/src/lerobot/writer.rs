@@ -6,11 +6,11 @@
 use super::columns::{Column, arrow_field, to_arrow};
 use super::info::{CODEBASE_VERSION, DatasetInfo, Dtype, Feature, STANDARD_FEATURES};
 use super::stats::StatsAcc;
-use super::tables;
+use super::{meta, tables};
 use crate::DataError;
 use crate::atomic::{AtomicDir, write_file};
-use arrow::array::{ArrayRef, Int64Array, ListArray, RecordBatch, StringArray};
-use arrow::datatypes::{DataType, Field, Float64Type, Schema};
+use arrow::array::{ArrayRef, RecordBatch};
+use arrow::datatypes::Schema;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -35,11 +35,12 @@ pub enum FeatureValue<'a> {
     },
 }
 
-struct EpisodeRecord {
-    task: usize,
-    length: usize,
-    from: usize,
-    stats: BTreeMap<String, StatsAcc>,
+/// What the writer keeps of a finished episode.
+pub(super) struct EpisodeRecord {
+    pub(super) task: usize,
+    pub(super) length: usize,
+    pub(super) from: usize,
+    pub(super) stats: BTreeMap<String, StatsAcc>,
 }
 
 /// Builds a dataset; see the module docs.
@@ -337,11 +338,17 @@ impl DatasetWriter {
         tables::write(
             &root.join(self.info.data_file(0, 0)),
             &batch,
-            &[("huggingface", hf_metadata(&self.info))],
+            &[("huggingface", meta::hf_metadata(&self.info))],
         )?;
 
-        self.write_episodes(&root)?;
-        self.write_tasks(&root)?;
+        meta::write_episodes(
+            &root,
+            &self.info,
+            &self.episodes,
+            &self.tasks,
+            self.stats.keys(),
+        )?;
+        meta::write_tasks(&root, &self.tasks)?;
         let stats: serde_json::Map<String, serde_json::Value> = self
             .stats
             .iter()
@@ -360,146 +367,6 @@ impl DatasetWriter {
         )?;
         self.dir.commit()
     }
-
-    fn write_episodes(&self, root: &Path) -> Result<(), DataError> {
-        let n = self.episodes.len();
-        let int = |f: &dyn Fn(usize, &EpisodeRecord) -> i64| -> ArrayRef {
-            Arc::new(Int64Array::from(
-                self.episodes
-                    .iter()
-                    .enumerate()
-                    .map(|(i, e)| f(i, e))
-                    .collect::<Vec<_>>(),
-            ))
-        };
-        let task_lists: ArrayRef = {
-            let values = StringArray::from(
-                self.episodes
-                    .iter()
-                    .map(|e| self.tasks[e.task].as_str())
-                    .collect::<Vec<_>>(),
-            );
-            let offsets = arrow::buffer::OffsetBuffer::from_lengths(std::iter::repeat_n(1, n));
-            Arc::new(ListArray::new(
-                Arc::new(Field::new("item", DataType::Utf8, true)),
-                offsets,
-                Arc::new(values),
-                None,
-            ))
-        };
-        let mut cols: Vec<(String, ArrayRef)> = vec![
-            ("episode_index".into(), int(&|i, _| i as i64)),
-            ("tasks".into(), task_lists),
-            ("length".into(), int(&|_, e| e.length as i64)),
-            ("data/chunk_index".into(), int(&|_, _| 0)),
-            ("data/file_index".into(), int(&|_, _| 0)),
-            ("dataset_from_index".into(), int(&|_, e| e.from as i64)),
-            (
-                "dataset_to_index".into(),
-                int(&|_, e| (e.from + e.length) as i64),
-            ),
-            ("meta/episodes/chunk_index".into(), int(&|_, _| 0)),
-            ("meta/episodes/file_index".into(), int(&|_, _| 0)),
-        ];
-        for name in self.stats.keys() {
-            if self.info.features[name].dtype == Dtype::Image {
-                continue;
-            }
-            for (stat, pick) in [("min", 0), ("max", 1), ("mean", 2), ("std", 3)] {
-                let rows = self.episodes.iter().map(|e| {
-                    let s = e.stats[name].finish();
-                    Some(
-                        [s.min, s.max, s.mean, s.std][pick]
-                            .iter()
-                            .map(|v| Some(*v))
-                            .collect::<Vec<_>>(),
-                    )
-                });
-                cols.push((
-                    format!("stats/{name}/{stat}"),
-                    Arc::new(ListArray::from_iter_primitive::<Float64Type, _, _>(rows)),
-                ));
-            }
-            let counts = self
-                .episodes
-                .iter()
-                .map(|e| Some(vec![Some(e.stats[name].finish().count as f64)]));
-            cols.push((
-                format!("stats/{name}/count"),
-                Arc::new(ListArray::from_iter_primitive::<Float64Type, _, _>(counts)),
-            ));
-        }
-        let schema = Schema::new(
-            cols.iter()
-                .map(|(k, a)| Field::new(k, a.data_type().clone(), true))
-                .collect::<Vec<_>>(),
-        );
-        let batch =
-            RecordBatch::try_new(Arc::new(schema), cols.into_iter().map(|(_, a)| a).collect())
-                .map_err(|e| DataError::Usage(e.to_string()))?;
-        tables::write(
-            &root.join("meta/episodes/chunk-000/file-000.parquet"),
-            &batch,
-            &[],
-        )
-    }
-
-    fn write_tasks(&self, root: &Path) -> Result<(), DataError> {
-        let schema = Schema::new(vec![
-            Field::new("task_index", DataType::Int64, false),
-            Field::new("task", DataType::Utf8, false),
-        ]);
-        let batch = RecordBatch::try_new(
-            Arc::new(schema),
-            vec![
-                Arc::new(Int64Array::from(
-                    (0..self.tasks.len() as i64).collect::<Vec<_>>(),
-                )),
-                Arc::new(StringArray::from(self.tasks.clone())),
-            ],
-        )
-        .map_err(|e| DataError::Usage(e.to_string()))?;
-        // pandas metadata makes `pd.read_parquet` restore `task` as the index, as LeRobot expects.
-        let pandas = serde_json::json!({
-            "index_columns": ["task"], "column_indexes": [],
-            "columns": [
-                {"name": "task_index", "field_name": "task_index", "pandas_type": "int64", "numpy_type": "int64", "metadata": null},
-                {"name": "task", "field_name": "task", "pandas_type": "unicode", "numpy_type": "object", "metadata": null}
-            ],
-            "creator": {"library": "closedloop", "version": env!("CARGO_PKG_VERSION")}, "pandas_version": "2.2.0"
-        });
-        tables::write(
-            &root.join("meta/tasks.parquet"),
-            &batch,
-            &[("pandas", pandas.to_string())],
-        )
-    }
-}
-
-/// Hugging Face `datasets` feature metadata, so `datasets` decodes images as `Image`.
-fn hf_metadata(info: &DatasetInfo) -> String {
-    let feats: serde_json::Map<String, serde_json::Value> = info
-        .features
-        .iter()
-        .map(|(k, f)| {
-            let dtype = match f.dtype {
-                Dtype::Float32 => "float32",
-                Dtype::Float64 => "float64",
-                Dtype::Int64 => "int64",
-                Dtype::Bool => "bool",
-                _ => "string",
-            };
-            let v = if f.dtype == Dtype::Image {
-                serde_json::json!({"_type": "Image"})
-            } else if f.shape == [1] {
-                serde_json::json!({"dtype": dtype, "_type": "Value"})
-            } else {
-                serde_json::json!({"feature": {"dtype": dtype, "_type": "Value"}, "length": f.width(), "_type": "List"})
-            };
-            (k.clone(), v)
-        })
-        .collect();
-    serde_json::json!({"info": {"features": feats}}).to_string()
 }
 
 /// PNG-encodes an RGB image.
