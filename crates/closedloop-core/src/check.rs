@@ -7,7 +7,6 @@
 //! the next step exactly, and episodes are truncated at `max_episode_steps`.
 
 use crate::{Env, Outcome, seed::rng_from_seed};
-use rand::RngExt;
 
 /// A violated clause of the env contract.
 #[derive(Debug, thiserror::Error)]
@@ -73,18 +72,7 @@ pub fn check_env<E: Env + ?Sized>(env: &mut E) -> Result<(), CheckEnvError> {
 
     // state round trip reproduces the next step
     let mut rng = rng_from_seed(5);
-    let random_action = |rng: &mut crate::seed::Rng| -> Vec<f64> {
-        (0..n_act)
-            .map(|i| {
-                let (l, h) = (spec.action.low[i], spec.action.high[i]);
-                if l.is_finite() && h.is_finite() {
-                    rng.random_range(l..=h)
-                } else {
-                    rng.random_range(-1.0..=1.0)
-                }
-            })
-            .collect()
-    };
+    let random_action = |rng: &mut crate::seed::Rng| spec.action.sample(rng);
     env.reset(3).map_err(|e| err("reset(3)", e))?;
     for _ in 0..3 {
         let a = random_action(&mut rng);

@@ -61,6 +61,23 @@ impl BoxSpace {
         self.names.iter().position(|n| n == name)
     }
 
+    /// A uniform sample inside the bounds; dimensions with an infinite bound are drawn from
+    /// [-1, 1].
+    pub fn sample(&self, rng: &mut crate::seed::Rng) -> Vec<f64> {
+        use rand::RngExt;
+        self.low
+            .iter()
+            .zip(&self.high)
+            .map(|(&l, &h)| {
+                if l.is_finite() && h.is_finite() {
+                    rng.random_range(l..=h)
+                } else {
+                    rng.random_range(-1.0..=1.0)
+                }
+            })
+            .collect()
+    }
+
     /// Whether every dimension has finite bounds.
     pub fn is_bounded(&self) -> bool {
         self.low.iter().chain(&self.high).all(|v| v.is_finite())

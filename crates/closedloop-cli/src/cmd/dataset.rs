@@ -10,7 +10,6 @@ use closedloop_data::lerobot::{
 };
 use closedloop_sim::render::CameraSel;
 use closedloop_sim::{MujocoEnv, OffscreenCamera, Override, Scene};
-use rand::RngExt;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -170,16 +169,7 @@ fn record(g: Global, a: RecordArgs) -> Result<()> {
         loop {
             let mut action = match a.policy {
                 RecordPolicy::Scripted => env.scripted_action(),
-                RecordPolicy::Random => (0..spec.action.dim())
-                    .map(|i| {
-                        let (l, h) = (spec.action.low[i], spec.action.high[i]);
-                        if l.is_finite() && h.is_finite() {
-                            rng.random_range(l..=h)
-                        } else {
-                            rng.random_range(-1.0..=1.0)
-                        }
-                    })
-                    .collect(),
+                RecordPolicy::Random => spec.action.sample(&mut rng),
             };
             spec.action.clip(&mut action);
             let image = match &mut camera {

@@ -227,38 +227,14 @@ pub fn from_arrow(
             array.as_fixed_size_list().values().clone(),
             Some(*n as usize),
         ),
-        DataType::List(_) => {
-            let l = array.as_list::<i32>();
-            check_row_lengths(
-                path,
-                name,
-                l.offsets().windows(2).map(|w| (w[1] - w[0]) as usize),
-                width,
-            )?;
-            (
-                l.values().slice(
-                    l.offsets()[0] as usize,
-                    l.offsets()[l.len()] as usize - l.offsets()[0] as usize,
-                ),
-                Some(width),
-            )
-        }
-        DataType::LargeList(_) => {
-            let l = array.as_list::<i64>();
-            check_row_lengths(
-                path,
-                name,
-                l.offsets().windows(2).map(|w| (w[1] - w[0]) as usize),
-                width,
-            )?;
-            (
-                l.values().slice(
-                    l.offsets()[0] as usize,
-                    l.offsets()[l.len()] as usize - l.offsets()[0] as usize,
-                ),
-                Some(width),
-            )
-        }
+        DataType::List(_) => (
+            list_values(path, name, array.as_list::<i32>(), width)?,
+            Some(width),
+        ),
+        DataType::LargeList(_) => (
+            list_values(path, name, array.as_list::<i64>(), width)?,
+            Some(width),
+        ),
         _ => (arrow::array::make_array(array.to_data()), None),
     };
     match row_len {
@@ -331,6 +307,24 @@ pub fn from_arrow(
             ));
         }
     })
+}
+
+/// The flat values of a variable-length list column whose rows must all hold `width` values.
+fn list_values<O: arrow::array::OffsetSizeTrait>(
+    path: &Path,
+    name: &str,
+    l: &arrow::array::GenericListArray<O>,
+    width: usize,
+) -> Result<ArrayRef, DataError> {
+    let off = l.offsets();
+    check_row_lengths(
+        path,
+        name,
+        off.windows(2).map(|w| (w[1] - w[0]).as_usize()),
+        width,
+    )?;
+    let start = off[0].as_usize();
+    Ok(l.values().slice(start, off[l.len()].as_usize() - start))
 }
 
 fn check_row_lengths(
