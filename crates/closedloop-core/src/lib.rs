@@ -5,12 +5,15 @@
 //! - [`space`]: named, bounded box spaces.
 //! - [`trajectory`]: recorded rollouts.
 //! - [`cost`]: the thesis' generic loss term l(z) = ½α‖z‖² + β√(γ+‖z‖²) (Eq. A.1).
+//! - [`cost_spec`]: task costs as named terms over observation names, shared by the
+//!   simulator's reward and the trajectory optimisers' analytic expansions.
 //! - [`seed`]: explicit, splittable seeds.
 //!
 //! This crate knows nothing of MuJoCo or Burn; simulators and networks build on it.
 
 pub mod check;
 pub mod cost;
+pub mod cost_spec;
 pub mod env;
 pub mod error;
 pub mod seed;
@@ -19,6 +22,7 @@ pub mod trajectory;
 
 pub use check::{CheckEnvError, check_env};
 pub use cost::LossTerm;
+pub use cost_spec::{Component, CostSpec, CostTerm, ResolvedCost, Schedule, TermKind};
 pub use env::{Env, EnvSpec, EnvState, Outcome, Step, StepInfo};
 pub use error::CoreError;
 pub use seed::{SeedSeq, rng_from_seed};

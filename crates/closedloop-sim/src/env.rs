@@ -11,7 +11,7 @@ use crate::task::{Data, Task, TaskKind};
 use crate::{Scene, SimError};
 use closedloop_core::env::validate_action;
 use closedloop_core::{
-    BoxSpace, CoreError, Env, EnvSpec, EnvState, Outcome, Step, StepInfo, rng_from_seed,
+    BoxSpace, CoreError, CostSpec, ResolvedCost, Env, EnvSpec, EnvState, Outcome, Step, StepInfo, rng_from_seed,
 };
 use mujoco_rs::prelude::{MjData, MjModel, MjtState};
 use std::sync::Arc;
@@ -24,6 +24,8 @@ pub struct MujocoEnv {
     task: Box<dyn Task>,
     spec: EnvSpec,
     probes: Vec<Probe>,
+    cost: ResolvedCost,
+    cost_spec: CostSpec,
     frame_skip: usize,
     step_index: usize,
     running: bool,
@@ -86,6 +88,13 @@ impl MujocoEnv {
         let task = kind.build(&scene.name, &model)?;
         let obs_names = task.observation_names();
         let probes = Probe::parse_all(&model, &obs_names)?;
+        let cost_spec = task.cost();
+        let cost = ResolvedCost::resolve(&cost_spec, &obs_names).map_err(|e| {
+            SimError::InvalidValue {
+                target: format!("task {} cost", task.name()),
+                reason: e.to_string(),
+            }
+        })?;
         let frame_skip = task.frame_skip().max(1);
         let spec = EnvSpec {
             name: scene.name.clone(),
@@ -101,11 +110,18 @@ impl MujocoEnv {
             task,
             spec,
             probes,
+            cost,
+            cost_spec,
             frame_skip,
             step_index: 0,
             running: false,
             overrides: overrides.to_vec(),
         })
+    }
+
+    /// The task's cost over the observation (the reward is minus its terms).
+    pub fn cost_spec(&self) -> &CostSpec {
+        &self.cost_spec
     }
 
     /// The simulator data (read-only).
@@ -195,7 +211,13 @@ impl Env for MujocoEnv {
             .into());
         }
         self.step_index += 1;
-        let reward_terms = self.task.reward_terms(&self.data, &a, self.step_index - 1);
+        let obs = self.observe();
+        let reward_terms: Vec<(String, f64)> = self
+            .cost
+            .terms(&obs, &a, self.step_index - 1)
+            .into_iter()
+            .map(|(n, c)| (n, -c))
+            .collect();
         let reward = reward_terms.iter().map(|(_, v)| v).sum();
         let success = self.task.success(&self.data);
         let outcome = if self.task.terminated(&self.data) {
@@ -207,7 +229,7 @@ impl Env for MujocoEnv {
         };
         self.running = !outcome.is_done();
         Ok(Step {
-            obs: self.observe(),
+            obs,
             reward,
             outcome,
             info: StepInfo {

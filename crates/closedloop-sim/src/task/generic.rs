@@ -4,6 +4,7 @@
 
 use super::{Data, Task};
 use crate::probe::default_observation_names;
+use closedloop_core::CostSpec;
 use closedloop_core::seed::Rng;
 use mujoco_rs::prelude::MjModel;
 
@@ -40,8 +41,8 @@ impl Task for GenericTask {
         self.observation.clone()
     }
     fn reset(&self, _data: &mut Data, _rng: &mut Rng) {}
-    fn reward_terms(&self, _data: &Data, _action: &[f64], _t: usize) -> Vec<(String, f64)> {
-        Vec::new()
+    fn cost(&self) -> CostSpec {
+        CostSpec::default()
     }
     fn success(&self, _data: &Data) -> bool {
         false

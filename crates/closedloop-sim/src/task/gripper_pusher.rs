@@ -7,10 +7,10 @@
 //! 100 steps of 0.05 s.
 
 use super::reach::JtReach;
-use super::{Data, Task, dist, norm};
+use super::{Data, Task, action_term, dist, norm, state_term};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup};
-use closedloop_core::LossTerm;
+use closedloop_core::{Component, CostSpec, LossTerm};
 use closedloop_core::seed::Rng;
 use mujoco_rs::prelude::MjModel;
 use rand::RngExt;
@@ -25,6 +25,7 @@ pub struct GripperPusherTask {
     goal_mocap: usize,
     j4_qpos: usize,
     terms: [(f64, LossTerm); 3],
+    block_z: f64,
     reach: JtReach,
 }
 
@@ -51,6 +52,7 @@ impl GripperPusherTask {
         Ok(Self {
             grip,
             block: lookup(model, ObjKind::Body, "block")?,
+            block_z: model.body_pos()[lookup(model, ObjKind::Body, "block")?][2],
             block_qpos: model.jnt_qposadr()[joint("block_x")?] as usize,
             goal_body,
             goal_mocap: goal_mocap as usize,
@@ -164,17 +166,30 @@ impl Task for GripperPusherTask {
         data.qvel_mut().fill(0.0);
         data.mocap_pos_mut()[self.goal_mocap] = [goal[0], goal[1], 0.001];
     }
-    fn reward_terms(&self, data: &Data, action: &[f64], _t: usize) -> Vec<(String, f64)> {
-        let gb = dist(&data.site_xpos()[self.grip], &data.xpos()[self.block]);
-        let j4 = [data.qpos()[self.j4_qpos]];
+    fn cost(&self) -> CostSpec {
         let [(w0, l0), (w1, l1), (w2, l2)] = self.terms;
-        let torque: f64 = action[..4].iter().map(|u| u * u).sum();
-        vec![
-            ("block_goal".into(), -w0 * l0.value(&self.block_goal(data))),
-            ("gripper_block".into(), -w1 * l1.value(&gb)),
-            ("joint4".into(), -w2 * l2.value(&j4)),
-            ("torque".into(), -1e-3 * torque),
-        ]
+        // The block only slides in x, y and turns about z: its height stays at its rest z.
+        let gripper_block = vec![
+            Component::diff("site:grip:x", "body:block:x"),
+            Component::diff("site:grip:y", "body:block:y"),
+            Component::minus_const("site:grip:z", self.block_z),
+        ];
+        CostSpec {
+            terms: vec![
+                state_term(
+                    "block_goal",
+                    w0,
+                    l0,
+                    vec![
+                        Component::diff("body:block:x", "body:goal:x"),
+                        Component::diff("body:block:y", "body:goal:y"),
+                    ],
+                ),
+                state_term("gripper_block", w1, l1, gripper_block),
+                state_term("joint4", w2, l2, vec![Component::minus_const("qpos:j4", 0.0)]),
+                action_term("torque", 1e-3),
+            ],
+        }
     }
     fn success(&self, data: &Data) -> bool {
         norm(&self.block_goal(data)) < 0.05

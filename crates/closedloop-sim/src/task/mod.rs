@@ -16,6 +16,7 @@ pub use reacher::ReacherTask;
 
 use crate::SimError;
 use closedloop_core::seed::Rng;
+use closedloop_core::{Component, CostSpec, CostTerm, LossTerm, Schedule, TermKind};
 use mujoco_rs::prelude::{MjData, MjModel};
 use std::sync::Arc;
 
@@ -34,9 +35,10 @@ pub trait Task: Send + Sync {
     fn observation_names(&self) -> Vec<String>;
     /// Samples the initial state into `data` (qpos, qvel, mocap); `mj_forward` follows.
     fn reset(&self, data: &mut Data, rng: &mut Rng);
-    /// Named reward terms after a step with `action` (clipped, in control units) at step `t`;
-    /// the reward is their sum.
-    fn reward_terms(&self, data: &Data, action: &[f64], t: usize) -> Vec<(String, f64)>;
+    /// The cost as named terms over [`Task::observation_names`]; the reward of step t is
+    /// minus its terms evaluated on the observation after the step (one description for the
+    /// simulator's reward and the trajectory optimisers' analytic expansions).
+    fn cost(&self) -> CostSpec;
     /// Whether the task is solved in the current state.
     fn success(&self, data: &Data) -> bool;
     /// Whether the episode ends here (default: never before the time limit).
@@ -88,4 +90,22 @@ fn dist(a: &[f64], b: &[f64]) -> Vec<f64> {
 
 fn norm(z: &[f64]) -> f64 {
     z.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+/// A state term w · l(z) over observation components.
+fn state_term(name: &str, weight: f64, loss: LossTerm, z: Vec<Component>) -> CostTerm {
+    CostTerm {
+        name: name.into(),
+        kind: TermKind::State { loss, z },
+        weight: Schedule::Constant(weight),
+    }
+}
+
+/// An action term w · ‖u‖².
+fn action_term(name: &str, weight: f64) -> CostTerm {
+    CostTerm {
+        name: name.into(),
+        kind: TermKind::Action,
+        weight: Schedule::Constant(weight),
+    }
 }

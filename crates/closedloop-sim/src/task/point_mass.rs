@@ -2,10 +2,10 @@
 //! z = mass − target, α = 1, β = 1 (Eq. A.1), plus a small control penalty. Reset: mass
 //! uniform in ±0.2 m at rest, target uniform in ±0.2 m. 100 steps of 0.02 s.
 
-use super::{Data, Task, dist, norm};
+use super::{Data, Task, action_term, dist, norm, state_term};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup};
-use closedloop_core::LossTerm;
+use closedloop_core::{Component, CostSpec, LossTerm};
 use closedloop_core::seed::Rng;
 use mujoco_rs::prelude::MjModel;
 use rand::RngExt;
@@ -79,12 +79,22 @@ impl Task for PointMassTask {
             0.02,
         ];
     }
-    fn reward_terms(&self, data: &Data, action: &[f64], _t: usize) -> Vec<(String, f64)> {
-        let control: f64 = action.iter().map(|u| u * u).sum();
-        vec![
-            ("distance".into(), -self.loss.value(&self.error(data))),
-            ("control".into(), -1e-2 * control),
-        ]
+    fn cost(&self) -> CostSpec {
+        // The mass's site sits at its body's origin, which the slide joints move from (0, 0).
+        CostSpec {
+            terms: vec![
+                state_term(
+                    "distance",
+                    1.0,
+                    self.loss,
+                    vec![
+                        Component::diff("qpos:x", "body:target:x"),
+                        Component::diff("qpos:y", "body:target:y"),
+                    ],
+                ),
+                action_term("control", 1e-2),
+            ],
+        }
     }
     fn success(&self, data: &Data) -> bool {
         norm(&self.error(data)) < 0.01

@@ -3,10 +3,10 @@
 //! (Eq. A.1), plus a small torque penalty. Reset: joint angles and velocities uniform in
 //! ±0.1, target uniform in the disc of radius 0.2 m. 50 steps of 0.02 s.
 
-use super::{Data, Task, dist, norm};
+use super::{Data, Task, action_term, dist, norm, state_term};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup};
-use closedloop_core::LossTerm;
+use closedloop_core::{Component, CostSpec, LossTerm};
 use closedloop_core::seed::Rng;
 use mujoco_rs::prelude::MjModel;
 use rand::RngExt;
@@ -92,16 +92,21 @@ impl Task for ReacherTask {
         };
         data.mocap_pos_mut()[self.target_mocap] = [goal[0], goal[1], 0.01];
     }
-    fn reward_terms(&self, data: &Data, action: &[f64], _t: usize) -> Vec<(String, f64)> {
-        let z = dist(
-            &data.site_xpos()[self.tip][..2],
-            &data.xpos()[self.target_body][..2],
-        );
-        let torque: f64 = action.iter().map(|u| u * u).sum();
-        vec![
-            ("distance".into(), -self.loss.value(&z)),
-            ("torque".into(), -self.torque_weight * torque),
-        ]
+    fn cost(&self) -> CostSpec {
+        CostSpec {
+            terms: vec![
+                state_term(
+                    "distance",
+                    1.0,
+                    self.loss,
+                    vec![
+                        Component::diff("site:fingertip:x", "body:target:x"),
+                        Component::diff("site:fingertip:y", "body:target:y"),
+                    ],
+                ),
+                action_term("torque", self.torque_weight),
+            ],
+        }
     }
     fn success(&self, data: &Data) -> bool {
         norm(&dist(
