@@ -31,6 +31,15 @@ impl SeedSeq {
     }
 }
 
+/// One standard-normal draw (Box–Muller on two uniform draws; exact, not an approximation).
+pub fn standard_normal(rng: &mut Rng) -> f64 {
+    use rand::RngExt;
+    // u1 in (0, 1]: avoids ln(0).
+    let u1: f64 = 1.0 - rng.random::<f64>();
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
 fn splitmix64(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -42,6 +51,17 @@ fn splitmix64(mut z: u64) -> u64 {
 mod tests {
     use super::*;
     use rand::RngExt;
+
+    #[test]
+    fn standard_normal_moments() {
+        let mut r = rng_from_seed(3);
+        let n = 200_000;
+        let v: Vec<f64> = (0..n).map(|_| standard_normal(&mut r)).collect();
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let var = v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64;
+        assert!(mean.abs() < 0.01, "{mean}");
+        assert!((var - 1.0).abs() < 0.01, "{var}");
+    }
 
     #[test]
     fn same_seed_same_numbers() {

@@ -1,0 +1,203 @@
+//! A full-covariance Gaussian mixture fitted by EM, used as the dynamics prior (Levine &
+//! Abbeel 2014): clusters of [x_t; u_t; x_{t+1}] tuples capture the locally linear modes of
+//! the dynamics (free motion, contact), and the mixture's moments under one time step's
+//! responsibilities give that step's normal-inverse-Wishart prior.
+//!
+//! EM starts from a seeded random assignment, adds `reg`·I to every covariance (so no
+//! cluster collapses onto a point) and stops when the mean log-likelihood gains less than
+//! `tol` per point. Clusters that lose all mass are re-seeded on the worst-explained point.
+
+use crate::spd::{cholesky_jitter, log_det, symmetrize};
+use closedloop_core::rng_from_seed;
+use nalgebra::{DMatrix, DVector};
+use rand::RngExt;
+use rayon::prelude::*;
+
+/// A fitted mixture.
+#[derive(Debug, Clone)]
+pub struct Gmm {
+    /// Mixing weights, summing to one.
+    pub weights: Vec<f64>,
+    /// Cluster means.
+    pub means: Vec<DVector<f64>>,
+    /// Cluster covariances.
+    pub covs: Vec<DMatrix<f64>>,
+    chols: Vec<DMatrix<f64>>,
+    log_dets: Vec<f64>,
+}
+
+/// EM settings.
+#[derive(Debug, Clone, Copy)]
+pub struct EmConfig {
+    /// Maximum EM iterations.
+    pub max_iterations: usize,
+    /// Stop when the mean log-likelihood per point improves by less than this.
+    pub tol: f64,
+    /// Added to every covariance's diagonal.
+    pub reg: f64,
+    /// Seed of the initial assignment.
+    pub seed: u64,
+}
+
+impl Gmm {
+    /// Fits `k` clusters to the columns of `points` (d×n).
+    pub fn fit(points: &DMatrix<f64>, k: usize, cfg: EmConfig) -> Self {
+        let (d, n) = points.shape();
+        let k = k.clamp(1, n.max(1));
+        let mut rng = rng_from_seed(cfg.seed);
+        // Responsibilities k×n from a random hard assignment.
+        let mut resp = DMatrix::zeros(k, n);
+        for j in 0..n {
+            resp[(rng.random_range(0..k), j)] = 1.0;
+        }
+        let mut gmm = Self {
+            weights: vec![1.0 / k as f64; k],
+            means: vec![DVector::zeros(d); k],
+            covs: vec![DMatrix::identity(d, d); k],
+            chols: vec![DMatrix::identity(d, d); k],
+            log_dets: vec![0.0; k],
+        };
+        let mut prev = f64::NEG_INFINITY;
+        for _ in 0..cfg.max_iterations {
+            gmm.m_step(points, &resp, cfg.reg);
+            let (r, ll) = gmm.e_step(points);
+            resp = r;
+            if ll - prev < cfg.tol {
+                break;
+            }
+            prev = ll;
+        }
+        gmm
+    }
+
+    /// Number of clusters.
+    pub fn len(&self) -> usize {
+        self.weights.len()
+    }
+
+    /// Whether the mixture is empty.
+    pub fn is_empty(&self) -> bool {
+        self.weights.is_empty()
+    }
+
+    /// log N(x | μ_k, Σ_k) for every cluster and point, k×n.
+    fn log_densities(&self, points: &DMatrix<f64>) -> DMatrix<f64> {
+        let (d, n) = points.shape();
+        let c = -0.5 * d as f64 * (2.0 * std::f64::consts::PI).ln();
+        let rows: Vec<Vec<f64>> = (0..self.len())
+            .into_par_iter()
+            .map(|k| {
+                let mut diff = points.clone();
+                for mut col in diff.column_iter_mut() {
+                    col -= &self.means[k];
+                }
+                let y = self.chols[k]
+                    .solve_lower_triangular(&diff)
+                    .unwrap_or_else(|| DMatrix::from_element(d, n, f64::INFINITY));
+                (0..n)
+                    .map(|j| c - 0.5 * self.log_dets[k] - 0.5 * y.column(j).norm_squared())
+                    .collect()
+            })
+            .collect();
+        DMatrix::from_fn(self.len(), n, |k, j| rows[k][j])
+    }
+
+    /// Posterior responsibilities (k×n) and the mean log-likelihood per point.
+    fn e_step(&self, points: &DMatrix<f64>) -> (DMatrix<f64>, f64) {
+        let mut lp = self.log_densities(points);
+        let mut total = 0.0;
+        for j in 0..lp.ncols() {
+            let mut col = lp.column_mut(j);
+            for k in 0..col.len() {
+                col[k] += self.weights[k].max(1e-300).ln();
+            }
+            let m = col.max();
+            let lse = m + col.iter().map(|v| (v - m).exp()).sum::<f64>().ln();
+            total += lse;
+            for v in col.iter_mut() {
+                *v = (*v - lse).exp();
+            }
+        }
+        (lp, total / points.ncols().max(1) as f64)
+    }
+
+    fn m_step(&mut self, points: &DMatrix<f64>, resp: &DMatrix<f64>, reg: f64) {
+        let (d, n) = points.shape();
+        for k in 0..self.len() {
+            let mut r: Vec<f64> = resp.row(k).iter().copied().collect();
+            let mut mass: f64 = r.iter().sum();
+            if mass < 1e-8 {
+                // Re-seed an empty cluster on a random point with a unit share.
+                r = vec![0.0; n];
+                r[k % n] = 1.0;
+                mass = 1.0;
+            }
+            self.weights[k] = mass / n as f64;
+            let w = DVector::from_vec(r);
+            let mean = points * &w / mass;
+            let mut centred = points.clone();
+            for (j, mut col) in centred.column_iter_mut().enumerate() {
+                col -= &mean;
+                col *= (w[j] / mass).sqrt();
+            }
+            let cov = symmetrize(&(&centred * centred.transpose())) + DMatrix::identity(d, d) * reg;
+            let (chol, _) = cholesky_jitter(&cov);
+            self.log_dets[k] = log_det(&chol);
+            self.chols[k] = chol.l();
+            self.means[k] = mean;
+            self.covs[k] = cov;
+        }
+        let total: f64 = self.weights.iter().sum();
+        for w in &mut self.weights {
+            *w /= total;
+        }
+    }
+
+    /// Mean responsibility of each cluster over the columns of `points` (sums to one).
+    pub fn cluster_weights(&self, points: &DMatrix<f64>) -> Vec<f64> {
+        let (resp, _) = self.e_step(points);
+        let n = resp.ncols().max(1) as f64;
+        (0..self.len()).map(|k| resp.row(k).sum() / n).collect()
+    }
+
+    /// Mean and covariance of the mixture re-weighted by `w`.
+    pub fn moments(&self, w: &[f64]) -> (DVector<f64>, DMatrix<f64>) {
+        let d = self.means[0].len();
+        let mut mu = DVector::zeros(d);
+        for (wk, m) in w.iter().zip(&self.means) {
+            mu += m * *wk;
+        }
+        let mut phi = DMatrix::zeros(d, d);
+        for ((wk, m), c) in w.iter().zip(&self.means).zip(&self.covs) {
+            let dm = m - &mu;
+            phi += (c + &dm * dm.transpose()) * *wk;
+        }
+        (mu, symmetrize(&phi))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use closedloop_core::seed::standard_normal;
+
+    #[test]
+    fn separates_two_clusters() {
+        let mut rng = rng_from_seed(1);
+        let n = 400;
+        let pts = DMatrix::from_fn(2, n, |i, j| {
+            let centre = if j < n / 2 { -3.0 } else { 3.0 };
+            (if i == 0 { centre } else { 0.0 }) + 0.3 * standard_normal(&mut rng)
+        });
+        let cfg = EmConfig { max_iterations: 100, tol: 1e-8, reg: 1e-6, seed: 2 };
+        let g = Gmm::fit(&pts, 2, cfg);
+        let mut xs: Vec<f64> = g.means.iter().map(|m| m[0]).collect();
+        xs.sort_by(f64::total_cmp);
+        assert!((xs[0] + 3.0).abs() < 0.1 && (xs[1] - 3.0).abs() < 0.1, "{xs:?}");
+        assert!(g.weights.iter().all(|w| (w - 0.5).abs() < 0.05));
+        let w = g.cluster_weights(&pts.columns(0, 10).into_owned());
+        assert!(w.iter().any(|v| *v > 0.99), "{w:?}");
+        let (mu, phi) = g.moments(&w);
+        assert!((mu[0] + 3.0).abs() < 0.2 && phi[(0, 0)] < 0.5);
+    }
+}

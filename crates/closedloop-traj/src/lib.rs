@@ -1,0 +1,36 @@
+//! `closedloop-traj`: trajectory-centric reinforcement learning (thesis chapters 2–3,
+//! Appendix A.1).
+//!
+//! - [`controller`]: TVLG controllers p(u|x) = N(Kx + k, C) with stored noise.
+//! - [`samples`]: rollouts of a controller from a fixed condition, with costs.
+//! - [`dynamics`]: per-step linear-Gaussian dynamics with a GMM/NIW prior.
+//! - [`cost`]: quadratic cost approximation (analytic for l(z) terms, finite differences
+//!   otherwise).
+//! - [`forward`]: state–action marginals, expected cost and per-step KL.
+//! - [`lqr`]: LQR-FLM with a KL bound per step (A.1.1).
+//! - [`pi2`]: PI2 with per-step temperatures from the KL dual (Eq. 3.4).
+//! - [`pilqr`]: PILQR, LQR-FLM then PI2 on the cost residuals (Algorithm 2).
+//! - [`policy`]: the global-policy trait MDGPS trains, its linearisation, a linear policy.
+//! - [`mdgps`]: MDGPS with local or global policy sampling, PI-GPS-W and REPS baselines
+//!   (Algorithm 1, Sec. 2.4, 3.5).
+//! - [`reps`]: episodic REPS over a Gaussian search distribution (reused by ch. 4 and 7).
+//! - [`trainer`]: the iteration driver with resumable state.
+//!
+//! The crate runs any [`closedloop_core::Env`]; it links neither MuJoCo nor Burn.
+
+pub mod controller;
+pub mod cost;
+pub mod dynamics;
+pub mod error;
+pub mod forward;
+pub mod lqr;
+pub mod pi2;
+pub mod pilqr;
+pub mod policy;
+pub mod reps;
+pub mod samples;
+pub mod spd;
+
+pub use controller::Tvlg;
+pub use error::TrajError;
+pub use samples::{Condition, NoisyPolicy, Samples};

@@ -1,0 +1,245 @@
+//! Rollouts of a stochastic controller from one fixed condition, with their noise.
+//!
+//! States are the environment's observations x_0..x_T (T+1 of them), actions u_0..u_{T-1}
+//! as applied (clipped to the action space), ε_0..ε_{T-1} the standard-normal draws behind
+//! each action, and stage costs c_0..c_T from a [`ResolvedCost`]:
+//! c_t = l_state(x_t; t−1)·[t ≥ 1] + w_u(t)‖u_t‖² for t < T and c_T = l_state(x_T; T−1), so
+//! that Σ_t c_t is exactly minus the episode's reward (the reward of step t is measured on
+//! the state after it).
+
+use crate::TrajError;
+use closedloop_core::seed::standard_normal;
+use closedloop_core::{Env, EnvState, ResolvedCost, SeedSeq, rng_from_seed};
+use nalgebra::DVector;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// A fixed task instance: `reset(seed)`, then `state` if given (e.g. the thesis' hand-placed
+/// gripper-pusher conditions).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Condition {
+    /// Reset seed.
+    pub seed: u64,
+    /// State restored after the reset.
+    pub state: Option<EnvState>,
+}
+
+impl Condition {
+    /// The condition `reset(seed)` draws.
+    pub fn from_seed(seed: u64) -> Self {
+        Self { seed, state: None }
+    }
+
+    /// Resets `env` into this condition; returns the first observation.
+    pub fn reset<E: Env + ?Sized>(&self, env: &mut E) -> Result<Vec<f64>, TrajError> {
+        let obs = env.reset(self.seed)?;
+        match &self.state {
+            None => Ok(obs),
+            Some(s) => {
+                env.set_state(s)?;
+                Ok(env.observe())
+            }
+        }
+    }
+}
+
+/// A stochastic time-indexed policy that draws its noise from the caller: the action at
+/// step `t` in state `x` for standard-normal noise `eps` (length [`NoisyPolicy::du`]).
+pub trait NoisyPolicy: Sync {
+    /// Action dimension.
+    fn du(&self) -> usize;
+    /// The action.
+    fn act(&self, t: usize, x: &[f64], eps: &[f64]) -> Vec<f64>;
+}
+
+impl NoisyPolicy for crate::Tvlg {
+    fn du(&self) -> usize {
+        crate::Tvlg::du(self)
+    }
+    fn act(&self, t: usize, x: &[f64], eps: &[f64]) -> Vec<f64> {
+        self.action(t, x, eps).as_slice().to_vec()
+    }
+}
+
+/// N rollouts of T steps from one condition.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Samples {
+    /// States, [N][T+1], each dx.
+    pub x: Vec<Vec<DVector<f64>>>,
+    /// Applied actions, [N][T], each du.
+    pub u: Vec<Vec<DVector<f64>>>,
+    /// Noise behind the actions, [N][T], each du.
+    pub noise: Vec<Vec<DVector<f64>>>,
+    /// Stage costs, [N][T+1] (the last is the terminal cost).
+    pub cost: Vec<Vec<f64>>,
+}
+
+impl Samples {
+    /// Number of rollouts N.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+    /// Horizon T.
+    pub fn horizon(&self) -> usize {
+        self.u.first().map_or(0, Vec::len)
+    }
+    /// State dimension.
+    pub fn dx(&self) -> usize {
+        self.x.first().and_then(|r| r.first()).map_or(0, |v| v.len())
+    }
+    /// Action dimension.
+    pub fn du(&self) -> usize {
+        self.u.first().and_then(|r| r.first()).map_or(0, |v| v.len())
+    }
+    /// Total cost of each rollout.
+    pub fn totals(&self) -> Vec<f64> {
+        self.cost.iter().map(|c| c.iter().sum()).collect()
+    }
+    /// Mean total cost.
+    pub fn mean_total(&self) -> f64 {
+        let t = self.totals();
+        t.iter().sum::<f64>() / t.len().max(1) as f64
+    }
+    /// Cost-to-go S_{i,t} = Σ_{j ≥ t} c_{i,j}, [N][T+1].
+    pub fn cost_to_go(&self) -> Vec<Vec<f64>> {
+        cost_to_go(&self.cost)
+    }
+
+    /// Stage costs of states `x` and actions `u` under `cost` (layout as in the module doc).
+    pub fn stage_costs(cost: &ResolvedCost, x: &[DVector<f64>], u: &[DVector<f64>]) -> Vec<f64> {
+        let t_max = u.len();
+        (0..=t_max)
+            .map(|t| {
+                let state = if t == 0 {
+                    0.0
+                } else {
+                    cost.state_value(x[t].as_slice(), t - 1)
+                };
+                let action = if t < t_max {
+                    cost.action_weight(t) * u[t].norm_squared()
+                } else {
+                    0.0
+                };
+                state + action
+            })
+            .collect()
+    }
+
+    /// Checks that every state and cost is finite.
+    pub fn check_finite(&self) -> Result<(), TrajError> {
+        for (i, (xs, cs)) in self.x.iter().zip(&self.cost).enumerate() {
+            if let Some(t) = xs.iter().position(|x| x.iter().any(|v| !v.is_finite())) {
+                return Err(TrajError::NonFinite { what: "state", sample: i, step: t });
+            }
+            if let Some(t) = cs.iter().position(|c| !c.is_finite()) {
+                return Err(TrajError::NonFinite { what: "cost", sample: i, step: t });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Reverse cumulative sums of each row.
+pub fn cost_to_go(cost: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    cost.iter()
+        .map(|c| {
+            let mut s = vec![0.0; c.len()];
+            let mut acc = 0.0;
+            for t in (0..c.len()).rev() {
+                acc += c[t];
+                s[t] = acc;
+            }
+            s
+        })
+        .collect()
+}
+
+/// Runs `n` rollouts of `policy` from `condition`, spread over `envs` (one thread each).
+/// Rollout i draws its noise from child seed i of `seed`; the result does not depend on
+/// the number of envs.
+pub fn sample<E: Env + Send>(
+    envs: &mut [E],
+    policy: &dyn NoisyPolicy,
+    condition: &Condition,
+    n: usize,
+    horizon: usize,
+    cost: &ResolvedCost,
+    seed: u64,
+) -> Result<Samples, TrajError> {
+    if envs.is_empty() {
+        return Err(TrajError::Config("no environments to sample with".into()));
+    }
+    let seeds = SeedSeq::new(seed);
+    let workers = envs.len().min(n.max(1));
+    let per = n.div_ceil(workers);
+    let chunks: Vec<Vec<usize>> = (0..workers)
+        .map(|w| (w * per..((w + 1) * per).min(n)).collect())
+        .collect();
+    let results: Vec<Result<Vec<Rollout>, TrajError>> = envs[..workers]
+        .par_iter_mut()
+        .zip(chunks)
+        .map(|(env, idx)| {
+            idx.into_iter()
+                .map(|i| rollout(env, policy, condition, horizon, cost, seeds.child(i as u64)))
+                .collect()
+        })
+        .collect();
+    let mut out = Samples {
+        x: Vec::with_capacity(n),
+        u: Vec::with_capacity(n),
+        noise: Vec::with_capacity(n),
+        cost: Vec::with_capacity(n),
+    };
+    for r in results {
+        for (x, u, noise, c) in r? {
+            out.x.push(x);
+            out.u.push(u);
+            out.noise.push(noise);
+            out.cost.push(c);
+        }
+    }
+    out.check_finite()?;
+    Ok(out)
+}
+
+type Rollout = (Vec<DVector<f64>>, Vec<DVector<f64>>, Vec<DVector<f64>>, Vec<f64>);
+
+fn rollout<E: Env>(
+    env: &mut E,
+    policy: &dyn NoisyPolicy,
+    condition: &Condition,
+    horizon: usize,
+    cost: &ResolvedCost,
+    seed: u64,
+) -> Result<Rollout, TrajError> {
+    let mut rng = rng_from_seed(seed);
+    let space = env.spec().action.clone();
+    let mut obs = condition.reset(env)?;
+    let mut xs = vec![DVector::from_column_slice(&obs)];
+    let (mut us, mut es) = (Vec::with_capacity(horizon), Vec::with_capacity(horizon));
+    for t in 0..horizon {
+        let eps: Vec<f64> = (0..policy.du()).map(|_| standard_normal(&mut rng)).collect();
+        let mut u = policy.act(t, &obs, &eps);
+        if u.iter().any(|v| !v.is_finite()) {
+            return Err(TrajError::NonFinite { what: "action", sample: 0, step: t });
+        }
+        space.clip(&mut u);
+        let step = env.step(&u)?;
+        obs = step.obs;
+        xs.push(DVector::from_column_slice(&obs));
+        us.push(DVector::from_vec(u));
+        es.push(DVector::from_vec(eps));
+        if step.outcome.is_done() && t + 1 < horizon {
+            return Err(TrajError::Config(format!(
+                "episode ended at step {} before the horizon {horizon}",
+                t + 1
+            )));
+        }
+    }
+    let c = Samples::stage_costs(cost, &xs, &us);
+    Ok((xs, us, es, c))
+}
