@@ -268,7 +268,9 @@ impl ResolvedCost {
         out
     }
 
-    fn state_terms(&self) -> impl Iterator<Item = (&Schedule, &LossTerm, &[(usize, Option<usize>, f64)])> {
+    fn state_terms(
+        &self,
+    ) -> impl Iterator<Item = (&Schedule, &LossTerm, &[(usize, Option<usize>, f64)])> {
         self.terms.iter().filter_map(|term| {
             term.state
                 .as_ref()
@@ -324,9 +326,28 @@ mod tests {
 
     #[test]
     fn schedules() {
-        assert_eq!(Schedule::Window { weight: 2.0, from: 0, to: 25 }.at(24), 2.0);
-        assert_eq!(Schedule::Window { weight: 2.0, from: 0, to: 25 }.at(25), 0.0);
-        let r = Schedule::QuadraticRamp { scale: 5.0, horizon: 100 };
+        assert_eq!(
+            Schedule::Window {
+                weight: 2.0,
+                from: 0,
+                to: 25
+            }
+            .at(24),
+            2.0
+        );
+        assert_eq!(
+            Schedule::Window {
+                weight: 2.0,
+                from: 0,
+                to: 25
+            }
+            .at(25),
+            0.0
+        );
+        let r = Schedule::QuadraticRamp {
+            scale: 5.0,
+            horizon: 100,
+        };
         assert!((r.at(99) - 5.0).abs() < 1e-12);
     }
 

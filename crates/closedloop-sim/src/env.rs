@@ -11,7 +11,8 @@ use crate::task::{Data, Task, TaskKind};
 use crate::{Scene, SimError};
 use closedloop_core::env::validate_action;
 use closedloop_core::{
-    BoxSpace, CoreError, CostSpec, ResolvedCost, Env, EnvSpec, EnvState, Outcome, Step, StepInfo, rng_from_seed,
+    BoxSpace, CoreError, CostSpec, Env, EnvSpec, EnvState, Outcome, ResolvedCost, Step, StepInfo,
+    rng_from_seed,
 };
 use mujoco_rs::prelude::{MjData, MjModel, MjtState};
 use std::sync::Arc;
@@ -89,12 +90,11 @@ impl MujocoEnv {
         let obs_names = task.observation_names();
         let probes = Probe::parse_all(&model, &obs_names)?;
         let cost_spec = task.cost();
-        let cost = ResolvedCost::resolve(&cost_spec, &obs_names).map_err(|e| {
-            SimError::InvalidValue {
+        let cost =
+            ResolvedCost::resolve(&cost_spec, &obs_names).map_err(|e| SimError::InvalidValue {
                 target: format!("task {} cost", task.name()),
                 reason: e.to_string(),
-            }
-        })?;
+            })?;
         let frame_skip = task.frame_skip().max(1);
         let spec = EnvSpec {
             name: scene.name.clone(),

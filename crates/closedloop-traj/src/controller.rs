@@ -75,11 +75,7 @@ impl Tvlg {
                 }
             })
             .collect();
-        self.chols = self
-            .covs
-            .iter()
-            .map(|c| cholesky_jitter(c).0.l())
-            .collect();
+        self.chols = self.covs.iter().map(|c| cholesky_jitter(c).0.l()).collect();
         self.invs = self.covs.iter().map(inverse_spd).collect();
     }
 
@@ -128,18 +124,36 @@ impl Tvlg {
         let (t, dx, du) = (self.horizon(), self.dx(), self.du());
         let row_major = |m: &DMatrix<f64>| m.transpose().as_slice().to_vec();
         vec![
-            ("K", vec![t, du, dx], self.gains.iter().flat_map(row_major).collect()),
+            (
+                "K",
+                vec![t, du, dx],
+                self.gains.iter().flat_map(row_major).collect(),
+            ),
             (
                 "k",
                 vec![t, du],
-                self.offsets.iter().flat_map(|k| k.as_slice().to_vec()).collect(),
+                self.offsets
+                    .iter()
+                    .flat_map(|k| k.as_slice().to_vec())
+                    .collect(),
             ),
-            ("C", vec![t, du, du], self.covs.iter().flat_map(row_major).collect()),
+            (
+                "C",
+                vec![t, du, du],
+                self.covs.iter().flat_map(row_major).collect(),
+            ),
         ]
     }
 
     /// Rebuilds a controller from [`Tvlg::to_arrays`]' layout.
-    pub fn from_arrays(t: usize, dx: usize, du: usize, k_gain: &[f64], k: &[f64], c: &[f64]) -> Self {
+    pub fn from_arrays(
+        t: usize,
+        dx: usize,
+        du: usize,
+        k_gain: &[f64],
+        k: &[f64],
+        c: &[f64],
+    ) -> Self {
         let gains = (0..t)
             .map(|i| DMatrix::from_row_slice(du, dx, &k_gain[i * du * dx..(i + 1) * du * dx]))
             .collect();

@@ -19,14 +19,18 @@ pub trait StageCost: Sync {
 
     /// Value, gradient (dx+du, zeros for u at T) and Hessian at (x, u). Default: central
     /// finite differences with step 1e-4·(1+|z_i|).
-    fn expand(&self, t: usize, x: &[f64], u: Option<&[f64]>, du: usize) -> (f64, DVector<f64>, DMatrix<f64>) {
+    fn expand(
+        &self,
+        t: usize,
+        x: &[f64],
+        u: Option<&[f64]>,
+        du: usize,
+    ) -> (f64, DVector<f64>, DMatrix<f64>) {
         let dx = x.len();
         let mut z: Vec<f64> = x.to_vec();
         z.extend(u.map_or(vec![0.0; du], <[f64]>::to_vec));
         let n = if u.is_some() { dx + du } else { dx };
-        let eval = |z: &[f64]| {
-            self.value(t, &z[..dx], u.map(|_| &z[dx..]))
-        };
+        let eval = |z: &[f64]| self.value(t, &z[..dx], u.map(|_| &z[dx..]));
         let f0 = eval(&z);
         let mut g = DVector::zeros(dx + du);
         let mut h = DMatrix::zeros(dx + du, dx + du);
@@ -57,12 +61,24 @@ pub trait StageCost: Sync {
 
 impl StageCost for ResolvedCost {
     fn value(&self, t: usize, x: &[f64], u: Option<&[f64]>) -> f64 {
-        let state = if t == 0 { 0.0 } else { self.state_value(x, t - 1) };
-        let action = u.map_or(0.0, |u| self.action_weight(t) * u.iter().map(|a| a * a).sum::<f64>());
+        let state = if t == 0 {
+            0.0
+        } else {
+            self.state_value(x, t - 1)
+        };
+        let action = u.map_or(0.0, |u| {
+            self.action_weight(t) * u.iter().map(|a| a * a).sum::<f64>()
+        });
         state + action
     }
 
-    fn expand(&self, t: usize, x: &[f64], u: Option<&[f64]>, du: usize) -> (f64, DVector<f64>, DMatrix<f64>) {
+    fn expand(
+        &self,
+        t: usize,
+        x: &[f64],
+        u: Option<&[f64]>,
+        du: usize,
+    ) -> (f64, DVector<f64>, DMatrix<f64>) {
         let dx = x.len();
         let mut g = DVector::zeros(dx + du);
         let mut h = DMatrix::zeros(dx + du, dx + du);
@@ -71,7 +87,8 @@ impl StageCost for ResolvedCost {
             let e = self.state_expansion(x, t - 1);
             v += e.value;
             g.rows_mut(0, dx).copy_from_slice(&e.grad);
-            h.view_mut((0, 0), (dx, dx)).copy_from(&DMatrix::from_row_slice(dx, dx, &e.hess));
+            h.view_mut((0, 0), (dx, dx))
+                .copy_from(&DMatrix::from_row_slice(dx, dx, &e.hess));
         }
         if let Some(u) = u {
             let w = self.action_weight(t);
@@ -130,7 +147,11 @@ impl QuadraticCost {
                 (crate::spd::symmetrize(&(cm / nf)), cv / nf, cc / nf)
             })
             .collect();
-        let mut out = Self { cm: vec![], cv: vec![], cc: vec![] };
+        let mut out = Self {
+            cm: vec![],
+            cv: vec![],
+            cc: vec![],
+        };
         for (cm, cv, cc) in per_step {
             out.cm.push(cm);
             out.cv.push(cv);

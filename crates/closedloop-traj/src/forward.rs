@@ -3,10 +3,10 @@
 //! divergence between two controllers under a state distribution,
 //! E_{x∼p(x_t)} KL(p(u|x) ‖ q(u|x)) (thesis Eq. 3.1, A.1.1).
 
+use crate::Tvlg;
 use crate::cost::QuadraticCost;
 use crate::dynamics::LinearDynamics;
 use crate::spd::{cholesky_jitter, log_det, symmetrize};
-use crate::Tvlg;
 use nalgebra::{DMatrix, DVector};
 
 /// State marginals x_0..x_T and joint marginals (x_t, u_t), t < T.
@@ -43,7 +43,8 @@ pub fn forward(c: &Tvlg, d: &LinearDynamics) -> Marginals {
         sz.view_mut((0, 0), (dx, dx)).copy_from(&sx);
         sz.view_mut((0, dx), (dx, du)).copy_from(&sxk);
         sz.view_mut((dx, 0), (du, dx)).copy_from(&sxk.transpose());
-        sz.view_mut((dx, dx), (du, du)).copy_from(&(k * &sxk + c.cov(t)));
+        sz.view_mut((dx, dx), (du, du))
+            .copy_from(&(k * &sxk + c.cov(t)));
         m.x_mean.push(mx);
         m.x_cov.push(sx);
         mx = &d.fm[t] * &mz + &d.fv[t];
@@ -62,7 +63,9 @@ pub fn expected_cost(m: &Marginals, q: &QuadraticCost) -> Vec<f64> {
     let quad = |t: usize, mu: &DVector<f64>, sigma: &DMatrix<f64>, n: usize| {
         let cm = q.cm[t].view((0, 0), (n, n));
         let cv = q.cv[t].rows(0, n);
-        q.cc[t] + 0.5 * (cm.component_mul(sigma)).sum() + 0.5 * (mu.transpose() * cm * mu)[(0, 0)]
+        q.cc[t]
+            + 0.5 * (cm.component_mul(sigma)).sum()
+            + 0.5 * (mu.transpose() * cm * mu)[(0, 0)]
             + cv.dot(mu)
     };
     let mut out: Vec<f64> = (0..t_max)
@@ -74,7 +77,12 @@ pub fn expected_cost(m: &Marginals, q: &QuadraticCost) -> Vec<f64> {
 }
 
 /// E_{x∼N(μ_t, Σ_t)} KL(p(u|x) ‖ q(u|x)) for every step t < T.
-pub fn kl_per_step(p: &Tvlg, q: &Tvlg, x_mean: &[DVector<f64>], x_cov: &[DMatrix<f64>]) -> Vec<f64> {
+pub fn kl_per_step(
+    p: &Tvlg,
+    q: &Tvlg,
+    x_mean: &[DVector<f64>],
+    x_cov: &[DMatrix<f64>],
+) -> Vec<f64> {
     (0..p.horizon())
         .map(|t| {
             let du = p.du() as f64;
@@ -118,7 +126,11 @@ mod tests {
     fn kl_of_a_controller_with_itself_is_zero_and_positive_otherwise() {
         let c = Tvlg::constant(2, 1, &[0.5], 0.2);
         let m = forward(&c, &dynamics(2));
-        assert!(kl_per_step(&c, &c, &m.x_mean, &m.x_cov).iter().all(|k| k.abs() < 1e-12));
+        assert!(
+            kl_per_step(&c, &c, &m.x_mean, &m.x_cov)
+                .iter()
+                .all(|k| k.abs() < 1e-12)
+        );
         let mut d = c.clone();
         d.offsets[0][0] = 1.5;
         // Mean shift of 1 under variance 0.2: KL = ½·1/0.2.

@@ -11,10 +11,10 @@
 //! - [`pi2`]: PI2 with per-step temperatures from the KL dual (Eq. 3.4).
 //! - [`pilqr`]: PILQR, LQR-FLM then PI2 on the cost residuals (Algorithm 2).
 //! - [`policy`]: the global-policy trait MDGPS trains, its linearisation, a linear policy.
-//! - [`mdgps`]: MDGPS with local or global policy sampling, PI-GPS-W and REPS baselines
-//!   (Algorithm 1, Sec. 2.4, 3.5).
 //! - [`reps`]: episodic REPS over a Gaussian search distribution (reused by ch. 4 and 7).
-//! - [`trainer`]: the iteration driver with resumable state.
+//! - [`trainer`]: the resumable iteration driver: local controllers, MDGPS with local or
+//!   global policy sampling, and the PI-GPS-W and REPS baselines (Algorithm 1, Sec. 2.4,
+//!   3.5).
 //!
 //! The crate runs any [`closedloop_core::Env`]; it links neither MuJoCo nor Burn.
 
@@ -30,7 +30,12 @@ pub mod policy;
 pub mod reps;
 pub mod samples;
 pub mod spd;
+pub mod trainer;
 
 pub use controller::Tvlg;
 pub use error::TrajError;
 pub use samples::{Condition, NoisyPolicy, Samples};
+pub use trainer::{Algo, IterationStats, Scheme, TrainConfig, Trainer};
+
+#[cfg(test)]
+mod lq_tests;

@@ -14,11 +14,11 @@
 //! (the thesis' footnote to Eq. 3.6), is within ±`tolerance` of ε_t, or ε_t is not reached
 //! even at the smallest η (the constraint is inactive).
 
+use crate::Tvlg;
 use crate::cost::QuadraticCost;
 use crate::dynamics::LinearDynamics;
 use crate::forward::{forward, kl_per_step};
 use crate::spd::{cholesky, symmetrize};
-use crate::Tvlg;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -42,7 +42,7 @@ impl Default for LqrConfig {
         Self {
             min_eta: 1e-8,
             max_eta: 1e16,
-            max_iterations: 60,
+            max_iterations: 100,
             tolerance: 0.1,
             min_variance: 1e-8,
         }
@@ -112,7 +112,10 @@ pub fn backward(
         let kk = -chol.solve(&kk_term);
         let qxu = qux.transpose();
         vxx = symmetrize(
-            &(qtt.view((0, 0), (dx, dx)) + kk.transpose() * &quu * &kk + &qxu * &kk + kk.transpose() * &qux),
+            &(qtt.view((0, 0), (dx, dx))
+                + kk.transpose() * &quu * &kk
+                + &qxu * &kk
+                + kk.transpose() * &qux),
         );
         vx = qt.rows(0, dx) + kk.transpose() * &qu + kk.transpose() * &quu * &k + &qxu * &k;
         gains[t] = kk;
@@ -133,10 +136,13 @@ pub fn lqr_flm(
     cfg: &LqrConfig,
 ) -> LqrResult {
     let t_max = reference.horizon();
-    let mut eta: Vec<f64> = eta0.iter().map(|e| e.clamp(cfg.min_eta, cfg.max_eta)).collect();
+    let mut eta: Vec<f64> = eta0
+        .iter()
+        .map(|e| e.clamp(cfg.min_eta, cfg.max_eta))
+        .collect();
     let mut lo = vec![cfg.min_eta; t_max];
     let mut hi = vec![cfg.max_eta; t_max];
-    let mut best: Option<(f64, Tvlg, Vec<f64>, Vec<f64>)> = None;
+    let mut best: Option<(bool, f64, Tvlg, Vec<f64>, Vec<f64>)> = None;
     let mut iterations = 0;
     for _ in 0..cfg.max_iterations {
         iterations += 1;
@@ -151,42 +157,56 @@ pub fn lqr_flm(
             violation = violation.max((k - eps) / eps);
             // The backward pass may have raised η_t for positive definiteness.
             eta[t] = e[t];
-            if k > eps * (1.0 + cfg.tolerance) {
+            // Steps are coupled (through V_{t+1} and the state distribution), so a bracket
+            // can turn out wrong once the other η move: it is then reopened.
+            if k > eps * (1.0 + cfg.tolerance) && eta[t] < cfg.max_eta {
                 done = false;
-                lo[t] = lo[t].max(eta[t]);
+                lo[t] = eta[t];
+                if hi[t] <= lo[t] * (1.0 + 1e-6) {
+                    hi[t] = cfg.max_eta;
+                }
                 eta[t] = next_eta(lo[t], hi[t], true);
             } else if k < eps * (1.0 - cfg.tolerance) && eta[t] > cfg.min_eta * (1.0 + 1e-9) {
-                hi[t] = hi[t].min(eta[t]);
-                if hi[t] / lo[t] > 1.0 + 1e-6 {
-                    done = false;
-                    eta[t] = next_eta(lo[t], hi[t], false);
+                done = false;
+                hi[t] = eta[t];
+                if lo[t] >= hi[t] / (1.0 + 1e-6) {
+                    lo[t] = cfg.min_eta;
                 }
+                eta[t] = next_eta(lo[t], hi[t], false);
             }
-        }
-        // Keep the feasible iterate with the largest steps; else the least violating one.
-        let score = if violation <= cfg.tolerance { -kl.iter().sum::<f64>() } else { violation };
-        let feasible = violation <= cfg.tolerance;
-        let better = match &best {
-            None => true,
-            Some((s, _, _, _)) => {
-                let best_feasible = *s <= 0.0;
-                (feasible && (!best_feasible || score < *s)) || (!feasible && !best_feasible && score < *s)
-            }
-        };
-        if better {
-            best = Some((if feasible { score.min(0.0) } else { score }, c, e, kl));
         }
         if done {
-            break;
+            return LqrResult {
+                controller: c,
+                eta: e,
+                kl,
+                iterations,
+                converged: true,
+            };
+        }
+        // Not there yet: remember the feasible iterate with the largest steps, else the
+        // least violating one.
+        let feasible = violation <= cfg.tolerance;
+        let score = if feasible {
+            -kl.iter().sum::<f64>()
+        } else {
+            violation
+        };
+        let better = match &best {
+            None => true,
+            Some((f, s, ..)) => (feasible && (!f || score < *s)) || (!feasible && !f && score < *s),
+        };
+        if better {
+            best = Some((feasible, score, c, e, kl));
         }
     }
-    let (score, controller, eta, kl) = best.expect("at least one backward pass");
+    let (_, _, controller, eta, kl) = best.expect("at least one backward pass");
     LqrResult {
         controller,
         eta,
         kl,
         iterations,
-        converged: score <= 0.0,
+        converged: false,
     }
 }
 
@@ -194,5 +214,9 @@ pub fn lqr_flm(
 /// the bound just moved so that unbounded brackets are explored gradually.
 fn next_eta(lo: f64, hi: f64, raised: bool) -> f64 {
     let geo = (lo * hi).sqrt();
-    if raised { geo.min(10.0 * lo) } else { geo.max(0.1 * hi) }
+    if raised {
+        geo.min(10.0 * lo)
+    } else {
+        geo.max(0.1 * hi)
+    }
 }

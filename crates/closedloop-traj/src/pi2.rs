@@ -59,7 +59,11 @@ pub fn softmax_weights(costs: &[f64], eta: f64) -> (Vec<f64>, f64) {
     for v in &mut w {
         *v /= z;
     }
-    let kl = w.iter().filter(|v| **v > 0.0).map(|v| v * (n * v).ln()).sum::<f64>();
+    let kl = w
+        .iter()
+        .filter(|v| **v > 0.0)
+        .map(|v| v * (n * v).ln())
+        .sum::<f64>();
     (w, kl.max(0.0))
 }
 
@@ -127,7 +131,10 @@ pub fn pi2_update(
     let mut weights = Vec::with_capacity(t_max);
     for t in 0..t_max {
         let costs: Vec<f64> = s.iter().map(|row| row[t]).collect();
-        let e = eta.map_or_else(|| temperature(&costs, cfg.kl_step, cfg.min_temperature), |e| e[t]);
+        let e = eta.map_or_else(
+            || temperature(&costs, cfg.kl_step, cfg.min_temperature),
+            |e| e[t],
+        );
         let (w, _) = softmax_weights(&costs, e.max(1e-300));
         let mut mean = DVector::zeros(du);
         for i in 0..n {
@@ -158,10 +165,18 @@ pub fn pi2_update(
 }
 
 /// Feed-forward samples u_{i,t} − K_t x_{i,t} under `c`'s gains.
-pub fn feedforward(c: &Tvlg, x: &[Vec<DVector<f64>>], u: &[Vec<DVector<f64>>]) -> Vec<Vec<DVector<f64>>> {
+pub fn feedforward(
+    c: &Tvlg,
+    x: &[Vec<DVector<f64>>],
+    u: &[Vec<DVector<f64>>],
+) -> Vec<Vec<DVector<f64>>> {
     x.iter()
         .zip(u)
-        .map(|(xs, us)| (0..c.horizon()).map(|t| &us[t] - &c.gains[t] * &xs[t]).collect())
+        .map(|(xs, us)| {
+            (0..c.horizon())
+                .map(|t| &us[t] - &c.gains[t] * &xs[t])
+                .collect()
+        })
         .collect()
 }
 
@@ -197,7 +212,10 @@ mod tests {
     #[test]
     fn update_moves_towards_low_cost_samples() {
         let old = Tvlg::constant(1, 1, &[0.0], 1.0);
-        let ffw = vec![vec![DVector::from_element(1, -1.0)], vec![DVector::from_element(1, 1.0)]];
+        let ffw = vec![
+            vec![DVector::from_element(1, -1.0)],
+            vec![DVector::from_element(1, 1.0)],
+        ];
         let s = vec![vec![0.0], vec![10.0]];
         let r = pi2_update(&old, &ffw, &s, None, &Pi2Config::default());
         assert!(r.controller.offsets[0][0] < -0.2);

@@ -64,7 +64,11 @@ impl PilqrConfig {
     pub fn base_kl(&self, t_max: usize) -> Vec<f64> {
         (0..t_max)
             .map(|t| {
-                let a = if t_max > 1 { t as f64 / (t_max - 1) as f64 } else { 0.0 };
+                let a = if t_max > 1 {
+                    t as f64 / (t_max - 1) as f64
+                } else {
+                    0.0
+                };
                 self.base_kl_start + a * (self.base_kl_end - self.base_kl_start)
             })
             .collect()
@@ -72,7 +76,12 @@ impl PilqrConfig {
 }
 
 /// ĉ_{i,t}: the cost rollout i's noise incurs with controller `c` under `d` and `q`.
-pub fn approximated_cost(s: &Samples, c: &Tvlg, d: &LinearDynamics, q: &QuadraticCost) -> Vec<Vec<f64>> {
+pub fn approximated_cost(
+    s: &Samples,
+    c: &Tvlg,
+    d: &LinearDynamics,
+    q: &QuadraticCost,
+) -> Vec<Vec<f64>> {
     let (t_max, dx, du) = (c.horizon(), c.dx(), c.du());
     s.noise
         .iter()
@@ -98,7 +107,11 @@ pub fn approximated_cost(s: &Samples, c: &Tvlg, d: &LinearDynamics, q: &Quadrati
 /// ρ_t = mean_i Σ_{j≥t}|c̃_{i,j}| / mean_i Σ_{j≥t}|c_{i,j}|, for t < T.
 pub fn residual_ratio(cost: &[Vec<f64>], residual: &[Vec<f64>]) -> Vec<f64> {
     let abs = |m: &[Vec<f64>]| -> Vec<Vec<f64>> {
-        cost_to_go(&m.iter().map(|r| r.iter().map(|v| v.abs()).collect()).collect::<Vec<_>>())
+        cost_to_go(
+            &m.iter()
+                .map(|r| r.iter().map(|v| v.abs()).collect())
+                .collect::<Vec<_>>(),
+        )
     };
     let (sc, sr) = (abs(cost), abs(residual));
     let t_max = cost[0].len() - 1;
@@ -161,7 +174,12 @@ pub fn pilqr_update(
             (step_mult[t] * f).clamp(cfg.min_mult, cfg.max_mult)
         })
         .collect();
-    let kl_step: Vec<f64> = cfg.base_kl(t_max).iter().zip(&mult).map(|(b, m)| b * m).collect();
+    let kl_step: Vec<f64> = cfg
+        .base_kl(t_max)
+        .iter()
+        .zip(&mult)
+        .map(|(b, m)| b * m)
+        .collect();
     let total_s = s.cost_to_go();
     let pi2_eta: Vec<f64> = (0..t_max)
         .map(|t| {
@@ -175,7 +193,11 @@ pub fn pilqr_update(
     let ffw: Vec<Vec<DVector<f64>>> = s
         .noise
         .iter()
-        .map(|eps| (0..t_max).map(|t| &hat.offsets[t] + hat.chol(t) * &eps[t]).collect())
+        .map(|eps| {
+            (0..t_max)
+                .map(|t| &hat.offsets[t] + hat.chol(t) * &eps[t])
+                .collect()
+        })
         .collect();
     let res_s = cost_to_go(&residual);
     let pi2 = pi2_update(hat, &ffw, &res_s, Some(&pi2_eta), &cfg.pi2);

@@ -6,8 +6,8 @@
 //! [`linearize`] turns π into a TVLG controller along a state trajectory (central finite
 //! differences of π at each step's mean state) — the form MDGPS' KL constraint needs.
 
-use crate::spd::cholesky_jitter;
 use crate::Tvlg;
+use crate::spd::cholesky_jitter;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -25,7 +25,13 @@ pub trait GlobalPolicy: Send + Sync {
     fn set_covariance(&mut self, cov: DMatrix<f64>);
     /// Supervised step: regress mean(x_i) onto `targets[i]` with sample weights; returns
     /// the final weighted mean squared error.
-    fn fit(&mut self, x: &[DVector<f64>], targets: &[DVector<f64>], weights: &[f64], seed: u64) -> f64;
+    fn fit(
+        &mut self,
+        x: &[DVector<f64>],
+        targets: &[DVector<f64>],
+        weights: &[f64],
+        seed: u64,
+    ) -> f64;
 }
 
 /// π linearised along `states` (one per step): K_t = ∂π/∂x, k_t = π(x̄_t) − K_t x̄_t, C_t = Σ_π.
@@ -63,7 +69,10 @@ pub struct NoisyGlobal<'a> {
 impl<'a> NoisyGlobal<'a> {
     /// Wraps `pi`.
     pub fn new(pi: &'a dyn GlobalPolicy) -> Self {
-        Self { pi, chol: cholesky_jitter(pi.covariance()).0.l() }
+        Self {
+            pi,
+            chol: cholesky_jitter(pi.covariance()).0.l(),
+        }
     }
 }
 
@@ -73,7 +82,9 @@ impl crate::samples::NoisyPolicy for NoisyGlobal<'_> {
     }
     fn act(&self, _t: usize, x: &[f64], eps: &[f64]) -> Vec<f64> {
         let m = DVector::from_vec(self.pi.mean(x));
-        (m + &self.chol * DVector::from_column_slice(eps)).as_slice().to_vec()
+        (m + &self.chol * DVector::from_column_slice(eps))
+            .as_slice()
+            .to_vec()
     }
 }
 
@@ -110,7 +121,9 @@ impl GlobalPolicy for LinearPolicy {
         self.weight.nrows()
     }
     fn mean(&self, x: &[f64]) -> Vec<f64> {
-        (&self.weight * DVector::from_column_slice(x) + &self.bias).as_slice().to_vec()
+        (&self.weight * DVector::from_column_slice(x) + &self.bias)
+            .as_slice()
+            .to_vec()
     }
     fn covariance(&self) -> &DMatrix<f64> {
         &self.cov
@@ -118,7 +131,13 @@ impl GlobalPolicy for LinearPolicy {
     fn set_covariance(&mut self, cov: DMatrix<f64>) {
         self.cov = cov;
     }
-    fn fit(&mut self, x: &[DVector<f64>], targets: &[DVector<f64>], weights: &[f64], _seed: u64) -> f64 {
+    fn fit(
+        &mut self,
+        x: &[DVector<f64>],
+        targets: &[DVector<f64>],
+        weights: &[f64],
+        _seed: u64,
+    ) -> f64 {
         let (dx, du) = (self.dx(), self.du());
         // Normal equations over [x; 1]: (Σ w φφᵀ + λI) Θᵀ = Σ w φ yᵀ.
         let mut a = DMatrix::zeros(dx + 1, dx + 1);
@@ -139,7 +158,9 @@ impl GlobalPolicy for LinearPolicy {
         x.iter()
             .zip(targets)
             .zip(weights)
-            .map(|((xi, yi), wi)| wi * (DVector::from_vec(self.mean(xi.as_slice())) - yi).norm_squared())
+            .map(|((xi, yi), wi)| {
+                wi * (DVector::from_vec(self.mean(xi.as_slice())) - yi).norm_squared()
+            })
             .sum::<f64>()
             / wsum
     }
@@ -155,11 +176,16 @@ mod tests {
         let xs: Vec<DVector<f64>> = (0..20)
             .map(|i| DVector::from_column_slice(&[i as f64 * 0.1, (i * i) as f64 * 0.01]))
             .collect();
-        let ys: Vec<DVector<f64>> = xs.iter().map(|x| DVector::from_element(1, 2.0 * x[0] - x[1] + 0.5)).collect();
+        let ys: Vec<DVector<f64>> = xs
+            .iter()
+            .map(|x| DVector::from_element(1, 2.0 * x[0] - x[1] + 0.5))
+            .collect();
         let mse = p.fit(&xs, &ys, &vec![1.0; 20], 0);
         assert!(mse < 1e-8, "{mse}");
         let lin = linearize(&p, &xs[..3]);
-        assert!((lin.gains[1][(0, 0)] - 2.0).abs() < 1e-5 && (lin.gains[1][(0, 1)] + 1.0).abs() < 1e-5);
+        assert!(
+            (lin.gains[1][(0, 0)] - 2.0).abs() < 1e-5 && (lin.gains[1][(0, 1)] + 1.0).abs() < 1e-5
+        );
         assert!((lin.offsets[2][0] - 0.5).abs() < 1e-5);
     }
 }

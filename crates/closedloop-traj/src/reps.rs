@@ -54,14 +54,20 @@ impl GaussianSearch {
     pub fn new(mean: &[f64], std: &[f64]) -> Self {
         Self {
             mean: DVector::from_column_slice(mean),
-            cov: DMatrix::from_diagonal(&DVector::from_iterator(std.len(), std.iter().map(|s| s * s))),
+            cov: DMatrix::from_diagonal(&DVector::from_iterator(
+                std.len(),
+                std.iter().map(|s| s * s),
+            )),
         }
     }
 
     /// Draws one θ.
     pub fn sample(&self, rng: &mut Rng) -> DVector<f64> {
         let l = cholesky_jitter(&self.cov).0.l();
-        let e = DVector::from_iterator(self.mean.len(), (0..self.mean.len()).map(|_| standard_normal(rng)));
+        let e = DVector::from_iterator(
+            self.mean.len(),
+            (0..self.mean.len()).map(|_| standard_normal(rng)),
+        );
         &self.mean + l * e
     }
 

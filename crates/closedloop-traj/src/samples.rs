@@ -89,11 +89,17 @@ impl Samples {
     }
     /// State dimension.
     pub fn dx(&self) -> usize {
-        self.x.first().and_then(|r| r.first()).map_or(0, |v| v.len())
+        self.x
+            .first()
+            .and_then(|r| r.first())
+            .map_or(0, |v| v.len())
     }
     /// Action dimension.
     pub fn du(&self) -> usize {
-        self.u.first().and_then(|r| r.first()).map_or(0, |v| v.len())
+        self.u
+            .first()
+            .and_then(|r| r.first())
+            .map_or(0, |v| v.len())
     }
     /// Total cost of each rollout.
     pub fn totals(&self) -> Vec<f64> {
@@ -133,10 +139,18 @@ impl Samples {
     pub fn check_finite(&self) -> Result<(), TrajError> {
         for (i, (xs, cs)) in self.x.iter().zip(&self.cost).enumerate() {
             if let Some(t) = xs.iter().position(|x| x.iter().any(|v| !v.is_finite())) {
-                return Err(TrajError::NonFinite { what: "state", sample: i, step: t });
+                return Err(TrajError::NonFinite {
+                    what: "state",
+                    sample: i,
+                    step: t,
+                });
             }
             if let Some(t) = cs.iter().position(|c| !c.is_finite()) {
-                return Err(TrajError::NonFinite { what: "cost", sample: i, step: t });
+                return Err(TrajError::NonFinite {
+                    what: "cost",
+                    sample: i,
+                    step: t,
+                });
             }
         }
         Ok(())
@@ -206,7 +220,12 @@ pub fn sample<E: Env + Send>(
     Ok(out)
 }
 
-type Rollout = (Vec<DVector<f64>>, Vec<DVector<f64>>, Vec<DVector<f64>>, Vec<f64>);
+type Rollout = (
+    Vec<DVector<f64>>,
+    Vec<DVector<f64>>,
+    Vec<DVector<f64>>,
+    Vec<f64>,
+);
 
 fn rollout<E: Env>(
     env: &mut E,
@@ -222,10 +241,16 @@ fn rollout<E: Env>(
     let mut xs = vec![DVector::from_column_slice(&obs)];
     let (mut us, mut es) = (Vec::with_capacity(horizon), Vec::with_capacity(horizon));
     for t in 0..horizon {
-        let eps: Vec<f64> = (0..policy.du()).map(|_| standard_normal(&mut rng)).collect();
+        let eps: Vec<f64> = (0..policy.du())
+            .map(|_| standard_normal(&mut rng))
+            .collect();
         let mut u = policy.act(t, &obs, &eps);
         if u.iter().any(|v| !v.is_finite()) {
-            return Err(TrajError::NonFinite { what: "action", sample: 0, step: t });
+            return Err(TrajError::NonFinite {
+                what: "action",
+                sample: 0,
+                step: t,
+            });
         }
         space.clip(&mut u);
         let step = env.step(&u)?;

@@ -51,7 +51,12 @@ pub fn inverse_spd(a: &DMatrix<f64>) -> DMatrix<f64> {
 
 /// log det of an SPD matrix from its Cholesky factor.
 pub fn log_det(chol: &Cholesky<f64, Dyn>) -> f64 {
-    2.0 * chol.l_dirty().diagonal().iter().map(|d| d.ln()).sum::<f64>()
+    2.0 * chol
+        .l_dirty()
+        .diagonal()
+        .iter()
+        .map(|d| d.ln())
+        .sum::<f64>()
 }
 
 /// The symmetric matrix with every eigenvalue raised to at least `min`.

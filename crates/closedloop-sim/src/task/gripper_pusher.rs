@@ -10,8 +10,8 @@ use super::reach::JtReach;
 use super::{Data, Task, action_term, dist, norm, state_term};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup};
-use closedloop_core::{Component, CostSpec, LossTerm};
 use closedloop_core::seed::Rng;
+use closedloop_core::{Component, CostSpec, LossTerm};
 use mujoco_rs::prelude::MjModel;
 use rand::RngExt;
 
@@ -186,7 +186,12 @@ impl Task for GripperPusherTask {
                     ],
                 ),
                 state_term("gripper_block", w1, l1, gripper_block),
-                state_term("joint4", w2, l2, vec![Component::minus_const("qpos:j4", 0.0)]),
+                state_term(
+                    "joint4",
+                    w2,
+                    l2,
+                    vec![Component::minus_const("qpos:j4", 0.0)],
+                ),
                 action_term("torque", 1e-3),
             ],
         }

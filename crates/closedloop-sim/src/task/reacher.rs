@@ -6,8 +6,8 @@
 use super::{Data, Task, action_term, dist, norm, state_term};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup};
-use closedloop_core::{Component, CostSpec, LossTerm};
 use closedloop_core::seed::Rng;
+use closedloop_core::{Component, CostSpec, LossTerm};
 use mujoco_rs::prelude::MjModel;
 use rand::RngExt;
 

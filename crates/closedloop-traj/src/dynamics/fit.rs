@@ -147,7 +147,12 @@ mod tests {
         let b = DMatrix::from_row_slice(2, 1, &[0.0, 0.1]);
         let c = DVector::from_column_slice(&[0.01, 0.0]);
         let mut rng = rng_from_seed(seed);
-        let mut s = Samples { x: vec![], u: vec![], noise: vec![], cost: vec![] };
+        let mut s = Samples {
+            x: vec![],
+            u: vec![],
+            noise: vec![],
+            cost: vec![],
+        };
         for _ in 0..n {
             // Random initial states: from a fixed x_0 the state directions the actions do
             // not excite would be unidentifiable in the first steps.

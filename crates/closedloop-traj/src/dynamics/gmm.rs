@@ -189,11 +189,19 @@ mod tests {
             let centre = if j < n / 2 { -3.0 } else { 3.0 };
             (if i == 0 { centre } else { 0.0 }) + 0.3 * standard_normal(&mut rng)
         });
-        let cfg = EmConfig { max_iterations: 100, tol: 1e-8, reg: 1e-6, seed: 2 };
+        let cfg = EmConfig {
+            max_iterations: 100,
+            tol: 1e-8,
+            reg: 1e-6,
+            seed: 2,
+        };
         let g = Gmm::fit(&pts, 2, cfg);
         let mut xs: Vec<f64> = g.means.iter().map(|m| m[0]).collect();
         xs.sort_by(f64::total_cmp);
-        assert!((xs[0] + 3.0).abs() < 0.1 && (xs[1] - 3.0).abs() < 0.1, "{xs:?}");
+        assert!(
+            (xs[0] + 3.0).abs() < 0.1 && (xs[1] - 3.0).abs() < 0.1,
+            "{xs:?}"
+        );
         assert!(g.weights.iter().all(|w| (w - 0.5).abs() < 0.05));
         let w = g.cluster_weights(&pts.columns(0, 10).into_owned());
         assert!(w.iter().any(|v| *v > 0.99), "{w:?}");

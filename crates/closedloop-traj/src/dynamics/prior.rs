@@ -74,7 +74,8 @@ impl DynamicsPrior {
             pts.columns_mut(j, m.ncols()).copy_from(m);
             j += m.ncols();
         }
-        let k = (cols / self.cfg.min_points_per_cluster.max(1)).clamp(1, self.cfg.max_clusters.max(1));
+        let k =
+            (cols / self.cfg.min_points_per_cluster.max(1)).clamp(1, self.cfg.max_clusters.max(1));
         let em = EmConfig {
             max_iterations: self.cfg.em_iterations,
             tol: 1e-5,

@@ -1,0 +1,131 @@
+//! The one typed configuration of a trajectory-RL run; its defaults live here only.
+
+use crate::dynamics::{DynamicsConfig, PriorConfig};
+use crate::lqr::LqrConfig;
+use crate::pi2::Pi2Config;
+use crate::pilqr::PilqrConfig;
+use crate::reps::RepsConfig;
+use serde::{Deserialize, Serialize};
+
+/// The local-policy optimiser.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algo {
+    /// LQR-FLM (Sec. 3.3.1).
+    Lqr,
+    /// PI2 (Sec. 3.3.2).
+    Pi2,
+    /// PILQR (Algorithm 2).
+    Pilqr,
+}
+
+/// How samples are drawn and what (if anything) is trained from them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scheme {
+    /// Local controllers on fixed conditions, no global policy.
+    Local,
+    /// MDGPS: local sampling on fixed conditions, local steps constrained against the
+    /// global policy, supervised training on the optimised controls (Sec. 3.5).
+    Mdgps,
+    /// PI-GPS with global policy sampling: new random instances every iteration, rollouts
+    /// of the noisy global policy, one PI2 step per instance (Algorithm 1, Sec. 2.4.2).
+    GlobalSampling,
+    /// PI-GPS-W: as `GlobalSampling`, but the global policy is trained on the sampled
+    /// controls weighted by PI2's P_{i,t} (Sec. 2.5.2 baseline).
+    GlobalWeighted,
+    /// REPS on the global policy's samples: episode weights from the REPS dual, weighted
+    /// regression onto the sampled controls (Sec. 2.5.2 baseline).
+    GlobalReps,
+}
+
+impl Scheme {
+    /// Whether the scheme trains a global policy.
+    pub fn has_global_policy(self) -> bool {
+        self != Scheme::Local
+    }
+    /// Whether rollouts come from the global policy on fresh instances.
+    pub fn samples_globally(self) -> bool {
+        matches!(
+            self,
+            Scheme::GlobalSampling | Scheme::GlobalWeighted | Scheme::GlobalReps
+        )
+    }
+}
+
+/// A trajectory-RL run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrainConfig {
+    /// Local optimiser.
+    pub algo: Algo,
+    /// Sampling / training scheme.
+    pub scheme: Scheme,
+    /// Rollouts per condition per iteration.
+    pub samples: usize,
+    /// Initial controller variance (K = 0, k = 0).
+    pub init_variance: f64,
+    /// Floor of every covariance's eigenvalues.
+    pub min_variance: f64,
+    /// LQR-FLM base KL step per time step (nats), for `Algo::Lqr`.
+    pub lqr_kl_step: f64,
+    /// LQR-FLM step multiplier bounds.
+    pub lqr_step_mult: (f64, f64),
+    /// PILQR settings (LQR stage, PI2 stage, step adaptation).
+    pub pilqr: PilqrConfig,
+    /// PI2 settings for `Algo::Pi2` and the global-sampling schemes.
+    pub pi2: Pi2Config,
+    /// LQR dual search.
+    pub lqr: LqrConfig,
+    /// Dynamics regression.
+    pub dynamics: DynamicsConfig,
+    /// GMM dynamics prior.
+    pub prior: PriorConfig,
+    /// REPS, for `Scheme::GlobalReps`.
+    pub reps: RepsConfig,
+    /// MDGPS-PI2: weight of the −log π(u|x) term added to the costs (Sec. 2.4.3).
+    pub policy_cost_weight: f64,
+    /// Root seed.
+    pub seed: u64,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        Self {
+            algo: Algo::Pilqr,
+            scheme: Scheme::Local,
+            samples: 20,
+            init_variance: 1.0,
+            min_variance: 1e-6,
+            lqr_kl_step: 0.2,
+            lqr_step_mult: (0.01, 10.0),
+            pilqr: PilqrConfig::default(),
+            pi2: Pi2Config::default(),
+            lqr: LqrConfig::default(),
+            dynamics: DynamicsConfig::default(),
+            prior: PriorConfig::default(),
+            reps: RepsConfig::default(),
+            policy_cost_weight: 0.01,
+            seed: 0,
+        }
+    }
+}
+
+impl TrainConfig {
+    /// Checks values a run cannot work with.
+    pub fn validate(&self) -> Result<(), crate::TrajError> {
+        let bad = |m: &str| Err(crate::TrajError::Config(m.into()));
+        if self.samples < 2 {
+            return bad("samples per condition must be at least 2");
+        }
+        if !(self.init_variance > 0.0) || !(self.min_variance > 0.0) {
+            return bad("init_variance and min_variance must be positive");
+        }
+        if !(self.lqr_kl_step > 0.0) || !(self.pi2.kl_step > 0.0) {
+            return bad("KL steps must be positive");
+        }
+        if self.scheme.samples_globally() && self.algo != Algo::Pi2 {
+            return bad("global policy sampling uses PI2 as the local optimiser (Algorithm 1)");
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,103 @@
+//! Global policy sampling (thesis Algorithm 1, Sec. 2.4.2) and its two baselines
+//! (Sec. 2.5.2, Fig. 2.6).
+//!
+//! Every iteration draws new task instances (reset seeds derived from the run's seed and
+//! the iteration), runs the noisy global policy N times on each, and then:
+//! - PI-GPS: one PI2 step per instance on the feed-forward part of the global policy's
+//!   linearisation (so the KL bound is measured against the old global policy, which
+//!   generated the samples), then regression of π onto the new local means at the sampled
+//!   states; Σ_π becomes the average of the local covariances.
+//! - PI-GPS-W: the same PI2 weights P_{i,t}, but π is regressed directly onto the sampled
+//!   controls with those weights; Σ_π is the weighted covariance of u − π_old(x).
+//! - REPS: episode weights from the REPS dual on total costs; weighted regression onto the
+//!   sampled controls; Σ_π as for PI-GPS-W.
+
+use super::config::Scheme;
+use super::{IterationStats, Trainer, local, mean_states};
+use crate::pi2::{feedforward, pi2_update};
+use crate::policy::{GlobalPolicy, NoisyGlobal, linearize};
+use crate::reps::reps_weights;
+use crate::samples::sample;
+use crate::{Condition, Samples, TrajError};
+use closedloop_core::{Env, ResolvedCost, SeedSeq};
+use nalgebra::{DMatrix, DVector};
+
+pub(super) fn iterate<E: Env + Send>(
+    tr: &mut Trainer,
+    envs: &mut [E],
+    cost: &ResolvedCost,
+    pi: &mut dyn GlobalPolicy,
+) -> Result<IterationStats, TrajError> {
+    let n = tr.config.samples;
+    let instances: Vec<Condition> = (0..tr.conditions.len())
+        .map(|m| Condition::from_seed(SeedSeq::new(tr.iteration_seed(4)).child(m as u64)))
+        .collect();
+    let mut all: Vec<Samples> = Vec::with_capacity(instances.len());
+    {
+        let noisy = NoisyGlobal::new(pi);
+        for (m, cond) in instances.iter().enumerate() {
+            let seed = SeedSeq::new(tr.iteration_seed(1)).child(m as u64);
+            all.push(sample(envs, &noisy, cond, n, tr.horizon, cost, seed)?);
+        }
+    }
+    tr.samples_total += n * instances.len();
+    let du = pi.du();
+    let (mut xs, mut ys, mut ws) = (Vec::new(), Vec::new(), Vec::new());
+    let mut cov = DMatrix::zeros(du, du);
+    let mut cov_weight = 0.0;
+    let mut pi2 = tr.config.pi2;
+    pi2.min_variance = tr.config.min_variance;
+    for s in &all {
+        let lin = linearize(&*pi, &mean_states(s));
+        let ffw = feedforward(&lin, &s.x, &s.u);
+        let r = pi2_update(&lin, &ffw, &s.cost_to_go(), None, &pi2);
+        let episode_w = match tr.config.scheme {
+            Scheme::GlobalReps => Some(reps_weights(&s.totals(), &tr.config.reps).0),
+            _ => None,
+        };
+        for i in 0..s.len() {
+            for t in 0..tr.horizon {
+                let x = &s.x[i][t];
+                xs.push(x.clone());
+                match tr.config.scheme {
+                    Scheme::GlobalSampling => {
+                        ys.push(r.controller.mean_action(t, x.as_slice()));
+                        ws.push(1.0);
+                    }
+                    _ => {
+                        let w = match &episode_w {
+                            Some(e) => e[i],
+                            None => r.weights[t][i],
+                        };
+                        let d = &s.u[i][t] - DVector::from_vec(pi.mean(x.as_slice()));
+                        cov += &d * d.transpose() * w;
+                        cov_weight += w;
+                        ys.push(s.u[i][t].clone());
+                        ws.push(w);
+                    }
+                }
+            }
+        }
+        if tr.config.scheme == Scheme::GlobalSampling {
+            for c in r.controller.covs() {
+                cov += c;
+                cov_weight += 1.0;
+            }
+        }
+    }
+    let loss = pi.fit(&xs, &ys, &ws, tr.iteration_seed(3));
+    pi.set_covariance(crate::spd::floor_eigenvalues(
+        &(cov / cov_weight.max(1e-300)),
+        tr.config.min_variance,
+    ));
+    tr.policy_fitted = true;
+    let costs: Vec<f64> = all.iter().map(Samples::mean_total).collect();
+    Ok(IterationStats {
+        iteration: tr.iteration,
+        samples_total: tr.samples_total,
+        mean_cost: local::mean(&costs),
+        cost: costs,
+        local: Vec::new(),
+        policy_loss: Some(loss),
+    })
+}

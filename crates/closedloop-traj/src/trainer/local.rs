@@ -1,0 +1,159 @@
+//! One local-policy step for one condition: LQR-FLM, PI2 or PILQR against a reference
+//! controller (the previous local policy, or the global policy's linearisation under
+//! MDGPS), plus LQR-FLM's step-size rule.
+
+use super::config::{Algo, TrainConfig};
+use crate::cost::QuadraticCost;
+use crate::dynamics::LinearDynamics;
+use crate::forward::{expected_cost, forward};
+use crate::lqr::lqr_flm;
+use crate::pi2::{feedforward, pi2_update};
+use crate::pilqr::pilqr_update;
+use crate::samples::cost_to_go;
+use crate::{Samples, Tvlg};
+use serde::{Deserialize, Serialize};
+
+/// What an LQR step-size rule needs from the previous iteration.
+#[derive(Debug, Clone)]
+pub struct Previous {
+    /// The controller that sampled then.
+    pub controller: Tvlg,
+    /// The dynamics fitted then.
+    pub dynamics: LinearDynamics,
+    /// The cost approximation then.
+    pub cost: QuadraticCost,
+}
+
+/// A local policy and its optimiser state.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct LocalState {
+    /// The current controller (the one that samples next).
+    pub controller: Tvlg,
+    /// LQR dual variables η_t.
+    pub eta: Vec<f64>,
+    /// KL step multipliers m_t.
+    pub step_mult: Vec<f64>,
+    /// Previous iteration's model (not saved: a resumed run starts the rule afresh).
+    #[serde(skip)]
+    pub previous: Option<Previous>,
+}
+
+/// Diagnostics of one local step.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct LocalStats {
+    /// Mean KL_t of the LQR stage against its reference.
+    pub lqr_kl: Option<f64>,
+    /// Whether the LQR dual search met every bound.
+    pub lqr_converged: Option<bool>,
+    /// Mean step multiplier.
+    pub step_mult: f64,
+    /// Mean PILQR residual ratio.
+    pub residual_ratio: Option<f64>,
+}
+
+impl LocalState {
+    /// K = 0, k = `offset`, C = `variance`·I.
+    pub fn new(horizon: usize, dx: usize, offset: &[f64], variance: f64) -> Self {
+        Self {
+            controller: Tvlg::constant(horizon, dx, offset, variance),
+            eta: vec![1.0; horizon],
+            step_mult: vec![1.0; horizon],
+            previous: None,
+        }
+    }
+
+    /// Updates the controller from `s` (sampled by it), with fitted `d` and `q`.
+    /// `reference` is what the KL bound is measured against; `extra_cost` is added to the
+    /// sampled costs for PI2 (MDGPS' −log π term), [N][T+1].
+    pub fn update(
+        &mut self,
+        cfg: &TrainConfig,
+        s: &Samples,
+        d: &LinearDynamics,
+        q: &QuadraticCost,
+        reference: Option<&Tvlg>,
+        extra_cost: Option<&[Vec<f64>]>,
+    ) -> LocalStats {
+        let t_max = self.controller.horizon();
+        let reference = reference.unwrap_or(&self.controller).clone();
+        let mut stats = LocalStats::default();
+        let new = match cfg.algo {
+            Algo::Lqr => {
+                self.adapt_lqr_step(cfg, d, q);
+                let kl: Vec<f64> = self.step_mult.iter().map(|m| m * cfg.lqr_kl_step).collect();
+                let r = lqr_flm(&reference, d, q, &kl, &self.eta, &cfg.lqr);
+                stats.lqr_kl = Some(mean(&r.kl));
+                stats.lqr_converged = Some(r.converged);
+                self.eta = r.eta;
+                r.controller
+            }
+            Algo::Pi2 => {
+                let ffw = feedforward(&self.controller, &s.x, &s.u);
+                let mut cost = s.cost.clone();
+                if let Some(extra) = extra_cost {
+                    for (c, e) in cost.iter_mut().zip(extra) {
+                        for (a, b) in c.iter_mut().zip(e) {
+                            *a += b;
+                        }
+                    }
+                }
+                let mut pi2 = cfg.pi2;
+                pi2.min_variance = cfg.min_variance;
+                pi2_update(&self.controller, &ffw, &cost_to_go(&cost), None, &pi2).controller
+            }
+            Algo::Pilqr => {
+                let mut pc = cfg.pilqr;
+                pc.lqr.min_variance = cfg.min_variance;
+                pc.pi2.min_variance = cfg.min_variance;
+                let r = pilqr_update(
+                    &self.controller,
+                    &reference,
+                    s,
+                    d,
+                    q,
+                    &self.step_mult,
+                    &self.eta,
+                    &pc,
+                );
+                stats.lqr_kl = Some(mean(&r.lqr.kl));
+                stats.lqr_converged = Some(r.lqr.converged);
+                stats.residual_ratio = Some(mean(&r.residual_ratio));
+                self.eta = r.lqr.eta;
+                self.step_mult = r.step_mult;
+                r.controller
+            }
+        };
+        self.previous = Some(Previous {
+            controller: self.controller.clone(),
+            dynamics: d.clone(),
+            cost: q.clone(),
+        });
+        debug_assert_eq!(new.horizon(), t_max);
+        self.controller = new;
+        stats.step_mult = mean(&self.step_mult);
+        stats
+    }
+
+    /// The reference implementation's rule for LQR-FLM: compare the improvement the last
+    /// model predicted with the one the new samples show (both under the Laplace cost
+    /// estimate) and scale the step by predicted / (2·(predicted − actual)), in [0.1, 5].
+    fn adapt_lqr_step(&mut self, cfg: &TrainConfig, d: &LinearDynamics, q: &QuadraticCost) {
+        let Some(prev) = &self.previous else { return };
+        let laplace = |c: &Tvlg, d: &LinearDynamics, q: &QuadraticCost| -> f64 {
+            expected_cost(&forward(c, d), q).iter().sum()
+        };
+        let before = laplace(&prev.controller, &prev.dynamics, &prev.cost);
+        let predicted = before - laplace(&self.controller, &prev.dynamics, &prev.cost);
+        let actual = before - laplace(&self.controller, d, q);
+        let mult = (predicted / (2.0 * (predicted - actual).max(1e-4))).clamp(0.1, 5.0);
+        let mult = if mult.is_finite() { mult } else { 1.0 };
+        let (lo, hi) = cfg.lqr_step_mult;
+        for m in &mut self.step_mult {
+            *m = (*m * mult).clamp(lo, hi);
+        }
+    }
+}
+
+pub(crate) fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
