@@ -6,7 +6,8 @@ mod progress;
 
 use clap::{Parser, Subcommand};
 
-/// Robot learning with closed-loop skills: MuJoCo scenes, cameras, datasets, checkpoints.
+/// Robot learning with closed-loop skills: MuJoCo scenes, cameras, datasets, checkpoints,
+/// trajectory-centric RL.
 #[derive(Parser, Debug)]
 #[command(name = "closedloop", version, about, long_about = None)]
 struct Cli {
@@ -33,6 +34,11 @@ enum Command {
     /// Throughput benchmarks against Python `mujoco` in the same invocation.
     #[command(subcommand)]
     Bench(cmd::bench::BenchCmd),
+    /// Train policies (trajectory-centric RL).
+    #[command(subcommand)]
+    Train(cmd::train::TrainCmd),
+    /// Evaluate a trained checkpoint without exploration noise.
+    Eval(cmd::eval::EvalArgs),
     /// The versioned scenes in scenes/.
     #[command(subcommand)]
     Scenes(cmd::scenes::ScenesCmd),
@@ -66,6 +72,8 @@ fn main() {
         Command::Checkpoint(c) => cmd::checkpoint::run(g, c),
         Command::Bench(c) => cmd::bench::run(g, c),
         Command::Scenes(c) => cmd::scenes::run(g, c),
+        Command::Train(c) => cmd::train::run(g, c),
+        Command::Eval(a) => cmd::eval::run(g, a),
     };
     if let Err(e) = result {
         let msg = format!("{e:#}").replace('\n', " ");

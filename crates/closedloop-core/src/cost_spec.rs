@@ -219,6 +219,22 @@ impl ResolvedCost {
             .sum()
     }
 
+    /// ‖z‖ of the first state term at `x` — the task's headline distance (fingertip to
+    /// target, block to goal); `None` if the cost has no state term.
+    pub fn distance(&self, x: &[f64]) -> Option<f64> {
+        self.state_terms()
+            .next()
+            .map(|(_, _, comps)| z_of(comps, x).iter().map(|v| v * v).sum::<f64>().sqrt())
+    }
+
+    /// Name of the term [`ResolvedCost::distance`] measures.
+    pub fn distance_name(&self) -> Option<&str> {
+        self.terms
+            .iter()
+            .find(|t| t.state.is_some())
+            .map(|t| t.name.as_str())
+    }
+
     /// Weight of ‖u‖² at step `t` (sum over action terms).
     pub fn action_weight(&self, t: usize) -> f64 {
         self.terms

@@ -119,6 +119,22 @@ impl MujocoEnv {
         })
     }
 
+    /// The state of hand-placed condition `index` of the task (reset, then placed), for
+    /// restoring with `set_state`; an error if the task has no such condition.
+    pub fn condition_state(&mut self, index: usize) -> Result<EnvState, SimError> {
+        let n = self.task.fixed_conditions();
+        if index >= n {
+            return Err(SimError::InvalidValue {
+                target: format!("condition {index} of {}", self.task.name()),
+                reason: format!("the task has {n} hand-placed conditions"),
+            });
+        }
+        self.reset(0)?;
+        self.task.apply_condition(&mut self.data, index);
+        self.data.forward();
+        Ok(self.get_state())
+    }
+
     /// The task's cost over the observation (the reward is minus its terms).
     pub fn cost_spec(&self) -> &CostSpec {
         &self.cost_spec

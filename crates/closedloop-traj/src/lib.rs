@@ -6,6 +6,7 @@
 //! - [`dynamics`]: per-step linear-Gaussian dynamics with a GMM/NIW prior.
 //! - [`cost`]: quadratic cost approximation (analytic for l(z) terms, finite differences
 //!   otherwise).
+//! - [`eval`]: noise-free evaluation rollouts with cost, final distance and success.
 //! - [`forward`]: state–action marginals, expected cost and per-step KL.
 //! - [`lqr`]: LQR-FLM with a KL bound per step (A.1.1).
 //! - [`pi2`]: PI2 with per-step temperatures from the KL dual (Eq. 3.4).
@@ -22,6 +23,7 @@ pub mod controller;
 pub mod cost;
 pub mod dynamics;
 pub mod error;
+pub mod eval;
 pub mod forward;
 pub mod lqr;
 pub mod pi2;

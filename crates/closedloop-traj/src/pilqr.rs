@@ -30,10 +30,11 @@ pub struct PilqrConfig {
     pub base_kl_start: f64,
     /// Base LQR KL step at the last step (linear in between; the reference used 0.4 → 0.2).
     pub base_kl_end: f64,
-    /// Smallest step multiplier.
-    pub min_mult: f64,
-    /// Largest step multiplier.
-    pub max_mult: f64,
+    /// Smallest step multiplier at the first and the last step (linear in between; the
+    /// reference used 0.01 → 0.5, so late steps keep moving when the model is poor).
+    pub min_mult: (f64, f64),
+    /// Largest step multiplier at the first and the last step (reference: 10 → 5).
+    pub max_mult: (f64, f64),
     /// Residual ratio above which the step shrinks.
     pub ratio_decrease: f64,
     /// Residual ratio below which the step grows.
@@ -49,11 +50,17 @@ impl Default for PilqrConfig {
         Self {
             base_kl_start: 0.4,
             base_kl_end: 0.2,
-            min_mult: 0.01,
-            max_mult: 10.0,
+            min_mult: (0.01, 0.5),
+            max_mult: (10.0, 5.0),
             ratio_decrease: 0.2,
             ratio_increase: 0.05,
-            pi2: Pi2Config::default(),
+            // The reference PILQR experiments damp the PI2 covariance update strongly
+            // (exponent 1/10): PI2 there re-weights LQR's samples by *residual* costs,
+            // whose spread can exceed that of the total costs the temperature comes from.
+            pi2: Pi2Config {
+                covariance: crate::pi2::CovarianceUpdate::Damped(10.0),
+                ..Pi2Config::default()
+            },
             lqr: LqrConfig::default(),
         }
     }
@@ -62,17 +69,22 @@ impl Default for PilqrConfig {
 impl PilqrConfig {
     /// base_t for a horizon of T.
     pub fn base_kl(&self, t_max: usize) -> Vec<f64> {
-        (0..t_max)
-            .map(|t| {
-                let a = if t_max > 1 {
-                    t as f64 / (t_max - 1) as f64
-                } else {
-                    0.0
-                };
-                self.base_kl_start + a * (self.base_kl_end - self.base_kl_start)
-            })
-            .collect()
+        linspace(self.base_kl_start, self.base_kl_end, t_max)
     }
+}
+
+/// n values from `a` to `b`.
+fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|t| {
+            let s = if n > 1 {
+                t as f64 / (n - 1) as f64
+            } else {
+                0.0
+            };
+            a + s * (b - a)
+        })
+        .collect()
 }
 
 /// ĉ_{i,t}: the cost rollout i's noise incurs with controller `c` under `d` and `q`.
@@ -162,6 +174,35 @@ pub fn pilqr_update(
         .map(|(c, a)| c.iter().zip(a).map(|(x, y)| x - y).collect())
         .collect();
     let ratio = residual_ratio(&s.cost, &residual);
+    if tracing::enabled!(tracing::Level::DEBUG) {
+        let fin: Vec<f64> = s
+            .cost
+            .iter()
+            .zip(&approx)
+            .map(|(c, a)| (c[t_max] - a[t_max]).abs())
+            .collect();
+        let r0: Vec<String> = ratio
+            .iter()
+            .step_by(10)
+            .map(|r| format!("{r:.2}"))
+            .collect();
+        let clipped =
+            s.u.iter()
+                .flatten()
+                .flat_map(|u| u.iter())
+                .filter(|v| v.abs() >= 0.999999)
+                .count() as f64
+                / (s.len() * t_max * s.du()) as f64;
+        tracing::debug!(
+            ?r0,
+            clipped,
+            final_abs_res = fin.iter().sum::<f64>() / fin.len() as f64,
+            final_cost = s.cost.iter().map(|c| c[t_max]).sum::<f64>() / fin.len() as f64,
+            "residuals"
+        );
+    }
+    let lo = linspace(cfg.min_mult.0, cfg.min_mult.1, t_max);
+    let hi = linspace(cfg.max_mult.0, cfg.max_mult.1, t_max);
     let mult: Vec<f64> = (0..t_max)
         .map(|t| {
             let f = if ratio[t] > cfg.ratio_decrease {
@@ -171,7 +212,7 @@ pub fn pilqr_update(
             } else {
                 1.0
             };
-            (step_mult[t] * f).clamp(cfg.min_mult, cfg.max_mult)
+            (step_mult[t] * f).clamp(lo[t], hi[t])
         })
         .collect();
     let kl_step: Vec<f64> = cfg
@@ -201,6 +242,30 @@ pub fn pilqr_update(
         .collect();
     let res_s = cost_to_go(&residual);
     let pi2 = pi2_update(hat, &ffw, &res_s, Some(&pi2_eta), &cfg.pi2);
+    if tracing::enabled!(tracing::Level::DEBUG) {
+        let shift = |a: &Tvlg, b: &Tvlg| -> f64 {
+            (0..t_max)
+                .map(|t| (&a.offsets[t] - &b.offsets[t]).norm())
+                .sum::<f64>()
+                / t_max as f64
+        };
+        let ess = pi2
+            .weights
+            .iter()
+            .map(|w| 1.0 / w.iter().map(|v| v * v).sum::<f64>())
+            .sum::<f64>()
+            / t_max as f64;
+        let var = |c: &Tvlg| (0..t_max).map(|t| c.cov(t).trace()).sum::<f64>() / t_max as f64;
+        tracing::debug!(
+            lqr_shift = shift(hat, sampler),
+            pi2_shift = shift(&pi2.controller, hat),
+            ess,
+            var_old = var(sampler),
+            var_lqr = var(hat),
+            var_new = var(&pi2.controller),
+            "pilqr update"
+        );
+    }
     PilqrResult {
         controller: pi2.controller,
         lqr,

@@ -112,7 +112,30 @@ impl GripperPusherTask {
     }
 }
 
+/// The four training conditions, (block x, y) and (goal x, y) in metres — our
+/// reconstruction of Fig. A.1 (the figure is a picture; these follow its description).
+/// Conditions 0 and 2 are the hard ones: the block starts far from both the gripper (at
+/// (0.69, 0) in the zero pose) and the goal, so the arm must travel round it to push.
+pub const THESIS_CONDITIONS: [([f64; 2], [f64; 2]); 4] = [
+    ([0.45, 0.25], [0.66, -0.20]),
+    ([0.58, 0.10], [0.58, -0.08]),
+    ([0.42, -0.25], [0.66, 0.18]),
+    ([0.60, -0.10], [0.60, 0.08]),
+];
+
 impl Task for GripperPusherTask {
+    fn fixed_conditions(&self) -> usize {
+        THESIS_CONDITIONS.len()
+    }
+    fn apply_condition(&self, data: &mut Data, index: usize) {
+        let (block, goal) = THESIS_CONDITIONS[index % THESIS_CONDITIONS.len()];
+        data.qpos_mut().fill(0.0);
+        data.qvel_mut().fill(0.0);
+        let q = self.block_qpos;
+        data.qpos_mut()[q] = block[0] - 0.55;
+        data.qpos_mut()[q + 1] = block[1] - 0.10;
+        data.mocap_pos_mut()[self.goal_mocap] = [goal[0], goal[1], 0.001];
+    }
     fn name(&self) -> &str {
         "gripper_pusher_v1"
     }

@@ -39,6 +39,14 @@ pub trait Task: Send + Sync {
     /// minus its terms evaluated on the observation after the step (one description for the
     /// simulator's reward and the trajectory optimisers' analytic expansions).
     fn cost(&self) -> CostSpec;
+    /// Number of hand-placed conditions (e.g. the thesis' four gripper-pusher set-ups,
+    /// Fig. A.1); 0 when the task only has its reset distribution.
+    fn fixed_conditions(&self) -> usize {
+        0
+    }
+    /// Places hand-placed condition `index` (< [`Task::fixed_conditions`]) into `data`
+    /// after a reset; `mj_forward` follows.
+    fn apply_condition(&self, _data: &mut Data, _index: usize) {}
     /// Whether the task is solved in the current state.
     fn success(&self, data: &Data) -> bool;
     /// Whether the episode ends here (default: never before the time limit).

@@ -1,0 +1,114 @@
+//! `closedloop eval`: noise-free evaluation of a saved trajectory-RL checkpoint — the local
+//! controllers on their training conditions, and the global policy (if any) on the training
+//! conditions and on `--episodes` new random instances (thesis Sec. 3.6.1: 300 test
+//! conditions on the reacher).
+
+use super::traj_run::{load_final, make_envs};
+use crate::Global;
+use anyhow::{Context, Result};
+use clap::Args;
+use closedloop_core::{ResolvedCost, SeedSeq};
+use closedloop_data::atomic::write_file;
+use closedloop_sim::Scene;
+use closedloop_traj::eval::{EvalSummary, evaluate};
+use closedloop_traj::policy::NoisyGlobal;
+use closedloop_traj::{Condition, NoisyPolicy};
+use std::path::PathBuf;
+
+/// Arguments of `eval`.
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    /// Checkpoint folder written by `train traj` (e.g. checkpoints/<run>/final).
+    #[arg(long)]
+    pub checkpoint: PathBuf,
+    /// Random test instances for the global policy.
+    #[arg(long, default_value_t = 300)]
+    pub episodes: usize,
+    /// Simulation threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Also write the summaries as JSON here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+/// Runs `eval`.
+pub fn run(g: Global, a: EvalArgs) -> Result<()> {
+    let loaded = load_final(&a.checkpoint)?;
+    let scene = Scene::load(&loaded.task)?;
+    let mut envs = make_envs(&scene, a.threads.unwrap_or_else(rayon::current_num_threads))?;
+    let spec = closedloop_core::Env::spec(&envs[0]).clone();
+    let cost = ResolvedCost::resolve(envs[0].cost_spec(), &spec.observation.names)
+        .context("binding the task's cost to its observation")?;
+    let mut out = serde_json::Map::new();
+    let locals: Vec<&dyn NoisyPolicy> = loaded
+        .locals
+        .iter()
+        .map(|c| c as &dyn NoisyPolicy)
+        .collect();
+    let eps = evaluate(
+        &mut envs,
+        &locals,
+        &loaded.conditions,
+        loaded.horizon,
+        &cost,
+    )?;
+    out.insert(
+        "local_train".into(),
+        serde_json::to_value(EvalSummary::of(&eps))?,
+    );
+    if let Some(p) = &loaded.policy {
+        let noisy = NoisyGlobal::new(p);
+        let on_train: Vec<&dyn NoisyPolicy> = loaded
+            .conditions
+            .iter()
+            .map(|_| &noisy as &dyn NoisyPolicy)
+            .collect();
+        let eps = evaluate(
+            &mut envs,
+            &on_train,
+            &loaded.conditions,
+            loaded.horizon,
+            &cost,
+        )?;
+        out.insert(
+            "global_train".into(),
+            serde_json::to_value(EvalSummary::of(&eps))?,
+        );
+        let seeds = SeedSeq::new(g.seed ^ 0x7E57);
+        let test: Vec<Condition> = (0..a.episodes)
+            .map(|i| Condition::from_seed(seeds.child(i as u64)))
+            .collect();
+        let pols: Vec<&dyn NoisyPolicy> = test.iter().map(|_| &noisy as &dyn NoisyPolicy).collect();
+        let eps = evaluate(&mut envs, &pols, &test, loaded.horizon, &cost)?;
+        out.insert(
+            "global_test".into(),
+            serde_json::to_value(EvalSummary::of(&eps))?,
+        );
+    }
+    let distance = cost.distance_name().unwrap_or("distance");
+    if !g.quiet {
+        println!(
+            "{:<14} {:>9} {:>12} {:>16} {:>9}",
+            "evaluation",
+            "episodes",
+            "mean cost",
+            format!("final {distance}"),
+            "success"
+        );
+        for (k, v) in &out {
+            let s: EvalSummary = serde_json::from_value(v.clone())?;
+            println!(
+                "{k:<14} {:>9} {:>12.4} {:>16.4} {:>8.1}%",
+                s.episodes,
+                s.mean_cost,
+                s.mean_final_distance,
+                100.0 * s.success_rate
+            );
+        }
+    }
+    if let Some(path) = &a.json {
+        write_file(path, serde_json::to_string_pretty(&out)?.as_bytes())?;
+    }
+    Ok(())
+}

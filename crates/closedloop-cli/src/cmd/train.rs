@@ -1,0 +1,265 @@
+//! `closedloop train traj`: trajectory-centric RL on a MuJoCo task (closedloop-traj over
+//! closedloop-sim). The run folder holds `state.json` (written atomically after every
+//! iteration, so a killed run resumes with `--resume`), `history.jsonl`, and on completion
+//! the `final/` checkpoint (local TVLG controllers and the global policy as safetensors).
+
+use super::traj_run::{PolicyState, RunState, build_conditions, make_envs, save_final};
+use crate::Global;
+use anyhow::{Context, Result, bail};
+use clap::{Args, Subcommand, ValueEnum};
+use closedloop_core::ResolvedCost;
+use closedloop_data::RunDir;
+use closedloop_data::atomic::write_file;
+use closedloop_sim::Scene;
+use closedloop_traj::policy::{GlobalPolicy, LinearPolicy};
+use closedloop_traj::{Algo, Scheme, TrainConfig, Trainer};
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Training subcommands.
+#[derive(Subcommand, Debug)]
+pub enum TrainCmd {
+    /// Trajectory-centric RL: LQR-FLM, PI2, PILQR, optionally under MDGPS (thesis ch. 2–3).
+    Traj(TrajArgs),
+}
+
+/// Local optimiser names on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum AlgoArg {
+    /// LQR with fitted linear models.
+    Lqr,
+    /// Policy improvement with path integrals.
+    Pi2,
+    /// LQR-FLM then PI2 on the residuals.
+    Pilqr,
+}
+
+/// Scheme names on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum SchemeArg {
+    /// Local controllers only.
+    Local,
+    /// MDGPS with local sampling.
+    Mdgps,
+    /// PI-GPS with global policy sampling.
+    GlobalSampling,
+    /// PI-GPS-W baseline.
+    GlobalWeighted,
+    /// REPS on the global policy's samples.
+    GlobalReps,
+}
+
+/// Arguments of `train traj`.
+#[derive(Args, Debug)]
+pub struct TrajArgs {
+    /// Local optimiser.
+    #[arg(long, value_enum, default_value = "pilqr")]
+    pub algo: AlgoArg,
+    /// Task (scene name).
+    #[arg(long, default_value = "reacher_v1")]
+    pub task: String,
+    /// Training conditions: a count of seeded reset draws, or `thesis` for the task's
+    /// hand-placed ones (gripper pusher: Fig. A.1); `thesis:2` picks one of them.
+    #[arg(long, default_value = "1")]
+    pub conditions: String,
+    /// Iterations to run (in total, counting those of a resumed run).
+    #[arg(long, default_value_t = 10)]
+    pub iterations: usize,
+    /// Rollouts per condition per iteration.
+    #[arg(long, default_value_t = 20)]
+    pub samples: usize,
+    /// Train a global policy with MDGPS (shorthand for `--scheme mdgps`).
+    #[arg(long)]
+    pub mdgps: bool,
+    /// With --mdgps: sample the global policy on new random instances every iteration
+    /// (shorthand for `--scheme global-sampling`, PI2 only).
+    #[arg(long)]
+    pub global_sampling: bool,
+    /// Explicit scheme (overrides --mdgps/--global-sampling).
+    #[arg(long, value_enum)]
+    pub scheme: Option<SchemeArg>,
+    /// Initial controller variance (default: (0.3 · half the action range)², 1 if unbounded).
+    #[arg(long)]
+    pub init_variance: Option<f64>,
+    /// PI2 KL bound per step (nats).
+    #[arg(long)]
+    pub pi2_kl: Option<f64>,
+    /// LQR-FLM KL step per time step (nats).
+    #[arg(long)]
+    pub lqr_kl: Option<f64>,
+    /// Episode length (default: the task's).
+    #[arg(long)]
+    pub horizon: Option<usize>,
+    /// Simulation threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Run name (default: `<algo>-<task>`).
+    #[arg(long)]
+    pub run: Option<String>,
+    /// Root folder of run folders.
+    #[arg(long, default_value = "checkpoints")]
+    pub checkpoints: PathBuf,
+    /// Continue the run in the run folder from its last iteration.
+    #[arg(long)]
+    pub resume: bool,
+    /// Replace an existing run folder.
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+/// Runs a training subcommand.
+pub fn run(g: Global, cmd: TrainCmd) -> Result<()> {
+    match cmd {
+        TrainCmd::Traj(a) => traj(g, a),
+    }
+}
+
+fn scheme_of(a: &TrajArgs) -> Scheme {
+    match a.scheme {
+        Some(SchemeArg::Local) => Scheme::Local,
+        Some(SchemeArg::Mdgps) => Scheme::Mdgps,
+        Some(SchemeArg::GlobalSampling) => Scheme::GlobalSampling,
+        Some(SchemeArg::GlobalWeighted) => Scheme::GlobalWeighted,
+        Some(SchemeArg::GlobalReps) => Scheme::GlobalReps,
+        None if a.global_sampling => Scheme::GlobalSampling,
+        None if a.mdgps => Scheme::Mdgps,
+        None => Scheme::Local,
+    }
+}
+
+fn config_of(g: Global, a: &TrajArgs) -> TrainConfig {
+    let mut c = TrainConfig {
+        algo: match a.algo {
+            AlgoArg::Lqr => Algo::Lqr,
+            AlgoArg::Pi2 => Algo::Pi2,
+            AlgoArg::Pilqr => Algo::Pilqr,
+        },
+        scheme: scheme_of(a),
+        samples: a.samples,
+        seed: g.seed,
+        ..TrainConfig::default()
+    };
+    if let Some(v) = a.init_variance {
+        c.init_variance = v;
+    }
+    if let Some(v) = a.pi2_kl {
+        c.pi2.kl_step = v;
+        c.pilqr.pi2.kl_step = v;
+    }
+    if let Some(v) = a.lqr_kl {
+        c.lqr_kl_step = v;
+    }
+    c
+}
+
+/// (0.3 · the smallest half-range)² of a bounded action space; 1 otherwise.
+fn default_variance(space: &closedloop_core::BoxSpace) -> f64 {
+    let half = space
+        .low
+        .iter()
+        .zip(&space.high)
+        .map(|(l, h)| 0.5 * (h - l))
+        .fold(f64::INFINITY, f64::min);
+    if half.is_finite() && half > 0.0 {
+        (0.3 * half).powi(2)
+    } else {
+        1.0
+    }
+}
+
+fn traj(g: Global, a: TrajArgs) -> Result<()> {
+    let scene = Scene::load(&a.task)?;
+    let threads = a
+        .threads
+        .unwrap_or_else(|| rayon::current_num_threads())
+        .max(1);
+    let mut envs = make_envs(&scene, threads)?;
+    let spec = closedloop_core::Env::spec(&envs[0]).clone();
+    let cost = ResolvedCost::resolve(envs[0].cost_spec(), &spec.observation.names)
+        .context("binding the task's cost to its observation")?;
+    let run_name = a
+        .run
+        .clone()
+        .unwrap_or_else(|| format!("{}-{}", format!("{:?}", a.algo).to_lowercase(), scene.name));
+    let run = RunDir::new(&a.checkpoints, &run_name)?;
+    let state_path = run.path().join("state.json");
+    let mut state = if a.resume && state_path.exists() {
+        let text = std::fs::read_to_string(&state_path)
+            .with_context(|| format!("reading {}", state_path.display()))?;
+        let mut s: RunState = serde_json::from_str(&text)
+            .with_context(|| format!("parsing {}", state_path.display()))?;
+        if s.task != scene.name {
+            bail!("run {run_name} trains {}, not {}", s.task, scene.name);
+        }
+        s.trainer.after_load();
+        s
+    } else {
+        if run.path().exists() && !a.overwrite && !a.resume {
+            bail!(
+                "run folder {} exists: pass --resume to continue it or --overwrite to replace it",
+                run.path().display()
+            );
+        }
+        if run.path().exists() {
+            std::fs::remove_dir_all(run.path())?;
+        }
+        std::fs::create_dir_all(run.path())?;
+        let mut config = config_of(g, &a);
+        if a.init_variance.is_none() {
+            config.init_variance = default_variance(&spec.action);
+        }
+        let conditions = build_conditions(&mut envs[0], &a.conditions, g.seed)?;
+        let horizon = a
+            .horizon
+            .unwrap_or(spec.max_episode_steps)
+            .min(spec.max_episode_steps);
+        let (dx, du) = (spec.observation.dim(), spec.action.dim());
+        let policy = config
+            .scheme
+            .has_global_policy()
+            .then(|| PolicyState::Linear(LinearPolicy::new(dx, du, config.init_variance)));
+        let trainer = Trainer::new(config, conditions, horizon, dx, &vec![0.0; du])?;
+        RunState {
+            task: scene.name.clone(),
+            trainer,
+            policy,
+        }
+    };
+    let start = state.trainer.iteration;
+    if start >= a.iterations && !g.quiet {
+        eprintln!("run {run_name} already has {start} iterations");
+    }
+    let pb = crate::progress::bar(a.iterations as u64, "iterations", g.quiet);
+    pb.set_position(start as u64);
+    let mut history = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(run.path().join("history.jsonl"))?;
+    while state.trainer.iteration < a.iterations {
+        let policy: Option<&mut dyn GlobalPolicy> = state.policy.as_mut().map(PolicyState::as_dyn);
+        let stats = state.trainer.iterate(&mut envs, &cost, policy)?;
+        writeln!(history, "{}", serde_json::to_string(&stats)?)?;
+        write_file(&state_path, serde_json::to_string(&state)?.as_bytes())?;
+        pb.set_message(format!("cost {:.3}", stats.mean_cost));
+        pb.inc(1);
+        if !g.quiet {
+            pb.suspend(|| {
+                eprintln!(
+                    "iter {:>3}  samples {:>6}  mean cost {:>10.4}{}",
+                    stats.iteration,
+                    stats.samples_total,
+                    stats.mean_cost,
+                    stats
+                        .policy_loss
+                        .map_or(String::new(), |l| format!("  policy mse {l:.3e}"))
+                )
+            });
+        }
+    }
+    pb.finish_and_clear();
+    let dir = save_final(&run, &state, &spec)?;
+    if !g.quiet {
+        println!("saved {}", dir.display());
+    }
+    Ok(())
+}
