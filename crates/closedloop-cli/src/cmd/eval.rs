@@ -40,7 +40,7 @@ pub fn run(g: Global, a: EvalArgs) -> Result<()> {
     let spec = closedloop_core::Env::spec(&envs[0]).clone();
     let cost = ResolvedCost::resolve(envs[0].cost_spec(), &spec.observation.names)
         .context("binding the task's cost to its observation")?;
-    let mut out = serde_json::Map::new();
+    let mut out: Vec<(&str, EvalSummary)> = Vec::new();
     let locals: Vec<&dyn NoisyPolicy> = loaded
         .locals
         .iter()
@@ -53,10 +53,7 @@ pub fn run(g: Global, a: EvalArgs) -> Result<()> {
         loaded.horizon,
         &cost,
     )?;
-    out.insert(
-        "local_train".into(),
-        serde_json::to_value(EvalSummary::of(&eps))?,
-    );
+    out.push(("local_train", EvalSummary::of(&eps)));
     if let Some(p) = &loaded.policy {
         let noisy = NoisyGlobal::new(p);
         let on_train: Vec<&dyn NoisyPolicy> = loaded
@@ -71,20 +68,14 @@ pub fn run(g: Global, a: EvalArgs) -> Result<()> {
             loaded.horizon,
             &cost,
         )?;
-        out.insert(
-            "global_train".into(),
-            serde_json::to_value(EvalSummary::of(&eps))?,
-        );
+        out.push(("global_train", EvalSummary::of(&eps)));
         let seeds = SeedSeq::new(g.seed ^ 0x7E57);
         let test: Vec<Condition> = (0..a.episodes)
             .map(|i| Condition::from_seed(seeds.child(i as u64)))
             .collect();
         let pols: Vec<&dyn NoisyPolicy> = test.iter().map(|_| &noisy as &dyn NoisyPolicy).collect();
         let eps = evaluate(&mut envs, &pols, &test, loaded.horizon, &cost)?;
-        out.insert(
-            "global_test".into(),
-            serde_json::to_value(EvalSummary::of(&eps))?,
-        );
+        out.push(("global_test", EvalSummary::of(&eps)));
     }
     let distance = cost.distance_name().unwrap_or("distance");
     if !g.quiet {
@@ -96,8 +87,7 @@ pub fn run(g: Global, a: EvalArgs) -> Result<()> {
             format!("final {distance}"),
             "success"
         );
-        for (k, v) in &out {
-            let s: EvalSummary = serde_json::from_value(v.clone())?;
+        for (k, s) in &out {
             println!(
                 "{k:<14} {:>9} {:>12.4} {:>16.4} {:>8.1}%",
                 s.episodes,
@@ -108,7 +98,11 @@ pub fn run(g: Global, a: EvalArgs) -> Result<()> {
         }
     }
     if let Some(path) = &a.json {
-        write_file(path, serde_json::to_string_pretty(&out)?.as_bytes())?;
+        let map: serde_json::Map<String, serde_json::Value> = out
+            .iter()
+            .map(|(k, s)| Ok((k.to_string(), serde_json::to_value(s)?)))
+            .collect::<Result<_>>()?;
+        write_file(path, serde_json::to_string_pretty(&map)?.as_bytes())?;
     }
     Ok(())
 }

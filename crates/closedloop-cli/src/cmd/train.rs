@@ -200,10 +200,6 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
                 run.path().display()
             );
         }
-        if run.path().exists() {
-            std::fs::remove_dir_all(run.path())?;
-        }
-        std::fs::create_dir_all(run.path())?;
         let mut config = config_of(g, &a);
         if a.init_variance.is_none() {
             config.init_variance = default_variance(&spec.action);
@@ -219,6 +215,11 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
             .has_global_policy()
             .then(|| PolicyState::Linear(LinearPolicy::new(dx, du, config.init_variance)));
         let trainer = Trainer::new(config, conditions, horizon, dx, &vec![0.0; du])?;
+        // Only now that the request is known to be valid is an old run replaced.
+        if run.path().exists() {
+            std::fs::remove_dir_all(run.path())?;
+        }
+        std::fs::create_dir_all(run.path())?;
         RunState {
             task: scene.name.clone(),
             trainer,
