@@ -38,16 +38,39 @@ fn all_finite(v: &serde_json::Value, path: &str) {
 fn run(iterations: usize) {
     let tmp = tempfile::tempdir().expect("tmp");
     closedloop()
-        .args(["--quiet", "train", "traj", "--algo", "pilqr", "--task", "gripper_pusher_v1"])
-        .args(["--conditions", "thesis:0", "--samples", "5", "--horizon", "20"])
-        .args(["--iterations", &iterations.to_string(), "--run", "robust", "--checkpoints"])
+        .args([
+            "--quiet",
+            "train",
+            "traj",
+            "--algo",
+            "pilqr",
+            "--task",
+            "gripper_pusher_v1",
+        ])
+        .args([
+            "--conditions",
+            "thesis:0",
+            "--samples",
+            "5",
+            "--horizon",
+            "20",
+        ])
+        .args([
+            "--iterations",
+            &iterations.to_string(),
+            "--run",
+            "robust",
+            "--checkpoints",
+        ])
         .arg(tmp.path())
         .assert()
         .success();
     let dir = tmp.path().join("robust");
     let lines = std::fs::read_to_string(dir.join("history.jsonl")).expect("history");
-    let h: Vec<serde_json::Value> =
-        lines.lines().map(|l| serde_json::from_str(l).expect("json")).collect();
+    let h: Vec<serde_json::Value> = lines
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("json"))
+        .collect();
     assert_eq!(h.len(), iterations);
     for s in &h {
         all_finite(&s["cost"], "cost");

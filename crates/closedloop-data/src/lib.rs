@@ -7,6 +7,7 @@
 //!   truncated parquet, NaN values, inconsistent indices).
 //! - [`checkpoint`]: safetensors weights with stable tensor names + `config.json` +
 //!   `metrics.json`, with name/shape checks on load.
+//! - [`npy`]: NumPy `.npy` float64 arrays (benchmark inputs for the NumPy references).
 //! - [`run_dir`]: run folders under `checkpoints/`, the one place run paths are built.
 //! - [`atomic`]: every write goes to a temporary file or folder beside its target and is
 //!   renamed into place, so a failure never leaves a half-written output.
@@ -17,6 +18,7 @@ pub mod atomic;
 pub mod checkpoint;
 pub mod error;
 pub mod lerobot;
+pub mod npy;
 pub mod run_dir;
 
 pub use checkpoint::{Checkpoint, TensorSpec};

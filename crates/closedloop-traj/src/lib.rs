@@ -1,6 +1,7 @@
 //! `closedloop-traj`: trajectory-centric reinforcement learning (thesis chapters 2–3,
 //! Appendix A.1).
 //!
+//! - [`bench`]: fixed-work timing of one update (the `bench traj` command).
 //! - [`controller`]: TVLG controllers p(u|x) = N(Kx + k, C) with stored noise.
 //! - [`samples`]: rollouts of a controller from a fixed condition, with costs.
 //! - [`dynamics`]: per-step linear-Gaussian dynamics with a GMM/NIW prior.
@@ -19,6 +20,7 @@
 //!
 //! The crate runs any [`closedloop_core::Env`]; it links neither MuJoCo nor Burn.
 
+pub mod bench;
 pub mod controller;
 pub mod cost;
 pub mod dynamics;

@@ -75,28 +75,45 @@ pub fn dual(costs: &[f64], eta: f64, eps: f64) -> f64 {
     eta * eps - min + eta * (s / n).ln()
 }
 
-/// The temperature minimising [`dual`] over η ≥ `min_eta`.
+/// KL(P ‖ uniform) at temperature `eta` without forming P:
+/// KL = ln N − ln Z − Σ e_i d_i / (Z η), with d_i = c_i − min c, e_i = exp(−d_i/η), Z = Σ e_i.
+fn kl_at(costs: &[f64], min: f64, eta: f64) -> f64 {
+    let (mut z, mut ed) = (0.0, 0.0);
+    for c in costs {
+        let d = c - min;
+        let e = (-d / eta).exp();
+        z += e;
+        ed += e * d;
+    }
+    ((costs.len() as f64).ln() - z.ln() - ed / (z * eta)).max(0.0)
+}
+
+/// The temperature minimising [`dual`] over η ≥ `min_eta`: the root of KL(η) = ε, found by
+/// bisection in log η to within 0.1% of ε (well inside the ±10% the bound allows).
 pub fn temperature(costs: &[f64], eps: f64, min_eta: f64) -> f64 {
-    let (_, kl_min) = softmax_weights(costs, min_eta);
-    if kl_min <= eps {
+    let min = costs.iter().copied().fold(f64::INFINITY, f64::min);
+    if kl_at(costs, min, min_eta) <= eps {
         return min_eta; // even the coldest weights stay within the bound
     }
     // KL decreases monotonically in η: bracket, then bisect in log η.
-    let spread = costs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-        - costs.iter().copied().fold(f64::INFINITY, f64::min);
+    let spread = costs.iter().copied().fold(f64::NEG_INFINITY, f64::max) - min;
     let mut hi = spread.max(min_eta);
-    while softmax_weights(costs, hi).1 > eps {
+    while kl_at(costs, min, hi) > eps {
         hi *= 10.0;
     }
     let mut lo = min_eta;
-    for _ in 0..100 {
+    for _ in 0..200 {
         let mid = (lo * hi).sqrt();
-        if softmax_weights(costs, mid).1 > eps {
+        let kl = kl_at(costs, min, mid);
+        if (kl - eps).abs() <= 1e-3 * eps {
+            return mid;
+        }
+        if kl > eps {
             lo = mid;
         } else {
             hi = mid;
         }
-        if hi / lo < 1.0 + 1e-10 {
+        if hi / lo < 1.0 + 1e-12 {
             break;
         }
     }

@@ -65,6 +65,11 @@ pub fn floor_eigenvalues(a: &DMatrix<f64>, min: f64) -> DMatrix<f64> {
     if s.iter().any(|v| !v.is_finite()) {
         return DMatrix::identity(s.nrows(), s.ncols()) * min;
     }
+    // Fast path: A − min·I positive definite ⇔ every eigenvalue above the floor.
+    let n = s.nrows();
+    if Cholesky::new(&s - DMatrix::identity(n, n) * min).is_some() {
+        return s;
+    }
     let eig = s.clone().symmetric_eigen();
     if eig.eigenvalues.iter().all(|&e| e >= min) {
         return s;

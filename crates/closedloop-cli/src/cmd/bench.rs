@@ -17,6 +17,9 @@ pub enum BenchCmd {
     Sim(SimArgs),
     /// Rendering frames/s vs Python `mujoco.Renderer` on EGL.
     Render(RenderBenchArgs),
+    /// Trajectory-optimisation update time (dynamics fit + LQR-FLM + PI2) vs a NumPy
+    /// implementation on the same arrays.
+    Traj(super::bench_traj::TrajBenchArgs),
 }
 
 /// Arguments of `bench sim`.
@@ -82,10 +85,12 @@ fn python() -> PathBuf {
 }
 
 fn reference(args: &[String]) -> Result<serde_json::Value> {
-    let script = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../bench/reference.py"
-    ));
+    run_python("reference.py", args)
+}
+
+/// Runs `bench/<script>` with the project's Python; parses its stdout as JSON.
+pub(crate) fn run_python(script: &str, args: &[String]) -> Result<serde_json::Value> {
+    let script = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../bench")).join(script);
     let py = python();
     let out = Command::new(&py)
         .arg(&script)
@@ -109,7 +114,7 @@ fn reference(args: &[String]) -> Result<serde_json::Value> {
     serde_json::from_slice(&out.stdout).context("parsing the Python reference's JSON")
 }
 
-fn write_json(path: &Option<PathBuf>, v: &serde_json::Value) -> Result<()> {
+pub(crate) fn write_json(path: &Option<PathBuf>, v: &serde_json::Value) -> Result<()> {
     if let Some(p) = path {
         closedloop_data::atomic::write_file(p, serde_json::to_string_pretty(v)?.as_bytes())?;
     }
@@ -119,6 +124,7 @@ fn write_json(path: &Option<PathBuf>, v: &serde_json::Value) -> Result<()> {
 /// Runs a benchmark.
 pub fn run(g: Global, c: BenchCmd) -> Result<()> {
     match c {
+        BenchCmd::Traj(a) => super::bench_traj::run(g, a),
         BenchCmd::Sim(a) => {
             let scene = Scene::load(&a.scene)?;
             let mut rust = serde_json::Map::new();

@@ -1,6 +1,7 @@
 //! One module per subcommand (`traj_run` is what `train traj` and `eval` share).
 
 pub mod bench;
+pub mod bench_traj;
 pub mod checkpoint;
 pub mod dataset;
 pub mod eval;

@@ -80,6 +80,7 @@ pub fn fit_dynamics(
     out.x0_mean = m0;
     out.x0_cov = floor_eigenvalues(&c0, cfg.min_x0_variance);
     let nf = n as f64;
+    let priors = prior.and_then(|p| p.eval_steps(samples));
     for t in 0..t_max {
         let mut pts = DMatrix::zeros(dz + dx, n);
         for i in 0..n {
@@ -94,7 +95,7 @@ pub fn fit_dynamics(
             c -= &mu;
         }
         let emp = &centred * centred.transpose() / nf;
-        let sigma = match prior.and_then(|p| p.eval(&pts)) {
+        let sigma = match priors.as_ref().map(|p| p[t].clone()) {
             Some((mu0, phi, kappa)) => {
                 let dm = &mu - mu0;
                 (phi * kappa + &emp * nf + &dm * dm.transpose() * (nf * kappa / (nf + kappa)))

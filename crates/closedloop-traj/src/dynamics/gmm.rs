@@ -22,7 +22,8 @@ pub struct Gmm {
     pub means: Vec<DVector<f64>>,
     /// Cluster covariances.
     pub covs: Vec<DMatrix<f64>>,
-    chols: Vec<DMatrix<f64>>,
+    // L⁻¹ of each covariance's Cholesky factor L, for Mahalanobis distances by GEMM.
+    inv_chols: Vec<DMatrix<f64>>,
     log_dets: Vec<f64>,
 }
 
@@ -54,7 +55,7 @@ impl Gmm {
             weights: vec![1.0 / k as f64; k],
             means: vec![DVector::zeros(d); k],
             covs: vec![DMatrix::identity(d, d); k],
-            chols: vec![DMatrix::identity(d, d); k],
+            inv_chols: vec![DMatrix::identity(d, d); k],
             log_dets: vec![0.0; k],
         };
         let mut prev = f64::NEG_INFINITY;
@@ -81,25 +82,47 @@ impl Gmm {
     }
 
     /// log N(x | μ_k, Σ_k) for every cluster and point, k×n.
+    ///
+    /// ‖L_k⁻¹(x − μ_k)‖² for all k at once: the stacked factors [L_1⁻¹; …; L_K⁻¹] (Kd×d)
+    /// times the points (d×n) is one large matrix product, split over column blocks for the
+    /// thread pool; then L_k⁻¹μ_k is subtracted.
     fn log_densities(&self, points: &DMatrix<f64>) -> DMatrix<f64> {
         let (d, n) = points.shape();
+        let kk = self.len();
         let c = -0.5 * d as f64 * (2.0 * std::f64::consts::PI).ln();
-        let rows: Vec<Vec<f64>> = (0..self.len())
-            .into_par_iter()
-            .map(|k| {
-                let mut diff = points.clone();
-                for mut col in diff.column_iter_mut() {
-                    col -= &self.means[k];
-                }
-                let y = self.chols[k]
-                    .solve_lower_triangular(&diff)
-                    .unwrap_or_else(|| DMatrix::from_element(d, n, f64::INFINITY));
-                (0..n)
-                    .map(|j| c - 0.5 * self.log_dets[k] - 0.5 * y.column(j).norm_squared())
-                    .collect()
+        let mut stacked = DMatrix::zeros(kk * d, d);
+        let mut shift = DVector::zeros(kk * d);
+        for k in 0..kk {
+            stacked
+                .view_mut((k * d, 0), (d, d))
+                .copy_from(&self.inv_chols[k]);
+            shift
+                .rows_mut(k * d, d)
+                .copy_from(&(&self.inv_chols[k] * &self.means[k]));
+        }
+        let block = n.div_ceil(rayon::current_num_threads().max(1)).max(64);
+        let starts: Vec<usize> = (0..n).step_by(block).collect();
+        let parts: Vec<DMatrix<f64>> = starts
+            .par_iter()
+            .map(|&j0| {
+                let m = block.min(n - j0);
+                let y = &stacked * points.columns(j0, m);
+                DMatrix::from_fn(kk, m, |k, j| {
+                    let col = y.column(j);
+                    let mut s2 = 0.0;
+                    for i in 0..d {
+                        let v = col[k * d + i] - shift[k * d + i];
+                        s2 += v * v;
+                    }
+                    c - 0.5 * self.log_dets[k] - 0.5 * s2
+                })
             })
             .collect();
-        DMatrix::from_fn(self.len(), n, |k, j| rows[k][j])
+        let mut out = DMatrix::zeros(kk, n);
+        for (&j0, p) in starts.iter().zip(parts) {
+            out.columns_mut(j0, p.ncols()).copy_from(&p);
+        }
+        out
     }
 
     /// Posterior responsibilities (k×n) and the mean log-likelihood per point.
@@ -123,27 +146,44 @@ impl Gmm {
 
     fn m_step(&mut self, points: &DMatrix<f64>, resp: &DMatrix<f64>, reg: f64) {
         let (d, n) = points.shape();
-        for k in 0..self.len() {
-            let mut r: Vec<f64> = resp.row(k).iter().copied().collect();
-            let mut mass: f64 = r.iter().sum();
-            if mass < 1e-8 {
-                // Re-seed an empty cluster on a random point with a unit share.
-                r = vec![0.0; n];
-                r[k % n] = 1.0;
-                mass = 1.0;
-            }
-            self.weights[k] = mass / n as f64;
-            let w = DVector::from_vec(r);
-            let mean = points * &w / mass;
-            let mut centred = points.clone();
-            for (j, mut col) in centred.column_iter_mut().enumerate() {
-                col -= &mean;
-                col *= (w[j] / mass).sqrt();
-            }
-            let cov = symmetrize(&(&centred * centred.transpose())) + DMatrix::identity(d, d) * reg;
+        // Clusters are independent: fit them in parallel. Points whose responsibility is
+        // below 1e-12 of the cluster's largest are skipped (their share of the moments is
+        // below 1e-12 relative); after a few iterations most points leave most clusters.
+        let fitted: Vec<(f64, DVector<f64>, DMatrix<f64>)> = (0..self.len())
+            .into_par_iter()
+            .map(|k| {
+                let row = resp.row(k);
+                let top = row.max();
+                let mut idx: Vec<usize> = (0..n).filter(|&j| row[j] > 1e-12 * top).collect();
+                let mut r: Vec<f64> = idx.iter().map(|&j| row[j]).collect();
+                let mut mass: f64 = r.iter().sum();
+                if mass < 1e-8 {
+                    // Re-seed an empty cluster on one point with a unit share.
+                    idx = vec![k % n];
+                    r = vec![1.0];
+                    mass = 1.0;
+                }
+                let sub = points.select_columns(&idx);
+                let w = DVector::from_vec(r);
+                let mean = &sub * &w / mass;
+                let mut centred = sub;
+                for (j, mut col) in centred.column_iter_mut().enumerate() {
+                    col -= &mean;
+                    col *= (w[j] / mass).sqrt();
+                }
+                let cov =
+                    symmetrize(&(&centred * centred.transpose())) + DMatrix::identity(d, d) * reg;
+                (mass / n as f64, mean, cov)
+            })
+            .collect();
+        for (k, (weight, mean, cov)) in fitted.into_iter().enumerate() {
             let (chol, _) = cholesky_jitter(&cov);
             self.log_dets[k] = log_det(&chol);
-            self.chols[k] = chol.l();
+            self.inv_chols[k] = chol
+                .l()
+                .solve_lower_triangular(&DMatrix::identity(d, d))
+                .unwrap_or_else(|| DMatrix::identity(d, d));
+            self.weights[k] = weight;
             self.means[k] = mean;
             self.covs[k] = cov;
         }
@@ -151,6 +191,11 @@ impl Gmm {
         for w in &mut self.weights {
             *w /= total;
         }
+    }
+
+    /// Posterior responsibilities of the columns of `points`, k×n.
+    pub fn responsibilities(&self, points: &DMatrix<f64>) -> DMatrix<f64> {
+        self.e_step(points).0
     }
 
     /// Mean responsibility of each cluster over the columns of `points` (sums to one).

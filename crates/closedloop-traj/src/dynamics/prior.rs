@@ -21,6 +21,8 @@ pub struct PriorConfig {
     pub strength: f64,
     /// EM iterations.
     pub em_iterations: usize,
+    /// EM stops when the mean log-likelihood per point gains less than this.
+    pub em_tol: f64,
 }
 
 impl Default for PriorConfig {
@@ -31,6 +33,7 @@ impl Default for PriorConfig {
             max_rollouts: 40,
             strength: 1.0,
             em_iterations: 100,
+            em_tol: 1e-5,
         }
     }
 }
@@ -78,7 +81,7 @@ impl DynamicsPrior {
             (cols / self.cfg.min_points_per_cluster.max(1)).clamp(1, self.cfg.max_clusters.max(1));
         let em = EmConfig {
             max_iterations: self.cfg.em_iterations,
-            tol: 1e-5,
+            tol: self.cfg.em_tol,
             reg: 1e-6,
             seed,
         };
@@ -92,6 +95,32 @@ impl DynamicsPrior {
         let w = gmm.cluster_weights(points);
         let (mu, phi) = gmm.moments(&w);
         Some((mu, phi, self.cfg.strength))
+    }
+
+    /// [`DynamicsPrior::eval`] for every step of `s` at once (one E-step over all of its
+    /// transitions instead of one per step).
+    pub fn eval_steps(&self, s: &Samples) -> Option<Vec<(DVector<f64>, DMatrix<f64>, f64)>> {
+        let gmm = self.gmm.as_ref()?;
+        let (n, t_max) = (s.len(), s.horizon());
+        let per: Vec<DMatrix<f64>> = (0..n).map(|i| transitions(s, i)).collect();
+        let d = per.first()?.nrows();
+        // Column i·T + t is rollout i's transition at step t.
+        let mut pts = DMatrix::zeros(d, n * t_max);
+        for (i, m) in per.iter().enumerate() {
+            pts.columns_mut(i * t_max, t_max).copy_from(m);
+        }
+        let resp = gmm.responsibilities(&pts);
+        Some(
+            (0..t_max)
+                .map(|t| {
+                    let w: Vec<f64> = (0..gmm.len())
+                        .map(|k| (0..n).map(|i| resp[(k, i * t_max + t)]).sum::<f64>() / n as f64)
+                        .collect();
+                    let (mu, phi) = gmm.moments(&w);
+                    (mu, phi, self.cfg.strength)
+                })
+                .collect(),
+        )
     }
 
     /// Number of clusters of the current fit.
