@@ -13,9 +13,9 @@ vendor="$root/vendor/mujoco"
 say() { [ "${CLOSEDLOOP_SETUP_VERBOSE:-0}" = 1 ] && echo "setup: $*" >&2 || true; }
 note() { echo "setup: $*" >&2; }
 
-# 1. Debian packages (EGL + Mesa drivers; python venv support).
+# 1. Debian packages (EGL + Mesa drivers; python venv support; DejaVu for plot text).
 need_pkgs=()
-for p in libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 python3-venv; do
+for p in libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 python3-venv fonts-dejavu-core; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need_pkgs+=("$p")
 done
 if [ ${#need_pkgs[@]} -gt 0 ]; then

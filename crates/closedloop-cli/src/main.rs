@@ -37,6 +37,8 @@ enum Command {
     /// Train policies (trajectory-centric RL).
     #[command(subcommand)]
     Train(cmd::train::TrainCmd),
+    /// Reproduce a thesis experiment (`experiment list` names them).
+    Experiment(cmd::experiment::ExperimentArgs),
     /// Evaluate a trained checkpoint without exploration noise.
     Eval(cmd::eval::EvalArgs),
     /// The versioned scenes in scenes/.
@@ -74,6 +76,7 @@ fn main() {
         Command::Scenes(c) => cmd::scenes::run(g, c),
         Command::Train(c) => cmd::train::run(g, c),
         Command::Eval(a) => cmd::eval::run(g, a),
+        Command::Experiment(a) => cmd::experiment::run(g, a),
     };
     if let Err(e) = result {
         let msg = format!("{e:#}").replace('\n', " ");

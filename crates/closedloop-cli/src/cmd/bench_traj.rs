@@ -5,12 +5,12 @@
 //! `.npy` files with a `meta.json` of the fixed work sizes into `--out`.
 
 use super::bench::{run_python, write_json};
-use super::traj_run::{build_conditions, make_envs};
 use crate::Global;
 use anyhow::{Context, Result};
 use clap::Args;
 use closedloop_core::ResolvedCost;
 use closedloop_data::npy::write_npy;
+use closedloop_repro::run::{build_conditions, make_envs};
 use closedloop_sim::Scene;
 use closedloop_traj::bench::{BenchConfig, time_update};
 use closedloop_traj::cost::QuadraticCost;

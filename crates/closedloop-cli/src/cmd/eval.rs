@@ -3,12 +3,13 @@
 //! conditions and on `--episodes` new random instances (thesis Sec. 3.6.1: 300 test
 //! conditions on the reacher).
 
-use super::traj_run::{load_final, make_envs};
+use super::traj_run::load_final;
 use crate::Global;
 use anyhow::{Context, Result};
 use clap::Args;
 use closedloop_core::{ResolvedCost, SeedSeq};
 use closedloop_data::atomic::write_file;
+use closedloop_repro::run::make_envs;
 use closedloop_sim::Scene;
 use closedloop_traj::eval::{EvalSummary, evaluate};
 use closedloop_traj::policy::NoisyGlobal;

@@ -5,6 +5,7 @@ pub mod bench_traj;
 pub mod checkpoint;
 pub mod dataset;
 pub mod eval;
+pub mod experiment;
 pub mod render;
 pub mod scenes;
 pub mod train;

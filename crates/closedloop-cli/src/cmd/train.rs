@@ -3,13 +3,14 @@
 //! iteration, so a killed run resumes with `--resume`), `history.jsonl`, and on completion
 //! the `final/` checkpoint (local TVLG controllers and the global policy as safetensors).
 
-use super::traj_run::{PolicyState, RunState, build_conditions, make_envs, save_final};
+use super::traj_run::{PolicyState, RunState, save_final};
 use crate::Global;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand, ValueEnum};
 use closedloop_core::ResolvedCost;
 use closedloop_data::RunDir;
 use closedloop_data::atomic::write_file;
+use closedloop_repro::run::{build_conditions, default_variance, make_envs};
 use closedloop_sim::Scene;
 use closedloop_traj::policy::{GlobalPolicy, LinearPolicy};
 use closedloop_traj::{Algo, Scheme, TrainConfig, Trainer};
@@ -152,21 +153,6 @@ fn config_of(g: Global, a: &TrajArgs) -> TrainConfig {
     c
 }
 
-/// (0.3 · the smallest half-range)² of a bounded action space; 1 otherwise.
-fn default_variance(space: &closedloop_core::BoxSpace) -> f64 {
-    let half = space
-        .low
-        .iter()
-        .zip(&space.high)
-        .map(|(l, h)| 0.5 * (h - l))
-        .fold(f64::INFINITY, f64::min);
-    if half.is_finite() && half > 0.0 {
-        (0.3 * half).powi(2)
-    } else {
-        1.0
-    }
-}
-
 fn traj(g: Global, a: TrajArgs) -> Result<()> {
     let scene = Scene::load(&a.task)?;
     let threads = a
@@ -202,7 +188,7 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
         }
         let mut config = config_of(g, &a);
         if a.init_variance.is_none() {
-            config.init_variance = default_variance(&spec.action);
+            config.init_variance = default_variance(&spec);
         }
         let conditions = build_conditions(&mut envs[0], &a.conditions, g.seed)?;
         let horizon = a

@@ -1,5 +1,6 @@
 //! What `train traj` and `eval` share: the resumable run state, the global policies the CLI
-//! can build, condition parsing, env construction and the final checkpoint's layout.
+//! can build and the final checkpoint's layout (envs and conditions come from
+//! `closedloop_repro::run`).
 //!
 //! Checkpoint tensors: `local.<m>.K` [T,du,dx], `local.<m>.k` [T,du], `local.<m>.C`
 //! [T,du,du] per condition m, and for a linear global policy `policy.weight` [du,dx],
@@ -7,9 +8,8 @@
 //! and the conditions; `metrics.json` the last iteration's statistics.
 
 use anyhow::{Context, Result, bail};
-use closedloop_core::{EnvSpec, SeedSeq};
+use closedloop_core::EnvSpec;
 use closedloop_data::{Checkpoint, RunDir};
-use closedloop_sim::{MujocoEnv, Scene};
 use closedloop_traj::policy::{GlobalPolicy, LinearPolicy};
 use closedloop_traj::{Condition, Trainer, Tvlg};
 use nalgebra::{DMatrix, DVector};
@@ -42,53 +42,6 @@ pub struct RunState {
     pub trainer: Trainer,
     /// The global policy, for schemes that train one.
     pub policy: Option<PolicyState>,
-}
-
-/// `threads` envs of the scene's task.
-pub fn make_envs(scene: &Scene, threads: usize) -> Result<Vec<MujocoEnv>> {
-    (0..threads.max(1))
-        .map(|_| MujocoEnv::new(scene, &[]).map_err(anyhow::Error::from))
-        .collect()
-}
-
-/// Parses `--conditions`: `N` seeded draws, `thesis` (all hand-placed ones), `thesis:i`.
-pub fn build_conditions(env: &mut MujocoEnv, spec: &str, seed: u64) -> Result<Vec<Condition>> {
-    if let Some(rest) = spec.strip_prefix("thesis") {
-        let n = env.task().fixed_conditions();
-        if n == 0 {
-            bail!(
-                "task {} has no hand-placed conditions; pass a count",
-                env.task().name()
-            );
-        }
-        let indices: Vec<usize> = match rest.strip_prefix(':') {
-            None if rest.is_empty() => (0..n).collect(),
-            Some(i) => vec![
-                i.parse()
-                    .with_context(|| format!("condition index '{i}'"))?,
-            ],
-            None => bail!("--conditions: expected a count, 'thesis' or 'thesis:<index>'"),
-        };
-        return indices
-            .into_iter()
-            .map(|i| {
-                Ok(Condition {
-                    seed: 0,
-                    state: Some(env.condition_state(i)?),
-                })
-            })
-            .collect();
-    }
-    let n: usize = spec
-        .parse()
-        .with_context(|| format!("--conditions: '{spec}' is not a count or 'thesis'"))?;
-    if n == 0 {
-        bail!("--conditions must be at least 1");
-    }
-    let seeds = SeedSeq::new(seed ^ 0xC0D1_7105);
-    Ok((0..n)
-        .map(|m| Condition::from_seed(seeds.child(m as u64)))
-        .collect())
 }
 
 fn f32s(v: impl IntoIterator<Item = f64>) -> Vec<f32> {

@@ -95,6 +95,7 @@ pub(super) fn iterate<E: Env + Send>(
     Ok(IterationStats {
         iteration: tr.iteration,
         samples_total: tr.samples_total,
+        final_distance: all.iter().map(|s| super::final_distance(s, cost)).collect(),
         mean_cost: local::mean(&costs),
         cost: costs,
         local: Vec::new(),

@@ -39,6 +39,9 @@ pub struct IterationStats {
     pub cost: Vec<f64>,
     /// Mean over conditions.
     pub mean_cost: f64,
+    /// Mean over rollouts of the task's headline distance at the final state, per
+    /// condition (e.g. block to goal; NaN when the cost has no state term).
+    pub final_distance: Vec<f64>,
     /// Per-condition local-step diagnostics.
     pub local: Vec<LocalStats>,
     /// Weighted MSE of the global policy's supervised step, if any.
@@ -208,6 +211,7 @@ impl Trainer {
         Ok(IterationStats {
             iteration: self.iteration,
             samples_total: self.samples_total,
+            final_distance: all.iter().map(|s| final_distance(s, cost)).collect(),
             mean_cost: local::mean(&costs),
             cost: costs,
             local: local_stats,
@@ -241,6 +245,19 @@ impl Trainer {
         ));
         loss
     }
+}
+
+/// Mean over rollouts of `cost.distance` at the final state.
+pub(crate) fn final_distance(s: &Samples, cost: &ResolvedCost) -> f64 {
+    let d: Vec<f64> =
+        s.x.iter()
+            .map(|xs| {
+                xs.last()
+                    .and_then(|x| cost.distance(x.as_slice()))
+                    .unwrap_or(f64::NAN)
+            })
+            .collect();
+    local::mean(&d)
 }
 
 /// Mean state per step, x̄_0..x̄_{T−1}.

@@ -1,0 +1,53 @@
+//! `closedloop experiment <name> --budget tiny|small|full`: a thesis reproduction
+//! (closedloop-repro), written as report.md + results.json + PNG plots into `--out`.
+
+use crate::Global;
+use anyhow::Result;
+use clap::Args;
+use closedloop_repro::{Budget, EXPERIMENTS, run_experiment};
+use std::path::PathBuf;
+
+/// Arguments of `experiment`.
+#[derive(Args, Debug)]
+pub struct ExperimentArgs {
+    /// Experiment name (`list` prints them).
+    pub name: String,
+    /// Compute budget: tiny (CI, seconds), small (minutes), full (the thesis protocol).
+    #[arg(long, default_value = "tiny")]
+    pub budget: Budget,
+    /// Report folder (default: docs/results/<name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Simulation threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+/// Runs `experiment`.
+pub fn run(g: Global, a: ExperimentArgs) -> Result<()> {
+    if a.name == "list" {
+        for (n, d) in EXPERIMENTS {
+            println!("{n:<20} {d}");
+        }
+        return Ok(());
+    }
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("docs/results").join(&a.name));
+    let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
+    let start = std::time::Instant::now();
+    let progress = |msg: &str| {
+        if !g.quiet {
+            eprintln!("[{:>6.1} s] {msg}", start.elapsed().as_secs_f64());
+        }
+    };
+    let report = run_experiment(&a.name, a.budget, g.seed, threads, &progress)?;
+    let files = report.write(&out)?;
+    if !g.quiet {
+        for f in files {
+            println!("wrote {}", f.display());
+        }
+    }
+    Ok(())
+}

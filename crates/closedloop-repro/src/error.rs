@@ -1,0 +1,24 @@
+//! Errors of a reproduction run.
+
+/// A failed reproduction.
+#[derive(Debug, thiserror::Error)]
+pub enum ReproError {
+    /// The simulator failed to load or step.
+    #[error(transparent)]
+    Sim(#[from] closedloop_sim::SimError),
+    /// A trajectory-optimisation step failed.
+    #[error(transparent)]
+    Traj(#[from] closedloop_traj::TrajError),
+    /// Writing the report failed.
+    #[error(transparent)]
+    Data(#[from] closedloop_data::DataError),
+    /// Drawing a plot failed.
+    #[error("plot: {0}")]
+    Plot(String),
+    /// A bad request.
+    #[error("{0}")]
+    Usage(String),
+    /// JSON encoding failed.
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+}

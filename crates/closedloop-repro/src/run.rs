@@ -1,0 +1,137 @@
+//! Running a trajectory-RL training on a MuJoCo task in-process: envs, the task's cost
+//! bound to its observation, conditions, trainer and (optionally) a linear global policy.
+//! `closedloop train traj` and the reproductions share these pieces.
+
+use crate::ReproError;
+use closedloop_core::{Env, EnvSpec, ResolvedCost, SeedSeq};
+use closedloop_sim::{MujocoEnv, Scene};
+use closedloop_traj::policy::{GlobalPolicy, LinearPolicy};
+use closedloop_traj::{Condition, IterationStats, TrainConfig, Trainer};
+
+/// `threads` envs of the scene's own task.
+pub fn make_envs(scene: &Scene, threads: usize) -> Result<Vec<MujocoEnv>, ReproError> {
+    (0..threads.max(1))
+        .map(|_| Ok(MujocoEnv::new(scene, &[])?))
+        .collect()
+}
+
+/// The task's cost bound to its observation names.
+pub fn task_cost(env: &MujocoEnv) -> Result<ResolvedCost, ReproError> {
+    ResolvedCost::resolve(env.cost_spec(), &env.spec().observation.names)
+        .map_err(|e| ReproError::Usage(format!("task cost: {e}")))
+}
+
+/// Conditions from a spec: `N` seeded reset draws, `thesis` (all hand-placed ones) or
+/// `thesis:i` (one of them).
+pub fn build_conditions(
+    env: &mut MujocoEnv,
+    spec: &str,
+    seed: u64,
+) -> Result<Vec<Condition>, ReproError> {
+    if let Some(rest) = spec.strip_prefix("thesis") {
+        let n = env.task().fixed_conditions();
+        if n == 0 {
+            return Err(ReproError::Usage(format!(
+                "task {} has no hand-placed conditions; pass a count",
+                env.task().name()
+            )));
+        }
+        let indices: Vec<usize> = match rest.strip_prefix(':') {
+            None if rest.is_empty() => (0..n).collect(),
+            Some(i) => vec![
+                i.parse()
+                    .map_err(|_| ReproError::Usage(format!("condition index '{i}'")))?,
+            ],
+            None => {
+                return Err(ReproError::Usage(
+                    "conditions: expected a count, 'thesis' or 'thesis:<index>'".into(),
+                ));
+            }
+        };
+        return indices
+            .into_iter()
+            .map(|i| {
+                Ok(Condition {
+                    seed: 0,
+                    state: Some(env.condition_state(i)?),
+                })
+            })
+            .collect();
+    }
+    let n: usize = spec.parse().map_err(|_| {
+        ReproError::Usage(format!("conditions: '{spec}' is not a count or 'thesis'"))
+    })?;
+    if n == 0 {
+        return Err(ReproError::Usage("conditions must be at least 1".into()));
+    }
+    let seeds = SeedSeq::new(seed ^ 0xC0D1_7105);
+    Ok((0..n)
+        .map(|m| Condition::from_seed(seeds.child(m as u64)))
+        .collect())
+}
+
+/// (0.3 · the smallest half-range)² of a bounded action space; 1 otherwise.
+pub fn default_variance(spec: &EnvSpec) -> f64 {
+    let a = &spec.action;
+    let half = a
+        .low
+        .iter()
+        .zip(&a.high)
+        .map(|(l, h)| 0.5 * (h - l))
+        .fold(f64::INFINITY, f64::min);
+    if half.is_finite() && half > 0.0 {
+        (0.3 * half).powi(2)
+    } else {
+        1.0
+    }
+}
+
+/// A whole training run's result.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// One entry per iteration.
+    pub history: Vec<IterationStats>,
+    /// The trainer at the end.
+    pub trainer: Trainer,
+    /// The global policy at the end, if the scheme trains one.
+    pub policy: Option<LinearPolicy>,
+}
+
+/// Trains `iterations` iterations on `task` from `conditions` with `config`
+/// (`config.init_variance` ≤ 0 picks [`default_variance`]).
+pub fn run_traj(
+    task: &str,
+    conditions: &str,
+    mut config: TrainConfig,
+    iterations: usize,
+    horizon: Option<usize>,
+    threads: usize,
+) -> Result<RunResult, ReproError> {
+    let scene = Scene::load(task)?;
+    let mut envs = make_envs(&scene, threads)?;
+    let spec = envs[0].spec().clone();
+    let cost = task_cost(&envs[0])?;
+    let conds = build_conditions(&mut envs[0], conditions, config.seed)?;
+    if config.init_variance <= 0.0 {
+        config.init_variance = default_variance(&spec);
+    }
+    let t = horizon
+        .unwrap_or(spec.max_episode_steps)
+        .min(spec.max_episode_steps);
+    let (dx, du) = (spec.observation.dim(), spec.action.dim());
+    let mut policy = config
+        .scheme
+        .has_global_policy()
+        .then(|| LinearPolicy::new(dx, du, config.init_variance));
+    let mut trainer = Trainer::new(config, conds, t, dx, &vec![0.0; du])?;
+    let mut history = Vec::with_capacity(iterations);
+    for _ in 0..iterations {
+        let p: Option<&mut dyn GlobalPolicy> = policy.as_mut().map(|p| p as &mut dyn GlobalPolicy);
+        history.push(trainer.iterate(&mut envs, &cost, p)?);
+    }
+    Ok(RunResult {
+        history,
+        trainer,
+        policy,
+    })
+}
