@@ -134,7 +134,7 @@ pub fn run(
          Protocol ({b} budget): {iterations} iterations × {samples} rollouts per condition, \
          horizon {h}, {seeds} seed(s), conditions {conditions:?} of our reconstruction of \
          Fig. A.1 (`THESIS_CONDITIONS` in closedloop-sim; 0 and 2 are the hard ones), one \
-         TVLG controller per condition from K = 0, k = 0, C = 0.09·I. Curves: mean ± std over \
+         TVLG controller per condition from K = 0, k = 0, C = diag((0.3·half range)²) per action. Curves: mean ± std over \
          seeds of the average final block–goal distance of each iteration's rollouts.\n\n\
          {table}\n{images}",
         b = format!("{budget:?}").to_lowercase(),

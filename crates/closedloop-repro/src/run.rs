@@ -70,20 +70,17 @@ pub fn build_conditions(
         .collect())
 }
 
-/// (0.3 · the smallest half-range)² of a bounded action space; 1 otherwise.
-pub fn default_variance(spec: &EnvSpec) -> f64 {
+/// Per action: (0.3 · half its range)² where bounded, 1 otherwise.
+pub fn default_variances(spec: &EnvSpec) -> Vec<f64> {
     let a = &spec.action;
-    let half = a
-        .low
+    a.low
         .iter()
         .zip(&a.high)
-        .map(|(l, h)| 0.5 * (h - l))
-        .fold(f64::INFINITY, f64::min);
-    if half.is_finite() && half > 0.0 {
-        (0.3 * half).powi(2)
-    } else {
-        1.0
-    }
+        .map(|(l, h)| {
+            let half = 0.5 * (h - l);
+            if half.is_finite() && half > 0.0 { (0.3 * half).powi(2) } else { 1.0 }
+        })
+        .collect()
 }
 
 /// A whole training run's result.
@@ -98,7 +95,7 @@ pub struct RunResult {
 }
 
 /// Trains `iterations` iterations on `task` from `conditions` with `config`
-/// (`config.init_variance` ≤ 0 picks [`default_variance`]).
+/// (`config.init_variance` ≤ 0 picks [`default_variances`] per action).
 pub fn run_traj(
     task: &str,
     conditions: &str,
@@ -113,16 +110,19 @@ pub fn run_traj(
     let cost = task_cost(&envs[0])?;
     let conds = build_conditions(&mut envs[0], conditions, config.seed)?;
     if config.init_variance <= 0.0 {
-        config.init_variance = default_variance(&spec);
+        config.init_variance = 1.0;
+        config.init_variance_per_action = Some(default_variances(&spec));
     }
     let t = horizon
         .unwrap_or(spec.max_episode_steps)
         .min(spec.max_episode_steps);
     let (dx, du) = (spec.observation.dim(), spec.action.dim());
-    let mut policy = config
-        .scheme
-        .has_global_policy()
-        .then(|| LinearPolicy::new(dx, du, config.init_variance));
+    let cov = config.initial_covariance(du)?;
+    let mut policy = config.scheme.has_global_policy().then(|| {
+        let mut p = LinearPolicy::new(dx, du, 1.0);
+        p.cov = cov.clone();
+        p
+    });
     let mut trainer = Trainer::new(config, conds, t, dx, &vec![0.0; du])?;
     let mut history = Vec::with_capacity(iterations);
     for _ in 0..iterations {

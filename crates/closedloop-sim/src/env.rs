@@ -295,7 +295,12 @@ mod tests {
 
     #[test]
     fn every_scene_passes_check_env() {
-        for name in ["point_mass_v1", "reacher_v1", "gripper_pusher_v1"] {
+        for name in [
+            "point_mass_v1",
+            "reacher_v1",
+            "gripper_pusher_v1",
+            "door_v1",
+        ] {
             check_env(&mut env(name)).unwrap_or_else(|e| panic!("{e}"));
         }
     }

@@ -10,7 +10,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use closedloop_core::ResolvedCost;
 use closedloop_data::RunDir;
 use closedloop_data::atomic::write_file;
-use closedloop_repro::run::{build_conditions, default_variance, make_envs};
+use closedloop_repro::run::{build_conditions, default_variances, make_envs};
 use closedloop_sim::Scene;
 use closedloop_traj::policy::{GlobalPolicy, LinearPolicy};
 use closedloop_traj::{Algo, Scheme, TrainConfig, Trainer};
@@ -79,7 +79,8 @@ pub struct TrajArgs {
     /// Explicit scheme (overrides --mdgps/--global-sampling).
     #[arg(long, value_enum)]
     pub scheme: Option<SchemeArg>,
-    /// Initial controller variance (default: (0.3 · half the action range)², 1 if unbounded).
+    /// Initial controller variance for every action (default: per action, (0.3 · half its
+    /// range)², 1 if unbounded).
     #[arg(long)]
     pub init_variance: Option<f64>,
     /// PI2 KL bound per step (nats).
@@ -188,7 +189,7 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
         }
         let mut config = config_of(g, &a);
         if a.init_variance.is_none() {
-            config.init_variance = default_variance(&spec);
+            config.init_variance_per_action = Some(default_variances(&spec));
         }
         let conditions = build_conditions(&mut envs[0], &a.conditions, g.seed)?;
         let horizon = a
@@ -199,7 +200,12 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
         let policy = config
             .scheme
             .has_global_policy()
-            .then(|| PolicyState::Linear(LinearPolicy::new(dx, du, config.init_variance)));
+            .then(|| {
+                let mut p = LinearPolicy::new(dx, du, 1.0);
+                p.cov = config.initial_covariance(du)?;
+                Ok::<_, anyhow::Error>(PolicyState::Linear(p))
+            })
+            .transpose()?;
         let trainer = Trainer::new(config, conditions, horizon, dx, &vec![0.0; du])?;
         // Only now that the request is known to be valid is an old run replaced.
         if run.path().exists() {

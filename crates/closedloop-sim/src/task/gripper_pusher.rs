@@ -163,6 +163,9 @@ impl Task for GripperPusherTask {
                 "body:block:x",
                 "body:block:y",
                 "qpos:block_yaw",
+                "qvel:block_x",
+                "qvel:block_y",
+                "qvel:block_yaw",
                 "body:goal:x",
                 "body:goal:y",
             ]

@@ -3,12 +3,14 @@
 //! l(z), Eq. A.1), when it succeeds, and a scripted controller used to record
 //! demonstrations. Scenes are matched to tasks by name; any other MJCF gets [`GenericTask`].
 
+mod door;
 mod generic;
 mod gripper_pusher;
 mod point_mass;
 mod reach;
 mod reacher;
 
+pub use door::DoorTask;
 pub use generic::GenericTask;
 pub use gripper_pusher::GripperPusherTask;
 pub use point_mass::PointMassTask;
@@ -66,6 +68,8 @@ pub enum TaskKind {
     Reacher,
     /// `gripper_pusher_v1`
     GripperPusher,
+    /// `door_v1`
+    Door,
     /// Any other MJCF: all joints observed, zero reward, zero scripted action.
     Generic,
 }
@@ -77,6 +81,7 @@ impl TaskKind {
             "point_mass_v1" => TaskKind::PointMass,
             "reacher_v1" => TaskKind::Reacher,
             "gripper_pusher_v1" => TaskKind::GripperPusher,
+            "door_v1" => TaskKind::Door,
             _ => TaskKind::Generic,
         }
     }
@@ -87,6 +92,7 @@ impl TaskKind {
             TaskKind::PointMass => Box::new(PointMassTask::new(model)?),
             TaskKind::Reacher => Box::new(ReacherTask::new(model)?),
             TaskKind::GripperPusher => Box::new(GripperPusherTask::new(model)?),
+            TaskKind::Door => Box::new(DoorTask::new(model)?),
             TaskKind::Generic => Box::new(GenericTask::new(scene_name, model)),
         })
     }

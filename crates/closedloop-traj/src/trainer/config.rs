@@ -62,8 +62,12 @@ pub struct TrainConfig {
     pub scheme: Scheme,
     /// Rollouts per condition per iteration.
     pub samples: usize,
-    /// Initial controller variance (K = 0, k = 0).
+    /// Initial controller variance (K = 0, k = 0), for every action dimension.
     pub init_variance: f64,
+    /// Per-action initial variances; overrides `init_variance` when given (actions with very
+    /// different ranges, e.g. joint torques and a gripper opening in metres).
+    #[serde(default)]
+    pub init_variance_per_action: Option<Vec<f64>>,
     /// Floor of every covariance's eigenvalues.
     pub min_variance: f64,
     /// LQR-FLM base KL step per time step (nats), for `Algo::Lqr`.
@@ -95,6 +99,7 @@ impl Default for TrainConfig {
             scheme: Scheme::Local,
             samples: 20,
             init_variance: 1.0,
+            init_variance_per_action: None,
             min_variance: 1e-6,
             lqr_kl_step: 0.2,
             lqr_step_mult: (0.01, 10.0),
@@ -111,6 +116,20 @@ impl Default for TrainConfig {
 }
 
 impl TrainConfig {
+    /// The initial controller covariance for `du` actions.
+    pub fn initial_covariance(&self, du: usize) -> Result<nalgebra::DMatrix<f64>, crate::TrajError> {
+        match &self.init_variance_per_action {
+            None => Ok(nalgebra::DMatrix::identity(du, du) * self.init_variance),
+            Some(v) if v.len() == du && v.iter().all(|x| *x > 0.0) => {
+                Ok(nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(v)))
+            }
+            Some(v) => Err(crate::TrajError::Config(format!(
+                "init_variance_per_action has {} values (all must be positive) for {du} actions",
+                v.len()
+            ))),
+        }
+    }
+
     /// Checks values a run cannot work with.
     pub fn validate(&self) -> Result<(), crate::TrajError> {
         let bad = |m: &str| Err(crate::TrajError::Config(m.into()));

@@ -52,10 +52,16 @@ pub struct LocalStats {
 }
 
 impl LocalState {
-    /// K = 0, k = `offset`, C = `variance`·I.
-    pub fn new(horizon: usize, dx: usize, offset: &[f64], variance: f64) -> Self {
+    /// K = 0, k = `offset`, C = `cov` at every step.
+    pub fn new(horizon: usize, dx: usize, offset: &[f64], cov: &nalgebra::DMatrix<f64>) -> Self {
+        let du = offset.len();
         Self {
-            controller: Tvlg::constant(horizon, dx, offset, variance),
+            controller: Tvlg::new(
+                vec![nalgebra::DMatrix::zeros(du, dx); horizon],
+                vec![nalgebra::DVector::from_column_slice(offset); horizon],
+                vec![cov.clone(); horizon],
+                0.0,
+            ),
             eta: vec![1.0; horizon],
             step_mult: vec![1.0; horizon],
             previous: None,

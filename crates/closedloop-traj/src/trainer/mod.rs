@@ -78,7 +78,7 @@ fn empty_prior() -> DynamicsPrior {
 
 impl Trainer {
     /// A run over `conditions` with horizon T, state and action dimensions dx, du; local
-    /// controllers start at K = 0, k = `init_action`, C = init_variance·I.
+    /// controllers start at K = 0, k = `init_action`, C = [`TrainConfig::initial_covariance`].
     pub fn new(
         config: TrainConfig,
         conditions: Vec<Condition>,
@@ -90,9 +90,10 @@ impl Trainer {
         if conditions.is_empty() {
             return Err(TrajError::Config("at least one condition is needed".into()));
         }
+        let cov = config.initial_covariance(init_action.len())?;
         let locals = conditions
             .iter()
-            .map(|_| LocalState::new(horizon, dx, init_action, config.init_variance))
+            .map(|_| LocalState::new(horizon, dx, init_action, &cov))
             .collect();
         Ok(Self {
             prior: DynamicsPrior::new(config.prior),
