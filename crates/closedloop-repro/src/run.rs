@@ -78,7 +78,11 @@ pub fn default_variances(spec: &EnvSpec) -> Vec<f64> {
         .zip(&a.high)
         .map(|(l, h)| {
             let half = 0.5 * (h - l);
-            if half.is_finite() && half > 0.0 { (0.3 * half).powi(2) } else { 1.0 }
+            if half.is_finite() && half > 0.0 {
+                (0.3 * half).powi(2)
+            } else {
+                1.0
+            }
         })
         .collect()
 }

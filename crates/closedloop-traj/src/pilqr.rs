@@ -240,6 +240,18 @@ pub fn pilqr_update(
                 .collect()
         })
         .collect();
+    // Where the model's prediction overflowed, its residual says nothing: those rollouts
+    // get no residual (they are weighted by the LQR stage alone).
+    let residual: Vec<Vec<f64>> = residual
+        .into_iter()
+        .map(|r| {
+            if r.iter().all(|v| v.is_finite()) {
+                r
+            } else {
+                vec![0.0; r.len()]
+            }
+        })
+        .collect();
     let res_s = cost_to_go(&residual);
     let pi2 = pi2_update(hat, &ffw, &res_s, Some(&pi2_eta), &cfg.pi2);
     if tracing::enabled!(tracing::Level::DEBUG) {

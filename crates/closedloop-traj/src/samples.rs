@@ -198,7 +198,17 @@ pub fn sample<E: Env + Send>(
         .zip(chunks)
         .map(|(env, idx)| {
             idx.into_iter()
-                .map(|i| rollout(env, policy, condition, horizon, cost, seeds.child(i as u64)))
+                .map(|i| {
+                    rollout(
+                        env,
+                        policy,
+                        condition,
+                        horizon,
+                        cost,
+                        i,
+                        seeds.child(i as u64),
+                    )
+                })
                 .collect()
         })
         .collect();
@@ -233,6 +243,7 @@ fn rollout<E: Env>(
     condition: &Condition,
     horizon: usize,
     cost: &ResolvedCost,
+    index: usize,
     seed: u64,
 ) -> Result<Rollout, TrajError> {
     let mut rng = rng_from_seed(seed);
@@ -248,7 +259,7 @@ fn rollout<E: Env>(
         if u.iter().any(|v| !v.is_finite()) {
             return Err(TrajError::NonFinite {
                 what: "action",
-                sample: 0,
+                sample: index,
                 step: t,
             });
         }

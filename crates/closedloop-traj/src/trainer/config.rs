@@ -117,12 +117,15 @@ impl Default for TrainConfig {
 
 impl TrainConfig {
     /// The initial controller covariance for `du` actions.
-    pub fn initial_covariance(&self, du: usize) -> Result<nalgebra::DMatrix<f64>, crate::TrajError> {
+    pub fn initial_covariance(
+        &self,
+        du: usize,
+    ) -> Result<nalgebra::DMatrix<f64>, crate::TrajError> {
         match &self.init_variance_per_action {
             None => Ok(nalgebra::DMatrix::identity(du, du) * self.init_variance),
-            Some(v) if v.len() == du && v.iter().all(|x| *x > 0.0) => {
-                Ok(nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(v)))
-            }
+            Some(v) if v.len() == du && v.iter().all(|x| *x > 0.0) => Ok(
+                nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(v)),
+            ),
             Some(v) => Err(crate::TrajError::Config(format!(
                 "init_variance_per_action has {} values (all must be positive) for {du} actions",
                 v.len()

@@ -49,6 +49,10 @@ pub struct LocalStats {
     pub step_mult: f64,
     /// Mean PILQR residual ratio.
     pub residual_ratio: Option<f64>,
+    /// Whether the update was rejected (non-finite or exploding controller) and the old
+    /// controller kept.
+    #[serde(default)]
+    pub rejected: bool,
 }
 
 impl LocalState {
@@ -135,7 +139,22 @@ impl LocalState {
             cost: q.clone(),
         });
         debug_assert_eq!(new.horizon(), t_max);
-        self.controller = new;
+        if usable(&new, s) {
+            self.controller = new;
+        } else {
+            // A model far outside the data can produce astronomically large (or non-finite)
+            // gains; keep the controller that sampled and take smaller steps next time.
+            tracing::warn!(
+                "rejected a non-finite or exploding controller update; keeping the old one"
+            );
+            stats.rejected = true;
+            for m in &mut self.step_mult {
+                *m *= 0.5;
+            }
+            for e in &mut self.eta {
+                *e *= 10.0;
+            }
+        }
         stats.step_mult = mean(&self.step_mult);
         stats
     }
@@ -160,6 +179,53 @@ impl LocalState {
     }
 }
 
+/// Whether `c` is finite and its mean actions on the sampled states stay within a million
+/// times the sampled actions' scale.
+fn usable(c: &Tvlg, s: &Samples) -> bool {
+    let finite = c
+        .gains
+        .iter()
+        .chain(c.covs())
+        .all(|m| m.iter().all(|v| v.is_finite()))
+        && c.offsets.iter().all(|k| k.iter().all(|v| v.is_finite()));
+    if !finite {
+        return false;
+    }
+    let scale = s.u.iter().flatten().map(|u| u.amax()).fold(0.0, f64::max);
+    let limit = 1e6 * (1.0 + scale);
+    s.x.iter().all(|xs| {
+        (0..c.horizon()).all(|t| {
+            c.mean_action(t, xs[t].as_slice())
+                .iter()
+                .all(|v| v.is_finite() && v.abs() < limit)
+        })
+    })
+}
+
 pub(crate) fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector};
+
+    fn samples() -> Samples {
+        let x = vec![vec![DVector::from_element(2, 1.0); 3]];
+        let u = vec![vec![DVector::from_element(1, 0.5); 2]];
+        Samples { x, u: u.clone(), noise: u, cost: vec![vec![0.0; 3]] }
+    }
+
+    #[test]
+    fn non_finite_and_exploding_controllers_are_not_usable() {
+        let s = samples();
+        let mut c = Tvlg::constant(2, 2, &[0.0], 1.0);
+        assert!(usable(&c, &s));
+        c.gains[1] = DMatrix::from_element(1, 2, 1e9);
+        assert!(!usable(&c, &s));
+        c.gains[1] = DMatrix::zeros(1, 2);
+        c.offsets[0] = DVector::from_element(1, f64::NAN);
+        assert!(!usable(&c, &s));
+    }
 }
