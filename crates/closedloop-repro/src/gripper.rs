@@ -7,7 +7,7 @@
 
 use crate::plot::{LinePlot, Series, mean_std};
 use crate::report::Report;
-use crate::run::run_traj;
+use crate::run::{RunOptions, run_traj};
 use crate::{Budget, ReproError};
 use closedloop_traj::{Algo, Scheme, TrainConfig};
 use serde_json::json;
@@ -78,8 +78,11 @@ pub fn run(
                     &format!("thesis:{c}"),
                     cfg,
                     iterations,
-                    horizon,
-                    threads,
+                    &RunOptions {
+                        horizon,
+                        threads,
+                        policy_memory: 0.0,
+                    },
                 )?;
                 runs.push(
                     r.history

@@ -9,7 +9,7 @@
 
 use crate::plot::{LinePlot, Series, mean_std};
 use crate::report::Report;
-use crate::run::run_traj;
+use crate::run::{RunOptions, run_traj};
 use crate::{Budget, ReproError};
 use closedloop_traj::{Algo, Scheme, TrainConfig};
 use serde_json::json;
@@ -57,8 +57,11 @@ pub fn run(
                     &instances.to_string(),
                     cfg,
                     iterations,
-                    horizon,
-                    threads,
+                    &RunOptions {
+                        horizon,
+                        threads,
+                        policy_memory: 0.9,
+                    },
                 )?;
                 runs.push(r.history.iter().map(|h| h.mean_cost).collect::<Vec<f64>>());
             }
@@ -98,8 +101,9 @@ pub fn run(
          Protocol ({b} budget): {iterations} iterations; each draws {instances} new random \
          instances (start and target) and runs the noisy global policy {per} times on each; \
          horizon {h}; {seeds} seed(s); KL grid {grid:?} per method, the best (lowest final \
-         cost) plotted. Global policy: linear in the 6-D observation (the thesis used a \
-         2×40 ReLU network; see the module doc).\n\n{table}\n![cost](point_mass_cost.png)\n",
+         cost) plotted. Global policy: linear in the 6-D observation, fitted recursively \
+         (forgetting factor 0.9 per iteration, as incremental training would) — the thesis \
+         used a 2×40 ReLU network; see the module doc.\n\n{table}\n![cost](point_mass_cost.png)\n",
         b = format!("{budget:?}").to_lowercase(),
         h = horizon.map_or("100 (task default)".to_string(), |h| h.to_string()),
     );

@@ -98,6 +98,17 @@ pub struct RunResult {
     pub policy: Option<LinearPolicy>,
 }
 
+/// How a run is executed (not what it optimises).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    /// Episode length (default: the task's).
+    pub horizon: Option<usize>,
+    /// Simulation threads.
+    pub threads: usize,
+    /// [`LinearPolicy::memory`] of the global policy.
+    pub policy_memory: f64,
+}
+
 /// Trains `iterations` iterations on `task` from `conditions` with `config`
 /// (`config.init_variance` ≤ 0 picks [`default_variances`] per action).
 pub fn run_traj(
@@ -105,9 +116,9 @@ pub fn run_traj(
     conditions: &str,
     mut config: TrainConfig,
     iterations: usize,
-    horizon: Option<usize>,
-    threads: usize,
+    opts: &RunOptions,
 ) -> Result<RunResult, ReproError> {
+    let (horizon, threads) = (opts.horizon, opts.threads);
     let scene = Scene::load(task)?;
     let mut envs = make_envs(&scene, threads)?;
     let spec = envs[0].spec().clone();
@@ -125,6 +136,7 @@ pub fn run_traj(
     let mut policy = config.scheme.has_global_policy().then(|| {
         let mut p = LinearPolicy::new(dx, du, 1.0);
         p.cov = cov.clone();
+        p.memory = opts.policy_memory;
         p
     });
     let mut trainer = Trainer::new(config, conds, t, dx, &vec![0.0; du])?;

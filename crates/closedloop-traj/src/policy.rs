@@ -89,6 +89,11 @@ impl crate::samples::NoisyPolicy for NoisyGlobal<'_> {
 }
 
 /// π(x) = W x + b with covariance Σ_π, fitted by weighted ridge least squares.
+///
+/// With `memory` m > 0 the fit is recursive: the normal equations of earlier fits are kept,
+/// scaled by m per fit, and added to the new data's — what warm-started, incremental
+/// training gives a network. With global policy sampling every iteration brings only a few
+/// new instances, and a from-scratch fit on them forgets everything else.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LinearPolicy {
     /// W, du×dx.
@@ -99,6 +104,12 @@ pub struct LinearPolicy {
     pub cov: DMatrix<f64>,
     /// Ridge penalty on W.
     pub ridge: f64,
+    /// Forgetting factor of earlier fits' normal equations, in [0, 1); 0 fits afresh.
+    #[serde(default)]
+    pub memory: f64,
+    /// Accumulated normal equations (A, B) of earlier fits.
+    #[serde(default)]
+    normal: Option<(DMatrix<f64>, DMatrix<f64>)>,
 }
 
 impl LinearPolicy {
@@ -109,6 +120,8 @@ impl LinearPolicy {
             bias: DVector::zeros(du),
             cov: DMatrix::identity(du, du) * variance,
             ridge: 1e-6,
+            memory: 0.0,
+            normal: None,
         }
     }
 }
@@ -148,6 +161,13 @@ impl GlobalPolicy for LinearPolicy {
             a += &phi * phi.transpose() * *wi;
             b += &phi * yi.transpose() * *wi;
         }
+        if self.memory > 0.0 {
+            if let Some((a0, b0)) = &self.normal {
+                a += a0 * self.memory;
+                b += b0 * self.memory;
+            }
+            self.normal = Some((a.clone(), b.clone()));
+        }
         for i in 0..dx {
             a[(i, i)] += self.ridge;
         }
@@ -169,6 +189,32 @@ impl GlobalPolicy for LinearPolicy {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn memory_keeps_earlier_data_in_the_fit() {
+        let xs = |o: f64| -> Vec<DVector<f64>> {
+            (0..5)
+                .map(|i| DVector::from_element(1, o + i as f64))
+                .collect()
+        };
+        let ys =
+            |v: &[DVector<f64>], k: f64| -> Vec<DVector<f64>> { v.iter().map(|x| x * k).collect() };
+        let mut fresh = LinearPolicy::new(1, 1, 1.0);
+        let mut rec = LinearPolicy {
+            memory: 1.0,
+            ..LinearPolicy::new(1, 1, 1.0)
+        };
+        for p in [&mut fresh, &mut rec] {
+            let a = xs(0.0);
+            p.fit(&a, &ys(&a, 1.0), &[1.0; 5], 0);
+            let b = xs(10.0);
+            p.fit(&b, &ys(&b, 3.0), &[1.0; 5], 0);
+        }
+        // Afresh: slope 3 exactly; with memory the slope lies between the two data sets'.
+        assert!((fresh.weight[(0, 0)] - 3.0).abs() < 1e-6);
+        let w = rec.weight[(0, 0)];
+        assert!(w > 1.0 && w < 3.0, "{w}");
+    }
 
     #[test]
     fn linear_fit_and_linearisation_are_exact_for_linear_targets() {

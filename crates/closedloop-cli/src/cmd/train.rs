@@ -89,6 +89,10 @@ pub struct TrajArgs {
     /// LQR-FLM KL step per time step (nats).
     #[arg(long)]
     pub lqr_kl: Option<f64>,
+    /// Forgetting factor of the linear global policy's recursive fit, in [0, 1) (default: 0.9
+    /// with global policy sampling, 0 otherwise).
+    #[arg(long)]
+    pub policy_memory: Option<f64>,
     /// Episode length (default: the task's).
     #[arg(long)]
     pub horizon: Option<usize>,
@@ -203,6 +207,12 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
             .then(|| {
                 let mut p = LinearPolicy::new(dx, du, 1.0);
                 p.cov = config.initial_covariance(du)?;
+                let default_memory = if config.scheme.samples_globally() {
+                    0.9
+                } else {
+                    0.0
+                };
+                p.memory = a.policy_memory.unwrap_or(default_memory).clamp(0.0, 0.999);
                 Ok::<_, anyhow::Error>(PolicyState::Linear(p))
             })
             .transpose()?;

@@ -214,7 +214,12 @@ mod tests {
     fn samples() -> Samples {
         let x = vec![vec![DVector::from_element(2, 1.0); 3]];
         let u = vec![vec![DVector::from_element(1, 0.5); 2]];
-        Samples { x, u: u.clone(), noise: u, cost: vec![vec![0.0; 3]] }
+        Samples {
+            x,
+            u: u.clone(),
+            noise: u,
+            cost: vec![vec![0.0; 3]],
+        }
     }
 
     #[test]
