@@ -210,10 +210,22 @@ mod tests {
             let b = xs(10.0);
             p.fit(&b, &ys(&b, 3.0), &[1.0; 5], 0);
         }
-        // Afresh: slope 3 exactly; with memory the slope lies between the two data sets'.
+        // Afresh: the second data set's line exactly; with memory a compromise that still
+        // explains the first data set better.
         assert!((fresh.weight[(0, 0)] - 3.0).abs() < 1e-6);
-        let w = rec.weight[(0, 0)];
-        assert!(w > 1.0 && w < 3.0, "{w}");
+        let first = xs(0.0);
+        let err = |p: &LinearPolicy| -> f64 {
+            first
+                .iter()
+                .map(|x| (p.mean(x.as_slice())[0] - x[0]).powi(2))
+                .sum()
+        };
+        assert!(
+            err(&rec) < 0.5 * err(&fresh),
+            "{} vs {}",
+            err(&rec),
+            err(&fresh)
+        );
     }
 
     #[test]
