@@ -6,13 +6,15 @@
 //! - [`trajectory`]: recorded rollouts.
 //! - [`cost`]: the thesis' generic loss term l(z) = ½α‖z‖² + β√(γ+‖z‖²) (Eq. A.1).
 //! - [`cost_spec`]: task costs as named terms over observation names, shared by the
-//!   simulator's reward and the trajectory optimisers' analytic expansions.
+//!   simulator's reward and the trajectory optimisers' analytic expansions;
+//!   [`cost_resolved`] binds them to an observation layout.
 //! - [`seed`]: explicit, splittable seeds.
 //!
 //! This crate knows nothing of MuJoCo or Burn; simulators and networks build on it.
 
 pub mod check;
 pub mod cost;
+pub mod cost_resolved;
 pub mod cost_spec;
 pub mod env;
 pub mod error;
@@ -22,7 +24,8 @@ pub mod trajectory;
 
 pub use check::{CheckEnvError, check_env};
 pub use cost::LossTerm;
-pub use cost_spec::{Component, CostSpec, CostTerm, ResolvedCost, Schedule, TermKind};
+pub use cost_resolved::{ResolvedCost, StateExpansion, UnknownObservation};
+pub use cost_spec::{Component, CostSpec, CostTerm, Schedule, TermKind};
 pub use env::{Env, EnvSpec, EnvState, Outcome, Step, StepInfo};
 pub use error::CoreError;
 pub use seed::{SeedSeq, rng_from_seed};

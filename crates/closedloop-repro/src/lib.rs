@@ -3,6 +3,7 @@
 //!
 //! - [`gripper`]: Fig. 3.3 (left) / A.2 — PI2 vs LQR-FLM vs PILQR on the gripper pusher.
 //! - [`point_mass`]: Fig. 2.6 — PI-GPS vs PI-GPS-W vs REPS on the point mass.
+//! - [`experiments`]: the registry by CLI name.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
 //! - [`plot`], [`report`], [`budget`]: learning-curve PNGs, report folders, budgets.
 //!
@@ -10,6 +11,7 @@
 
 pub mod budget;
 pub mod error;
+pub mod experiments;
 pub mod gripper;
 pub mod plot;
 pub mod point_mass;
@@ -18,38 +20,5 @@ pub mod run;
 
 pub use budget::Budget;
 pub use error::ReproError;
+pub use experiments::{EXPERIMENTS, run_experiment};
 pub use report::Report;
-
-/// The experiments by CLI name.
-pub const EXPERIMENTS: &[(&str, &str)] = &[
-    (
-        "fig3.3-gripper",
-        "Fig. 3.3 left / A.2: PI2 vs LQR-FLM vs PILQR, gripper pusher",
-    ),
-    (
-        "fig2.6-point-mass",
-        "Fig. 2.6: PI-GPS vs PI-GPS-W vs REPS, point mass",
-    ),
-];
-
-/// Runs experiment `name`.
-pub fn run_experiment(
-    name: &str,
-    budget: Budget,
-    seed: u64,
-    threads: usize,
-    progress: &dyn Fn(&str),
-) -> Result<Report, ReproError> {
-    match name {
-        "fig3.3-gripper" => gripper::run(budget, seed, threads, progress),
-        "fig2.6-point-mass" => point_mass::run(budget, seed, threads, progress),
-        other => Err(ReproError::Usage(format!(
-            "unknown experiment '{other}'; known: {}",
-            EXPERIMENTS
-                .iter()
-                .map(|(n, _)| *n)
-                .collect::<Vec<_>>()
-                .join(", ")
-        ))),
-    }
-}

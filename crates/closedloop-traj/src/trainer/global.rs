@@ -13,7 +13,8 @@
 //!   sampled controls; Σ_π as for PI-GPS-W.
 
 use super::config::Scheme;
-use super::{IterationStats, Trainer, local, mean_states};
+use super::driver::{IterationStats, Trainer, final_distance, mean_states};
+use super::local;
 use crate::pi2::{feedforward, pi2_update};
 use crate::policy::{GlobalPolicy, NoisyGlobal, linearize};
 use crate::reps::reps_weights;
@@ -95,7 +96,7 @@ pub(super) fn iterate<E: Env + Send>(
     Ok(IterationStats {
         iteration: tr.iteration,
         samples_total: tr.samples_total,
-        final_distance: all.iter().map(|s| super::final_distance(s, cost)).collect(),
+        final_distance: all.iter().map(|s| final_distance(s, cost)).collect(),
         mean_cost: local::mean(&costs),
         cost: costs,
         local: Vec::new(),

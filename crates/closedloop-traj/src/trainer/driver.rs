@@ -1,0 +1,278 @@
+//! The [`Trainer`]: one iteration of sampling, fitting, local updates and (for the MDGPS
+//! scheme) the supervised global-policy step; the global-sampling schemes are in
+//! [`super::global`]. Its state serialises so a killed run resumes.
+
+use super::config::{Algo, TrainConfig};
+use super::local::{LocalState, LocalStats};
+use super::{global, local};
+use crate::cost::QuadraticCost;
+use crate::dynamics::{DynamicsPrior, fit_dynamics};
+use crate::policy::{GlobalPolicy, linearize};
+use crate::samples::sample;
+use crate::{Condition, Samples, TrajError};
+use closedloop_core::{Env, ResolvedCost, SeedSeq};
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+/// What one iteration did.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct IterationStats {
+    /// Iteration index (0-based).
+    pub iteration: usize,
+    /// Rollouts used so far, all conditions.
+    pub samples_total: usize,
+    /// Mean total cost of this iteration's rollouts, per condition (or instance).
+    pub cost: Vec<f64>,
+    /// Mean over conditions.
+    pub mean_cost: f64,
+    /// Mean over rollouts of the task's headline distance at the final state, per
+    /// condition (e.g. block to goal; NaN when the cost has no state term).
+    pub final_distance: Vec<f64>,
+    /// Per-condition local-step diagnostics.
+    pub local: Vec<LocalStats>,
+    /// Weighted MSE of the global policy's supervised step, if any.
+    pub policy_loss: Option<f64>,
+}
+
+/// A resumable trajectory-RL run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Trainer {
+    /// The run's settings.
+    pub config: TrainConfig,
+    /// Training conditions (fixed for the local schemes; the count of instances per
+    /// iteration for global sampling).
+    pub conditions: Vec<Condition>,
+    /// Horizon T.
+    pub horizon: usize,
+    /// Local policies, one per condition.
+    pub locals: Vec<LocalState>,
+    /// Iterations done.
+    pub iteration: usize,
+    /// Rollouts used so far.
+    pub samples_total: usize,
+    /// One entry per iteration.
+    pub history: Vec<IterationStats>,
+    /// Whether the global policy has been fitted at least once.
+    pub policy_fitted: bool,
+    #[serde(skip, default = "empty_prior")]
+    pub(super) prior: DynamicsPrior,
+}
+
+fn empty_prior() -> DynamicsPrior {
+    DynamicsPrior::new(Default::default())
+}
+
+impl Trainer {
+    /// A run over `conditions` with horizon T, state and action dimensions dx, du; local
+    /// controllers start at K = 0, k = `init_action`, C = [`TrainConfig::initial_covariance`].
+    pub fn new(
+        config: TrainConfig,
+        conditions: Vec<Condition>,
+        horizon: usize,
+        dx: usize,
+        init_action: &[f64],
+    ) -> Result<Self, TrajError> {
+        config.validate()?;
+        if conditions.is_empty() {
+            return Err(TrajError::Config("at least one condition is needed".into()));
+        }
+        let cov = config.initial_covariance(init_action.len())?;
+        let locals = conditions
+            .iter()
+            .map(|_| LocalState::new(horizon, dx, init_action, &cov))
+            .collect();
+        Ok(Self {
+            prior: DynamicsPrior::new(config.prior),
+            config,
+            conditions,
+            horizon,
+            locals,
+            iteration: 0,
+            samples_total: 0,
+            history: Vec::new(),
+            policy_fitted: false,
+        })
+    }
+
+    /// Restores cached factors after deserialisation.
+    pub fn after_load(&mut self) {
+        self.prior = DynamicsPrior::new(self.config.prior);
+        for l in &mut self.locals {
+            l.controller.refresh();
+        }
+    }
+
+    /// Runs one iteration; `policy` is required by the schemes that train one.
+    pub fn iterate<E: Env + Send>(
+        &mut self,
+        envs: &mut [E],
+        cost: &ResolvedCost,
+        policy: Option<&mut dyn GlobalPolicy>,
+    ) -> Result<IterationStats, TrajError> {
+        let scheme = self.config.scheme;
+        if scheme.has_global_policy() && policy.is_none() {
+            return Err(TrajError::Config(format!(
+                "scheme {scheme:?} needs a global policy"
+            )));
+        }
+        let stats = if scheme.samples_globally() {
+            let policy = policy.expect("checked above");
+            global::iterate(self, envs, cost, policy)?
+        } else {
+            self.iterate_local(envs, cost, policy)?
+        };
+        self.iteration += 1;
+        self.history.push(stats.clone());
+        Ok(stats)
+    }
+
+    pub(super) fn iteration_seed(&self, stream: u64) -> u64 {
+        SeedSeq::new(self.config.seed).child((self.iteration as u64) << 8 | stream)
+    }
+
+    fn iterate_local<E: Env + Send>(
+        &mut self,
+        envs: &mut [E],
+        cost: &ResolvedCost,
+        mut policy: Option<&mut dyn GlobalPolicy>,
+    ) -> Result<IterationStats, TrajError> {
+        let n = self.config.samples;
+        let mut all = Vec::with_capacity(self.conditions.len());
+        for (m, cond) in self.conditions.iter().enumerate() {
+            let seed = SeedSeq::new(self.iteration_seed(1)).child(m as u64);
+            all.push(sample(
+                envs,
+                &self.locals[m].controller,
+                cond,
+                n,
+                self.horizon,
+                cost,
+                seed,
+            )?);
+        }
+        self.samples_total += n * self.conditions.len();
+        let needs_model = self.config.algo != Algo::Pi2;
+        if needs_model {
+            self.prior
+                .update(&all.iter().collect::<Vec<_>>(), self.iteration_seed(2));
+        }
+        let mut local_stats = Vec::with_capacity(all.len());
+        for (m, s) in all.iter().enumerate() {
+            let d = fit_dynamics(s, needs_model.then_some(&self.prior), &self.config.dynamics);
+            let q = if needs_model {
+                QuadraticCost::from_samples(cost, s)
+            } else {
+                QuadraticCost {
+                    cm: vec![],
+                    cv: vec![],
+                    cc: vec![],
+                }
+            };
+            let (reference, extra) = match policy.as_deref() {
+                Some(pi) if self.policy_fitted => {
+                    let lin = linearize(pi, &mean_states(s));
+                    let extra = (self.config.algo == Algo::Pi2)
+                        .then(|| policy_cost(pi, s, self.config.policy_cost_weight));
+                    (Some(lin), extra)
+                }
+                _ => (None, None),
+            };
+            local_stats.push(self.locals[m].update(
+                &self.config,
+                s,
+                &d,
+                &q,
+                reference.as_ref(),
+                extra.as_deref(),
+            ));
+        }
+        let policy_loss = match policy.as_deref_mut() {
+            Some(pi) => {
+                let loss = self.fit_policy_to_locals(pi, &all);
+                self.policy_fitted = true;
+                Some(loss)
+            }
+            None => None,
+        };
+        let costs: Vec<f64> = all.iter().map(Samples::mean_total).collect();
+        Ok(IterationStats {
+            iteration: self.iteration,
+            samples_total: self.samples_total,
+            final_distance: all.iter().map(|s| final_distance(s, cost)).collect(),
+            mean_cost: local::mean(&costs),
+            cost: costs,
+            local: local_stats,
+            policy_loss,
+        })
+    }
+
+    /// Supervised MDGPS step: π(x_{i,t}) → the new local mean at x_{i,t}; Σ_π = mean C_t.
+    fn fit_policy_to_locals(&self, pi: &mut dyn GlobalPolicy, all: &[Samples]) -> f64 {
+        let (mut xs, mut ys) = (Vec::new(), Vec::new());
+        let du = pi.du();
+        let mut cov = DMatrix::zeros(du, du);
+        let mut count = 0.0;
+        for (s, l) in all.iter().zip(&self.locals) {
+            for i in 0..s.len() {
+                for t in 0..self.horizon {
+                    xs.push(s.x[i][t].clone());
+                    ys.push(l.controller.mean_action(t, s.x[i][t].as_slice()));
+                }
+            }
+            for c in l.controller.covs() {
+                cov += c;
+                count += 1.0;
+            }
+        }
+        let w = vec![1.0; xs.len()];
+        let loss = pi.fit(&xs, &ys, &w, self.iteration_seed(3));
+        pi.set_covariance(crate::spd::floor_eigenvalues(
+            &(cov / count),
+            self.config.min_variance,
+        ));
+        loss
+    }
+}
+
+/// Mean over rollouts of `cost.distance` at the final state.
+pub(crate) fn final_distance(s: &Samples, cost: &ResolvedCost) -> f64 {
+    let d: Vec<f64> =
+        s.x.iter()
+            .map(|xs| {
+                xs.last()
+                    .and_then(|x| cost.distance(x.as_slice()))
+                    .unwrap_or(f64::NAN)
+            })
+            .collect();
+    local::mean(&d)
+}
+
+/// Mean state per step, x̄_0..x̄_{T−1}.
+pub(crate) fn mean_states(s: &Samples) -> Vec<DVector<f64>> {
+    (0..s.horizon())
+        .map(|t| {
+            let mut m = DVector::zeros(s.dx());
+            for i in 0..s.len() {
+                m += &s.x[i][t];
+            }
+            m / s.len().max(1) as f64
+        })
+        .collect()
+}
+
+/// w·(−log π(u_{i,t} | x_{i,t})) up to a constant: ½ w ‖u − π(x)‖²_{Σ_π⁻¹}, [N][T+1].
+fn policy_cost(pi: &dyn GlobalPolicy, s: &Samples, w: f64) -> Vec<Vec<f64>> {
+    let inv = crate::spd::inverse_spd(pi.covariance());
+    (0..s.len())
+        .map(|i| {
+            let mut row: Vec<f64> = (0..s.horizon())
+                .map(|t| {
+                    let d = &s.u[i][t] - DVector::from_vec(pi.mean(s.x[i][t].as_slice()));
+                    0.5 * w * (d.transpose() * &inv * &d)[(0, 0)]
+                })
+                .collect();
+            row.push(0.0);
+            row
+        })
+        .collect()
+}
