@@ -194,16 +194,27 @@ impl Trainer {
             }
             None => None,
         };
+        Ok(self.stats(&all, cost, local_stats, policy_loss))
+    }
+
+    /// The statistics of an iteration that sampled `all`.
+    pub(super) fn stats(
+        &self,
+        all: &[Samples],
+        cost: &ResolvedCost,
+        local: Vec<LocalStats>,
+        policy_loss: Option<f64>,
+    ) -> IterationStats {
         let costs: Vec<f64> = all.iter().map(Samples::mean_total).collect();
-        Ok(IterationStats {
+        IterationStats {
             iteration: self.iteration,
             samples_total: self.samples_total,
             final_distance: all.iter().map(|s| final_distance(s, cost)).collect(),
             mean_cost: local::mean(&costs),
             cost: costs,
-            local: local_stats,
+            local,
             policy_loss,
-        })
+        }
     }
 
     /// Supervised MDGPS step: π(x_{i,t}) → the new local mean at x_{i,t}; Σ_π = mean C_t.

@@ -13,8 +13,7 @@
 //!   sampled controls; Σ_π as for PI-GPS-W.
 
 use super::config::Scheme;
-use super::driver::{IterationStats, Trainer, final_distance, mean_states};
-use super::local;
+use super::driver::{IterationStats, Trainer, mean_states};
 use crate::pi2::{feedforward, pi2_update};
 use crate::policy::{GlobalPolicy, NoisyGlobal, linearize};
 use crate::reps::reps_weights;
@@ -92,14 +91,5 @@ pub(super) fn iterate<E: Env + Send>(
         tr.config.min_variance,
     ));
     tr.policy_fitted = true;
-    let costs: Vec<f64> = all.iter().map(Samples::mean_total).collect();
-    Ok(IterationStats {
-        iteration: tr.iteration,
-        samples_total: tr.samples_total,
-        final_distance: all.iter().map(|s| final_distance(s, cost)).collect(),
-        mean_cost: local::mean(&costs),
-        cost: costs,
-        local: Vec::new(),
-        policy_loss: Some(loss),
-    })
+    Ok(tr.stats(&all, cost, Vec::new(), Some(loss)))
 }
