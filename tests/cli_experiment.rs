@@ -50,6 +50,14 @@ fn point_mass_comparison_runs_at_the_tiny_budget() {
 }
 
 #[test]
+fn door_comparison_runs_at_the_tiny_budget() {
+    check(
+        "fig3.4-door",
+        &["MDGPS-PILQR", "MDGPS-LQR-FLM", "MDGPS-PI2"],
+    );
+}
+
+#[test]
 fn unknown_experiments_and_budgets_are_clear_errors() {
     closedloop()
         .args(["experiment", "fig9.9", "--out", "/tmp/never"])

@@ -1,6 +1,6 @@
 //! The reproductions by CLI name, and dispatch.
 
-use crate::{Budget, Report, ReproError, gripper, point_mass};
+use crate::{Budget, Report, ReproError, door, gripper, point_mass};
 
 /// The experiments by CLI name.
 pub const EXPERIMENTS: &[(&str, &str)] = &[
@@ -11,6 +11,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
     (
         "fig2.6-point-mass",
         "Fig. 2.6: PI-GPS vs PI-GPS-W vs REPS, point mass",
+    ),
+    (
+        "fig3.4-door",
+        "Fig. 3.4 left: MDGPS with PILQR / LQR-FLM / PI2, door opening",
     ),
 ];
 
@@ -25,6 +29,7 @@ pub fn run_experiment(
     match name {
         "fig3.3-gripper" => gripper::run(budget, seed, threads, progress),
         "fig2.6-point-mass" => point_mass::run(budget, seed, threads, progress),
+        "fig3.4-door" => door::run(budget, seed, threads, progress),
         other => Err(ReproError::Usage(format!(
             "unknown experiment '{other}'; known: {}",
             EXPERIMENTS

@@ -2,6 +2,7 @@
 //! crates, each written up as a report folder (Markdown + PNG learning curves + JSON).
 //!
 //! - [`gripper`]: Fig. 3.3 (left) / A.2 — PI2 vs LQR-FLM vs PILQR on the gripper pusher.
+//! - [`door`]: Fig. 3.4 (left) — MDGPS with PILQR / LQR-FLM / PI2 on door opening.
 //! - [`point_mass`]: Fig. 2.6 — PI-GPS vs PI-GPS-W vs REPS on the point mass.
 //! - [`experiments`]: the registry by CLI name.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
@@ -10,6 +11,7 @@
 //! It holds no algorithm: every number comes from closedloop-traj on closedloop-sim.
 
 pub mod budget;
+pub mod door;
 pub mod error;
 pub mod experiments;
 pub mod gripper;
