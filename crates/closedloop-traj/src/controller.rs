@@ -103,6 +103,10 @@ impl Tvlg {
     pub fn chol(&self, t: usize) -> &DMatrix<f64> {
         &self.chols[t]
     }
+    /// log det C_t, from the cached factor.
+    pub fn log_det_cov(&self, t: usize) -> f64 {
+        2.0 * self.chols[t].diagonal().iter().map(|d| d.ln()).sum::<f64>()
+    }
     /// C_t⁻¹.
     pub fn inv_cov(&self, t: usize) -> &DMatrix<f64> {
         &self.invs[t]

@@ -2,10 +2,9 @@
 //! action) from given conditions, with total cost, the task's headline distance at the
 //! final state and the env's success flag after the last step.
 
-use crate::samples::NoisyPolicy;
+use crate::samples::{NoisyPolicy, over_envs};
 use crate::{Condition, TrajError};
 use closedloop_core::{Env, ResolvedCost};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// One evaluation episode.
@@ -63,25 +62,9 @@ pub fn evaluate<E: Env + Send>(
             conditions.len()
         )));
     }
-    let workers = envs.len();
-    let per = conditions.len().div_ceil(workers).max(1);
-    let chunks: Vec<Vec<usize>> = (0..workers)
-        .map(|w| (w * per..((w + 1) * per).min(conditions.len())).collect())
-        .collect();
-    let results: Vec<Result<Vec<Episode>, TrajError>> = envs
-        .par_iter_mut()
-        .zip(chunks)
-        .map(|(env, idx)| {
-            idx.into_iter()
-                .map(|m| episode(env, policies[m], &conditions[m], horizon, cost))
-                .collect()
-        })
-        .collect();
-    let mut out = Vec::with_capacity(conditions.len());
-    for r in results {
-        out.extend(r?);
-    }
-    Ok(out)
+    over_envs(envs, conditions.len(), |env, m| {
+        episode(env, policies[m], &conditions[m], horizon, cost)
+    })
 }
 
 fn episode<E: Env>(

@@ -6,7 +6,7 @@
 use crate::Tvlg;
 use crate::cost::QuadraticCost;
 use crate::dynamics::LinearDynamics;
-use crate::spd::{cholesky_jitter, log_det, symmetrize};
+use crate::spd::symmetrize;
 use nalgebra::{DMatrix, DVector};
 
 /// State marginals x_0..x_T and joint marginals (x_t, u_t), t < T.
@@ -89,12 +89,10 @@ pub fn kl_per_step(
             let qi = q.inv_cov(t);
             let dk = &p.gains[t] - &q.gains[t];
             let dm = &dk * &x_mean[t] + &p.offsets[t] - &q.offsets[t];
-            let (lp, _) = cholesky_jitter(p.cov(t));
-            let (lq, _) = cholesky_jitter(q.cov(t));
             let tr = (qi * p.cov(t)).trace();
             let mahal = (dm.transpose() * qi * &dm)[(0, 0)];
             let spread = (dk.transpose() * qi * &dk).component_mul(&x_cov[t]).sum();
-            (0.5 * (tr - du + log_det(&lq) - log_det(&lp) + mahal + spread)).max(0.0)
+            (0.5 * (tr - du + q.log_det_cov(t) - p.log_det_cov(t) + mahal + spread)).max(0.0)
         })
         .collect()
 }

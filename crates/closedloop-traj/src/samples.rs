@@ -8,6 +8,7 @@
 //! the state after it).
 
 use crate::TrajError;
+use crate::cost::StageCost;
 use closedloop_core::seed::standard_normal;
 use closedloop_core::{Env, EnvState, ResolvedCost, SeedSeq, rng_from_seed};
 use nalgebra::DVector;
@@ -115,23 +116,12 @@ impl Samples {
         cost_to_go(&self.cost)
     }
 
-    /// Stage costs of states `x` and actions `u` under `cost` (layout as in the module doc).
-    pub fn stage_costs(cost: &ResolvedCost, x: &[DVector<f64>], u: &[DVector<f64>]) -> Vec<f64> {
+    /// Stage costs of states `x` and actions `u` under `cost` (layout as in the module doc,
+    /// the one [`StageCost`] defines).
+    pub fn stage_costs(cost: &dyn StageCost, x: &[DVector<f64>], u: &[DVector<f64>]) -> Vec<f64> {
         let t_max = u.len();
         (0..=t_max)
-            .map(|t| {
-                let state = if t == 0 {
-                    0.0
-                } else {
-                    cost.state_value(x[t].as_slice(), t - 1)
-                };
-                let action = if t < t_max {
-                    cost.action_weight(t) * u[t].norm_squared()
-                } else {
-                    0.0
-                };
-                state + action
-            })
+            .map(|t| cost.value(t, x[t].as_slice(), u.get(t).map(|v| v.as_slice())))
             .collect()
     }
 
@@ -188,45 +178,57 @@ pub fn sample<E: Env + Send>(
         return Err(TrajError::Config("no environments to sample with".into()));
     }
     let seeds = SeedSeq::new(seed);
-    let workers = envs.len().min(n.max(1));
-    let per = n.div_ceil(workers);
-    let chunks: Vec<Vec<usize>> = (0..workers)
-        .map(|w| (w * per..((w + 1) * per).min(n)).collect())
-        .collect();
-    let results: Vec<Result<Vec<Rollout>, TrajError>> = envs[..workers]
-        .par_iter_mut()
-        .zip(chunks)
-        .map(|(env, idx)| {
-            idx.into_iter()
-                .map(|i| {
-                    rollout(
-                        env,
-                        policy,
-                        condition,
-                        horizon,
-                        cost,
-                        i,
-                        seeds.child(i as u64),
-                    )
-                })
-                .collect()
-        })
-        .collect();
+    let rollouts = over_envs(envs, n, |env, i| {
+        rollout(
+            env,
+            policy,
+            condition,
+            horizon,
+            cost,
+            i,
+            seeds.child(i as u64),
+        )
+    })?;
     let mut out = Samples {
         x: Vec::with_capacity(n),
         u: Vec::with_capacity(n),
         noise: Vec::with_capacity(n),
         cost: Vec::with_capacity(n),
     };
-    for r in results {
-        for (x, u, noise, c) in r? {
-            out.x.push(x);
-            out.u.push(u);
-            out.noise.push(noise);
-            out.cost.push(c);
-        }
+    for (x, u, noise, c) in rollouts {
+        out.x.push(x);
+        out.u.push(u);
+        out.noise.push(noise);
+        out.cost.push(c);
     }
     out.check_finite()?;
+    Ok(out)
+}
+
+/// Runs `job(env, i)` for i in 0..n, in contiguous blocks of indices, one block per env in
+/// parallel; results come back in index order, so they do not depend on the number of envs.
+/// `envs` must not be empty.
+pub(crate) fn over_envs<E, T, F>(envs: &mut [E], n: usize, job: F) -> Result<Vec<T>, TrajError>
+where
+    E: Send,
+    T: Send,
+    F: Fn(&mut E, usize) -> Result<T, TrajError> + Sync,
+{
+    let workers = envs.len().min(n).max(1);
+    let per = n.div_ceil(workers);
+    let blocks: Vec<Result<Vec<T>, TrajError>> = envs[..workers]
+        .par_iter_mut()
+        .enumerate()
+        .map(|(w, env)| {
+            (w * per..((w + 1) * per).min(n))
+                .map(|i| job(env, i))
+                .collect()
+        })
+        .collect();
+    let mut out = Vec::with_capacity(n);
+    for b in blocks {
+        out.extend(b?);
+    }
     Ok(out)
 }
 

@@ -198,13 +198,6 @@ impl Gmm {
         self.e_step(points).0
     }
 
-    /// Mean responsibility of each cluster over the columns of `points` (sums to one).
-    pub fn cluster_weights(&self, points: &DMatrix<f64>) -> Vec<f64> {
-        let (resp, _) = self.e_step(points);
-        let n = resp.ncols().max(1) as f64;
-        (0..self.len()).map(|k| resp.row(k).sum() / n).collect()
-    }
-
     /// Mean and covariance of the mixture re-weighted by `w`.
     pub fn moments(&self, w: &[f64]) -> (DVector<f64>, DMatrix<f64>) {
         let d = self.means[0].len();
@@ -248,7 +241,8 @@ mod tests {
             "{xs:?}"
         );
         assert!(g.weights.iter().all(|w| (w - 0.5).abs() < 0.05));
-        let w = g.cluster_weights(&pts.columns(0, 10).into_owned());
+        let resp = g.responsibilities(&pts.columns(0, 10).into_owned());
+        let w: Vec<f64> = (0..g.len()).map(|k| resp.row(k).sum() / 10.0).collect();
         assert!(w.iter().any(|v| *v > 0.99), "{w:?}");
         let (mu, phi) = g.moments(&w);
         assert!((mu[0] + 3.0).abs() < 0.2 && phi[(0, 0)] < 0.5);

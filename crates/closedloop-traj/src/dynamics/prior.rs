@@ -88,17 +88,9 @@ impl DynamicsPrior {
         self.gmm = Some(Gmm::fit(&pts, k, em));
     }
 
-    /// The NIW prior (μ₀, Φ, κ) for a step's transitions (columns of `points`): the
-    /// mixture's moments under their mean responsibilities; `None` before any fit.
-    pub fn eval(&self, points: &DMatrix<f64>) -> Option<(DVector<f64>, DMatrix<f64>, f64)> {
-        let gmm = self.gmm.as_ref()?;
-        let w = gmm.cluster_weights(points);
-        let (mu, phi) = gmm.moments(&w);
-        Some((mu, phi, self.cfg.strength))
-    }
-
-    /// [`DynamicsPrior::eval`] for every step of `s` at once (one E-step over all of its
-    /// transitions instead of one per step).
+    /// The NIW prior (μ₀, Φ, κ) of every step of `s`: the mixture's moments under the mean
+    /// responsibilities of that step's transitions (one E-step over all of them); `None`
+    /// before any fit.
     pub fn eval_steps(&self, s: &Samples) -> Option<Vec<(DVector<f64>, DMatrix<f64>, f64)>> {
         let gmm = self.gmm.as_ref()?;
         let (n, t_max) = (s.len(), s.horizon());

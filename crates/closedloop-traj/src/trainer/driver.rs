@@ -55,7 +55,7 @@ pub struct Trainer {
     /// Whether the global policy has been fitted at least once.
     pub policy_fitted: bool,
     #[serde(skip, default = "empty_prior")]
-    pub(super) prior: DynamicsPrior,
+    prior: DynamicsPrior,
 }
 
 fn empty_prior() -> DynamicsPrior {
