@@ -32,6 +32,13 @@ impl Component {
             offset: 0.0,
         }
     }
+    /// `x[plus:a] − x[minus:a]` for each axis suffix `a` (e.g. `site:tip` − `body:target`
+    /// over `["x", "y"]`).
+    pub fn axes(plus: &str, minus: &str, axes: &[&str]) -> Vec<Self> {
+        axes.iter()
+            .map(|a| Self::diff(&format!("{plus}:{a}"), &format!("{minus}:{a}")))
+            .collect()
+    }
     /// `x[plus] − offset`.
     pub fn minus_const(plus: &str, offset: f64) -> Self {
         Self {

@@ -86,6 +86,20 @@ pub fn names(model: &MjModel, kind: ObjKind) -> Vec<String> {
         .collect()
 }
 
+/// A mocap body by name: (body id, mocap index); an error if the body is not mocap (tasks
+/// move their targets, goals and robot bases as mocap bodies).
+pub fn lookup_mocap(model: &MjModel, name: &str) -> Result<(usize, usize), SimError> {
+    let body = lookup(model, ObjKind::Body, name)?;
+    let mocap = model.body_mocapid()[body];
+    if mocap < 0 {
+        return Err(SimError::InvalidValue {
+            target: format!("body {name}"),
+            reason: "must be a mocap body".into(),
+        });
+    }
+    Ok((body, mocap as usize))
+}
+
 /// The id of the object of `kind` called `name`, or an error listing the names there are.
 pub fn lookup(model: &MjModel, kind: ObjKind, name: &str) -> Result<usize, SimError> {
     if name.contains('\0') {

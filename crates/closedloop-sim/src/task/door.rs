@@ -12,7 +12,7 @@
 use super::reach::JtReach;
 use super::{Data, Task, action_term, norm};
 use crate::SimError;
-use crate::probe::{ObjKind, lookup};
+use crate::probe::{ObjKind, lookup, lookup_mocap};
 use closedloop_core::seed::Rng;
 use closedloop_core::{Component, CostSpec, CostTerm, LossTerm, Schedule, TermKind};
 use mujoco_rs::prelude::MjModel;
@@ -51,14 +51,7 @@ pub struct DoorTask {
 impl DoorTask {
     /// Resolves the scene's names.
     pub fn new(model: &MjModel) -> Result<Self, SimError> {
-        let base = lookup(model, ObjKind::Body, "base")?;
-        let base_mocap = model.body_mocapid()[base];
-        if base_mocap < 0 {
-            return Err(SimError::InvalidValue {
-                target: "body base".into(),
-                reason: "must be a mocap body".into(),
-            });
-        }
+        let (_, base_mocap) = lookup_mocap(model, "base")?;
         let joint = |n: &str| lookup(model, ObjKind::Joint, n);
         let gear =
             |a: &str| lookup(model, ObjKind::Actuator, a).map(|i| model.actuator_gear()[i][0]);
@@ -75,7 +68,7 @@ impl DoorTask {
         dofs.truncate(3);
         let ee = lookup(model, ObjKind::Site, "ee")?;
         Ok(Self {
-            base_mocap: base_mocap as usize,
+            base_mocap,
             hinge_qpos: model.jnt_qposadr()[joint("hinge")?] as usize,
             arm_qpos,
             above: lookup(model, ObjKind::Site, "handle_above")?,
@@ -109,10 +102,7 @@ fn reach_term(name: &str, site: &str, from: usize, to: usize) -> CostTerm {
         name: name.into(),
         kind: TermKind::State {
             loss: LossTerm::new(10.0, 0.1),
-            z: ["x", "y", "z"]
-                .iter()
-                .map(|a| Component::diff(&format!("site:ee:{a}"), &format!("site:{site}:{a}")))
-                .collect(),
+            z: Component::axes("site:ee", &format!("site:{site}"), &["x", "y", "z"]),
         },
         weight: Schedule::Window {
             weight: 1.0,

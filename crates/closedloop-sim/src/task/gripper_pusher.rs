@@ -9,7 +9,7 @@
 use super::reach::JtReach;
 use super::{Data, Task, action_term, dist, norm, state_term};
 use crate::SimError;
-use crate::probe::{ObjKind, lookup};
+use crate::probe::{ObjKind, lookup, lookup_mocap};
 use closedloop_core::seed::Rng;
 use closedloop_core::{Component, CostSpec, LossTerm};
 use mujoco_rs::prelude::MjModel;
@@ -35,14 +35,7 @@ impl GripperPusherTask {
         let joint = |n: &str| lookup(model, ObjKind::Joint, n);
         let gear =
             |a: &str| lookup(model, ObjKind::Actuator, a).map(|i| model.actuator_gear()[i][0]);
-        let goal_body = lookup(model, ObjKind::Body, "goal")?;
-        let goal_mocap = model.body_mocapid()[goal_body];
-        if goal_mocap < 0 {
-            return Err(SimError::InvalidValue {
-                target: "body goal".into(),
-                reason: "must be a mocap body".into(),
-            });
-        }
+        let (goal_body, goal_mocap) = lookup_mocap(model, "goal")?;
         let grip = lookup(model, ObjKind::Site, "grip")?;
         let dofs = vec![
             (model.jnt_dofadr()[joint("j1")?] as usize, gear("j1")?),
@@ -55,7 +48,7 @@ impl GripperPusherTask {
             block_z: model.body_pos()[lookup(model, ObjKind::Body, "block")?][2],
             block_qpos: model.jnt_qposadr()[joint("block_x")?] as usize,
             goal_body,
-            goal_mocap: goal_mocap as usize,
+            goal_mocap,
             j4_qpos: model.jnt_qposadr()[joint("j4")?] as usize,
             terms: [
                 (4.0, LossTerm::new(10.0, 0.1)),
@@ -195,21 +188,15 @@ impl Task for GripperPusherTask {
     fn cost(&self) -> CostSpec {
         let [(w0, l0), (w1, l1), (w2, l2)] = self.terms;
         // The block only slides in x, y and turns about z: its height stays at its rest z.
-        let gripper_block = vec![
-            Component::diff("site:grip:x", "body:block:x"),
-            Component::diff("site:grip:y", "body:block:y"),
-            Component::minus_const("site:grip:z", self.block_z),
-        ];
+        let mut gripper_block = Component::axes("site:grip", "body:block", &["x", "y"]);
+        gripper_block.push(Component::minus_const("site:grip:z", self.block_z));
         CostSpec {
             terms: vec![
                 state_term(
                     "block_goal",
                     w0,
                     l0,
-                    vec![
-                        Component::diff("body:block:x", "body:goal:x"),
-                        Component::diff("body:block:y", "body:goal:y"),
-                    ],
+                    Component::axes("body:block", "body:goal", &["x", "y"]),
                 ),
                 state_term("gripper_block", w1, l1, gripper_block),
                 state_term(

@@ -4,7 +4,7 @@
 
 use super::{Data, Task, action_term, dist, norm, state_term};
 use crate::SimError;
-use crate::probe::{ObjKind, lookup};
+use crate::probe::{ObjKind, lookup, lookup_mocap};
 use closedloop_core::seed::Rng;
 use closedloop_core::{Component, CostSpec, LossTerm};
 use mujoco_rs::prelude::MjModel;
@@ -22,18 +22,11 @@ pub struct PointMassTask {
 impl PointMassTask {
     /// Resolves the scene's names.
     pub fn new(model: &MjModel) -> Result<Self, SimError> {
-        let target_body = lookup(model, ObjKind::Body, "target")?;
-        let target_mocap = model.body_mocapid()[target_body];
-        if target_mocap < 0 {
-            return Err(SimError::InvalidValue {
-                target: "body target".into(),
-                reason: "must be a mocap body".into(),
-            });
-        }
+        let (target_body, target_mocap) = lookup_mocap(model, "target")?;
         Ok(Self {
             mass: lookup(model, ObjKind::Site, "mass")?,
             target_body,
-            target_mocap: target_mocap as usize,
+            target_mocap,
             loss: LossTerm::new(1.0, 1.0),
         })
     }
@@ -87,10 +80,7 @@ impl Task for PointMassTask {
                     "distance",
                     1.0,
                     self.loss,
-                    vec![
-                        Component::diff("qpos:x", "body:target:x"),
-                        Component::diff("qpos:y", "body:target:y"),
-                    ],
+                    Component::axes("qpos", "body:target", &["x", "y"]),
                 ),
                 action_term("control", 1e-2),
             ],

@@ -5,7 +5,7 @@
 
 use super::{Data, Task, action_term, dist, norm, state_term};
 use crate::SimError;
-use crate::probe::{ObjKind, lookup};
+use crate::probe::{ObjKind, lookup, lookup_mocap};
 use closedloop_core::seed::Rng;
 use closedloop_core::{Component, CostSpec, LossTerm};
 use mujoco_rs::prelude::MjModel;
@@ -27,14 +27,7 @@ impl ReacherTask {
     /// Resolves the scene's names.
     pub fn new(model: &MjModel) -> Result<Self, SimError> {
         let tip = lookup(model, ObjKind::Site, "fingertip")?;
-        let target_body = lookup(model, ObjKind::Body, "target")?;
-        let target_mocap = model.body_mocapid()[target_body];
-        if target_mocap < 0 {
-            return Err(SimError::InvalidValue {
-                target: "body target".into(),
-                reason: "must be a mocap body".into(),
-            });
-        }
+        let (target_body, target_mocap) = lookup_mocap(model, "target")?;
         let gear =
             |a: &str| lookup(model, ObjKind::Actuator, a).map(|i| model.actuator_gear()[i][0]);
         let gears = [gear("joint0")?, gear("joint1")?];
@@ -43,7 +36,7 @@ impl ReacherTask {
         let links = [model.body_pos()[body1][0], model.body_pos()[tip_body][0]];
         Ok(Self {
             tip,
-            target_mocap: target_mocap as usize,
+            target_mocap,
             target_body,
             loss: LossTerm::new(0.0, 1.0),
             torque_weight: 1e-3,
@@ -99,10 +92,7 @@ impl Task for ReacherTask {
                     "distance",
                     1.0,
                     self.loss,
-                    vec![
-                        Component::diff("site:fingertip:x", "body:target:x"),
-                        Component::diff("site:fingertip:y", "body:target:y"),
-                    ],
+                    Component::axes("site:fingertip", "body:target", &["x", "y"]),
                 ),
                 action_term("torque", self.torque_weight),
             ],
