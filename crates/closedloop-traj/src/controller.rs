@@ -126,7 +126,6 @@ impl Tvlg {
     /// (row-major).
     pub fn to_arrays(&self) -> Vec<(&'static str, Vec<usize>, Vec<f64>)> {
         let (t, dx, du) = (self.horizon(), self.dx(), self.du());
-        let row_major = |m: &DMatrix<f64>| m.transpose().as_slice().to_vec();
         vec![
             (
                 "K",
@@ -169,6 +168,12 @@ impl Tvlg {
             .collect();
         Self::new(gains, offsets, covs, 0.0)
     }
+}
+
+/// The entries of `m` row by row (nalgebra stores columns; checkpoints and `.npy` files
+/// are row-major).
+pub fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    m.transpose().as_slice().to_vec()
 }
 
 #[cfg(test)]

@@ -13,10 +13,10 @@ use closedloop_data::npy::write_npy;
 use closedloop_repro::run::{build_conditions, make_envs};
 use closedloop_sim::Scene;
 use closedloop_traj::bench::{BenchConfig, time_update};
+use closedloop_traj::controller::row_major;
 use closedloop_traj::cost::QuadraticCost;
 use closedloop_traj::samples::sample;
 use closedloop_traj::{Samples, Tvlg};
-use nalgebra::DMatrix;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `bench traj`.
@@ -46,10 +46,6 @@ fn stack<'a>(rows: impl IntoIterator<Item = &'a [f64]>) -> Vec<f64> {
     rows.into_iter().flat_map(|r| r.iter().copied()).collect()
 }
 
-fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
-    m.transpose().as_slice().to_vec()
-}
-
 fn write_arrays(dir: &Path, s: &Samples, c: &Tvlg, q: &QuadraticCost) -> Result<()> {
     let (n, t, dx, du) = (s.len(), s.horizon(), s.dx(), s.du());
     let dz = dx + du;
@@ -72,17 +68,10 @@ fn write_arrays(dir: &Path, s: &Samples, c: &Tvlg, q: &QuadraticCost) -> Result<
         stack(s.noise.iter().flatten().map(|v| v.as_slice())),
     )?;
     w("cost", &[n, t + 1], stack(s.cost.iter().map(Vec::as_slice)))?;
-    w(
-        "K",
-        &[t, du, dx],
-        c.gains.iter().flat_map(row_major).collect(),
-    )?;
-    w("k", &[t, du], stack(c.offsets.iter().map(|v| v.as_slice())))?;
-    w(
-        "C",
-        &[t, du, du],
-        c.covs().iter().flat_map(row_major).collect(),
-    )?;
+    // The controller in its checkpoint layout: K [T,du,dx], k [T,du], C [T,du,du].
+    for (name, shape, values) in c.to_arrays() {
+        w(name, &shape, values)?;
+    }
     w(
         "cm",
         &[t + 1, dz, dz],

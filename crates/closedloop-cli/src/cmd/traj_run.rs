@@ -10,6 +10,7 @@
 use anyhow::{Context, Result, bail};
 use closedloop_core::EnvSpec;
 use closedloop_data::{Checkpoint, RunDir};
+use closedloop_traj::controller::row_major;
 use closedloop_traj::policy::{GlobalPolicy, LinearPolicy};
 use closedloop_traj::{Condition, Trainer, Tvlg};
 use nalgebra::{DMatrix, DVector};
@@ -46,10 +47,6 @@ pub struct RunState {
 
 fn f32s(v: impl IntoIterator<Item = f64>) -> Vec<f32> {
     v.into_iter().map(|x| x as f32).collect()
-}
-
-fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
-    m.transpose().as_slice().to_vec()
 }
 
 /// Writes `final/` and returns its path.
