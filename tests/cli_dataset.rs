@@ -1,7 +1,7 @@
 //! `closedloop dataset record|info|validate`, and interoperability with Python's pyarrow in
 //! both directions.
 
-use closedloop_e2e::{closedloop, python};
+use closedloop_e2e::{closedloop, run_python_check};
 use predicates::str::contains;
 
 #[test]
@@ -58,17 +58,7 @@ stats = json.load(open(f"{root}/meta/stats.json"))
 assert len(stats["observation.state"]["mean"]) == 8 and stats["observation.images.top"]["mean"][0][0][0] > 0
 print("ok")
 "#;
-    let out = python()
-        .arg("-c")
-        .arg(script)
-        .arg(&ds)
-        .output()
-        .expect("python");
-    assert!(
-        out.status.success(),
-        "pyarrow check failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_python_check("pyarrow check", script, &[&ds]);
     closedloop()
         .args(["dataset", "info", "--json"])
         .arg(&ds)
@@ -120,17 +110,10 @@ json.dump(s, open(f"{root}/meta/stats.json", "w"))
 "#;
     let make = |name: &str, mode: &str| {
         let p = dir.path().join(name);
-        let out = python()
-            .arg("-c")
-            .arg(script)
-            .arg(&p)
-            .arg(mode)
-            .output()
-            .expect("python");
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
+        run_python_check(
+            "building the dataset",
+            script,
+            &[p.as_os_str(), mode.as_ref()],
         );
         p
     };

@@ -1,6 +1,6 @@
 //! `scenes list`, the checkpoint round trip through Python's safetensors, and a tiny bench.
 
-use closedloop_e2e::{closedloop, python};
+use closedloop_e2e::{closedloop, run_python_check};
 use predicates::prelude::*;
 use predicates::str::contains;
 
@@ -34,17 +34,7 @@ fn checkpoints_load_in_python_safetensors() {
     )
     .expect("save");
     let script = "import sys, struct, json\nb=open(sys.argv[1]+'/model.safetensors','rb').read()\nn=struct.unpack('<Q',b[:8])[0]\nh=json.loads(b[8:8+n])\nassert h['net.w']['dtype']=='F32' and h['net.w']['shape']==[2,2], h\nimport numpy as np\ns,e=h['net.w']['data_offsets']\nv=np.frombuffer(b[8+n+s:8+n+e],dtype='<f4')\nassert v.tolist()==[1,2,3,4]\nprint('ok')";
-    let out = python()
-        .arg("-c")
-        .arg(script)
-        .arg(&ck)
-        .output()
-        .expect("python");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_python_check("safetensors layout check", script, &[&ck]);
 }
 
 #[test]

@@ -40,6 +40,22 @@ pub fn python() -> std::process::Command {
     std::process::Command::new(py)
 }
 
+/// Runs `python -c script args…` with the project's Python and asserts that it succeeded
+/// (the failure names `what` and shows Python's stderr).
+pub fn run_python_check<A: AsRef<std::ffi::OsStr>>(what: &str, script: &str, args: &[A]) {
+    let out = python()
+        .arg("-c")
+        .arg(script)
+        .args(args)
+        .output()
+        .expect("python");
+    assert!(
+        out.status.success(),
+        "{what} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 /// The folder's entries (to check that failures leave no partial output).
 pub fn entries(dir: &std::path::Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
