@@ -22,6 +22,14 @@ use crate::{Condition, Samples, TrajError};
 use closedloop_core::{Env, ResolvedCost, SeedSeq};
 use nalgebra::{DMatrix, DVector};
 
+/// How an instance's rollouts are weighted for the policy fit.
+enum Weighting {
+    /// PI2's per-step P_{i,t} and its new local controller (PI-GPS, PI-GPS-W).
+    Pi2(crate::pi2::Pi2Result),
+    /// REPS episode weights.
+    Episodes(Vec<f64>),
+}
+
 pub(super) fn iterate<E: Env + Send>(
     tr: &mut Trainer,
     envs: &mut [E],
@@ -45,29 +53,31 @@ pub(super) fn iterate<E: Env + Send>(
     let (mut xs, mut ys, mut ws) = (Vec::new(), Vec::new(), Vec::new());
     let mut cov = DMatrix::zeros(du, du);
     let mut cov_weight = 0.0;
+    let scheme = tr.config.scheme;
     let mut pi2 = tr.config.pi2;
     pi2.min_variance = tr.config.min_variance;
     for s in &all {
-        let lin = linearize(&*pi, &mean_states(s));
-        let ffw = feedforward(&lin, &s.x, &s.u);
-        let r = pi2_update(&lin, &ffw, &s.cost_to_go(), None, &pi2);
-        let episode_w = match tr.config.scheme {
-            Scheme::GlobalReps => Some(reps_weights(&s.totals(), &tr.config.reps).0),
-            _ => None,
+        // REPS weights whole episodes; the PI-GPS schemes need the PI2 step (REPS does not).
+        let update = if scheme == Scheme::GlobalReps {
+            Weighting::Episodes(reps_weights(&s.totals(), &tr.config.reps).0)
+        } else {
+            let lin = linearize(&*pi, &mean_states(s));
+            let ffw = feedforward(&lin, &s.x, &s.u);
+            Weighting::Pi2(pi2_update(&lin, &ffw, &s.cost_to_go(), None, &pi2))
         };
         for i in 0..s.len() {
             for t in 0..tr.horizon {
                 let x = &s.x[i][t];
                 xs.push(x.clone());
-                match tr.config.scheme {
-                    Scheme::GlobalSampling => {
+                match (&update, scheme) {
+                    (Weighting::Pi2(r), Scheme::GlobalSampling) => {
                         ys.push(r.controller.mean_action(t, x.as_slice()));
                         ws.push(1.0);
                     }
                     _ => {
-                        let w = match &episode_w {
-                            Some(e) => e[i],
-                            None => r.weights[t][i],
+                        let w = match &update {
+                            Weighting::Pi2(r) => r.weights[t][i],
+                            Weighting::Episodes(e) => e[i],
                         };
                         let d = &s.u[i][t] - DVector::from_vec(pi.mean(x.as_slice()));
                         cov += &d * d.transpose() * w;
@@ -78,7 +88,7 @@ pub(super) fn iterate<E: Env + Send>(
                 }
             }
         }
-        if tr.config.scheme == Scheme::GlobalSampling {
+        if let (Weighting::Pi2(r), Scheme::GlobalSampling) = (&update, scheme) {
             for c in r.controller.covs() {
                 cov += c;
                 cov_weight += 1.0;
