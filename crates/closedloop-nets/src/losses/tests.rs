@@ -1,0 +1,59 @@
+//! Properties of the metric losses (the values themselves are checked against NumPy in the
+//! workspace's `nets_reference` test).
+
+use super::*;
+use crate::convert::{tensor, values};
+use burn::tensor::{Device, Distribution, Tensor};
+
+#[test]
+fn well_separated_clusters_have_zero_triplet_and_lifted_loss() {
+    let device = Device::flex();
+    // Two tight clusters 10 apart.
+    let e = tensor(
+        vec![0.0, 0.0, 0.01, 0.0, 10.0, 0.0, 10.01, 0.0],
+        [4, 2],
+        &device,
+    )
+    .expect("t");
+    let labels = [0, 0, 1, 1];
+    let t =
+        values(triplet_semihard_loss(e.clone(), &labels, TRIPLET_MARGIN).expect("l")).expect("v");
+    let l = values(lifted_structured_loss(e, &labels, LIFTED_MARGIN).expect("l")).expect("v");
+    assert!(t[0].abs() < 1e-6 && l[0].abs() < 1e-6, "{t:?} {l:?}");
+}
+
+#[test]
+fn a_gradient_step_lowers_each_loss() {
+    let device = Device::flex().autodiff();
+    let labels = [0, 1, 2, 0, 1, 2];
+    for which in 0..3 {
+        let x = Tensor::<2>::random([6, 4], Distribution::Default, &device).require_grad();
+        let p = Tensor::<2>::random([6, 4], Distribution::Default, &device);
+        let loss = |x: Tensor<2>| {
+            match which {
+                0 => triplet_semihard_loss(x, &labels, TRIPLET_MARGIN),
+                1 => npairs_loss(x, p.clone(), &labels, NPAIRS_REG),
+                _ => lifted_structured_loss(x, &labels, LIFTED_MARGIN),
+            }
+            .expect("loss")
+        };
+        let l0 = loss(x.clone());
+        let g = x.grad(&l0.clone().backward()).expect("grad");
+        let x1 = (x.clone().inner() - g.mul_scalar(0.05)).autodiff();
+        let before = values(l0.inner()).expect("v")[0];
+        let after = values(loss(x1).inner()).expect("v")[0];
+        assert!(
+            after < before || before == 0.0,
+            "loss {which}: {before} -> {after}"
+        );
+    }
+}
+
+#[test]
+fn batches_without_pairs_are_errors() {
+    let device = Device::flex();
+    let e = Tensor::<2>::zeros([3, 2], &device);
+    assert!(triplet_semihard_loss(e.clone(), &[0, 1, 2], 0.2).is_err());
+    assert!(lifted_structured_loss(e.clone(), &[1, 1, 1], 1.0).is_err());
+    assert!(triplet_semihard_loss(e, &[0, 1], 0.2).is_err());
+}

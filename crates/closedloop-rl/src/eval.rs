@@ -1,0 +1,80 @@
+//! Deterministic evaluation of a trained actor-critic: the policy's mean action on the
+//! normalised observation, episodes from seeded resets, run in parallel over environments.
+
+use crate::RlError;
+use crate::agent::ActorCritic;
+use crate::normalizer::ObsNormalizer;
+use closedloop_core::Env;
+use closedloop_nets::convert::{matrix, rows};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// The mean action of `model` at raw observation `obs`.
+pub fn act(model: &ActorCritic, norm: &ObsNormalizer, obs: &[f64]) -> Result<Vec<f64>, RlError> {
+    let device = model.policy.log_std.val().device();
+    let x = matrix(&[norm.apply(obs)], obs.len(), &device)?;
+    Ok(rows(model.policy.forward(x))?.remove(0))
+}
+
+/// One evaluated episode.
+#[derive(Debug, Clone, Serialize)]
+pub struct EpisodeResult {
+    /// Reset seed.
+    pub seed: u64,
+    /// Undiscounted return.
+    pub episode_return: f64,
+    /// Steps.
+    pub length: usize,
+    /// Success predicate at the last step.
+    pub success: bool,
+}
+
+/// Runs `episodes` deterministic episodes with reset seeds `seed, seed+1, …`, spread over
+/// `envs` (the result does not depend on how many).
+pub fn evaluate<E: Env + Send>(
+    model: &ActorCritic,
+    norm: &ObsNormalizer,
+    envs: &mut [E],
+    episodes: usize,
+    seed: u64,
+) -> Result<Vec<EpisodeResult>, RlError> {
+    if envs.is_empty() {
+        return Err(RlError::Config(
+            "evaluation needs at least one environment".into(),
+        ));
+    }
+    let workers = envs.len().min(episodes.max(1));
+    let per = episodes.div_ceil(workers);
+    let blocks: Vec<Result<Vec<EpisodeResult>, RlError>> = envs[..workers]
+        .par_iter_mut()
+        .enumerate()
+        .map(|(w, env)| {
+            (w * per..((w + 1) * per).min(episodes))
+                .map(|k| {
+                    let s = seed + k as u64;
+                    let mut obs = env.reset(s)?;
+                    let (mut ret, mut len) = (0.0, 0);
+                    loop {
+                        let step = env.step(&act(model, norm, &obs)?)?;
+                        ret += step.reward;
+                        len += 1;
+                        if step.outcome.is_done() {
+                            return Ok(EpisodeResult {
+                                seed: s,
+                                episode_return: ret,
+                                length: len,
+                                success: step.info.success,
+                            });
+                        }
+                        obs = step.obs;
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let mut out = Vec::with_capacity(episodes);
+    for b in blocks {
+        out.extend(b?);
+    }
+    Ok(out)
+}

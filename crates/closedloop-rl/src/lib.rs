@@ -1,0 +1,21 @@
+//! Policy-gradient RL engines on Burn for any [`closedloop_core::Env`]:
+//!
+//! - [`ppo`]: PPO with many parallel agents (thesis Sec. 7.3.3, Tables A.3–A.4 as presets);
+//! - [`gae`]: generalised advantage estimation with time-limit bootstrapping;
+//! - [`normalizer`]: running observation normalisation;
+//! - [`agent`]: the Gaussian actor-critic both engines train;
+//! - [`eval`]: deterministic evaluation.
+//!
+//! Not here: tasks and scenes (closedloop-sim), files (closedloop-data).
+
+pub mod agent;
+mod error;
+pub mod eval;
+pub mod gae;
+pub mod normalizer;
+pub mod ppo;
+
+pub use agent::ActorCritic;
+pub use error::RlError;
+pub use normalizer::ObsNormalizer;
+pub use ppo::{IterationStats, Ppo, PpoConfig};
