@@ -32,9 +32,9 @@ if [ ! -x "$venv/bin/python" ]; then
   say "creating $venv"
   "$py" -m venv "$venv" 2>/dev/null || { note "python3 -m venv failed; install python3-venv"; exit 1; }
 fi
-if ! "$venv/bin/python" -c "import mujoco, pyarrow, numpy; assert mujoco.__version__ == '$MUJOCO_VERSION'" 2>/dev/null; then
-  note "installing Python reference packages (mujoco==$MUJOCO_VERSION, pyarrow, numpy) into .venv"
-  "$venv/bin/python" -m pip install -q --disable-pip-version-check "mujoco==$MUJOCO_VERSION" pyarrow numpy >/dev/null
+if ! "$venv/bin/python" -c "import mujoco, pyarrow, numpy, safetensors; assert mujoco.__version__ == '$MUJOCO_VERSION'" 2>/dev/null; then
+  note "installing Python reference packages (mujoco==$MUJOCO_VERSION, pyarrow, numpy, safetensors) into .venv"
+  "$venv/bin/python" -m pip install -q --disable-pip-version-check "mujoco==$MUJOCO_VERSION" pyarrow numpy safetensors >/dev/null
 fi
 
 # 3. libmujoco from the wheel (the wheel in the venv is the same file pip download would fetch).

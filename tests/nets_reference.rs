@@ -80,3 +80,72 @@ fn metric_losses_match_numpy_on_normalised_scale_embeddings() {
     // Small embeddings make semi-hard negatives scarce, exercising the fallback.
     check(&[5, 5, 9, 9, 9, 1, 1, 4], 4, 0.25, 11);
 }
+
+/// `closedloop checkpoint export --model visuomotor-small` loaded by a NumPy re-definition
+/// of the net (tests/reference/visuomotor_forward.py, through Python's `safetensors`)
+/// reproduces our pose and torque outputs to 1e-4.
+#[test]
+fn exported_visuomotor_checkpoint_reproduces_in_numpy() {
+    use closedloop_data::npy::write_npy;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let ck = dir.path().join("vm");
+    closedloop_e2e::closedloop()
+        .args([
+            "--seed",
+            "5",
+            "-q",
+            "checkpoint",
+            "export",
+            "--model",
+            "visuomotor-small",
+            "--out",
+        ])
+        .arg(&ck)
+        .assert()
+        .success();
+    let device = burn::tensor::Device::flex();
+    let cfg = closedloop_nets::VisuomotorConfig::small();
+    let loaded = closedloop_data::Checkpoint::load(&ck).expect("checkpoint");
+    let net = closedloop_nets::load_named(cfg.init(&device).expect("net"), &loaded.tensors)
+        .expect("load");
+    let (b, h, w) = (2, cfg.height, cfg.width);
+    let img: Vec<f32> = pseudo_random(b * 3 * h * w, 21)
+        .iter()
+        .map(|v| 0.5 + 0.5 * v)
+        .collect();
+    let first: Vec<f32> = pseudo_random(b * 3 * h * w, 22)
+        .iter()
+        .map(|v| 0.5 + 0.5 * v)
+        .collect();
+    let state = pseudo_random(b * cfg.state_dim, 23);
+    let t4 = |v: &Vec<f32>| tensor(v.clone(), [b, 3, h, w], &device).expect("tensor");
+    let st = tensor(state.clone(), [b, cfg.state_dim], &device).expect("tensor");
+    let pose = values(net.pose(t4(&img))).expect("pose");
+    let torques = values(net.forward(t4(&img), t4(&first), st).expect("forward")).expect("u");
+    let io = dir.path().join("io");
+    std::fs::create_dir_all(&io).expect("io dir");
+    let f64s = |v: &[f32]| v.iter().map(|&x| f64::from(x)).collect::<Vec<f64>>();
+    write_npy(&io.join("images.npy"), &[b, 3, h, w], &f64s(&img)).expect("npy");
+    write_npy(&io.join("first.npy"), &[b, 3, h, w], &f64s(&first)).expect("npy");
+    write_npy(&io.join("state.npy"), &[b, cfg.state_dim], &f64s(&state)).expect("npy");
+    write_npy(&io.join("pose.npy"), &[b, cfg.pose_dim], &f64s(&pose)).expect("npy");
+    write_npy(
+        &io.join("torques.npy"),
+        &[b, cfg.action_dim],
+        &f64s(&torques),
+    )
+    .expect("npy");
+    let script = closedloop_e2e::root().join("tests/reference/visuomotor_forward.py");
+    let out = python()
+        .arg(script)
+        .arg(&ck)
+        .arg(&io)
+        .output()
+        .expect("python");
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -85,12 +85,25 @@ impl Mlp {
     pub fn scale_output(mut self, factor: f64) -> Self {
         if let Some(last) = self.layers.pop() {
             // New leaves: a parameter computed from the old one would keep it in its graph.
-            let weight = last
-                .weight
-                .map(|w| w.mul_scalar(factor).detach().require_grad());
-            let bias = last
-                .bias
-                .map(|b| b.map(|b| b.zeros_like().detach().require_grad()));
+            let leaf = |t: Tensor<2>| {
+                let t = t.detach();
+                if t.device().is_autodiff() {
+                    t.require_grad()
+                } else {
+                    t
+                }
+            };
+            let weight = last.weight.map(|w| leaf(w.mul_scalar(factor)));
+            let bias = last.bias.map(|b| {
+                b.map(|b| {
+                    let z = b.zeros_like();
+                    if z.device().is_autodiff() {
+                        z.require_grad()
+                    } else {
+                        z
+                    }
+                })
+            });
             self.layers.push(Linear { weight, bias });
         }
         self

@@ -1,4 +1,4 @@
-//! `closedloop checkpoint inspect`: tensors, parameter count, config and metrics of a
+//! `closedloop checkpoint inspect|export` (export: see [`super::export`]). Inspect: tensors, parameter count, config and metrics of a
 //! checkpoint folder, optionally checked against the tensors another checkpoint (or a JSON
 //! list of `{"name", "shape"}`) has.
 
@@ -21,6 +21,21 @@ pub enum CheckpointCmd {
         /// Print JSON.
         #[arg(long)]
         json: bool,
+    },
+    /// Write a checkpoint with PyTorch-style names and an architecture config.json.
+    Export {
+        /// A PPO/TRPO checkpoint folder to export.
+        #[arg(long)]
+        from: Option<PathBuf>,
+        /// Or a freshly initialised network: visuomotor-small, visuomotor-thesis.
+        #[arg(long)]
+        model: Option<String>,
+        /// With --from: keep only the policy (drop the value net).
+        #[arg(long)]
+        policy_only: bool,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
     },
 }
 
@@ -51,8 +66,28 @@ fn expected(path: &Path) -> Result<Vec<TensorSpec>> {
 }
 
 /// Runs a checkpoint subcommand.
-pub fn run(_g: Global, c: CheckpointCmd) -> Result<()> {
-    let CheckpointCmd::Inspect { dir, expect, json } = c;
+pub fn run(g: Global, c: CheckpointCmd) -> Result<()> {
+    let (dir, expect, json) = match c {
+        CheckpointCmd::Inspect { dir, expect, json } => (dir, expect, json),
+        CheckpointCmd::Export {
+            from,
+            model,
+            policy_only,
+            out,
+        } => {
+            let dir = super::export::export(
+                from.as_deref(),
+                model.as_deref(),
+                policy_only,
+                &out,
+                g.seed,
+            )?;
+            if !g.quiet {
+                println!("exported {}", dir.display());
+            }
+            return Ok(());
+        }
+    };
     let ck = Checkpoint::load(&dir)?;
     if let Some(e) = expect {
         ck.check(&expected(&e)?)?;

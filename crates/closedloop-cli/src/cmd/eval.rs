@@ -1,4 +1,5 @@
-//! `closedloop eval`: noise-free evaluation of a saved trajectory-RL checkpoint — the local
+//! `closedloop eval`: noise-free evaluation of a saved checkpoint. A PPO/TRPO checkpoint
+//! runs its policy's mean action on `--episodes` seeded resets. A trajectory-RL one: the local
 //! controllers on their training conditions, and the global policy (if any) on the training
 //! conditions and on `--episodes` new random instances (thesis Sec. 3.6.1: 300 test
 //! conditions on the reacher).
@@ -33,8 +34,16 @@ pub struct EvalArgs {
     pub json: Option<PathBuf>,
 }
 
-/// Runs `eval`.
+/// Runs `eval` on a trajectory-RL or a policy-gradient checkpoint (told apart by the
+/// `kind` in its config.json).
 pub fn run(g: Global, a: EvalArgs) -> Result<()> {
+    let kind = closedloop_data::Checkpoint::load(&a.checkpoint)?
+        .config
+        .get("kind")
+        .and_then(|k| k.as_str().map(String::from));
+    if kind.as_deref() == Some("ppo") {
+        return eval_ppo(g, &a);
+    }
     let loaded = load_final(&a.checkpoint)?;
     let scene = Scene::load(&loaded.task)?;
     let mut envs = make_envs(&scene, a.threads.unwrap_or_else(rayon::current_num_threads))?;
@@ -104,6 +113,46 @@ pub fn run(g: Global, a: EvalArgs) -> Result<()> {
             .map(|(k, s)| Ok((k.to_string(), serde_json::to_value(s)?)))
             .collect::<Result<_>>()?;
         write_file(path, serde_json::to_string_pretty(&map)?.as_bytes())?;
+    }
+    Ok(())
+}
+
+/// Deterministic episodes of a PPO/TRPO policy on `--episodes` seeded resets.
+fn eval_ppo(g: Global, a: &EvalArgs) -> Result<()> {
+    let loaded = super::ppo_run::load(&a.checkpoint)?;
+    let scene = Scene::load(&loaded.task)?;
+    let mut envs = make_envs(&scene, a.threads.unwrap_or_else(rayon::current_num_threads))?;
+    let eps = closedloop_rl::eval::evaluate(
+        &loaded.model,
+        &loaded.normalizer,
+        &mut envs,
+        a.episodes,
+        g.seed ^ 0x7E57,
+    )?;
+    let n = eps.len().max(1) as f64;
+    let mean = eps.iter().map(|e| e.episode_return).sum::<f64>() / n;
+    let sd = (eps
+        .iter()
+        .map(|e| (e.episode_return - mean).powi(2))
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    let success = eps.iter().filter(|e| e.success).count() as f64 / n;
+    if !g.quiet {
+        println!(
+            "policy on {}: {} episodes, mean return {mean:.4} ± {sd:.4}, success {:.1}%",
+            loaded.task,
+            eps.len(),
+            100.0 * success
+        );
+    }
+    if let Some(path) = &a.json {
+        let out = serde_json::json!({
+            "task": loaded.task, "episodes": eps.len(), "mean_return": mean,
+            "std_return": sd, "success_rate": success, "per_episode": eps,
+            "trained_with": loaded.config,
+        });
+        write_file(path, serde_json::to_string_pretty(&out)?.as_bytes())?;
     }
     Ok(())
 }

@@ -22,6 +22,8 @@ use std::path::PathBuf;
 pub enum TrainCmd {
     /// Trajectory-centric RL: LQR-FLM, PI2, PILQR, optionally under MDGPS (thesis ch. 2–3).
     Traj(TrajArgs),
+    /// PPO with many parallel agents (Schulman et al. 2017; thesis Tables A.3–A.4 presets).
+    Ppo(super::train_ppo::PpoArgs),
 }
 
 /// Local optimiser names on the command line.
@@ -117,6 +119,7 @@ pub struct TrajArgs {
 pub fn run(g: Global, cmd: TrainCmd) -> Result<()> {
     match cmd {
         TrainCmd::Traj(a) => traj(g, a),
+        TrainCmd::Ppo(a) => super::train_ppo::run(g, a),
     }
 }
 

@@ -71,3 +71,85 @@ fn mismatched_agent_count_is_an_error() {
     let mut p = Ppo::new(PpoConfig::default(), 6, 2, Backend::Flex).expect("ppo");
     assert!(matches!(p.iteration(&mut e), Err(RlError::Config(_))));
 }
+
+/// A 1-D env whose reward turns NaN after `nan_after` steps (a unit-test stand-in for a
+/// simulator that blew up).
+struct NanEnv {
+    spec: closedloop_core::EnvSpec,
+    t: usize,
+    nan_after: usize,
+}
+
+impl NanEnv {
+    fn new(nan_after: usize) -> Self {
+        let space = |n: &str| closedloop_core::BoxSpace::new(vec![-1.0], vec![1.0], vec![n.into()]);
+        Self {
+            spec: closedloop_core::EnvSpec {
+                name: "nan".into(),
+                observation: space("x"),
+                action: space("u"),
+                dt_s: 0.1,
+                max_episode_steps: 10,
+            },
+            t: 0,
+            nan_after,
+        }
+    }
+}
+
+impl closedloop_core::Env for NanEnv {
+    fn spec(&self) -> &closedloop_core::EnvSpec {
+        &self.spec
+    }
+    fn reset(&mut self, _seed: u64) -> Result<Vec<f64>, closedloop_core::CoreError> {
+        Ok(vec![0.0])
+    }
+    fn step(&mut self, _a: &[f64]) -> Result<closedloop_core::Step, closedloop_core::CoreError> {
+        self.t += 1;
+        Ok(closedloop_core::Step {
+            obs: vec![0.0],
+            reward: if self.t > self.nan_after {
+                f64::NAN
+            } else {
+                0.0
+            },
+            outcome: closedloop_core::Outcome::Running,
+            info: Default::default(),
+        })
+    }
+    fn get_state(&self) -> closedloop_core::EnvState {
+        closedloop_core::EnvState {
+            values: vec![],
+            step_index: self.t,
+        }
+    }
+    fn set_state(
+        &mut self,
+        _s: &closedloop_core::EnvState,
+    ) -> Result<(), closedloop_core::CoreError> {
+        Ok(())
+    }
+    fn observe(&self) -> Vec<f64> {
+        vec![0.0]
+    }
+}
+
+#[test]
+fn a_nan_batch_stops_with_the_iteration_and_keeps_the_last_good_policy() {
+    let cfg = PpoConfig {
+        agents: 1,
+        steps_per_agent: 20,
+        minibatch_per_agent: 20,
+        epochs: 2,
+        ..PpoConfig::default()
+    };
+    let mut envs = vec![NanEnv::new(30)];
+    let mut ppo = Ppo::new(cfg, 1, 1, Backend::Flex).expect("ppo");
+    ppo.iteration(&mut envs).expect("first iteration is finite");
+    let good = ppo.named_tensors().expect("tensors");
+    match ppo.iteration(&mut envs) {
+        Err(RlError::NonFinite { iteration, .. }) => assert_eq!(iteration, 1),
+        other => panic!("expected NonFinite, got {:?}", other.map(|s| s.iteration)),
+    }
+    assert_eq!(ppo.named_tensors().expect("tensors"), good);
+}

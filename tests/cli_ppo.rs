@@ -1,0 +1,116 @@
+//! `train ppo`, `eval` on its checkpoint, `checkpoint export`, and their bad-input errors.
+
+use closedloop_e2e::{closedloop, entries};
+use predicates::str::contains;
+
+fn train(root: &std::path::Path, extra: &[&str]) -> assert_cmd::assert::Assert {
+    closedloop()
+        .args([
+            "-q",
+            "--seed",
+            "2",
+            "train",
+            "ppo",
+            "--task",
+            "point_mass_v1",
+        ])
+        .args([
+            "--iterations",
+            "2",
+            "--agents",
+            "2",
+            "--steps",
+            "50",
+            "--epochs",
+            "2",
+        ])
+        .args(["--eval-episodes", "2", "--run", "tiny", "--checkpoints"])
+        .arg(root)
+        .args(extra)
+        .assert()
+}
+
+#[test]
+fn train_eval_export_round_trip() {
+    let root = tempfile::tempdir().expect("tempdir");
+    train(root.path(), &[]).success();
+    let run = root.path().join("tiny");
+    assert_eq!(
+        entries(&run),
+        ["final", "latest", "metrics.jsonl", "training.png"]
+    );
+    let lines = std::fs::read_to_string(run.join("metrics.jsonl")).expect("metrics");
+    assert_eq!(lines.lines().count(), 2);
+    let first: serde_json::Value =
+        serde_json::from_str(lines.lines().next().expect("line")).expect("json");
+    assert!(first["approx_kl"].is_number() && first["env_steps"] == 100);
+
+    let json = root.path().join("eval.json");
+    closedloop()
+        .args(["-q", "eval", "--episodes", "3", "--checkpoint"])
+        .arg(run.join("final"))
+        .arg("--json")
+        .arg(&json)
+        .assert()
+        .success();
+    let e: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).expect("eval json")).expect("json");
+    assert_eq!(e["episodes"], 3);
+    assert!(e["mean_return"].as_f64().expect("mean").is_finite());
+
+    let out = root.path().join("export");
+    closedloop()
+        .args(["-q", "checkpoint", "export", "--policy-only", "--from"])
+        .arg(run.join("final"))
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    let ck = closedloop_data::Checkpoint::load(&out).expect("export");
+    assert!(ck.tensors.contains_key("policy.mean.layers.0.weight"));
+    assert_eq!(ck.tensors["policy.mean.layers.0.weight"].0, vec![64, 6]);
+    assert!(!ck.tensors.keys().any(|k| k.starts_with("value.")));
+
+    // The run folder is not replaced without --overwrite.
+    train(root.path(), &[])
+        .failure()
+        .stderr(contains("--overwrite"));
+}
+
+#[test]
+fn bad_settings_and_damaged_checkpoints_are_clear_errors() {
+    let root = tempfile::tempdir().expect("tempdir");
+    train(root.path(), &["--preset", "warp"])
+        .failure()
+        .stderr(contains("unknown preset 'warp'"));
+    train(root.path(), &["--agents", "0", "--run", "zero"])
+        .failure()
+        .stderr(contains("agents"));
+    assert!(
+        entries(root.path()).is_empty(),
+        "{:?}",
+        entries(root.path())
+    );
+
+    train(root.path(), &[]).success();
+    let ck = root.path().join("tiny/final");
+    // Drop one tensor and reshape another: loading names both.
+    let mut c = closedloop_data::Checkpoint::load(&ck).expect("ck");
+    c.tensors.remove("value.net.layers.1.bias");
+    c.tensors
+        .insert("policy.log_std".into(), (vec![3], vec![0.0; 3]));
+    closedloop_data::Checkpoint::save(&ck, &c.tensors, &c.config, &c.metrics).expect("save");
+    closedloop()
+        .args(["-q", "eval", "--episodes", "1", "--checkpoint"])
+        .arg(&ck)
+        .assert()
+        .failure()
+        .stderr(contains("missing tensor 'value.net.layers.1.bias'"))
+        .stderr(contains("'policy.log_std' has shape [3]"));
+    closedloop()
+        .args(["-q", "checkpoint", "export", "--model", "resnet", "--out"])
+        .arg(root.path().join("x"))
+        .assert()
+        .failure()
+        .stderr(contains("unknown model 'resnet'"));
+}
