@@ -2,6 +2,8 @@
 //!
 //! - [`spatial_softmax`]: per-channel spatial soft-argmax (Levine et al. 2016);
 //! - [`visuomotor`]: the Fig. 2.2 visuomotor policy with pose and torque heads (Sec. 2.4.4);
+//! - [`tcn`]: the Inception-v3 (to Mixed_5d) Time-Contrastive Network, with torchvision
+//!   weight loading (Sec. 5.4.1);
 //! - [`losses`]: triplet (semi-hard), npairs and lifted-structured metric losses (Sec. 5.3);
 //! - [`mlp`]: MLPs, diagonal-Gaussian policies and value nets (PPO/TRPO, Sec. 7.4, 6.4);
 //! - [`intention`]: intention-GAN discriminator, intention predictor, multi-modal policy
@@ -20,6 +22,7 @@ pub mod intention;
 pub mod losses;
 pub mod mlp;
 pub mod spatial_softmax;
+pub mod tcn;
 pub mod visuomotor;
 
 pub use checkpoint::{NamedTensors, load_named, named_tensors};
@@ -33,4 +36,5 @@ pub use mlp::{
     Activation, GaussianPolicy, GaussianPolicyConfig, Mlp, MlpConfig, ValueNet, ValueNetConfig,
 };
 pub use spatial_softmax::{SpatialSoftArgmax, SpatialSoftArgmaxConfig};
+pub use tcn::{Tcn, TcnConfig};
 pub use visuomotor::{VisuomotorConfig, VisuomotorNet};

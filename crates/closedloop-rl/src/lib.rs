@@ -1,6 +1,9 @@
 //! Policy-gradient RL engines on Burn for any [`closedloop_core::Env`]:
 //!
 //! - [`ppo`]: PPO with many parallel agents (thesis Sec. 7.3.3, Tables A.3–A.4 as presets);
+//! - [`trpo`]: TRPO (conjugate gradient + backtracking line search under a KL bound), the
+//!   GAIL generator's optimiser (Sec. 6.4);
+//! - [`rollout`]: batched on-policy collection shared by both;
 //! - [`gae`]: generalised advantage estimation with time-limit bootstrapping;
 //! - [`normalizer`]: running observation normalisation;
 //! - [`agent`]: the Gaussian actor-critic both engines train;
@@ -14,8 +17,11 @@ pub mod eval;
 pub mod gae;
 pub mod normalizer;
 pub mod ppo;
+pub mod rollout;
+pub mod trpo;
 
 pub use agent::ActorCritic;
 pub use error::RlError;
 pub use normalizer::ObsNormalizer;
 pub use ppo::{IterationStats, Ppo, PpoConfig};
+pub use trpo::{Trpo, TrpoConfig};

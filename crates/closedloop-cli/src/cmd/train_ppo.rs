@@ -46,6 +46,9 @@ pub struct PpoArgs {
     /// Hidden widths of policy and value nets, e.g. `64,64` (default: the preset's).
     #[arg(long, value_delimiter = ',')]
     pub hidden: Option<Vec<usize>>,
+    /// Initial log standard deviation of the policy (default: the preset's).
+    #[arg(long, allow_hyphen_values = true)]
+    pub init_log_std: Option<f64>,
     /// Save `latest/` every this many iterations.
     #[arg(long, default_value_t = 10)]
     pub save_every: usize,
@@ -85,6 +88,9 @@ fn config_of(g: Global, a: &PpoArgs) -> Result<PpoConfig> {
     }
     if let Some(v) = a.entropy {
         c.entropy_coef = v;
+    }
+    if let Some(v) = a.init_log_std {
+        c.init_log_std = v;
     }
     if let Some(v) = &a.hidden {
         c.hidden = v.clone();

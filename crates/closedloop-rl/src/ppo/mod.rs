@@ -6,17 +6,16 @@
 //! Not here: environments (any [`closedloop_core::Env`]), checkpoint files (the CLI writes
 //! [`crate::Ppo::named_tensors`] through `closedloop-data`).
 
-mod collect;
 mod config;
 mod update;
 
-pub use collect::{AgentState, Batch, reset_seed};
 pub use config::PpoConfig;
 pub use update::UpdateStats;
 
 use crate::RlError;
 use crate::agent::ActorCritic;
 use crate::normalizer::ObsNormalizer;
+use crate::rollout::AgentState;
 use burn::module::Module;
 use burn::optim::grad_clipping::GradientClippingConfig;
 use burn::optim::{AdamConfig, ModuleOptimizer};
@@ -128,10 +127,10 @@ impl Ppo {
             )));
         }
         if self.agents.is_empty() {
-            self.agents = collect::start_agents(envs, self.config.seed)?;
+            self.agents = crate::rollout::start_agents(envs, self.config.seed)?;
         }
         let net = self.model.valid();
-        let batch = collect::collect(
+        let batch = crate::rollout::collect(
             &net,
             &self.normalizer,
             envs,

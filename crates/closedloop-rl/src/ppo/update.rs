@@ -3,9 +3,9 @@
 //! epochs, stopping early when the batch KL exceeds the desired step.
 
 use super::PpoConfig;
-use super::collect::Batch;
 use crate::RlError;
 use crate::agent::ActorCritic;
+use crate::rollout::Batch;
 use burn::optim::{GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Int, Tensor, TensorData};
 use closedloop_nets::convert::{matrix, tensor, values};

@@ -1,4 +1,4 @@
-//! On-policy rollout collection over many agents: one batched policy/value forward per step
+//! On-policy rollout collection over many agents (PPO and TRPO): one batched policy/value forward per step
 //! for all agents, the environments stepped in parallel (rayon), episodes continuing across
 //! iterations, truncations bootstrapped from V of the final observation.
 

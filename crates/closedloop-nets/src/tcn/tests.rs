@@ -1,0 +1,104 @@
+//! TCN tests: shapes, normalisation, input checks, and loading a torchvision-named trunk.
+
+use super::*;
+use crate::NetsError;
+use crate::checkpoint::named_tensors;
+use crate::convert::values;
+use burn::tensor::{Device, Distribution, Tensor};
+
+fn tiny() -> TcnConfig {
+    TcnConfig::new(80, 80)
+        .with_width_multiplier(0.125)
+        .with_head_channels(64)
+        .with_fc(64)
+}
+
+#[test]
+fn shapes_and_unit_embeddings() {
+    let device = Device::flex();
+    let net = tiny().with_normalize(true).init(&device).expect("tcn");
+    let x = Tensor::<4>::random([3, 3, 80, 80], Distribution::Default, &device);
+    let e = net.forward(x).expect("forward");
+    assert_eq!(e.dims(), [3, 32]);
+    for row in values(e).expect("v").chunks(32) {
+        let n: f32 = row.iter().map(|v| v * v).sum();
+        assert!((n - 1.0).abs() < 1e-4, "{n}");
+    }
+    assert_eq!(InceptionTrunk::output_size(299, 299), Some((35, 35)));
+    let bad = net.forward(Tensor::<4>::zeros([1, 3, 64, 80], &device));
+    assert!(matches!(bad, Err(NetsError::Shape { .. })));
+    assert!(matches!(
+        TcnConfig::new(40, 40).init(&device),
+        Err(NetsError::Config(_))
+    ));
+}
+
+#[test]
+fn torchvision_named_weights_load_and_mismatches_are_listed() {
+    let device = Device::flex();
+    let src = tiny().init(&device).expect("tcn");
+    let mut names = named_tensors(&src.trunk).expect("named");
+    assert!(names.contains_key("Conv2d_1a_3x3.conv.weight"));
+    assert!(names.contains_key("Mixed_5d.branch_pool.bn.running_var"));
+    assert!(names.contains_key("Mixed_5b.branch5x5_2.bn.weight"));
+    // What a torchvision state dict also holds: skipped.
+    names.insert("fc.weight".into(), (vec![2, 2], vec![0.0; 4]));
+    names.insert(
+        "Conv2d_1a_3x3.bn.num_batches_tracked".into(),
+        (vec![], vec![0.0]),
+    );
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("inception.safetensors");
+    write_safetensors(&path, &names);
+    let dst = tiny().init(&device).expect("tcn");
+    let trunk = load_inception_v3(dst.trunk, &path).expect("load");
+    let x = Tensor::<4>::random([1, 3, 80, 80], Distribution::Default, &device);
+    let a = values(src.trunk.forward(x.clone())).expect("v");
+    let b = values(trunk.forward(x)).expect("v");
+    assert_eq!(a, b);
+
+    names.remove("Mixed_5c.branch1x1.conv.weight");
+    write_safetensors(&path, &names);
+    let e = load_inception_v3(tiny().init(&device).expect("tcn").trunk, &path)
+        .expect_err("missing")
+        .to_string();
+    assert!(
+        e.contains("missing tensor 'Mixed_5c.branch1x1.conv.weight'"),
+        "{e}"
+    );
+    // Full-width weights do not fit a narrow trunk.
+    let wide = named_tensors(&TcnConfig::new(80, 80).init(&device).expect("tcn").trunk).expect("n");
+    write_safetensors(&path, &wide);
+    let e = load_inception_v3(tiny().init(&device).expect("tcn").trunk, &path)
+        .expect_err("shapes")
+        .to_string();
+    assert!(e.contains("has shape"), "{e}");
+}
+
+fn write_safetensors(path: &std::path::Path, t: &crate::NamedTensors) {
+    let bytes: Vec<(String, Vec<usize>, Vec<u8>)> = t
+        .iter()
+        .map(|(n, (s, v))| {
+            (
+                n.clone(),
+                s.clone(),
+                v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            )
+        })
+        .collect();
+    let views: Vec<(String, safetensors::tensor::TensorView<'_>)> = bytes
+        .iter()
+        .map(|(n, s, b)| {
+            (
+                n.clone(),
+                safetensors::tensor::TensorView::new(safetensors::Dtype::F32, s.clone(), b)
+                    .expect("view"),
+            )
+        })
+        .collect();
+    std::fs::write(
+        path,
+        safetensors::serialize(views, None).expect("serialize"),
+    )
+    .expect("write");
+}
