@@ -114,3 +114,57 @@ fn bad_settings_and_damaged_checkpoints_are_clear_errors() {
         .failure()
         .stderr(contains("unknown model 'resnet'"));
 }
+
+#[test]
+fn train_pose_on_a_recorded_image_dataset_and_its_errors() {
+    let root = tempfile::tempdir().expect("tempdir");
+    let ds = root.path().join("ds");
+    closedloop()
+        .args([
+            "-q",
+            "dataset",
+            "record",
+            "--scene",
+            "reacher_v1",
+            "--episodes",
+            "3",
+        ])
+        .args(["--camera", "top", "--size", "64x64", "--out"])
+        .arg(&ds)
+        .assert()
+        .success();
+    let pose = |extra: &[&str]| {
+        closedloop()
+            .args(["-q", "train", "pose", "--epochs", "2", "--dataset"])
+            .arg(&ds)
+            .arg("--checkpoints")
+            .arg(root.path())
+            .args(extra)
+            .assert()
+    };
+    pose(&[
+        "--label-names",
+        "site:fingertip:x,site:fingertip:y",
+        "--holdout",
+        "0.34",
+    ])
+    .success();
+    let run = root.path().join("pose-ds");
+    let lines = std::fs::read_to_string(run.join("metrics.jsonl")).expect("metrics");
+    let last: serde_json::Value =
+        serde_json::from_str(lines.lines().last().expect("line")).expect("json");
+    assert!(
+        last["heldout_point_error_cm"]
+            .as_f64()
+            .expect("cm")
+            .is_finite()
+    );
+    let ck = closedloop_data::Checkpoint::load(&run.join("final")).expect("checkpoint");
+    assert_eq!(ck.tensors["pose_head.weight"].0, vec![2, 64]);
+    pose(&["--label-names", "site:elbow:x", "--run", "bad"])
+        .failure()
+        .stderr(contains("no dimension 'site:elbow:x'"));
+    pose(&["--image", "observation.state", "--run", "bad2"])
+        .failure()
+        .stderr(contains("not an image feature"));
+}

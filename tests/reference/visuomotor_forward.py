@@ -51,7 +51,7 @@ def points(t, x):
         total = tap if total is None else total + tap
     f = relu(conv(total, t["points_conv.weight"], t["points_conv.bias"]))
     b, c, hh, ww = f.shape
-    temp = t["softmax.temperature"][0] if "softmax.temperature" in t else 1.0
+    temp = np.exp(t["softmax.log_temperature"][0]) if "softmax.log_temperature" in t else 1.0
     logits = f.reshape(b, c, hh * ww) / temp
     p = np.exp(logits - logits.max(axis=2, keepdims=True))
     p /= p.sum(axis=2, keepdims=True)

@@ -14,6 +14,8 @@
 //! Every `forward` documents its tensor shapes. Burn 0.22: tensors carry their backend in
 //! their `Device`, so nothing here is generic over a backend.
 
+#[cfg(test)]
+mod backends;
 pub mod checkpoint;
 pub mod convert;
 pub mod device;

@@ -3,8 +3,10 @@
 //!
 //! Coordinates are in [-1, 1]: x runs along the width (left → right), y along the height
 //! (top → bottom), pixel centres at `-1 + 2 i / (n - 1)` (0 for a dimension of size 1).
-//! The temperature divides the logits; it is either fixed or learned (then stored as a
-//! one-element parameter `temperature`, initialised from the config).
+//! The temperature divides the logits; it is either fixed or learned. A learned one is
+//! stored as its logarithm (`log_temperature`, one element): the gradient of the plain
+//! temperature scales as 1/T², which lets a gradient step drive a small T up by orders of
+//! magnitude (flattening every softmax) or below zero; in log space steps are relative.
 
 use burn::config::Config;
 use burn::module::{Module, Param};
@@ -25,8 +27,8 @@ pub struct SpatialSoftArgmaxConfig {
 /// Per-channel expected 2-D position of a feature map.
 #[derive(Module, Debug)]
 pub struct SpatialSoftArgmax {
-    /// Learned temperature `[1]`, when enabled.
-    pub temperature: Option<Param<Tensor<1>>>,
+    /// Learned log-temperature `[1]`, when enabled.
+    pub log_temperature: Option<Param<Tensor<1>>>,
     /// Fixed temperature, used when none is learned.
     #[module(skip)]
     pub fixed_temperature: f64,
@@ -35,14 +37,14 @@ pub struct SpatialSoftArgmax {
 impl SpatialSoftArgmaxConfig {
     /// Builds the layer on `device`.
     pub fn init(&self, device: &Device) -> SpatialSoftArgmax {
-        let temperature = self.learn_temperature.then(|| {
+        let log_temperature = self.learn_temperature.then(|| {
             Param::from_tensor(Tensor::from_data(
-                TensorData::new(vec![self.temperature as f32], [1]),
+                TensorData::new(vec![self.temperature.ln() as f32], [1]),
                 device,
             ))
         });
         SpatialSoftArgmax {
-            temperature,
+            log_temperature,
             fixed_temperature: self.temperature,
         }
     }
@@ -71,8 +73,8 @@ impl SpatialSoftArgmax {
         let [b, c, h, w] = features.dims();
         let device = features.device();
         let logits = features.reshape([b, c, h * w]);
-        let logits = match &self.temperature {
-            Some(t) => logits.div(t.val().reshape([1, 1, 1])),
+        let logits = match &self.log_temperature {
+            Some(t) => logits.div(t.val().exp().reshape([1, 1, 1])),
             None => logits.div_scalar(self.fixed_temperature),
         };
         let p = softmax(logits, 2);
@@ -130,7 +132,7 @@ mod tests {
         let gx = x.grad(&grads).expect("input gradient");
         let gx = values(gx).expect("values");
         assert!(gx.iter().any(|g| g.abs() > 1e-6));
-        let t = layer.temperature.as_ref().expect("learned temperature");
+        let t = layer.log_temperature.as_ref().expect("learned temperature");
         let gt = values(t.val().grad(&grads).expect("temperature gradient")).expect("values");
         assert!(gt[0].is_finite() && gt[0].abs() > 0.0);
     }

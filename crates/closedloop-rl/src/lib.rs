@@ -1,4 +1,5 @@
-//! Policy-gradient RL engines on Burn for any [`closedloop_core::Env`]:
+//! Learning engines on Burn — policy-gradient RL for any [`closedloop_core::Env`], and the
+//! supervised pre-training the thesis' visuomotor policies start from:
 //!
 //! - [`ppo`]: PPO with many parallel agents (thesis Sec. 7.3.3, Tables A.3–A.4 as presets);
 //! - [`trpo`]: TRPO (conjugate gradient + backtracking line search under a KL bound), the
@@ -7,7 +8,8 @@
 //! - [`gae`]: generalised advantage estimation with time-limit bootstrapping;
 //! - [`normalizer`]: running observation normalisation;
 //! - [`agent`]: the Gaussian actor-critic both engines train;
-//! - [`eval`]: deterministic evaluation.
+//! - [`eval`]: deterministic evaluation;
+//! - [`supervised`]: pose pre-training of the visuomotor trunk (Sec. 2.4.4).
 //!
 //! Not here: tasks and scenes (closedloop-sim), files (closedloop-data).
 
@@ -18,6 +20,7 @@ pub mod gae;
 pub mod normalizer;
 pub mod ppo;
 pub mod rollout;
+pub mod supervised;
 pub mod trpo;
 
 pub use agent::ActorCritic;

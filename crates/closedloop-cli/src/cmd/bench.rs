@@ -20,6 +20,8 @@ pub enum BenchCmd {
     /// Trajectory-optimisation update time (dynamics fit + LQR-FLM + PI2) vs a NumPy
     /// implementation on the same arrays.
     Traj(super::bench_traj::TrajBenchArgs),
+    /// Forward + backward time of the visuomotor net and the TCN vs the same nets in PyTorch.
+    Nets(super::bench_nets::NetsBenchArgs),
 }
 
 /// Arguments of `bench sim`.
@@ -125,6 +127,7 @@ pub(crate) fn write_json(path: &Option<PathBuf>, v: &serde_json::Value) -> Resul
 pub fn run(g: Global, c: BenchCmd) -> Result<()> {
     match c {
         BenchCmd::Traj(a) => super::bench_traj::run(g, a),
+        BenchCmd::Nets(a) => super::bench_nets::run(g, a),
         BenchCmd::Sim(a) => {
             let scene = Scene::load(&a.scene)?;
             let mut rust = serde_json::Map::new();

@@ -1,6 +1,7 @@
 //! One module per subcommand (`traj_run` is what `train traj` and `eval` share).
 
 pub mod bench;
+pub mod bench_nets;
 pub mod bench_traj;
 pub mod checkpoint;
 pub mod dataset;
@@ -11,5 +12,6 @@ pub mod ppo_run;
 pub mod render;
 pub mod scenes;
 pub mod train;
+pub mod train_pose;
 pub mod train_ppo;
 pub mod traj_run;

@@ -24,6 +24,8 @@ pub enum TrainCmd {
     Traj(TrajArgs),
     /// PPO with many parallel agents (Schulman et al. 2017; thesis Tables A.3–A.4 presets).
     Ppo(super::train_ppo::PpoArgs),
+    /// Pose pre-training of the visuomotor trunk on a LeRobot image dataset (Sec. 2.4.4).
+    Pose(super::train_pose::PoseArgs),
 }
 
 /// Local optimiser names on the command line.
@@ -120,6 +122,7 @@ pub fn run(g: Global, cmd: TrainCmd) -> Result<()> {
     match cmd {
         TrainCmd::Traj(a) => traj(g, a),
         TrainCmd::Ppo(a) => super::train_ppo::run(g, a),
+        TrainCmd::Pose(a) => super::train_pose::run(g, a),
     }
 }
 

@@ -51,6 +51,12 @@ pub struct VisuomotorConfig {
     /// Whether the soft-argmax temperature is learned.
     #[config(default = true)]
     pub learn_temperature: bool,
+    /// The soft-argmax temperature (its initial value when learned). 0.1 because the maps
+    /// of [0, 1] images start with a contrast of a few tenths: at 1.0 the softmax over the
+    /// 125×157 (or 29×37) positions is nearly uniform and pose training stalls (measured:
+    /// no progress in 15 epochs on the bright-patch test, versus 5× lower error at 0.1).
+    #[config(default = 0.1)]
+    pub softmax_temperature: f64,
 }
 
 /// Spatial sizes `(height, width)` through the trunk.

@@ -12,7 +12,7 @@ use burn::tensor::activation::relu;
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
 /// Fig. 2.2's network. Tensor names (checkpoints): `conv1`, `stages.{k}`, `taps.{k}`,
-/// `points_conv`, `softmax.temperature`, `pose_head`, `policy.{k}`.
+/// `points_conv`, `softmax.log_temperature`, `pose_head`, `policy.{k}`.
 #[derive(Module, Debug)]
 pub struct VisuomotorNet {
     /// 3×3 stride-2 conv.
@@ -74,6 +74,7 @@ impl VisuomotorConfig {
             taps,
             points_conv: conv(self.stage_channels, self.feature_maps, 1, 1),
             softmax: SpatialSoftArgmaxConfig::new()
+                .with_temperature(self.softmax_temperature)
                 .with_learn_temperature(self.learn_temperature)
                 .init(device),
             pose_head: LinearConfig::new(self.feature_points(), self.pose_dim).init(device),

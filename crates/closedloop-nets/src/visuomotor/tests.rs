@@ -68,7 +68,7 @@ fn checkpoint_round_trip_and_mismatches() {
     // PyTorch layouts: Linear [out, in], conv [out, in, kh, kw].
     assert_eq!(tensors["policy.0.weight"].0, vec![40, 64 + 64 + 33]);
     assert_eq!(tensors["conv1.weight"].0, vec![16, 3, 3, 3]);
-    assert!(tensors.contains_key("softmax.temperature"));
+    assert!(tensors.contains_key("softmax.log_temperature"));
     let b = load_named(b, &tensors).expect("load");
     let img = Tensor::<4>::random([1, 3, 64, 80], Distribution::Default, &device);
     let pa = values(a.pose(img.clone())).expect("v");
