@@ -22,6 +22,8 @@ pub enum BenchCmd {
     Traj(super::bench_traj::TrajBenchArgs),
     /// Forward + backward time of the visuomotor net and the TCN vs the same nets in PyTorch.
     Nets(super::bench_nets::NetsBenchArgs),
+    /// PPO environment steps/s on reacher_v1 vs a cleanrl-style PyTorch PPO.
+    Ppo(super::bench_ppo::PpoBenchArgs),
 }
 
 /// Arguments of `bench sim`.
@@ -128,6 +130,7 @@ pub fn run(g: Global, c: BenchCmd) -> Result<()> {
     match c {
         BenchCmd::Traj(a) => super::bench_traj::run(g, a),
         BenchCmd::Nets(a) => super::bench_nets::run(g, a),
+        BenchCmd::Ppo(a) => super::bench_ppo::run(g, a),
         BenchCmd::Sim(a) => {
             let scene = Scene::load(&a.scene)?;
             let mut rust = serde_json::Map::new();
