@@ -168,3 +168,54 @@ fn train_pose_on_a_recorded_image_dataset_and_its_errors() {
         .failure()
         .stderr(contains("not an image feature"));
 }
+
+#[test]
+fn train_trpo_and_evaluate_it() {
+    let root = tempfile::tempdir().expect("tempdir");
+    closedloop()
+        .args([
+            "-q",
+            "train",
+            "trpo",
+            "--task",
+            "point_mass_v1",
+            "--iterations",
+            "2",
+        ])
+        .args([
+            "--agents",
+            "2",
+            "--steps",
+            "50",
+            "--eval-episodes",
+            "0",
+            "--checkpoints",
+        ])
+        .arg(root.path())
+        .assert()
+        .success();
+    let ck = root.path().join("trpo-point_mass_v1/final");
+    let c = closedloop_data::Checkpoint::load(&ck).expect("checkpoint");
+    assert_eq!(c.config["algo"], "trpo");
+    assert_eq!(c.config["train"]["max_kl"], 0.01);
+    closedloop()
+        .args(["-q", "eval", "--episodes", "2", "--checkpoint"])
+        .arg(&ck)
+        .assert()
+        .success();
+    closedloop()
+        .args([
+            "-q",
+            "train",
+            "trpo",
+            "--lr",
+            "0.1",
+            "--run",
+            "x",
+            "--checkpoints",
+        ])
+        .arg(root.path())
+        .assert()
+        .failure()
+        .stderr(contains("PPO settings"));
+}

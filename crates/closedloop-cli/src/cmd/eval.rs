@@ -150,7 +150,7 @@ fn eval_ppo(g: Global, a: &EvalArgs) -> Result<()> {
         let out = serde_json::json!({
             "task": loaded.task, "episodes": eps.len(), "mean_return": mean,
             "std_return": sd, "success_rate": success, "per_episode": eps,
-            "trained_with": loaded.config,
+            "algo": loaded.algo, "trained_with": loaded.train,
         });
         write_file(path, serde_json::to_string_pretty(&out)?.as_bytes())?;
     }

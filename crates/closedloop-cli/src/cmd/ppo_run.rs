@@ -6,16 +6,19 @@
 use anyhow::{Context, Result, bail};
 use closedloop_core::EnvSpec;
 use closedloop_data::Checkpoint;
+use closedloop_nets::Activation;
 use closedloop_nets::{Backend, NamedTensors, load_named};
-use closedloop_rl::{ActorCritic, ObsNormalizer, PpoConfig};
+use closedloop_rl::{ActorCritic, ObsNormalizer};
 use std::path::{Path, PathBuf};
 
 /// A loaded policy-gradient checkpoint.
 pub struct LoadedPpo {
     /// Task the policy was trained on.
     pub task: String,
-    /// Settings it was trained with.
-    pub config: PpoConfig,
+    /// `ppo` or `trpo`.
+    pub algo: String,
+    /// Settings it was trained with (the algorithm's config as JSON).
+    pub train: serde_json::Value,
     /// The actor-critic (inference device).
     pub model: ActorCritic,
     /// Observation normaliser.
@@ -27,11 +30,13 @@ fn f32s(v: &[f64]) -> Vec<f32> {
 }
 
 /// Writes a checkpoint folder for the actor-critic `tensors` and normaliser.
+#[allow(clippy::too_many_arguments)]
 pub fn save(
     dir: &Path,
     task: &str,
     spec: &EnvSpec,
-    config: &PpoConfig,
+    algo: &str,
+    config: &serde_json::Value,
     mut tensors: NamedTensors,
     normalizer: &ObsNormalizer,
     metrics: &serde_json::Value,
@@ -41,6 +46,7 @@ pub fn save(
     tensors.insert("obs_norm.var".into(), (vec![d], f32s(&normalizer.var)));
     let cfg = serde_json::json!({
         "kind": "ppo",
+        "algo": algo,
         "task": task,
         "observation": spec.observation.names,
         "action": spec.action.names,
@@ -77,8 +83,21 @@ pub fn load(dir: &Path) -> Result<LoadedPpo> {
     let action_dim = field("action_dim")?
         .as_u64()
         .context("config.json: action_dim")? as usize;
-    let config: PpoConfig =
-        serde_json::from_value(field("train")?.clone()).context("config.json: train")?;
+    /// The settings that shape the nets, common to PPO and TRPO configs.
+    #[derive(serde::Deserialize)]
+    struct NetShape {
+        hidden: Vec<usize>,
+        activation: Activation,
+        init_log_std: f64,
+    }
+    let train = field("train")?.clone();
+    let shape: NetShape = serde_json::from_value(train.clone())
+        .context("config.json: train (hidden, activation, init_log_std)")?;
+    let algo = config_json
+        .get("algo")
+        .and_then(|a| a.as_str())
+        .unwrap_or("ppo")
+        .to_string();
     let count = field("obs_norm_count")?.as_f64().unwrap_or(1.0);
     let clip = field("obs_norm_clip")?.as_f64().unwrap_or(10.0);
     let mut norm_part = |name: &str| -> Result<Vec<f64>> {
@@ -104,9 +123,9 @@ pub fn load(dir: &Path) -> Result<LoadedPpo> {
     let fresh = ActorCritic::new(
         obs_dim,
         action_dim,
-        &config.hidden,
-        config.activation,
-        config.init_log_std,
+        &shape.hidden,
+        shape.activation,
+        shape.init_log_std,
         &device,
     );
     if c.config.get("exported").and_then(|e| e.as_str()) == Some("policy") {
@@ -121,7 +140,8 @@ pub fn load(dir: &Path) -> Result<LoadedPpo> {
         load_named(fresh, &c.tensors).with_context(|| format!("loading {}", dir.display()))?;
     Ok(LoadedPpo {
         task,
-        config,
+        algo,
+        train,
         model,
         normalizer,
     })

@@ -24,6 +24,8 @@ pub enum TrainCmd {
     Traj(TrajArgs),
     /// PPO with many parallel agents (Schulman et al. 2017; thesis Tables A.3–A.4 presets).
     Ppo(super::train_ppo::PpoArgs),
+    /// TRPO (Schulman et al. 2015), the GAIL generator's optimiser of Sec. 6.4.
+    Trpo(super::train_ppo::PpoArgs),
     /// Pose pre-training of the visuomotor trunk on a LeRobot image dataset (Sec. 2.4.4).
     Pose(super::train_pose::PoseArgs),
 }
@@ -121,7 +123,8 @@ pub struct TrajArgs {
 pub fn run(g: Global, cmd: TrainCmd) -> Result<()> {
     match cmd {
         TrainCmd::Traj(a) => traj(g, a),
-        TrainCmd::Ppo(a) => super::train_ppo::run(g, a),
+        TrainCmd::Ppo(a) => super::train_ppo::run(g, a, "ppo"),
+        TrainCmd::Trpo(a) => super::train_ppo::run(g, a, "trpo"),
         TrainCmd::Pose(a) => super::train_pose::run(g, a),
     }
 }
@@ -166,10 +169,7 @@ fn config_of(g: Global, a: &TrajArgs) -> TrainConfig {
 
 fn traj(g: Global, a: TrajArgs) -> Result<()> {
     let scene = Scene::load(&a.task)?;
-    let threads = a
-        .threads
-        .unwrap_or_else(|| rayon::current_num_threads())
-        .max(1);
+    let threads = a.threads.unwrap_or_else(rayon::current_num_threads).max(1);
     let mut envs = make_envs(&scene, threads)?;
     let spec = closedloop_core::Env::spec(&envs[0]).clone();
     let cost = ResolvedCost::resolve(envs[0].cost_spec(), &spec.observation.names)

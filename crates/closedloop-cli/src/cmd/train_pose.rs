@@ -56,7 +56,10 @@ pub struct PoseArgs {
 /// Decoded images `[3, H, W]` in [0, 1] and label rows, per frame.
 type Frames = (Vec<Vec<f32>>, Vec<Vec<f64>>);
 
-fn load(a: &PoseArgs) -> Result<(Frames, Vec<usize>, (usize, usize), Vec<String>)> {
+/// Frames, each frame's episode, the image size `(h, w)` and the label names.
+type Loaded = (Frames, Vec<usize>, (usize, usize), Vec<String>);
+
+fn load(a: &PoseArgs) -> Result<Loaded> {
     let ds = Dataset::open(&a.dataset)?;
     let image = match &a.image {
         Some(i) => i.clone(),

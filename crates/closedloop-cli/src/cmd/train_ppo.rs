@@ -1,4 +1,5 @@
-//! `closedloop train ppo`: PPO (closedloop-rl) on a MuJoCo task with many parallel agents.
+//! `closedloop train ppo|trpo`: PPO or TRPO (closedloop-rl) on a MuJoCo task with many
+//! parallel agents.
 //! The run folder holds `metrics.jsonl` (one line per iteration), `latest/` (a checkpoint
 //! every `--save-every` iterations and whenever training stops, including on a non-finite
 //! update, so the last good policy is kept), `final/` on completion and `training.png`
@@ -11,12 +12,13 @@ use clap::Args;
 use closedloop_data::RunDir;
 use closedloop_repro::plot::{LinePlot, Series};
 use closedloop_rl::eval::evaluate;
-use closedloop_rl::{Ppo, PpoConfig, RlError};
+use closedloop_rl::{ActorCritic, ObsNormalizer, Ppo, PpoConfig, RlError, Trpo, TrpoConfig};
 use closedloop_sim::{MujocoEnv, Scene};
 use std::io::Write;
 use std::path::PathBuf;
 
-/// Arguments of `train ppo`.
+/// Arguments of `train ppo` and `train trpo` (`--preset`, `--epochs`, `--lr`, `--entropy`
+/// are PPO's; `--max-kl` is TRPO's).
 #[derive(Args, Debug)]
 pub struct PpoArgs {
     /// Task (scene name).
@@ -46,6 +48,9 @@ pub struct PpoArgs {
     /// Hidden widths of policy and value nets, e.g. `64,64` (default: the preset's).
     #[arg(long, value_delimiter = ',')]
     pub hidden: Option<Vec<usize>>,
+    /// TRPO's KL bound per step (default 0.01).
+    #[arg(long)]
+    pub max_kl: Option<f64>,
     /// Initial log standard deviation of the policy (default: the preset's).
     #[arg(long, allow_hyphen_values = true)]
     pub init_log_std: Option<f64>,
@@ -64,6 +69,92 @@ pub struct PpoArgs {
     /// Replace an existing run folder.
     #[arg(long)]
     pub overwrite: bool,
+}
+
+/// The learner of either algorithm, behind one interface for the run loop.
+enum Learner {
+    Ppo(Box<Ppo>),
+    Trpo(Box<Trpo>),
+}
+
+/// One iteration's statistics as JSON, its mean return and KL.
+struct Summary {
+    json: serde_json::Value,
+    mean_return: f64,
+    kl: f64,
+}
+
+impl Learner {
+    fn new(algo: &str, g: Global, a: &PpoArgs, obs: usize, act: usize) -> Result<Self> {
+        let backend = closedloop_nets::Backend::Flex;
+        Ok(match algo {
+            "trpo" => {
+                if a.preset != "default"
+                    || a.epochs.is_some()
+                    || a.lr.is_some()
+                    || a.entropy.is_some()
+                {
+                    bail!(
+                        "--preset, --epochs, --lr and --entropy are PPO settings; TRPO takes --max-kl"
+                    );
+                }
+                let mut c = TrpoConfig {
+                    seed: g.seed,
+                    ..TrpoConfig::default()
+                };
+                c.agents = a.agents.unwrap_or(c.agents);
+                c.steps_per_agent = a.steps.unwrap_or(c.steps_per_agent);
+                c.max_kl = a.max_kl.unwrap_or(c.max_kl);
+                c.init_log_std = a.init_log_std.unwrap_or(c.init_log_std);
+                if let Some(h) = &a.hidden {
+                    c.hidden = h.clone();
+                }
+                c.validate()?;
+                Self::Trpo(Box::new(Trpo::new(c, obs, act, backend)?))
+            }
+            _ => Self::Ppo(Box::new(Ppo::new(config_of(g, a)?, obs, act, backend)?)),
+        })
+    }
+    fn agents(&self) -> usize {
+        match self {
+            Self::Ppo(p) => p.config().agents,
+            Self::Trpo(t) => t.config().agents,
+        }
+    }
+    fn iteration(&mut self, envs: &mut [MujocoEnv]) -> Result<Summary, RlError> {
+        Ok(match self {
+            Self::Ppo(p) => {
+                let s = p.iteration(envs)?;
+                Summary {
+                    mean_return: s.mean_return,
+                    kl: s.update.approx_kl,
+                    json: serde_json::to_value(&s).unwrap_or_default(),
+                }
+            }
+            Self::Trpo(t) => {
+                let s = t.iteration(envs)?;
+                Summary {
+                    mean_return: s.mean_return,
+                    kl: s.step.kl,
+                    json: serde_json::to_value(&s).unwrap_or_default(),
+                }
+            }
+        })
+    }
+    fn config_json(&self) -> serde_json::Value {
+        match self {
+            Self::Ppo(p) => serde_json::to_value(p.config()).unwrap_or_default(),
+            Self::Trpo(t) => serde_json::to_value(t.config()).unwrap_or_default(),
+        }
+    }
+    fn parts(
+        &self,
+    ) -> Result<(closedloop_nets::NamedTensors, &ObsNormalizer, ActorCritic), RlError> {
+        Ok(match self {
+            Self::Ppo(p) => (p.named_tensors()?, p.normalizer(), p.model()),
+            Self::Trpo(t) => (t.named_tensors()?, t.normalizer(), t.model()),
+        })
+    }
 }
 
 fn config_of(g: Global, a: &PpoArgs) -> Result<PpoConfig> {
@@ -99,14 +190,13 @@ fn config_of(g: Global, a: &PpoArgs) -> Result<PpoConfig> {
     Ok(c)
 }
 
-/// Runs `train ppo`.
-pub fn run(g: Global, a: PpoArgs) -> Result<()> {
+/// Runs `train ppo` (`algo` = "ppo") or `train trpo` ("trpo").
+pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
     let scene = Scene::load(&a.task)?;
-    let config = config_of(g, &a)?;
     let run_name = a
         .run
         .clone()
-        .unwrap_or_else(|| format!("ppo-{}", scene.name));
+        .unwrap_or_else(|| format!("{algo}-{}", scene.name));
     let run = RunDir::new(&a.checkpoints, &run_name)?;
     if run.path().exists() && !a.overwrite {
         bail!(
@@ -114,29 +204,27 @@ pub fn run(g: Global, a: PpoArgs) -> Result<()> {
             run.path().display()
         );
     }
-    let mut envs: Vec<MujocoEnv> = (0..config.agents)
+    let probe = MujocoEnv::new(&scene, &[])?;
+    let spec = closedloop_core::Env::spec(&probe).clone();
+    let mut learner = Learner::new(algo, g, &a, spec.observation.dim(), spec.action.dim())?;
+    let mut envs: Vec<MujocoEnv> = (0..learner.agents())
         .map(|_| MujocoEnv::new(&scene, &[]))
         .collect::<Result<_, _>>()?;
-    let spec = closedloop_core::Env::spec(&envs[0]).clone();
-    let mut ppo = Ppo::new(
-        config.clone(),
-        spec.observation.dim(),
-        spec.action.dim(),
-        closedloop_nets::Backend::Flex,
-    )?;
     if run.path().exists() {
         std::fs::remove_dir_all(run.path())?;
     }
     std::fs::create_dir_all(run.path())?;
     let mut metrics = std::fs::File::create(run.path().join("metrics.jsonl"))?;
-    let save = |ppo: &Ppo, name: &str, m: &serde_json::Value| -> Result<PathBuf> {
+    let save = |l: &Learner, name: &str, m: &serde_json::Value| -> Result<PathBuf> {
+        let (tensors, norm, _) = l.parts()?;
         ppo_run::save(
             &run.path().join(name),
             &scene.name,
             &spec,
-            ppo.config(),
-            ppo.named_tensors()?,
-            ppo.normalizer(),
+            algo,
+            &l.config_json(),
+            tensors,
+            norm,
             m,
         )
     };
@@ -144,16 +232,16 @@ pub fn run(g: Global, a: PpoArgs) -> Result<()> {
     let (mut xs, mut returns) = (Vec::new(), Vec::new());
     let mut last = serde_json::Value::Null;
     for i in 0..a.iterations {
-        let stats = match ppo.iteration(&mut envs) {
+        let stats = match learner.iteration(&mut envs) {
             Ok(s) => s,
             Err(e @ RlError::NonFinite { .. }) => {
-                let dir = save(&ppo, "latest", &last)?;
+                let dir = save(&learner, "latest", &last)?;
                 bail!("{e}; last good checkpoint: {}", dir.display());
             }
             Err(e) => return Err(e.into()),
         };
-        last = serde_json::to_value(&stats)?;
-        writeln!(metrics, "{}", serde_json::to_string(&stats)?)?;
+        last = stats.json.clone();
+        writeln!(metrics, "{}", serde_json::to_string(&stats.json)?)?;
         if stats.mean_return.is_finite() {
             xs.push(i as f64);
             returns.push(stats.mean_return);
@@ -163,30 +251,20 @@ pub fn run(g: Global, a: PpoArgs) -> Result<()> {
         if !g.quiet {
             pb.suspend(|| {
                 eprintln!(
-                    "iter {:>4}  steps {:>8}  return {:>10.3}  kl {:.4}  entropy {:.3}  epochs {}",
-                    stats.iteration,
-                    stats.env_steps,
-                    stats.mean_return,
-                    stats.update.approx_kl,
-                    stats.update.entropy,
-                    stats.update.epochs
+                    "iter {:>4}  steps {:>8}  return {:>10.3}  kl {:.4}",
+                    i, stats.json["env_steps"], stats.mean_return, stats.kl
                 )
             });
         }
         if a.save_every > 0 && (i + 1) % a.save_every == 0 {
-            save(&ppo, "latest", &last)?;
+            save(&learner, "latest", &last)?;
         }
     }
     pb.finish_and_clear();
     let mut final_metrics = serde_json::json!({ "last_iteration": last });
     if a.eval_episodes > 0 {
-        let eps = evaluate(
-            &ppo.model(),
-            ppo.normalizer(),
-            &mut envs,
-            a.eval_episodes,
-            g.seed ^ 0xE7A1,
-        )?;
+        let (_, norm, model) = learner.parts()?;
+        let eps = evaluate(&model, norm, &mut envs, a.eval_episodes, g.seed ^ 0xE7A1)?;
         let mean = eps.iter().map(|e| e.episode_return).sum::<f64>() / eps.len() as f64;
         let success = eps.iter().filter(|e| e.success).count() as f64 / eps.len() as f64;
         final_metrics["eval_mean_return"] = mean.into();
@@ -199,11 +277,11 @@ pub fn run(g: Global, a: PpoArgs) -> Result<()> {
             );
         }
     }
-    save(&ppo, "latest", &final_metrics)?;
-    let dir = save(&ppo, "final", &final_metrics)?;
+    save(&learner, "latest", &final_metrics)?;
+    let dir = save(&learner, "final", &final_metrics)?;
     if !xs.is_empty() {
         LinePlot {
-            title: format!("PPO on {}", scene.name),
+            title: format!("{} on {}", algo.to_uppercase(), scene.name),
             x_label: "iteration".into(),
             y_label: "mean episode return".into(),
             series: vec![Series {

@@ -26,7 +26,7 @@ fn read_wanted(
     let all = if is_st {
         SafetensorsStore::from_file(path)
             .get_all_tensors()
-            .map(Clone::clone)
+            .cloned()
             .map_err(|e| err(format!("{e}")))?
     } else {
         let mut store = PytorchStore::from_file(path);
@@ -35,7 +35,7 @@ fn read_wanted(
             _ => PytorchStore::from_file(path)
                 .with_top_level_key("state_dict")
                 .get_all_tensors()
-                .map(Clone::clone)
+                .cloned()
                 .map_err(|e| err(format!("{e}")))?,
         }
     };

@@ -67,7 +67,7 @@ impl PoseTrainer {
         config: PoseTrainConfig,
         backend: Backend,
     ) -> Result<Self, RlError> {
-        if config.batch == 0 || !(config.learning_rate > 0.0) {
+        if config.batch == 0 || config.learning_rate.is_nan() || config.learning_rate <= 0.0 {
             return Err(RlError::Config(
                 "batch must be ≥ 1 and learning_rate > 0".into(),
             ));
@@ -150,9 +150,9 @@ impl PoseTrainer {
         let net = self.net.valid();
         let (mut sq, mut pt, mut count, mut points) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         let d = labels.first().map_or(0, Vec::len);
-        let group = if d % 3 == 0 {
+        let group = if d.is_multiple_of(3) {
             3
-        } else if d % 2 == 0 {
+        } else if d.is_multiple_of(2) {
             2
         } else {
             1
