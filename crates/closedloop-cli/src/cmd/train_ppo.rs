@@ -39,6 +39,9 @@ pub struct PpoArgs {
     /// Optimisation epochs per iteration (default: the preset's).
     #[arg(long)]
     pub epochs: Option<usize>,
+    /// Minibatch size per agent (minibatch = agents × this; default: the preset's).
+    #[arg(long)]
+    pub minibatch_per_agent: Option<usize>,
     /// Adam step size (default: the preset's).
     #[arg(long)]
     pub lr: Option<f64>,
@@ -176,6 +179,9 @@ fn config_of(g: Global, a: &PpoArgs) -> Result<PpoConfig> {
     }
     if let Some(v) = a.lr {
         c.learning_rate = v;
+    }
+    if let Some(v) = a.minibatch_per_agent {
+        c.minibatch_per_agent = v;
     }
     if let Some(v) = a.entropy {
         c.entropy_coef = v;

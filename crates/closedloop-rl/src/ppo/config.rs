@@ -56,7 +56,7 @@ impl Default for PpoConfig {
             agents: 8,
             steps_per_agent: 256,
             epochs: 10,
-            minibatch_per_agent: 64,
+            minibatch_per_agent: 8,
             gamma: 0.99,
             gae_lambda: 0.95,
             clip: 0.2,

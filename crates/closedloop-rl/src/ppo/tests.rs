@@ -153,3 +153,27 @@ fn a_nan_batch_stops_with_the_iteration_and_keeps_the_last_good_policy() {
     }
     assert_eq!(ppo.named_tensors().expect("tensors"), good);
 }
+
+/// Reacher is far harder for PPO (thesis Fig. 3.3 right: it needs orders of magnitude more
+/// samples than PILQR): 20 iterations × 2048 steps must lift the deterministic return from
+/// ≈ −9.6 to above −8.3 (measured ≈ −7.2; the scripted IK controller scores −2.9).
+#[test]
+fn ppo_improves_reacher_within_40k_steps() {
+    let cfg = PpoConfig {
+        agents: 8,
+        steps_per_agent: 256,
+        seed: 2,
+        ..PpoConfig::default()
+    };
+    let mut envs = envs("reacher_v1", cfg.agents);
+    let mut ppo = Ppo::new(cfg, 8, 2, Backend::Flex).expect("ppo");
+    let before = mean_eval(&ppo, &mut envs);
+    for _ in 0..20 {
+        ppo.iteration(&mut envs).expect("iteration");
+    }
+    let after = mean_eval(&ppo, &mut envs);
+    assert!(
+        after > -8.3 && after > before + 1.0,
+        "return {before} -> {after}"
+    );
+}

@@ -31,9 +31,37 @@ fn trpo_learns_point_mass_reaching() {
         assert!(s.step.kl <= 1.5 * 0.01 + 1e-9);
     }
     let after = eval(&trpo, &mut envs);
-    eprintln!("{before} -> {after}");
     assert!(
         after > -10.0 && after > before + 15.0,
+        "return {before} -> {after}"
+    );
+}
+
+/// Reacher within the same budget as PPO's test: ≈ −9.6 → above −8.3 (measured ≈ −7.0).
+#[test]
+fn trpo_improves_reacher_within_40k_steps() {
+    let cfg = TrpoConfig {
+        agents: 8,
+        steps_per_agent: 256,
+        seed: 2,
+        ..TrpoConfig::default()
+    };
+    let scene = Scene::load("reacher_v1").expect("scene");
+    let mut envs: Vec<MujocoEnv> = (0..cfg.agents)
+        .map(|_| MujocoEnv::new(&scene, &[]).expect("env"))
+        .collect();
+    let mut trpo = Trpo::new(cfg, 8, 2, Backend::Flex).expect("trpo");
+    let eval = |t: &Trpo, envs: &mut [MujocoEnv]| {
+        let r = evaluate(&t.model(), t.normalizer(), envs, 16, 1_000).expect("eval");
+        r.iter().map(|e| e.episode_return).sum::<f64>() / r.len() as f64
+    };
+    let before = eval(&trpo, &mut envs);
+    for _ in 0..20 {
+        trpo.iteration(&mut envs).expect("iteration");
+    }
+    let after = eval(&trpo, &mut envs);
+    assert!(
+        after > -8.3 && after > before + 1.0,
         "return {before} -> {after}"
     );
 }
