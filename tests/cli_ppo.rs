@@ -219,3 +219,32 @@ fn train_trpo_and_evaluate_it() {
         .failure()
         .stderr(contains("PPO settings"));
 }
+
+/// MDGPS with the Burn MLP global policy: trains, evaluates from `final/`, resumes from
+/// `state.json`, and rejects an unknown policy family.
+#[test]
+fn mdgps_with_an_mlp_global_policy() {
+    let root = tempfile::tempdir().expect("tempdir");
+    let train = |extra: &[&str]| {
+        closedloop()
+            .args(["-q", "train", "traj", "--algo", "lqr", "--task", "reacher_v1"])
+            .args(["--conditions", "2", "--samples", "5", "--mdgps", "--checkpoints"])
+            .arg(root.path())
+            .args(extra)
+            .assert()
+    };
+    train(&["--iterations", "2", "--policy", "mlp"]).success();
+    let ck = root.path().join("lqr-reacher_v1/final");
+    let c = closedloop_data::Checkpoint::load(&ck).expect("checkpoint");
+    assert_eq!(c.config["policy"], "mlp");
+    assert!(c.tensors.contains_key("policy.net.layers.0.weight"));
+    closedloop()
+        .args(["-q", "eval", "--episodes", "3", "--checkpoint"])
+        .arg(&ck)
+        .assert()
+        .success();
+    train(&["--iterations", "3", "--policy", "mlp", "--resume"]).success();
+    train(&["--iterations", "1", "--policy", "rbf", "--run", "bad"])
+        .failure()
+        .stderr(contains("unknown --policy 'rbf'"));
+}

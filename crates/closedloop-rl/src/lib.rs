@@ -8,6 +8,7 @@
 //! - [`gae`]: generalised advantage estimation with time-limit bootstrapping;
 //! - [`normalizer`]: running observation normalisation;
 //! - [`agent`]: the Gaussian actor-critic both engines train;
+//! - [`global_policy`]: an MLP global policy for MDGPS (closedloop-traj's `GlobalPolicy`);
 //! - [`eval`]: deterministic evaluation;
 //! - [`supervised`]: pose pre-training of the visuomotor trunk (Sec. 2.4.4).
 //!
@@ -17,6 +18,7 @@ pub mod agent;
 mod error;
 pub mod eval;
 pub mod gae;
+pub mod global_policy;
 pub mod normalizer;
 pub mod ppo;
 pub mod rollout;

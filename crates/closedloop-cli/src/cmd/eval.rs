@@ -65,7 +65,7 @@ pub fn run(g: Global, a: EvalArgs) -> Result<()> {
     )?;
     out.push(("local_train", EvalSummary::of(&eps)));
     if let Some(p) = &loaded.policy {
-        let noisy = NoisyGlobal::new(p);
+        let noisy = NoisyGlobal::new(p.as_ref_dyn());
         let on_train: Vec<&dyn NoisyPolicy> = loaded
             .conditions
             .iter()

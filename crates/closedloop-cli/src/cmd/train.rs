@@ -95,6 +95,9 @@ pub struct TrajArgs {
     /// LQR-FLM KL step per time step (nats).
     #[arg(long)]
     pub lqr_kl: Option<f64>,
+    /// Global policy family for the MDGPS schemes: `linear` or `mlp` (Burn, ReLU 64-64).
+    #[arg(long, default_value = "linear")]
+    pub policy: String,
     /// Forgetting factor of the linear global policy's recursive fit, in [0, 1) (default: 0.9
     /// with global policy sampling, 0 otherwise).
     #[arg(long)]
@@ -211,6 +214,19 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
             .scheme
             .has_global_policy()
             .then(|| {
+                if a.policy == "mlp" {
+                    let cfg = closedloop_rl::global_policy::MlpGlobalConfig {
+                        seed: g.seed,
+                        ..Default::default()
+                    };
+                    let mut p =
+                        closedloop_rl::global_policy::MlpGlobalPolicy::new(cfg, dx, du, 1.0);
+                    p.set_covariance(config.initial_covariance(du)?);
+                    return Ok(PolicyState::Mlp(p));
+                }
+                if a.policy != "linear" {
+                    bail!("unknown --policy '{}': expected linear or mlp", a.policy);
+                }
                 let mut p = LinearPolicy::new(dx, du, 1.0);
                 p.cov = config.initial_covariance(du)?;
                 let default_memory = if config.scheme.samples_globally() {

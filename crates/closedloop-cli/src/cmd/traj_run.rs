@@ -4,12 +4,14 @@
 //!
 //! Checkpoint tensors: `local.<m>.K` [T,du,dx], `local.<m>.k` [T,du], `local.<m>.C`
 //! [T,du,du] per condition m, and for a linear global policy `policy.weight` [du,dx],
-//! `policy.bias` [du], `policy.cov` [du,du]. `config.json` holds the task, the train config
+//! `policy.bias` [du], `policy.cov` [du,du]; for an MLP one `policy.net.layers.{k}.*`
+//! (PyTorch layout) and `policy.cov`, with its full state also in config.json. `config.json` holds the task, the train config
 //! and the conditions; `metrics.json` the last iteration's statistics.
 
 use anyhow::{Context, Result, bail};
 use closedloop_core::EnvSpec;
 use closedloop_data::{Checkpoint, RunDir};
+use closedloop_rl::global_policy::MlpGlobalPolicy;
 use closedloop_traj::controller::row_major;
 use closedloop_traj::policy::{GlobalPolicy, LinearPolicy};
 use closedloop_traj::{Condition, Trainer, Tvlg};
@@ -23,6 +25,8 @@ use std::path::{Path, PathBuf};
 pub enum PolicyState {
     /// π(x) = W x + b.
     Linear(LinearPolicy),
+    /// An MLP mean (closedloop-rl, Burn).
+    Mlp(MlpGlobalPolicy),
 }
 
 impl PolicyState {
@@ -30,6 +34,22 @@ impl PolicyState {
     pub fn as_dyn(&mut self) -> &mut dyn GlobalPolicy {
         match self {
             PolicyState::Linear(p) => p,
+            PolicyState::Mlp(p) => p,
+        }
+    }
+
+    /// As the trait, read-only (evaluation).
+    pub fn as_ref_dyn(&self) -> &dyn GlobalPolicy {
+        match self {
+            PolicyState::Linear(p) => p,
+            PolicyState::Mlp(p) => p,
+        }
+    }
+
+    fn kind(&self) -> &'static str {
+        match self {
+            PolicyState::Linear(_) => "linear",
+            PolicyState::Mlp(_) => "mlp",
         }
     }
 }
@@ -69,6 +89,16 @@ pub fn save_final(run: &RunDir, state: &RunState, spec: &EnvSpec) -> Result<Path
         );
         tensors.insert("policy.cov".into(), (vec![du, du], f32s(row_major(&p.cov))));
     }
+    if let Some(PolicyState::Mlp(p)) = &state.policy {
+        for (name, t) in p.named_tensors() {
+            tensors.insert(format!("policy.net.{name}"), t);
+        }
+        let du = p.du();
+        tensors.insert(
+            "policy.cov".into(),
+            (vec![du, du], f32s(row_major(p.covariance()))),
+        );
+    }
     let config = serde_json::json!({
         "kind": "traj",
         "task": state.task,
@@ -77,7 +107,12 @@ pub fn save_final(run: &RunDir, state: &RunState, spec: &EnvSpec) -> Result<Path
         "horizon": state.trainer.horizon,
         "train": state.trainer.config,
         "conditions": state.trainer.conditions,
-        "policy": state.policy.as_ref().map(|_| "linear"),
+        "policy": state.policy.as_ref().map(PolicyState::kind),
+        // The MLP's whole state (weights, input statistics, Σ_π) for `eval`.
+        "mlp_policy": match &state.policy {
+            Some(PolicyState::Mlp(p)) => serde_json::to_value(p)?,
+            _ => serde_json::Value::Null,
+        },
     });
     let metrics = serde_json::to_value(state.trainer.history.last())?;
     Ok(Checkpoint::save(
@@ -99,7 +134,7 @@ pub struct Loaded {
     /// Local controllers, one per training condition.
     pub locals: Vec<Tvlg>,
     /// Global policy, if trained.
-    pub policy: Option<LinearPolicy>,
+    pub policy: Option<PolicyState>,
 }
 
 fn tensor<'a>(c: &'a Checkpoint, name: &str) -> Result<&'a (Vec<usize>, Vec<f32>)> {
@@ -145,7 +180,12 @@ pub fn load_final(dir: &Path) -> Result<Loaded> {
             &f64s(cov),
         ));
     }
+    let mlp = c.config.get("mlp_policy").filter(|v| !v.is_null());
     let policy = match c.tensors.get("policy.weight") {
+        None if mlp.is_some() => Some(PolicyState::Mlp(
+            serde_json::from_value(mlp.cloned().unwrap_or_default())
+                .context("config.json: mlp_policy")?,
+        )),
         None => None,
         Some((shape, w)) => {
             let (du, dx) = (shape[0], shape[1]);
@@ -153,7 +193,7 @@ pub fn load_final(dir: &Path) -> Result<Loaded> {
             p.weight = DMatrix::from_row_slice(du, dx, &f64s(w));
             p.bias = DVector::from_vec(f64s(&tensor(&c, "policy.bias")?.1));
             p.cov = DMatrix::from_row_slice(du, du, &f64s(&tensor(&c, "policy.cov")?.1));
-            Some(p)
+            Some(PolicyState::Linear(p))
         }
     };
     Ok(Loaded {
