@@ -227,8 +227,23 @@ fn mdgps_with_an_mlp_global_policy() {
     let root = tempfile::tempdir().expect("tempdir");
     let train = |extra: &[&str]| {
         closedloop()
-            .args(["-q", "train", "traj", "--algo", "lqr", "--task", "reacher_v1"])
-            .args(["--conditions", "2", "--samples", "5", "--mdgps", "--checkpoints"])
+            .args([
+                "-q",
+                "train",
+                "traj",
+                "--algo",
+                "lqr",
+                "--task",
+                "reacher_v1",
+            ])
+            .args([
+                "--conditions",
+                "2",
+                "--samples",
+                "5",
+                "--mdgps",
+                "--checkpoints",
+            ])
             .arg(root.path())
             .args(extra)
             .assert()

@@ -27,8 +27,15 @@ fn a_gradient_step_lowers_each_loss() {
     let device = Device::flex().autodiff();
     let labels = [0, 1, 2, 0, 1, 2];
     for which in 0..3 {
-        let x = Tensor::<2>::random([6, 4], Distribution::Default, &device).require_grad();
-        let p = Tensor::<2>::random([6, 4], Distribution::Default, &device);
+        // Seeded inputs: the semi-hard mining makes the triplet loss piecewise, so a fixed
+        // draw and a small step keep the check about the gradient, not about luck.
+        let (x, p) = crate::device::seeded(&device, 40 + which, || {
+            (
+                Tensor::<2>::random([6, 4], Distribution::Default, &device),
+                Tensor::<2>::random([6, 4], Distribution::Default, &device),
+            )
+        });
+        let x = x.require_grad();
         let loss = |x: Tensor<2>| {
             match which {
                 0 => triplet_semihard_loss(x, &labels, TRIPLET_MARGIN),
@@ -39,7 +46,7 @@ fn a_gradient_step_lowers_each_loss() {
         };
         let l0 = loss(x.clone());
         let g = x.grad(&l0.clone().backward()).expect("grad");
-        let x1 = (x.clone().inner() - g.mul_scalar(0.05)).autodiff();
+        let x1 = (x.clone().inner() - g.mul_scalar(0.01)).autodiff();
         let before = values(l0.inner()).expect("v")[0];
         let after = values(loss(x1).inner()).expect("v")[0];
         assert!(
