@@ -102,3 +102,40 @@ fn write_safetensors(path: &std::path::Path, t: &crate::NamedTensors) {
     )
     .expect("write");
 }
+
+/// The `.pth` path: a torchvision-named trunk saved by `torch.save` (through the optional
+/// `.venv-bench` PyTorch of scripts/bench-setup.sh, or $CLOSEDLOOP_TORCH_PYTHON) loads and
+/// reproduces the trunk's outputs. Ignored by default: CI has no PyTorch.
+#[test]
+#[ignore]
+fn torch_pth_state_dicts_load() {
+    let py = std::env::var("CLOSEDLOOP_TORCH_PYTHON").unwrap_or_else(|_| {
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../.venv-bench/bin/python").to_string()
+    });
+    let device = Device::flex();
+    let src = tiny().init(&device).expect("tcn");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let st = dir.path().join("trunk.safetensors");
+    let pth = dir.path().join("trunk.pth");
+    write_safetensors(&st, &named_tensors(&src.trunk).expect("named"));
+    let script = "import sys, torch\nfrom safetensors.torch import load_file\n\
+                  sd = load_file(sys.argv[1])\nsd['fc.weight'] = torch.zeros(2, 2)\n\
+                  torch.save(sd, sys.argv[2])";
+    let out = std::process::Command::new(&py)
+        .args(["-c", script])
+        .arg(&st)
+        .arg(&pth)
+        .output()
+        .expect("python with torch");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let trunk = load_inception_v3(tiny().init(&device).expect("tcn").trunk, &pth).expect("load");
+    let x = Tensor::<4>::random([1, 3, 80, 80], Distribution::Default, &device);
+    assert_eq!(
+        values(src.trunk.forward(x.clone())).expect("v"),
+        values(trunk.forward(x)).expect("v")
+    );
+}
