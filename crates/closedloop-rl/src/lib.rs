@@ -19,10 +19,13 @@ mod error;
 pub mod eval;
 pub mod gae;
 pub mod global_policy;
+mod learner;
 pub mod normalizer;
 pub mod ppo;
 pub mod rollout;
 pub mod supervised;
+#[cfg(test)]
+mod test_envs;
 pub mod trpo;
 
 pub use agent::ActorCritic;

@@ -49,6 +49,35 @@ pub struct Batch {
     pub episode_success: Vec<bool>,
 }
 
+impl Batch {
+    /// Mean return of the episodes that finished (NaN when none did).
+    pub fn mean_return(&self) -> f64 {
+        let n = self.episode_returns.len();
+        if n == 0 {
+            return f64::NAN;
+        }
+        self.episode_returns.iter().sum::<f64>() / n as f64
+    }
+
+    /// Share of the finished episodes whose success predicate held (NaN when none did).
+    pub fn success_rate(&self) -> f64 {
+        let n = self.episode_success.len();
+        if n == 0 {
+            return f64::NAN;
+        }
+        self.episode_success.iter().filter(|s| **s).count() as f64 / n as f64
+    }
+
+    /// The advantages standardised to zero mean and unit deviation (ε = 1e-8).
+    pub fn normalized_advantages(&self) -> Vec<f64> {
+        let adv = &self.advantages;
+        let n = adv.len() as f64;
+        let m = adv.iter().sum::<f64>() / n;
+        let sd = (adv.iter().map(|a| (a - m).powi(2)).sum::<f64>() / n).sqrt();
+        adv.iter().map(|a| (a - m) / (sd + 1e-8)).collect()
+    }
+}
+
 /// The reset seed of an agent's `k`-th episode.
 pub fn reset_seed(seed: u64, agent: usize, episode: u64) -> u64 {
     closedloop_core::seed::SeedSeq::new(seed).child(((agent as u64) << 32) | episode)

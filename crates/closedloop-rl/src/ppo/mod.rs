@@ -14,17 +14,13 @@ pub use update::UpdateStats;
 
 use crate::RlError;
 use crate::agent::ActorCritic;
+use crate::learner::{NetShape, OnPolicy};
 use crate::normalizer::ObsNormalizer;
-use crate::rollout::AgentState;
 use burn::module::Module;
 use burn::optim::grad_clipping::GradientClippingConfig;
 use burn::optim::{AdamConfig, ModuleOptimizer};
-use burn::tensor::Device;
 use closedloop_core::Env;
-use closedloop_core::seed::{SeedSeq, rng_from_seed};
-use closedloop_nets::device::seeded;
-use closedloop_nets::{Backend, NamedTensors, named_tensors};
-use rand_chacha::ChaCha8Rng;
+use closedloop_nets::{Backend, NamedTensors};
 use serde::Serialize;
 
 /// What one iteration did and measured.
@@ -47,20 +43,12 @@ pub struct IterationStats {
     pub update: UpdateStats,
 }
 
-/// A PPO learner: the actor-critic, its optimiser, the observation normaliser and the
-/// agents' running episodes.
+/// A PPO learner: the shared on-policy state, its optimiser and the current step size.
 pub struct Ppo {
     config: PpoConfig,
-    model: ActorCritic,
+    core: OnPolicy,
     optim: ModuleOptimizer,
     learning_rate: f64,
-    normalizer: ObsNormalizer,
-    agents: Vec<AgentState>,
-    noise_rngs: Vec<ChaCha8Rng>,
-    shuffle_rng: ChaCha8Rng,
-    device: Device,
-    iteration: usize,
-    env_steps: usize,
 }
 
 impl Ppo {
@@ -72,18 +60,17 @@ impl Ppo {
         backend: Backend,
     ) -> Result<Self, RlError> {
         config.validate()?;
-        let device = backend.train_device()?;
-        let seeds = SeedSeq::new(config.seed);
-        let model = seeded(&device, seeds.child(0), || {
-            ActorCritic::new(
-                obs_dim,
-                action_dim,
-                &config.hidden,
-                config.activation,
-                config.init_log_std,
-                &device,
-            )
-        });
+        let core = OnPolicy::new(
+            config.seed,
+            config.agents,
+            (obs_dim, action_dim),
+            NetShape {
+                hidden: &config.hidden,
+                activation: config.activation,
+                init_log_std: config.init_log_std,
+            },
+            backend,
+        )?;
         let optim = AdamConfig::new()
             .with_grad_clipping(
                 config
@@ -93,77 +80,42 @@ impl Ppo {
             .init();
         Ok(Self {
             learning_rate: config.learning_rate,
-            normalizer: ObsNormalizer::new(obs_dim),
-            noise_rngs: (0..config.agents)
-                .map(|i| rng_from_seed(seeds.child(100 + i as u64)))
-                .collect(),
-            shuffle_rng: rng_from_seed(seeds.child(1)),
-            agents: Vec::new(),
             config,
-            model,
+            core,
             optim,
-            device,
-            iteration: 0,
-            env_steps: 0,
         })
     }
 
     /// Replaces the actor-critic and normaliser (warm start from a previous policy,
     /// thesis Sec. 7.4.3).
     pub fn warm_start(&mut self, model: ActorCritic, normalizer: ObsNormalizer) {
-        self.model = model.fork(&self.device);
-        self.normalizer = normalizer;
+        self.core.model = model.fork(&self.core.device);
+        self.core.normalizer = normalizer;
     }
 
     /// One iteration: collect `steps_per_agent` steps on each of `envs` (one env per agent),
     /// then update. On a non-finite update the previous model is kept and the error says at
     /// which iteration it happened.
     pub fn iteration<E: Env + Send>(&mut self, envs: &mut [E]) -> Result<IterationStats, RlError> {
-        if envs.len() != self.config.agents {
-            return Err(RlError::Config(format!(
-                "{} environments for {} agents",
-                envs.len(),
-                self.config.agents
-            )));
-        }
-        if self.agents.is_empty() {
-            self.agents = crate::rollout::start_agents(envs, self.config.seed)?;
-        }
-        let net = self.model.valid();
-        let batch = crate::rollout::collect(
-            &net,
-            &self.normalizer,
+        let batch = self.core.collect(
             envs,
-            &mut self.agents,
-            &mut self.noise_rngs,
             self.config.steps_per_agent,
-            self.config.seed,
             (self.config.gamma, self.config.gae_lambda),
         )?;
-        self.env_steps += batch.obs.len();
         let (model, stats) = update::update(
-            self.model.clone(),
+            self.core.model.clone(),
             &mut self.optim,
             &batch,
             &self.config,
             self.learning_rate,
-            &mut self.shuffle_rng,
-            &self.device,
-            self.iteration,
+            &mut self.core.shuffle_rng,
+            &self.core.device,
+            self.core.iteration,
         )?;
-        let tensors = named_tensors(&model.valid())?;
-        if let Some(name) = tensors
-            .iter()
-            .find_map(|(n, (_, v))| v.iter().any(|x| !x.is_finite()).then_some(n))
-        {
-            return Err(RlError::NonFinite {
-                what: format!("parameter {name}"),
-                iteration: self.iteration,
-            });
-        }
-        self.model = model;
+        self.core.check_finite(&model)?;
+        self.core.model = model;
         if self.config.normalize_observations {
-            self.normalizer.update(&batch.raw_obs);
+            self.core.normalizer.update(&batch.raw_obs);
         }
         let used_lr = self.learning_rate;
         if let (true, Some(target)) = (self.config.adaptive_lr, self.config.target_kl) {
@@ -173,36 +125,27 @@ impl Ppo {
                 self.learning_rate = (self.learning_rate * 1.5).min(1e-2);
             }
         }
-        let episodes = batch.episode_returns.len();
         let out = IterationStats {
-            iteration: self.iteration,
-            env_steps: self.env_steps,
-            episodes,
-            mean_return: if episodes > 0 {
-                batch.episode_returns.iter().sum::<f64>() / episodes as f64
-            } else {
-                f64::NAN
-            },
-            success_rate: if episodes > 0 {
-                batch.episode_success.iter().filter(|s| **s).count() as f64 / episodes as f64
-            } else {
-                f64::NAN
-            },
+            iteration: self.core.iteration,
+            env_steps: self.core.env_steps,
+            episodes: batch.episode_returns.len(),
+            mean_return: batch.mean_return(),
+            success_rate: batch.success_rate(),
             learning_rate: used_lr,
             update: stats,
         };
-        self.iteration += 1;
+        self.core.iteration += 1;
         Ok(out)
     }
 
     /// The current actor-critic on the inference device.
     pub fn model(&self) -> ActorCritic {
-        self.model.valid()
+        self.core.model.valid()
     }
 
     /// The observation normaliser.
     pub fn normalizer(&self) -> &ObsNormalizer {
-        &self.normalizer
+        &self.core.normalizer
     }
 
     /// The settings.
@@ -212,7 +155,7 @@ impl Ppo {
 
     /// The actor-critic's parameters under PyTorch-style names.
     pub fn named_tensors(&self) -> Result<NamedTensors, RlError> {
-        Ok(named_tensors(&self.model.valid())?)
+        self.core.named_tensors()
     }
 }
 

@@ -1,19 +1,11 @@
 //! Learning tests: PPO on the MuJoCo point mass within a fixed budget.
 
 use super::*;
-use crate::eval::evaluate;
-use closedloop_sim::{MujocoEnv, Scene};
-
-fn envs(name: &str, n: usize) -> Vec<MujocoEnv> {
-    let scene = Scene::load(name).expect("scene");
-    (0..n)
-        .map(|_| MujocoEnv::new(&scene, &[]).expect("env"))
-        .collect()
-}
+use crate::test_envs::{envs, mean_return};
+use closedloop_sim::MujocoEnv;
 
 fn mean_eval(ppo: &Ppo, envs: &mut [MujocoEnv]) -> f64 {
-    let r = evaluate(&ppo.model(), ppo.normalizer(), envs, 16, 1_000).expect("eval");
-    r.iter().map(|e| e.episode_return).sum::<f64>() / r.len() as f64
+    mean_return(&ppo.model(), ppo.normalizer(), envs)
 }
 
 /// 25 iterations × 1600 steps: the deterministic policy's return must rise from the

@@ -40,12 +40,11 @@ struct DeviceBatch {
 
 fn to_device(batch: &Batch, normalize: bool, device: &Device) -> Result<DeviceBatch, RlError> {
     let n = batch.obs.len();
-    let mut adv = batch.advantages.clone();
-    if normalize && n > 1 {
-        let m = adv.iter().sum::<f64>() / n as f64;
-        let sd = (adv.iter().map(|a| (a - m).powi(2)).sum::<f64>() / n as f64).sqrt();
-        adv.iter_mut().for_each(|a| *a = (*a - m) / (sd + 1e-8));
-    }
+    let adv = if normalize && n > 1 {
+        batch.normalized_advantages()
+    } else {
+        batch.advantages.clone()
+    };
     let vec1 = |v: &[f64]| tensor(v.iter().map(|&x| x as f32).collect(), [v.len()], device);
     Ok(DeviceBatch {
         obs: matrix(&batch.obs, batch.obs[0].len(), device)?,
