@@ -37,9 +37,11 @@ pub fn named_tensors<M: Module + ModuleSnapshot>(module: &M) -> Result<NamedTens
 pub fn expected_shapes<M: Module + ModuleSnapshot>(
     module: &M,
 ) -> Result<BTreeMap<String, Vec<usize>>, NetsError> {
-    Ok(named_tensors(module)?
+    // Shapes come from the collected tensors' metadata; their data is never read.
+    Ok(module
+        .collect(None, Some(Box::new(BurnToPyTorchAdapter)), false)
         .into_iter()
-        .map(|(n, (s, _))| (n, s))
+        .map(|t| (t.name.clone(), t.shape.to_vec()))
         .collect())
 }
 

@@ -19,9 +19,8 @@ pub fn lifted_structured_loss(
     margin: f64,
 ) -> Result<Tensor<1>, NetsError> {
     let [b, _] = embeddings.dims();
-    crate::convert::expect_dims("embeddings", &embeddings, [Some(labels.len()), None])?;
+    let masks = LabelMasks::for_embeddings(&embeddings, labels)?;
     let device = embeddings.device();
-    let masks = LabelMasks::new(labels, &device)?;
     let off_diag = Tensor::<2>::ones([b, b], &device) - Tensor::<2>::eye(b, &device);
     let d = pairwise_squared_distances(embeddings)
         .clamp_min(1e-16)

@@ -31,6 +31,12 @@ pub struct LabelMasks {
 }
 
 impl LabelMasks {
+    /// The masks of `labels` for an embedding batch, checking one label per row.
+    pub fn for_embeddings(embeddings: &Tensor<2>, labels: &[i64]) -> Result<Self, NetsError> {
+        crate::convert::expect_dims("embeddings", embeddings, [Some(labels.len()), None])?;
+        Self::new(labels, &embeddings.device())
+    }
+
     /// Builds the masks of `labels`; a batch without a positive pair or without any
     /// negative is an error, since every loss here would be undefined.
     pub fn new(labels: &[i64], device: &Device) -> Result<Self, NetsError> {

@@ -20,9 +20,7 @@ pub fn triplet_semihard_loss(
     margin: f64,
 ) -> Result<Tensor<1>, NetsError> {
     let [b, _] = embeddings.dims();
-    crate::convert::expect_dims("embeddings", &embeddings, [Some(labels.len()), None])?;
-    let device = embeddings.device();
-    let masks = LabelMasks::new(labels, &device)?;
+    let masks = LabelMasks::for_embeddings(&embeddings, labels)?;
     let d = pairwise_squared_distances(embeddings);
     let d_ap = d.clone().reshape([b, b, 1]);
     let d_an = d.clone().reshape([b, 1, b]);
