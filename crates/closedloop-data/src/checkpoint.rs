@@ -98,6 +98,18 @@ impl Checkpoint {
         })
     }
 
+    /// Reads only `config.json` of the checkpoint folder `dir` (e.g. to learn its kind
+    /// before loading it as that kind).
+    pub fn load_config(dir: &Path) -> Result<serde_json::Value, DataError> {
+        if !dir.is_dir() {
+            return Err(DataError::Missing {
+                what: "checkpoint folder",
+                path: dir.to_path_buf(),
+            });
+        }
+        Self::read_json(dir, "config.json")
+    }
+
     /// Reads every tensor (f32 only), the config and the metrics.
     pub fn load(dir: &Path) -> Result<Self, DataError> {
         if !dir.is_dir() {

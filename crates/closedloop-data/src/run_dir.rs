@@ -35,6 +35,31 @@ impl RunDir {
         &self.root
     }
 
+    /// Errors when the folder already exists, unless `overwrite`: the check a command makes
+    /// before any work, so that a refused run costs nothing.
+    pub fn check_replaceable(&self, overwrite: bool) -> Result<(), DataError> {
+        if self.root.exists() && !overwrite {
+            return Err(DataError::Usage(format!(
+                "run folder {} exists: pass --overwrite to replace it",
+                self.root.display()
+            )));
+        }
+        Ok(())
+    }
+
+    /// Replaces the folder with an empty one (an old run in it is removed); called once the
+    /// request is known to be valid.
+    pub fn recreate(&self) -> Result<(), DataError> {
+        let io = |source| DataError::Io {
+            path: self.root.clone(),
+            source,
+        };
+        if self.root.exists() {
+            std::fs::remove_dir_all(&self.root).map_err(io)?;
+        }
+        std::fs::create_dir_all(&self.root).map_err(io)
+    }
+
     /// The checkpoint folder of a named stage (`final`, `iter-0010`, ...).
     pub fn checkpoint(&self, stage: &str) -> PathBuf {
         self.root.join(stage)

@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use closedloop_sim::Scene;
 use closedloop_sim::bench::{render_throughput, sim_throughput};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Benchmark subcommands.
@@ -94,21 +94,38 @@ fn reference(args: &[String]) -> Result<serde_json::Value> {
 
 /// Runs `bench/<script>` with the project's Python; parses its stdout as JSON.
 pub(crate) fn run_python(script: &str, args: &[String]) -> Result<serde_json::Value> {
+    run_script(
+        &python(),
+        "run scripts/setup.sh, or set CLOSEDLOOP_PYTHON",
+        script,
+        args,
+    )
+}
+
+/// The optional PyTorch interpreter of scripts/bench-setup.sh (or $CLOSEDLOOP_TORCH_PYTHON).
+pub(crate) fn torch_python() -> PathBuf {
+    std::env::var_os("CLOSEDLOOP_TORCH_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(".venv-bench/bin/python"))
+}
+
+/// Runs `bench/<script>` with the PyTorch interpreter; parses its stdout as JSON.
+pub(crate) fn run_torch_python(script: &str, args: &[String]) -> Result<serde_json::Value> {
+    run_script(&torch_python(), "run scripts/bench-setup.sh", script, args)
+}
+
+/// Runs `bench/<script>` with `py`; `hint` says how to get `py` when it fails.
+fn run_script(py: &Path, hint: &str, script: &str, args: &[String]) -> Result<serde_json::Value> {
     let script = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../bench")).join(script);
-    let py = python();
-    let out = Command::new(&py)
+    let out = Command::new(py)
         .arg(&script)
         .args(args)
         .output()
-        .with_context(|| {
-            format!(
-                "running {} (run scripts/setup.sh, or set CLOSEDLOOP_PYTHON)",
-                py.display()
-            )
-        })?;
+        .with_context(|| format!("running {} ({hint})", py.display()))?;
     if !out.status.success() {
         bail!(
-            "Python reference failed: {}",
+            "Python reference {} failed ({hint}): {}",
+            script.display(),
             String::from_utf8_lossy(&out.stderr)
                 .lines()
                 .last()

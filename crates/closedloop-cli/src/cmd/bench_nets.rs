@@ -4,9 +4,9 @@
 //! by RAYON_NUM_THREADS, and torch.set_num_threads). PyTorch comes from the optional
 //! `.venv-bench` of scripts/bench-setup.sh (or $CLOSEDLOOP_TORCH_PYTHON).
 
-use super::bench::write_json;
+use super::bench::{run_torch_python, write_json};
 use crate::Global;
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use burn::tensor::{Device, Distribution, Tensor};
 use clap::Args;
 use closedloop_nets::{TcnConfig, VisuomotorConfig};
@@ -80,12 +80,6 @@ fn time_case(model: &str, preset: &str, batch: usize, repeats: usize) -> Result<
     Ok(median(times))
 }
 
-fn torch_python() -> PathBuf {
-    std::env::var_os("CLOSEDLOOP_TORCH_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(".venv-bench/bin/python"))
-}
-
 /// Runs `bench nets`.
 pub fn run(_g: Global, a: NetsBenchArgs) -> Result<()> {
     let threads = rayon::current_num_threads();
@@ -106,26 +100,10 @@ pub fn run(_g: Global, a: NetsBenchArgs) -> Result<()> {
     let reference = if a.no_reference {
         None
     } else {
-        let script = PathBuf::from(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../bench/nets_torch.py"
-        ));
-        let py = torch_python();
-        let out = std::process::Command::new(&py)
-            .arg(script)
-            .arg(serde_json::to_string(&cases)?)
-            .output()
-            .with_context(|| format!("running {} (run scripts/bench-setup.sh)", py.display()))?;
-        if !out.status.success() {
-            bail!(
-                "PyTorch reference failed (run scripts/bench-setup.sh): {}",
-                String::from_utf8_lossy(&out.stderr)
-                    .lines()
-                    .last()
-                    .unwrap_or("")
-            );
-        }
-        Some(serde_json::from_slice::<serde_json::Value>(&out.stdout)?)
+        Some(run_torch_python(
+            "nets_torch.py",
+            &[serde_json::to_string(&cases)?],
+        )?)
     };
     println!(
         "{:<11} {:<7} {:>6} {:>12} {:>12} {:>8}   ({threads} threads)",

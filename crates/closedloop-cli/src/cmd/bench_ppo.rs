@@ -4,9 +4,9 @@
 //! minibatch, network and thread count, in the same invocation. The KL early stop is off on
 //! both sides so that both run every epoch.
 
-use super::bench::write_json;
+use super::bench::{run_torch_python, write_json};
 use crate::Global;
-use anyhow::{Context, Result, bail};
+use anyhow::Result;
 use clap::Args;
 use closedloop_rl::{Ppo, PpoConfig};
 use closedloop_sim::{MujocoEnv, Scene};
@@ -63,28 +63,7 @@ pub fn run(g: Global, a: PpoBenchArgs) -> Result<()> {
             "minibatch_per_agent": config.minibatch_per_agent, "hidden": config.hidden,
             "threads": threads,
         });
-        let py = std::env::var_os("CLOSEDLOOP_TORCH_PYTHON")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| PathBuf::from(".venv-bench/bin/python"));
-        let script = PathBuf::from(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../bench/ppo_torch.py"
-        ));
-        let out = std::process::Command::new(&py)
-            .arg(script)
-            .arg(args.to_string())
-            .output()
-            .with_context(|| format!("running {} (run scripts/bench-setup.sh)", py.display()))?;
-        if !out.status.success() {
-            bail!(
-                "PyTorch PPO failed: {}",
-                String::from_utf8_lossy(&out.stderr)
-                    .lines()
-                    .last()
-                    .unwrap_or("")
-            );
-        }
-        Some(serde_json::from_slice::<serde_json::Value>(&out.stdout)?)
+        Some(run_torch_python("ppo_torch.py", &[args.to_string()])?)
     };
     let theirs = reference
         .as_ref()

@@ -37,8 +37,7 @@ pub struct EvalArgs {
 /// Runs `eval` on a trajectory-RL or a policy-gradient checkpoint (told apart by the
 /// `kind` in its config.json).
 pub fn run(g: Global, a: EvalArgs) -> Result<()> {
-    let kind = closedloop_data::Checkpoint::load(&a.checkpoint)?
-        .config
+    let kind = closedloop_data::Checkpoint::load_config(&a.checkpoint)?
         .get("kind")
         .and_then(|k| k.as_str().map(String::from));
     if kind.as_deref() == Some("ppo") {

@@ -240,10 +240,7 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
             .transpose()?;
         let trainer = Trainer::new(config, conditions, horizon, dx, &vec![0.0; du])?;
         // Only now that the request is known to be valid is an old run replaced.
-        if run.path().exists() {
-            std::fs::remove_dir_all(run.path())?;
-        }
-        std::fs::create_dir_all(run.path())?;
+        run.recreate()?;
         RunState {
             task: scene.name.clone(),
             trainer,

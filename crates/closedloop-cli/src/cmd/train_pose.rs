@@ -144,15 +144,17 @@ pub fn run(g: Global, a: PoseArgs) -> Result<()> {
             a.holdout
         );
     }
-    let split = |test: bool| -> Frames {
-        episode_of
-            .iter()
-            .enumerate()
-            .filter(|(_, e)| (**e >= episodes - held) == test)
-            .map(|(i, _)| (images[i].clone(), labels[i].clone()))
-            .unzip()
-    };
-    let ((xs, ys), (xt, yt)) = (split(false), split(true));
+    // Move each frame into its split (no copies of the decoded images).
+    let (mut xs, mut ys, mut xt, mut yt) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for ((img, lab), e) in images.into_iter().zip(labels).zip(&episode_of) {
+        if *e >= episodes - held {
+            xt.push(img);
+            yt.push(lab);
+        } else {
+            xs.push(img);
+            ys.push(lab);
+        }
+    }
     let stages = (1..=5)
         .rev()
         .find(|&s| VisuomotorConfig::new(h, w, s).sizes().is_ok())
@@ -174,16 +176,8 @@ pub fn run(g: Global, a: PoseArgs) -> Result<()> {
         )
     });
     let run = RunDir::new(&a.checkpoints, &name)?;
-    if run.path().exists() {
-        if !a.overwrite {
-            bail!(
-                "run folder {} exists: pass --overwrite to replace it",
-                run.path().display()
-            );
-        }
-        std::fs::remove_dir_all(run.path())?;
-    }
-    std::fs::create_dir_all(run.path())?;
+    run.check_replaceable(a.overwrite)?;
+    run.recreate()?;
     let mut metrics = std::fs::File::create(run.path().join("metrics.jsonl"))?;
     let pb = crate::progress::bar(a.epochs as u64, "epochs", g.quiet);
     let (mut ep, mut err_cm) = (Vec::new(), Vec::new());

@@ -204,22 +204,14 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
         .clone()
         .unwrap_or_else(|| format!("{algo}-{}", scene.name));
     let run = RunDir::new(&a.checkpoints, &run_name)?;
-    if run.path().exists() && !a.overwrite {
-        bail!(
-            "run folder {} exists: pass --overwrite to replace it",
-            run.path().display()
-        );
-    }
+    run.check_replaceable(a.overwrite)?;
     let probe = MujocoEnv::new(&scene, &[])?;
     let spec = closedloop_core::Env::spec(&probe).clone();
     let mut learner = Learner::new(algo, g, &a, spec.observation.dim(), spec.action.dim())?;
     let mut envs: Vec<MujocoEnv> = (0..learner.agents())
         .map(|_| MujocoEnv::new(&scene, &[]))
         .collect::<Result<_, _>>()?;
-    if run.path().exists() {
-        std::fs::remove_dir_all(run.path())?;
-    }
-    std::fs::create_dir_all(run.path())?;
+    run.recreate()?;
     let mut metrics = std::fs::File::create(run.path().join("metrics.jsonl"))?;
     let save = |l: &Learner, name: &str, m: &serde_json::Value| -> Result<PathBuf> {
         let (tensors, norm, _) = l.parts()?;
