@@ -6,10 +6,10 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum RlError {
     /// The environment failed.
-    #[error("environment: {0}")]
+    #[error("environment")]
     Env(#[from] closedloop_core::CoreError),
     /// A network operation failed.
-    #[error("network: {0}")]
+    #[error("network")]
     Nets(#[from] closedloop_nets::NetsError),
     /// Bad settings or inputs.
     #[error("invalid setting: {0}")]

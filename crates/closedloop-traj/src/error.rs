@@ -27,7 +27,7 @@ pub enum TrajError {
         step: usize,
     },
     /// The environment failed while sampling.
-    #[error("environment: {0}")]
+    #[error("environment")]
     Env(#[from] closedloop_core::CoreError),
     /// A bad configuration value.
     #[error("invalid config: {0}")]
