@@ -58,6 +58,14 @@ fn door_comparison_runs_at_the_tiny_budget() {
 }
 
 #[test]
+fn reacher_comparison_runs_at_the_tiny_budget() {
+    check(
+        "fig3.3-reacher",
+        &["MDGPS-LQR-FLM", "MDGPS-PILQR", "MDGPS-PI2", "PPO", "TRPO"],
+    );
+}
+
+#[test]
 fn unknown_experiments_and_budgets_are_clear_errors() {
     closedloop()
         .args(["experiment", "fig9.9", "--out", "/tmp/never"])

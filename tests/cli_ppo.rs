@@ -33,8 +33,13 @@ fn train(root: &std::path::Path, extra: &[&str]) -> assert_cmd::assert::Assert {
 #[test]
 fn train_eval_export_round_trip() {
     let root = tempfile::tempdir().expect("tempdir");
-    train(root.path(), &[]).success();
+    train(root.path(), &["--target-kl", "0"]).success();
     let run = root.path().join("tiny");
+    let c = closedloop_data::Checkpoint::load(&run.join("final")).expect("checkpoint");
+    assert!(
+        c.config["train"]["target_kl"].is_null(),
+        "--target-kl 0 turns the stop off"
+    );
     assert_eq!(
         entries(&run),
         ["final", "latest", "metrics.jsonl", "training.png"]
@@ -248,11 +253,19 @@ fn mdgps_with_an_mlp_global_policy() {
             .args(extra)
             .assert()
     };
-    train(&["--iterations", "2", "--policy", "mlp"]).success();
+    train(&[
+        "--iterations",
+        "2",
+        "--policy",
+        "mlp",
+        "--policy-hidden",
+        "16,16",
+    ])
+    .success();
     let ck = root.path().join("lqr-reacher_v1/final");
     let c = closedloop_data::Checkpoint::load(&ck).expect("checkpoint");
     assert_eq!(c.config["policy"], "mlp");
-    assert!(c.tensors.contains_key("policy.net.layers.0.weight"));
+    assert_eq!(c.tensors["policy.net.layers.0.weight"].0, vec![16, 8]);
     closedloop()
         .args(["-q", "eval", "--episodes", "3", "--checkpoint"])
         .arg(&ck)

@@ -9,6 +9,9 @@ pub enum ReproError {
     /// A trajectory-optimisation step failed.
     #[error(transparent)]
     Traj(#[from] closedloop_traj::TrajError),
+    /// A policy-gradient learner failed.
+    #[error(transparent)]
+    Rl(#[from] closedloop_rl::RlError),
     /// Writing the report failed.
     #[error(transparent)]
     Data(#[from] closedloop_data::DataError),

@@ -1,6 +1,6 @@
 //! The reproductions by CLI name, and dispatch.
 
-use crate::{Budget, Report, ReproError, door, gripper, point_mass};
+use crate::{Budget, Report, ReproError, door, gripper, point_mass, reacher};
 
 /// The experiments by CLI name.
 pub const EXPERIMENTS: &[(&str, &str)] = &[
@@ -11,6 +11,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
     (
         "fig2.6-point-mass",
         "Fig. 2.6: PI-GPS vs PI-GPS-W vs REPS, point mass",
+    ),
+    (
+        "fig3.3-reacher",
+        "Fig. 3.3 right: MDGPS with LQR-FLM / PILQR / PI2 vs PPO / TRPO, reacher",
     ),
     (
         "fig3.4-door",
@@ -29,6 +33,7 @@ pub fn run_experiment(
     match name {
         "fig3.3-gripper" => gripper::run(budget, seed, threads, progress),
         "fig2.6-point-mass" => point_mass::run(budget, seed, threads, progress),
+        "fig3.3-reacher" => reacher::run(budget, seed, threads, progress),
         "fig3.4-door" => door::run(budget, seed, threads, progress),
         other => Err(ReproError::Usage(format!(
             "unknown experiment '{other}'; known: {}",

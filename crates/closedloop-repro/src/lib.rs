@@ -3,12 +3,15 @@
 //!
 //! - [`gripper`]: Fig. 3.3 (left) / A.2 — PI2 vs LQR-FLM vs PILQR on the gripper pusher.
 //! - [`door`]: Fig. 3.4 (left) — MDGPS with PILQR / LQR-FLM / PI2 on door opening.
+//! - [`reacher`]: Fig. 3.3 (right) — MDGPS with LQR-FLM / PILQR / PI2 vs PPO / TRPO on the
+//!   reacher ([`reacher_eval`]: its final-distance test measure).
 //! - [`point_mass`]: Fig. 2.6 — PI-GPS vs PI-GPS-W vs REPS on the point mass.
 //! - [`experiments`]: the registry by CLI name.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
 //! - [`plot`], [`report`], [`budget`]: learning-curve PNGs, report folders, budgets.
 //!
-//! It holds no algorithm: every number comes from closedloop-traj on closedloop-sim.
+//! It holds no algorithm: every number comes from closedloop-traj and closedloop-rl on
+//! closedloop-sim.
 
 pub mod budget;
 pub mod door;
@@ -17,6 +20,8 @@ pub mod experiments;
 pub mod gripper;
 pub mod plot;
 pub mod point_mass;
+pub mod reacher;
+pub mod reacher_eval;
 pub mod report;
 pub mod run;
 

@@ -95,9 +95,15 @@ pub struct TrajArgs {
     /// LQR-FLM KL step per time step (nats).
     #[arg(long)]
     pub lqr_kl: Option<f64>,
-    /// Global policy family for the MDGPS schemes: `linear` or `mlp` (Burn, ReLU 64-64).
+    /// Global policy family for the MDGPS schemes: `linear` or `mlp` (Burn, ReLU).
     #[arg(long, default_value = "linear")]
     pub policy: String,
+    /// Hidden widths of the MLP global policy, e.g. `32,32` (default 64,64).
+    #[arg(long, value_delimiter = ',')]
+    pub policy_hidden: Option<Vec<usize>>,
+    /// Passes over the samples per fit of the MLP global policy (default 20).
+    #[arg(long)]
+    pub policy_epochs: Option<usize>,
     /// Forgetting factor of the linear global policy's recursive fit, in [0, 1) (default: 0.9
     /// with global policy sampling, 0 otherwise).
     #[arg(long)]
@@ -215,10 +221,14 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
             .has_global_policy()
             .then(|| {
                 if a.policy == "mlp" {
-                    let cfg = closedloop_rl::global_policy::MlpGlobalConfig {
+                    let mut cfg = closedloop_rl::global_policy::MlpGlobalConfig {
                         seed: g.seed,
                         ..Default::default()
                     };
+                    if let Some(h) = &a.policy_hidden {
+                        cfg.hidden = h.clone();
+                    }
+                    cfg.epochs = a.policy_epochs.unwrap_or(cfg.epochs);
                     let mut p =
                         closedloop_rl::global_policy::MlpGlobalPolicy::new(cfg, dx, du, 1.0);
                     p.set_covariance(config.initial_covariance(du)?);

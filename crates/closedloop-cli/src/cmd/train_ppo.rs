@@ -17,8 +17,8 @@ use closedloop_sim::{MujocoEnv, Scene};
 use std::io::Write;
 use std::path::PathBuf;
 
-/// Arguments of `train ppo` and `train trpo` (`--preset`, `--epochs`, `--lr`, `--entropy`
-/// are PPO's; `--max-kl` is TRPO's).
+/// Arguments of `train ppo` and `train trpo` (`--preset`, `--epochs`, `--lr`, `--entropy`,
+/// `--target-kl` are PPO's; `--max-kl` is TRPO's).
 #[derive(Args, Debug)]
 pub struct PpoArgs {
     /// Task (scene name).
@@ -51,6 +51,10 @@ pub struct PpoArgs {
     /// Hidden widths of policy and value nets, e.g. `64,64` (default: the preset's).
     #[arg(long, value_delimiter = ',')]
     pub hidden: Option<Vec<usize>>,
+    /// PPO's KL early stop: an epoch whose mean KL exceeds 1.5× this ends the update
+    /// (default: the preset's; 0 turns the stop off, as cleanrl's default).
+    #[arg(long)]
+    pub target_kl: Option<f64>,
     /// TRPO's KL bound per step (default 0.01).
     #[arg(long)]
     pub max_kl: Option<f64>,
@@ -96,9 +100,10 @@ impl Learner {
                     || a.epochs.is_some()
                     || a.lr.is_some()
                     || a.entropy.is_some()
+                    || a.target_kl.is_some()
                 {
                     bail!(
-                        "--preset, --epochs, --lr and --entropy are PPO settings; TRPO takes --max-kl"
+                        "--preset, --epochs, --lr, --entropy and --target-kl are PPO settings; TRPO takes --max-kl"
                     );
                 }
                 let mut c = TrpoConfig {
@@ -188,6 +193,9 @@ fn config_of(g: Global, a: &PpoArgs) -> Result<PpoConfig> {
     }
     if let Some(v) = a.init_log_std {
         c.init_log_std = v;
+    }
+    if let Some(v) = a.target_kl {
+        c.target_kl = (v > 0.0).then_some(v);
     }
     if let Some(v) = &a.hidden {
         c.hidden = v.clone();
