@@ -5,8 +5,9 @@
 //! episode (rad, lower is better; −1.0 is the target), averaged over the test episodes.
 //! Thesis: only MDGPS-PILQR learns to open the door.
 //!
-//! The global policy is linear (the Burn MLP of the thesis' 2×100 ReLU network arrives
-//! with the networks issue).
+//! The global policy is linear; the thesis' 2×100 ReLU network (available as
+//! `closedloop-rl`'s MLP global policy, used by the reacher experiment) has not been run
+//! here yet.
 
 use crate::plot::{LinePlot, Series, mean_std};
 use crate::report::Report;

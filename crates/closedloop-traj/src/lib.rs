@@ -13,6 +13,7 @@
 //! - [`pi2`]: PI2 with per-step temperatures from the KL dual (Eq. 3.4).
 //! - [`pilqr`]: PILQR, LQR-FLM then PI2 on the cost residuals (Algorithm 2).
 //! - [`policy`]: the global-policy trait MDGPS trains, its linearisation, a linear policy.
+//! - [`policy_fit`]: the policy's linearisation by regression on the sampled states.
 //! - [`reps`]: episodic REPS over a Gaussian search distribution (reused by ch. 4 and 7).
 //! - [`trainer`]: the resumable iteration driver: local controllers, MDGPS with local or
 //!   global policy sampling, and the PI-GPS-W and REPS baselines (Algorithm 1, Sec. 2.4,
@@ -31,6 +32,7 @@ pub mod lqr;
 pub mod pi2;
 pub mod pilqr;
 pub mod policy;
+pub mod policy_fit;
 pub mod reps;
 pub mod samples;
 pub mod spd;
@@ -39,7 +41,7 @@ pub mod trainer;
 pub use controller::Tvlg;
 pub use error::TrajError;
 pub use samples::{Condition, NoisyPolicy, Samples};
-pub use trainer::{Algo, IterationStats, Scheme, TrainConfig, Trainer};
+pub use trainer::{Algo, IterationStats, Linearization, Scheme, TrainConfig, Trainer};
 
 #[cfg(test)]
 mod lq_tests;

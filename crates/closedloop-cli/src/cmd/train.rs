@@ -56,6 +56,15 @@ pub enum SchemeArg {
     GlobalReps,
 }
 
+/// How MDGPS linearises the global policy, on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum LinearizationArg {
+    /// Its Jacobian at each step's mean sampled state.
+    Jacobian,
+    /// Regression of its outputs on the sampled states (the reference code's way).
+    Regression,
+}
+
 /// Arguments of `train traj`.
 #[derive(Args, Debug)]
 pub struct TrajArgs {
@@ -104,6 +113,9 @@ pub struct TrajArgs {
     /// Passes over the samples per fit of the MLP global policy (default 20).
     #[arg(long)]
     pub policy_epochs: Option<usize>,
+    /// MDGPS: how the global policy is linearised for the local steps' KL bound.
+    #[arg(long, value_enum, default_value = "regression")]
+    pub policy_linearization: LinearizationArg,
     /// Forgetting factor of the linear global policy's recursive fit, in [0, 1) (default: 0.9
     /// with global policy sampling, 0 otherwise).
     #[arg(long)]
@@ -173,6 +185,10 @@ fn config_of(g: Global, a: &TrajArgs) -> TrainConfig {
     if let Some(v) = a.lqr_kl {
         c.lqr_kl_step = v;
     }
+    c.policy_linearization = match a.policy_linearization {
+        LinearizationArg::Jacobian => closedloop_traj::Linearization::Jacobian,
+        LinearizationArg::Regression => closedloop_traj::Linearization::Regression,
+    };
     c
 }
 

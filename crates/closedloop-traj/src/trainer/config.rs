@@ -19,6 +19,21 @@ pub enum Algo {
     Pilqr,
 }
 
+/// How MDGPS linearises the global policy into the TVLG its local steps are bounded against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, Hash)]
+#[serde(rename_all = "kebab-case")]
+pub enum Linearization {
+    /// ∂π/∂x at each step's mean sampled state ([`crate::policy::linearize`]).
+    Jacobian,
+    /// Regression of π's outputs on the sampled states under a trajectory-wide prior
+    /// ([`crate::policy_fit::linearize_on_samples`], the reference implementation's way).
+    /// The default: on the reacher (16 conditions × 3 rollouts, 2×32 MLP) MDGPS-LQR-FLM
+    /// ended closer to the targets than with the Jacobian in 6 of 7 paired runs, one tie;
+    /// MDGPS-PILQR ended further in 3 of 3 (docs/results/traj_reproductions.md).
+    #[default]
+    Regression,
+}
+
 /// How samples are drawn and what (if anything) is trained from them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash)]
 #[serde(rename_all = "kebab-case")]
@@ -88,6 +103,9 @@ pub struct TrainConfig {
     pub reps: RepsConfig,
     /// MDGPS-PI2: weight of the −log π(u|x) term added to the costs (Sec. 2.4.3).
     pub policy_cost_weight: f64,
+    /// MDGPS: how the global policy is linearised for the local steps' KL bound.
+    #[serde(default)]
+    pub policy_linearization: Linearization,
     /// Root seed.
     pub seed: u64,
 }
@@ -110,6 +128,7 @@ impl Default for TrainConfig {
             prior: PriorConfig::default(),
             reps: RepsConfig::default(),
             policy_cost_weight: 0.01,
+            policy_linearization: Linearization::default(),
             seed: 0,
         }
     }

@@ -2,12 +2,13 @@
 //! scheme) the supervised global-policy step; the global-sampling schemes are in
 //! [`super::global`]. Its state serialises so a killed run resumes.
 
-use super::config::{Algo, TrainConfig};
+use super::config::{Algo, Linearization, TrainConfig};
 use super::local::{LocalState, LocalStats};
 use super::{global, local};
 use crate::cost::QuadraticCost;
 use crate::dynamics::{DynamicsPrior, fit_dynamics};
 use crate::policy::{GlobalPolicy, linearize};
+use crate::policy_fit::linearize_on_samples;
 use crate::samples::sample;
 use crate::{Condition, Samples, TrajError};
 use closedloop_core::{Env, ResolvedCost, SeedSeq};
@@ -170,7 +171,10 @@ impl Trainer {
             };
             let (reference, extra) = match policy.as_deref() {
                 Some(pi) if self.policy_fitted => {
-                    let lin = linearize(pi, &mean_states(s));
+                    let lin = match self.config.policy_linearization {
+                        Linearization::Jacobian => linearize(pi, &mean_states(s)),
+                        Linearization::Regression => linearize_on_samples(pi, &s.x, 1.0),
+                    };
                     let extra = (self.config.algo == Algo::Pi2)
                         .then(|| policy_cost(pi, s, self.config.policy_cost_weight));
                     (Some(lin), extra)

@@ -17,6 +17,6 @@ mod driver;
 mod global;
 mod local;
 
-pub use config::{Algo, Scheme, TrainConfig};
+pub use config::{Algo, Linearization, Scheme, TrainConfig};
 pub use driver::{IterationStats, Trainer};
 pub use local::{LocalState, LocalStats};
