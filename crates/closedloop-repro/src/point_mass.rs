@@ -4,15 +4,64 @@
 //! bound from a small grid. Thesis: PI-GPS reaches the lowest cost; with a neural-network
 //! policy the other two go unstable, with a linear one they do not.
 //!
-//! The global policy here is linear (the Burn MLP arrives with the networks issue), i.e.
-//! the case in which the thesis reports no instability.
+//! Both global-policy families run: linear in the observation (fitted recursively), the case
+//! in which the thesis reports no instability, and the thesis' 2×40 ReLU network (Burn,
+//! closedloop-rl's MLP global policy), the case in which it reports PI-GPS-W and REPS going
+//! unstable.
 
 use crate::plot::{LinePlot, Series, mean_std};
 use crate::report::Report;
-use crate::run::{RunOptions, run_traj};
+use crate::run::{RunOptions, build_conditions, default_variances, make_envs, run_traj, task_cost};
 use crate::{Budget, ReproError};
-use closedloop_traj::{Algo, Scheme, TrainConfig};
+use closedloop_core::Env;
+use closedloop_rl::global_policy::{MlpGlobalConfig, MlpGlobalPolicy};
+use closedloop_sim::Scene;
+use closedloop_traj::policy::GlobalPolicy;
+use closedloop_traj::{Algo, Scheme, TrainConfig, Trainer};
 use serde_json::json;
+
+/// The global policy family of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Family {
+    Linear,
+    Mlp,
+}
+
+/// Mean cost per iteration of one run with the MLP global policy.
+fn run_mlp(
+    mut cfg: TrainConfig,
+    instances: usize,
+    iterations: usize,
+    horizon: Option<usize>,
+    threads: usize,
+) -> Result<Vec<f64>, ReproError> {
+    let scene = Scene::load("point_mass_v1")?;
+    let mut envs = make_envs(&scene, threads)?;
+    let spec = envs[0].spec().clone();
+    let cost = task_cost(&envs[0])?;
+    let conds = build_conditions(&mut envs[0], &instances.to_string(), cfg.seed)?;
+    cfg.init_variance = 1.0;
+    cfg.init_variance_per_action = Some(default_variances(&spec));
+    let (dx, du) = (spec.observation.dim(), spec.action.dim());
+    let t = horizon
+        .unwrap_or(spec.max_episode_steps)
+        .min(spec.max_episode_steps);
+    let mlp = MlpGlobalConfig {
+        hidden: vec![40, 40],
+        seed: cfg.seed,
+        ..MlpGlobalConfig::default()
+    };
+    let mut pi = MlpGlobalPolicy::new(mlp, dx, du, 1.0);
+    pi.set_covariance(cfg.initial_covariance(du)?);
+    let mut tr = Trainer::new(cfg, conds, t, dx, &vec![0.0; du])?;
+    (0..iterations)
+        .map(|_| {
+            Ok(tr
+                .iterate(&mut envs, &cost, Some(&mut pi as &mut dyn GlobalPolicy))?
+                .mean_cost)
+        })
+        .collect()
+}
 
 /// Runs the experiment; `progress` is told what starts.
 pub fn run(
@@ -31,17 +80,21 @@ pub fn run(
         ("PI-GPS-W", Scheme::GlobalWeighted),
         ("REPS", Scheme::GlobalReps),
     ];
-    let mut series = Vec::new();
+    let mut series: [Vec<Series>; 2] = [Vec::new(), Vec::new()];
     let mut results = Vec::new();
     let mut table = String::from(
-        "| method | KL bound | final cost (mean of last 5 iterations) ± std over seeds |\n|---|---|---|\n",
+        "| method | global policy | KL bound | final cost (mean of last 5 iterations) ± std over seeds |\n|---|---|---|---|\n",
     );
-    for (name, scheme) in methods {
+    let runs_of = [(Family::Linear, "linear"), (Family::Mlp, "2×40 ReLU")];
+    for ((name, scheme), (family, family_name)) in runs_of
+        .iter()
+        .flat_map(|f| methods.iter().map(move |m| (*m, *f)))
+    {
         let mut best: Option<(f64, f64, Vec<Vec<f64>>)> = None;
         for &kl in &grid {
             let mut runs = Vec::with_capacity(seeds);
             for s in 0..seeds {
-                progress(&format!("{name}, KL {kl}, seed {s}"));
+                progress(&format!("{name} ({family_name}), KL {kl}, seed {s}"));
                 let mut cfg = TrainConfig {
                     algo: Algo::Pi2,
                     scheme,
@@ -52,6 +105,10 @@ pub fn run(
                 };
                 cfg.pi2.kl_step = kl;
                 cfg.reps.kl_bound = kl;
+                if family == Family::Mlp {
+                    runs.push(run_mlp(cfg, instances, iterations, horizon, threads)?);
+                    continue;
+                }
                 let r = run_traj(
                     "point_mass_v1",
                     &instances.to_string(),
@@ -73,23 +130,27 @@ pub fn run(
             let m = finals.iter().sum::<f64>() / finals.len() as f64;
             let sd =
                 (finals.iter().map(|f| (f - m).powi(2)).sum::<f64>() / finals.len() as f64).sqrt();
-            table.push_str(&format!("| {name} | {kl} | {m:.3} ± {sd:.3} |\n"));
-            results.push(json!({"method": name, "kl": kl, "cost_per_iteration": runs, "final": m, "final_std": sd}));
+            table.push_str(&format!(
+                "| {name} | {family_name} | {kl} | {m:.3} ± {sd:.3} |\n"
+            ));
+            results.push(json!({"method": name, "policy": family_name, "kl": kl, "cost_per_iteration": runs, "final": m, "final_std": sd}));
             if best.as_ref().is_none_or(|(b, _, _)| m < *b) {
                 best = Some((m, kl, runs));
             }
         }
         let (_, kl, runs) = best.expect("grid is not empty");
         let (mean, std) = mean_std(&runs);
-        series.push(Series {
+        let plot_index = usize::from(family == Family::Mlp);
+        series[plot_index].push(Series {
             name: format!("{name} (KL {kl})"),
             x: (0..mean.len()).map(|i| i as f64).collect(),
             mean,
             std: Some(std),
         });
     }
-    let plot = LinePlot {
-        title: "Point mass: PI-GPS vs PI-GPS-W vs REPS (linear global policy)".into(),
+    let [linear_series, mlp_series] = series;
+    let plot = |title: &str, series: Vec<Series>| LinePlot {
+        title: format!("Point mass: PI-GPS vs PI-GPS-W vs REPS ({title})"),
         x_label: "iteration".into(),
         y_label: "cost ± std".into(),
         series,
@@ -101,15 +162,25 @@ pub fn run(
          Protocol ({b} budget): {iterations} iterations; each draws {instances} new random \
          instances (start and target) and runs the noisy global policy {per} times on each; \
          horizon {h}; {seeds} seed(s); KL grid {grid:?} per method, the best (lowest final \
-         cost) plotted. Global policy: linear in the 6-D observation, fitted recursively \
-         (forgetting factor 0.9 per iteration, as incremental training would) — the thesis \
-         used a 2×40 ReLU network; see the module doc.\n\n{table}\n![cost](point_mass_cost.png)\n",
+         cost) plotted. Global policies: linear in the 6-D observation, fitted recursively \
+         (forgetting factor 0.9 per iteration, as incremental training would), and the \
+         thesis' 2×40 ReLU network (Burn, Adam, warm-started every iteration).\n\n{table}\n\
+         ![linear](point_mass_cost.png)\n\n![mlp](point_mass_cost_mlp.png)\n",
         b = format!("{budget:?}").to_lowercase(),
         h = horizon.map_or("100 (task default)".to_string(), |h| h.to_string()),
     );
     Ok(Report {
         markdown,
         json: json!({"experiment": "fig2.6-point-mass", "budget": budget, "seed": seed, "results": results}),
-        plots: vec![("point_mass_cost.png".into(), plot)],
+        plots: vec![
+            (
+                "point_mass_cost.png".into(),
+                plot("linear global policy", linear_series),
+            ),
+            (
+                "point_mass_cost_mlp.png".into(),
+                plot("2×40 ReLU global policy", mlp_series),
+            ),
+        ],
     })
 }
