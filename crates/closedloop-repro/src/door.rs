@@ -5,15 +5,15 @@
 //! episode (rad, lower is better; −1.0 is the target), averaged over the test episodes.
 //! Thesis: only MDGPS-PILQR learns to open the door.
 //!
-//! The global policy is linear; the thesis' 2×100 ReLU network (available as
-//! `closedloop-rl`'s MLP global policy, used by the reacher experiment) has not been run
-//! here yet.
+//! Two global-policy families run: linear in the observation, and the thesis' 2×100 ReLU
+//! network (closedloop-rl's Burn MLP global policy).
 
 use crate::plot::{LinePlot, Series, mean_std};
 use crate::report::Report;
 use crate::run::{build_conditions, default_variances, make_envs, task_cost};
 use crate::{Budget, ReproError};
 use closedloop_core::{Env, SeedSeq};
+use closedloop_rl::global_policy::{MlpGlobalConfig, MlpGlobalPolicy};
 use closedloop_sim::{MujocoEnv, Scene};
 use closedloop_traj::policy::{GlobalPolicy, LinearPolicy};
 use closedloop_traj::{Algo, Condition, Scheme, TrainConfig, Trainer};
@@ -22,7 +22,7 @@ use serde_json::json;
 /// Mean over `tests` of the smallest hinge angle of a noise-free episode of `pi`.
 fn min_hinge(
     env: &mut MujocoEnv,
-    pi: &LinearPolicy,
+    pi: &dyn GlobalPolicy,
     tests: &[Condition],
     hinge: usize,
     t: usize,
@@ -56,9 +56,12 @@ pub fn run(
     let seeds = budget.pick(1, 1, 2);
     let n_test = budget.pick(3, 20, 50);
     let methods = [
-        ("MDGPS-PILQR", Algo::Pilqr),
-        ("MDGPS-LQR-FLM", Algo::Lqr),
-        ("MDGPS-PI2", Algo::Pi2),
+        ("MDGPS-PILQR", Algo::Pilqr, false),
+        ("MDGPS-LQR-FLM", Algo::Lqr, false),
+        ("MDGPS-PI2", Algo::Pi2, false),
+        ("MDGPS-PILQR (2×100 ReLU)", Algo::Pilqr, true),
+        ("MDGPS-LQR-FLM (2×100 ReLU)", Algo::Lqr, true),
+        ("MDGPS-PI2 (2×100 ReLU)", Algo::Pi2, true),
     ];
     let scene = Scene::load("door_v1")?;
     let mut envs = make_envs(&scene, threads)?;
@@ -77,7 +80,7 @@ pub fn run(
     let mut table = String::from(
         "| method | rollouts | min hinge angle on test positions (rad), mean ± std | opened (< −0.5 rad) |\n|---|---|---|---|\n",
     );
-    for (name, algo) in methods {
+    for (name, algo, mlp) in methods {
         let mut runs = Vec::with_capacity(seeds);
         for s in 0..seeds {
             progress(&format!("{name}, seed {s}"));
@@ -91,13 +94,28 @@ pub fn run(
                 ..TrainConfig::default()
             };
             let conds = build_conditions(&mut envs[0], "thesis", cfg.seed)?;
-            let mut pi = LinearPolicy::new(dx, du, 1.0);
-            pi.cov = cfg.initial_covariance(du)?;
+            let mut pi: Box<dyn GlobalPolicy> = if mlp {
+                let net = MlpGlobalConfig {
+                    hidden: vec![100, 100],
+                    seed: cfg.seed,
+                    ..MlpGlobalConfig::default()
+                };
+                Box::new(MlpGlobalPolicy::new(net, dx, du, 1.0))
+            } else {
+                Box::new(LinearPolicy::new(dx, du, 1.0))
+            };
+            pi.set_covariance(cfg.initial_covariance(du)?);
             let mut tr = Trainer::new(cfg, conds, horizon, dx, &vec![0.0; du])?;
             let mut curve = Vec::with_capacity(iterations);
             for _ in 0..iterations {
-                tr.iterate(&mut envs, &cost, Some(&mut pi as &mut dyn GlobalPolicy))?;
-                curve.push(min_hinge(&mut envs[0], &pi, &tests, hinge, horizon)?);
+                tr.iterate(&mut envs, &cost, Some(pi.as_mut()))?;
+                curve.push(min_hinge(
+                    &mut envs[0],
+                    pi.as_ref(),
+                    &tests,
+                    hinge,
+                    horizon,
+                )?);
             }
             runs.push(curve);
         }
@@ -122,7 +140,7 @@ pub fn run(
         });
     }
     let plot = LinePlot {
-        title: "Door opening: MDGPS with PILQR / LQR-FLM / PI2 (linear global policy)".into(),
+        title: "Door opening: MDGPS with PILQR / LQR-FLM / PI2, linear and MLP policies".into(),
         x_label: "# rollouts".into(),
         y_label: "min hinge angle on test positions (rad)".into(),
         series,
@@ -133,9 +151,10 @@ pub fn run(
          Command: `closedloop experiment fig3.4-door --budget {b}` (seed {seed}).\n\n\
          Protocol ({b} budget): local controllers on the 4 corner conditions of the 10 cm \
          square, {samples} rollouts each per iteration, {iterations} iterations, horizon \
-         {horizon}, {seeds} seed(s); after every iteration the linear global policy is run \
-         without noise from {n_test} random robot positions and the smallest hinge angle of \
-         each episode is averaged (the thesis tested a 2×100 ReLU network on 100 positions).\n\n\
+         {horizon}, {seeds} seed(s); after every iteration the global policy (linear, or \
+         the thesis' 2×100 ReLU network) is run without noise from {n_test} random robot \
+         positions and the smallest hinge angle of each episode is averaged (the thesis \
+         tested on 100 positions).\n\n\
          {table}\n![door](door_min_angle.png)\n",
         b = format!("{budget:?}").to_lowercase(),
     );
