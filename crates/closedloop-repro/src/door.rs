@@ -10,12 +10,11 @@
 
 use crate::plot::{LinePlot, Series, mean_std};
 use crate::report::Report;
-use crate::run::{build_conditions, default_variances, make_envs, task_cost};
+use crate::run::{GlobalFamily, build_conditions, default_variances, make_envs, task_cost};
 use crate::{Budget, ReproError};
 use closedloop_core::{Env, SeedSeq};
-use closedloop_rl::global_policy::{MlpGlobalConfig, MlpGlobalPolicy};
 use closedloop_sim::{MujocoEnv, Scene};
-use closedloop_traj::policy::{GlobalPolicy, LinearPolicy};
+use closedloop_traj::policy::GlobalPolicy;
 use closedloop_traj::{Algo, Condition, Scheme, TrainConfig, Trainer};
 use serde_json::json;
 
@@ -94,17 +93,14 @@ pub fn run(
                 ..TrainConfig::default()
             };
             let conds = build_conditions(&mut envs[0], "thesis", cfg.seed)?;
-            let mut pi: Box<dyn GlobalPolicy> = if mlp {
-                let net = MlpGlobalConfig {
+            let family = if mlp {
+                GlobalFamily::Mlp {
                     hidden: vec![100, 100],
-                    seed: cfg.seed,
-                    ..MlpGlobalConfig::default()
-                };
-                Box::new(MlpGlobalPolicy::new(net, dx, du, 1.0))
+                }
             } else {
-                Box::new(LinearPolicy::new(dx, du, 1.0))
+                GlobalFamily::Linear { memory: 0.0 }
             };
-            pi.set_covariance(cfg.initial_covariance(du)?);
+            let mut pi = family.build(dx, du, cfg.initial_covariance(du)?, cfg.seed);
             let mut tr = Trainer::new(cfg, conds, horizon, dx, &vec![0.0; du])?;
             let mut curve = Vec::with_capacity(iterations);
             for _ in 0..iterations {

@@ -7,7 +7,7 @@
 
 use crate::plot::{LinePlot, Series, mean_std};
 use crate::report::Report;
-use crate::run::{RunOptions, run_traj};
+use crate::run::{GlobalFamily, RunOptions, run_traj};
 use crate::{Budget, ReproError};
 use closedloop_traj::{Algo, Scheme, TrainConfig};
 use serde_json::json;
@@ -81,7 +81,7 @@ pub fn run(
                     &RunOptions {
                         horizon,
                         threads,
-                        policy_memory: 0.0,
+                        policy: GlobalFamily::Linear { memory: 0.0 },
                     },
                 )?;
                 runs.push(

@@ -11,57 +11,10 @@
 
 use crate::plot::{LinePlot, Series, mean_std};
 use crate::report::Report;
-use crate::run::{RunOptions, build_conditions, default_variances, make_envs, run_traj, task_cost};
+use crate::run::{GlobalFamily, RunOptions, run_traj};
 use crate::{Budget, ReproError};
-use closedloop_core::Env;
-use closedloop_rl::global_policy::{MlpGlobalConfig, MlpGlobalPolicy};
-use closedloop_sim::Scene;
-use closedloop_traj::policy::GlobalPolicy;
-use closedloop_traj::{Algo, Scheme, TrainConfig, Trainer};
+use closedloop_traj::{Algo, Scheme, TrainConfig};
 use serde_json::json;
-
-/// The global policy family of a run.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Family {
-    Linear,
-    Mlp,
-}
-
-/// Mean cost per iteration of one run with the MLP global policy.
-fn run_mlp(
-    mut cfg: TrainConfig,
-    instances: usize,
-    iterations: usize,
-    horizon: Option<usize>,
-    threads: usize,
-) -> Result<Vec<f64>, ReproError> {
-    let scene = Scene::load("point_mass_v1")?;
-    let mut envs = make_envs(&scene, threads)?;
-    let spec = envs[0].spec().clone();
-    let cost = task_cost(&envs[0])?;
-    let conds = build_conditions(&mut envs[0], &instances.to_string(), cfg.seed)?;
-    cfg.init_variance = 1.0;
-    cfg.init_variance_per_action = Some(default_variances(&spec));
-    let (dx, du) = (spec.observation.dim(), spec.action.dim());
-    let t = horizon
-        .unwrap_or(spec.max_episode_steps)
-        .min(spec.max_episode_steps);
-    let mlp = MlpGlobalConfig {
-        hidden: vec![40, 40],
-        seed: cfg.seed,
-        ..MlpGlobalConfig::default()
-    };
-    let mut pi = MlpGlobalPolicy::new(mlp, dx, du, 1.0);
-    pi.set_covariance(cfg.initial_covariance(du)?);
-    let mut tr = Trainer::new(cfg, conds, t, dx, &vec![0.0; du])?;
-    (0..iterations)
-        .map(|_| {
-            Ok(tr
-                .iterate(&mut envs, &cost, Some(&mut pi as &mut dyn GlobalPolicy))?
-                .mean_cost)
-        })
-        .collect()
-}
 
 /// Runs the experiment; `progress` is told what starts.
 pub fn run(
@@ -85,68 +38,72 @@ pub fn run(
     let mut table = String::from(
         "| method | global policy | KL bound | final cost (mean of last 5 iterations) ± std over seeds |\n|---|---|---|---|\n",
     );
-    let runs_of = [(Family::Linear, "linear"), (Family::Mlp, "2×40 ReLU")];
-    for ((name, scheme), (family, family_name)) in runs_of
-        .iter()
-        .flat_map(|f| methods.iter().map(move |m| (*m, *f)))
-    {
-        let mut best: Option<(f64, f64, Vec<Vec<f64>>)> = None;
-        for &kl in &grid {
-            let mut runs = Vec::with_capacity(seeds);
-            for s in 0..seeds {
-                progress(&format!("{name} ({family_name}), KL {kl}, seed {s}"));
-                let mut cfg = TrainConfig {
-                    algo: Algo::Pi2,
-                    scheme,
-                    samples: per,
-                    init_variance: 0.0,
-                    seed: seed.wrapping_add(1000 * s as u64),
-                    ..TrainConfig::default()
-                };
-                cfg.pi2.kl_step = kl;
-                cfg.reps.kl_bound = kl;
-                if family == Family::Mlp {
-                    runs.push(run_mlp(cfg, instances, iterations, horizon, threads)?);
-                    continue;
+    // The recursive fit's forgetting factor for the linear policy; the thesis' network.
+    let families = [
+        (GlobalFamily::Linear { memory: 0.9 }, "linear"),
+        (
+            GlobalFamily::Mlp {
+                hidden: vec![40, 40],
+            },
+            "2×40 ReLU",
+        ),
+    ];
+    for (plot_index, (family, family_name)) in families.iter().enumerate() {
+        for (name, scheme) in methods {
+            let mut best: Option<(f64, f64, Vec<Vec<f64>>)> = None;
+            for &kl in &grid {
+                let mut runs = Vec::with_capacity(seeds);
+                for s in 0..seeds {
+                    progress(&format!("{name} ({family_name}), KL {kl}, seed {s}"));
+                    let mut cfg = TrainConfig {
+                        algo: Algo::Pi2,
+                        scheme,
+                        samples: per,
+                        init_variance: 0.0,
+                        seed: seed.wrapping_add(1000 * s as u64),
+                        ..TrainConfig::default()
+                    };
+                    cfg.pi2.kl_step = kl;
+                    cfg.reps.kl_bound = kl;
+                    let r = run_traj(
+                        "point_mass_v1",
+                        &instances.to_string(),
+                        cfg,
+                        iterations,
+                        &RunOptions {
+                            horizon,
+                            threads,
+                            policy: family.clone(),
+                        },
+                    )?;
+                    runs.push(r.history.iter().map(|h| h.mean_cost).collect::<Vec<f64>>());
                 }
-                let r = run_traj(
-                    "point_mass_v1",
-                    &instances.to_string(),
-                    cfg,
-                    iterations,
-                    &RunOptions {
-                        horizon,
-                        threads,
-                        policy_memory: 0.9,
-                    },
-                )?;
-                runs.push(r.history.iter().map(|h| h.mean_cost).collect::<Vec<f64>>());
+                let tail = |r: &Vec<f64>| {
+                    let k = r.len().min(5).max(1);
+                    r[r.len() - k..].iter().sum::<f64>() / k as f64
+                };
+                let finals: Vec<f64> = runs.iter().map(tail).collect();
+                let m = finals.iter().sum::<f64>() / finals.len() as f64;
+                let sd = (finals.iter().map(|f| (f - m).powi(2)).sum::<f64>()
+                    / finals.len() as f64)
+                    .sqrt();
+                table.push_str(&format!(
+                    "| {name} | {family_name} | {kl} | {m:.3} ± {sd:.3} |\n"
+                ));
+                results.push(json!({"method": name, "policy": family_name, "kl": kl, "cost_per_iteration": runs, "final": m, "final_std": sd}));
+                if best.as_ref().is_none_or(|(b, _, _)| m < *b) {
+                    best = Some((m, kl, runs));
+                }
             }
-            let tail = |r: &Vec<f64>| {
-                let k = r.len().min(5).max(1);
-                r[r.len() - k..].iter().sum::<f64>() / k as f64
-            };
-            let finals: Vec<f64> = runs.iter().map(tail).collect();
-            let m = finals.iter().sum::<f64>() / finals.len() as f64;
-            let sd =
-                (finals.iter().map(|f| (f - m).powi(2)).sum::<f64>() / finals.len() as f64).sqrt();
-            table.push_str(&format!(
-                "| {name} | {family_name} | {kl} | {m:.3} ± {sd:.3} |\n"
-            ));
-            results.push(json!({"method": name, "policy": family_name, "kl": kl, "cost_per_iteration": runs, "final": m, "final_std": sd}));
-            if best.as_ref().is_none_or(|(b, _, _)| m < *b) {
-                best = Some((m, kl, runs));
-            }
+            let (_, kl, runs) = best.expect("grid is not empty");
+            let (mean, std) = mean_std(&runs);
+            series[plot_index].push(Series {
+                name: format!("{name} (KL {kl})"),
+                x: (0..mean.len()).map(|i| i as f64).collect(),
+                mean,
+                std: Some(std),
+            });
         }
-        let (_, kl, runs) = best.expect("grid is not empty");
-        let (mean, std) = mean_std(&runs);
-        let plot_index = usize::from(family == Family::Mlp);
-        series[plot_index].push(Series {
-            name: format!("{name} (KL {kl})"),
-            x: (0..mean.len()).map(|i| i as f64).collect(),
-            mean,
-            std: Some(std),
-        });
     }
     let [linear_series, mlp_series] = series;
     let plot = |title: &str, series: Vec<Series>| LinePlot {

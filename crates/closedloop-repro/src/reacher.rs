@@ -14,15 +14,13 @@
 use crate::plot::{LinePlot, Series, mean_std};
 use crate::reacher_eval::{FinalDistance, episodes_to_reach, log_schedule};
 use crate::report::Report;
-use crate::run::{make_envs, task_cost};
+use crate::run::{GlobalFamily, make_envs, task_cost};
 use crate::{Budget, ReproError};
 use closedloop_core::{Env, SeedSeq};
 use closedloop_nets::Backend;
 use closedloop_rl::eval::act;
-use closedloop_rl::global_policy::{MlpGlobalConfig, MlpGlobalPolicy};
 use closedloop_rl::{Ppo, PpoConfig, Trpo, TrpoConfig};
 use closedloop_sim::{MujocoEnv, Scene};
-use closedloop_traj::policy::GlobalPolicy;
 use closedloop_traj::{Algo, Condition, Scheme, TrainConfig, Trainer};
 use serde_json::json;
 
@@ -89,21 +87,14 @@ fn mdgps(
     let conds: Vec<Condition> = (0..p.conditions)
         .map(|m| Condition::from_seed(seeds.child(m as u64)))
         .collect();
-    let mut pi = MlpGlobalPolicy::new(
-        MlpGlobalConfig {
-            hidden: vec![32, 32],
-            seed,
-            ..MlpGlobalConfig::default()
-        },
-        dx,
-        du,
-        1.0,
-    );
-    pi.set_covariance(cfg.initial_covariance(du)?);
+    let mut pi = GlobalFamily::Mlp {
+        hidden: vec![32, 32],
+    }
+    .build(dx, du, cfg.initial_covariance(du)?, seed);
     let mut tr = Trainer::new(cfg, conds, horizon, dx, &vec![0.0; du])?;
     let mut curve = Vec::with_capacity(p.iterations);
     for _ in 0..p.iterations {
-        tr.iterate(envs, &cost, Some(&mut pi as &mut dyn GlobalPolicy))?;
+        tr.iterate(envs, &cost, Some(pi.as_mut()))?;
         curve.push(eval.measure(eval_env, &mut |o| Ok(pi.mean(o)))?);
     }
     Ok(curve)

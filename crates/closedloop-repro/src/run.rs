@@ -1,12 +1,15 @@
 //! Running a trajectory-RL training on a MuJoCo task in-process: envs, the task's cost
-//! bound to its observation, conditions, trainer and (optionally) a linear global policy.
+//! bound to its observation, conditions, trainer and (optionally) a global policy, linear or
+//! an MLP.
 //! `closedloop train traj` and the reproductions share these pieces.
 
 use crate::ReproError;
 use closedloop_core::{Env, EnvSpec, ResolvedCost, SeedSeq};
+use closedloop_rl::global_policy::{MlpGlobalConfig, MlpGlobalPolicy};
 use closedloop_sim::{MujocoEnv, Scene};
 use closedloop_traj::policy::{GlobalPolicy, LinearPolicy};
 use closedloop_traj::{Condition, IterationStats, TrainConfig, Trainer};
+use nalgebra::DMatrix;
 
 /// `threads` envs of the scene's own task.
 pub fn make_envs(scene: &Scene, threads: usize) -> Result<Vec<MujocoEnv>, ReproError> {
@@ -87,26 +90,71 @@ pub fn default_variances(spec: &EnvSpec) -> Vec<f64> {
         .collect()
 }
 
+/// The family of global policy a run trains, for schemes that train one.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GlobalFamily {
+    /// Linear in the observation, fitted with forgetting factor `memory`
+    /// ([`LinearPolicy::memory`]).
+    Linear {
+        /// Forgetting factor.
+        memory: f64,
+    },
+    /// An MLP mean (closedloop-rl, Burn) with these hidden widths.
+    Mlp {
+        /// Hidden widths.
+        hidden: Vec<usize>,
+    },
+}
+
+impl GlobalFamily {
+    /// A policy for `dx` states and `du` actions with Σ_π = `cov`; an MLP's initial weights
+    /// come from `seed`.
+    pub fn build(
+        &self,
+        dx: usize,
+        du: usize,
+        cov: DMatrix<f64>,
+        seed: u64,
+    ) -> Box<dyn GlobalPolicy> {
+        let mut p: Box<dyn GlobalPolicy> = match self {
+            GlobalFamily::Linear { memory } => {
+                let mut p = LinearPolicy::new(dx, du, 1.0);
+                p.memory = *memory;
+                Box::new(p)
+            }
+            GlobalFamily::Mlp { hidden } => {
+                let net = MlpGlobalConfig {
+                    hidden: hidden.clone(),
+                    seed,
+                    ..MlpGlobalConfig::default()
+                };
+                Box::new(MlpGlobalPolicy::new(net, dx, du, 1.0))
+            }
+        };
+        p.set_covariance(cov);
+        p
+    }
+}
+
 /// A whole training run's result.
-#[derive(Debug, Clone)]
 pub struct RunResult {
     /// One entry per iteration.
     pub history: Vec<IterationStats>,
     /// The trainer at the end.
     pub trainer: Trainer,
     /// The global policy at the end, if the scheme trains one.
-    pub policy: Option<LinearPolicy>,
+    pub policy: Option<Box<dyn GlobalPolicy>>,
 }
 
 /// How a run is executed (not what it optimises).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunOptions {
     /// Episode length (default: the task's).
     pub horizon: Option<usize>,
     /// Simulation threads.
     pub threads: usize,
-    /// [`LinearPolicy::memory`] of the global policy.
-    pub policy_memory: f64,
+    /// The global policy, for schemes that train one.
+    pub policy: GlobalFamily,
 }
 
 /// Trains `iterations` iterations on `task` from `conditions` with `config`
@@ -133,16 +181,14 @@ pub fn run_traj(
         .min(spec.max_episode_steps);
     let (dx, du) = (spec.observation.dim(), spec.action.dim());
     let cov = config.initial_covariance(du)?;
-    let mut policy = config.scheme.has_global_policy().then(|| {
-        let mut p = LinearPolicy::new(dx, du, 1.0);
-        p.cov = cov.clone();
-        p.memory = opts.policy_memory;
-        p
-    });
+    let mut policy = config
+        .scheme
+        .has_global_policy()
+        .then(|| opts.policy.build(dx, du, cov, config.seed));
     let mut trainer = Trainer::new(config, conds, t, dx, &vec![0.0; du])?;
     let mut history = Vec::with_capacity(iterations);
     for _ in 0..iterations {
-        let p: Option<&mut dyn GlobalPolicy> = policy.as_mut().map(|p| p as &mut dyn GlobalPolicy);
+        let p = policy.as_mut().map(|p| p.as_mut() as &mut dyn GlobalPolicy);
         history.push(trainer.iterate(&mut envs, &cost, p)?);
     }
     Ok(RunResult {
