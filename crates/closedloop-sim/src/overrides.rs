@@ -6,7 +6,7 @@
 //! `joint.damping:joint0=0.05`, `geom.friction:block=0.5,0.005,0.0001`,
 //! `actuator.gain:gripper=80`. Values are absolute and in SI units (N·s/m or N·m·s/rad for
 //! damping, N or N·m for frictionloss, kg or kg·m² for armature, kg for mass, MuJoCo's
-//! (timeconst s, dampratio) for solref).
+//! (timeconst s, dampratio) for solref, m for a body position in its parent frame).
 //!
 //! What it does not do: change sizes or topology (add bodies, joints or contacts).
 
@@ -44,11 +44,14 @@ pub enum Param {
     /// Geom contact solref (timeconst, dampratio).
     #[serde(rename = "geom.solref")]
     GeomSolref,
+    /// Body position in its parent's frame (x, y, z in m), e.g. where a cabinet stands.
+    #[serde(rename = "body.pos")]
+    BodyPos,
 }
 
 impl Param {
     /// Every parameter, in a fixed order.
-    pub const ALL: [Param; 8] = [
+    pub const ALL: [Param; 9] = [
         Param::JointDamping,
         Param::JointFrictionloss,
         Param::JointArmature,
@@ -57,6 +60,7 @@ impl Param {
         Param::BodyMass,
         Param::GeomFriction,
         Param::GeomSolref,
+        Param::BodyPos,
     ];
 
     /// The text name (`joint.damping`).
@@ -70,6 +74,7 @@ impl Param {
             Param::BodyMass => "body.mass",
             Param::GeomFriction => "geom.friction",
             Param::GeomSolref => "geom.solref",
+            Param::BodyPos => "body.pos",
         }
     }
 
@@ -80,7 +85,7 @@ impl Param {
             | Param::JointArmature
             | Param::JointStiffness => ObjKind::Joint,
             Param::ActuatorGain => ObjKind::Actuator,
-            Param::BodyMass => ObjKind::Body,
+            Param::BodyMass | Param::BodyPos => ObjKind::Body,
             Param::GeomFriction | Param::GeomSolref => ObjKind::Geom,
         }
     }
@@ -89,6 +94,7 @@ impl Param {
         match self {
             Param::GeomFriction => 1..=3,
             Param::GeomSolref => 2..=2,
+            Param::BodyPos => 3..=3,
             _ => 1..=1,
         }
     }
@@ -179,7 +185,7 @@ impl Override {
             Param::GeomSolref if self.value[0] <= 0.0 => {
                 Err(invalid("solref timeconst must be positive".into()))
             }
-            Param::ActuatorGain => Ok(()),
+            Param::ActuatorGain | Param::BodyPos => Ok(()),
             _ if !nonneg => Err(invalid("must be non-negative".into())),
             _ => Ok(()),
         }
@@ -215,6 +221,7 @@ impl Override {
                 f[..v.len()].copy_from_slice(v);
             }
             Param::GeomSolref => model.geom_solref_mut()[id].copy_from_slice(v),
+            Param::BodyPos => model.body_pos_mut()[id].copy_from_slice(v),
         }
         Ok(())
     }
@@ -231,6 +238,7 @@ impl Override {
             Param::BodyMass => vec![model.body_mass()[id]],
             Param::GeomFriction => model.geom_friction()[id].to_vec(),
             Param::GeomSolref => model.geom_solref()[id].to_vec(),
+            Param::BodyPos => model.body_pos()[id].to_vec(),
         })
     }
 }

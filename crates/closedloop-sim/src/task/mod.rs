@@ -4,6 +4,7 @@
 //! demonstrations. Scenes are matched to tasks by name; any other MJCF gets [`GenericTask`].
 
 mod door;
+mod drawer;
 mod generic;
 mod gripper_pusher;
 mod point_mass;
@@ -11,6 +12,7 @@ mod reach;
 mod reacher;
 
 pub use door::DoorTask;
+pub use drawer::{DRAWER_JOINTS, DrawerTask, OPEN_TARGET_M, SUCCESS_OPEN_M};
 pub use generic::GenericTask;
 pub use gripper_pusher::GripperPusherTask;
 pub use point_mass::PointMassTask;
@@ -70,6 +72,8 @@ pub enum TaskKind {
     GripperPusher,
     /// `door_v1`
     Door,
+    /// `drawer_v1`
+    Drawer,
     /// Any other MJCF: all joints observed, zero reward, zero scripted action.
     Generic,
 }
@@ -82,6 +86,7 @@ impl TaskKind {
             "reacher_v1" => TaskKind::Reacher,
             "gripper_pusher_v1" => TaskKind::GripperPusher,
             "door_v1" => TaskKind::Door,
+            "drawer_v1" => TaskKind::Drawer,
             _ => TaskKind::Generic,
         }
     }
@@ -93,6 +98,7 @@ impl TaskKind {
             TaskKind::Reacher => Box::new(ReacherTask::new(model)?),
             TaskKind::GripperPusher => Box::new(GripperPusherTask::new(model)?),
             TaskKind::Door => Box::new(DoorTask::new(model)?),
+            TaskKind::Drawer => Box::new(DrawerTask::new(model)?),
             TaskKind::Generic => Box::new(GenericTask::new(scene_name, model)),
         })
     }
