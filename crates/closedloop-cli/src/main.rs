@@ -41,6 +41,11 @@ enum Command {
     Experiment(cmd::experiment::ExperimentArgs),
     /// Evaluate a trained checkpoint without exploration noise.
     Eval(cmd::eval::EvalArgs),
+    /// SimOpt (thesis ch. 7): learn the simulation-parameter distribution from a held-out
+    /// reality while training a policy on it.
+    Simopt(cmd::simopt::SimOptArgs),
+    /// Plain domain randomisation: PPO on a fixed parameter distribution.
+    Randomize(cmd::randomize::RandomizeArgs),
     /// The versioned scenes in scenes/.
     #[command(subcommand)]
     Scenes(cmd::scenes::ScenesCmd),
@@ -77,6 +82,8 @@ fn main() {
         Command::Train(c) => cmd::train::run(g, c),
         Command::Eval(a) => cmd::eval::run(g, a),
         Command::Experiment(a) => cmd::experiment::run(g, a),
+        Command::Simopt(a) => cmd::simopt::run(g, a),
+        Command::Randomize(a) => cmd::randomize::run(g, a),
     };
     if let Err(e) = result {
         let msg = format!("{e:#}").replace('\n', " ");

@@ -14,6 +14,7 @@ use closedloop_core::{
     BoxSpace, CoreError, CostSpec, Env, EnvSpec, EnvState, Outcome, ResolvedCost, Step, StepInfo,
     rng_from_seed,
 };
+use mujoco_rs::mujoco_c::mjtWarning;
 use mujoco_rs::prelude::{MjData, MjModel, MjtState};
 use std::sync::Arc;
 
@@ -180,6 +181,10 @@ impl MujocoEnv {
         self.data.time()
     }
 
+    fn bad_acceleration_warnings(&self) -> i32 {
+        self.data.ffi().warning[mjtWarning::mjWARN_BADQACC as usize].number
+    }
+
     fn finite(&self) -> bool {
         self.data
             .qpos()
@@ -216,10 +221,13 @@ impl Env for MujocoEnv {
         let mut a = action.to_vec();
         self.spec.action.clip(&mut a);
         self.data.ctrl_mut().copy_from_slice(&a);
+        let bad_before = self.bad_acceleration_warnings();
         for _ in 0..self.frame_skip {
             self.data.step();
         }
-        if !self.finite() {
+        // MuJoCo answers a NaN/huge acceleration by silently resetting mjData to qpos0
+        // (auto-reset), so a blown-up step looks finite: its warning counter tells.
+        if !self.finite() || self.bad_acceleration_warnings() != bad_before {
             self.running = false;
             return Err(SimError::Diverged {
                 time_s: self.data.time(),

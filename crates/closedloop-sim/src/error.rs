@@ -73,7 +73,7 @@ pub enum SimError {
     Render(String),
     /// The physics became non-finite.
     #[error(
-        "simulation diverged at t = {time_s} s (non-finite state); check the controls and the model"
+        "simulation diverged at t = {time_s} s (non-finite or exploding state); check the controls and the model"
     )]
     Diverged {
         /// Simulation time of the failure.

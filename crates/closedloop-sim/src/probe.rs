@@ -270,6 +270,15 @@ impl Probe {
             .collect()
     }
 
+    /// The `qpos` address this probe reads, if it is a `qpos:` probe (for setting a state
+    /// from observed joint positions).
+    pub fn qpos_address(&self) -> Option<usize> {
+        match self.source {
+            Source::Qpos(a) => Some(a),
+            _ => None,
+        }
+    }
+
     /// Reads the probe's value (positions need `mj_forward`/`mj_step` to be current).
     pub fn read<M: ModelType>(&self, data: &MjData<M>) -> f64 {
         match self.source {

@@ -99,14 +99,23 @@ impl DrawerTask {
         let mut jjt = [[0.0; 6]; 6];
         for (r, jr) in jjt.iter_mut().enumerate() {
             for (c, v) in jr.iter_mut().enumerate() {
-                *v = self.arm_dofs.iter().map(|&d| row(r, d) * row(c, d)).sum::<f64>()
+                *v = self
+                    .arm_dofs
+                    .iter()
+                    .map(|&d| row(r, d) * row(c, d))
+                    .sum::<f64>()
                     + if r == c { 0.01 } else { 0.0 };
             }
         }
         let y = solve6(jjt, err);
         self.arm_dofs
             .iter()
-            .map(|&d| (0..6).map(|r| row(r, d) * y[r]).sum::<f64>().clamp(-1.0, 1.0))
+            .map(|&d| {
+                (0..6)
+                    .map(|r| row(r, d) * y[r])
+                    .sum::<f64>()
+                    .clamp(-1.0, 1.0)
+            })
             .collect()
     }
 }
@@ -115,10 +124,11 @@ impl DrawerTask {
 /// J Jᵀ + 0.01 I, so no pivot is below 0.01).
 fn solve6(mut a: [[f64; 6]; 6], mut b: [f64; 6]) -> [f64; 6] {
     for k in 0..6 {
+        let pivot = a[k];
         for r in k + 1..6 {
-            let f = a[r][k] / a[k][k];
-            for c in k..6 {
-                a[r][c] -= f * a[k][c];
+            let f = a[r][k] / pivot[k];
+            for (x, p) in a[r][k..].iter_mut().zip(&pivot[k..]) {
+                *x -= f * p;
             }
             b[r] -= f * b[k];
         }
@@ -186,7 +196,11 @@ impl Task for DrawerTask {
                     kind: TermKind::State {
                         loss: l2,
                         // (ee − ee_back) − 0.1 ŷ: zero when the gripper points along +y.
-                        z: vec![axis_term("x", 0.0), axis_term("y", 0.1), axis_term("z", 0.0)],
+                        z: vec![
+                            axis_term("x", 0.0),
+                            axis_term("y", 0.1),
+                            axis_term("z", 0.0),
+                        ],
                     },
                     weight: Schedule::Constant(0.07),
                 },
@@ -247,5 +261,20 @@ mod tests {
             opened += usize::from(obs[drawer] >= super::SUCCESS_OPEN_M);
         }
         assert!(opened >= 3, "opened the drawer from {opened}/4 seeds");
+    }
+
+    /// A stiffness that makes the integrator blow up is reported as divergence: MuJoCo's own
+    /// answer is to reset the state to qpos0 silently, which would look like a valid step.
+    #[test]
+    fn a_blown_up_step_is_an_error_not_a_silent_reset() {
+        let scene = Scene::load("drawer_v1").expect("scene");
+        let stiff: crate::Override = "joint.stiffness:joint4=1e9".parse().expect("override");
+        let mut env = MujocoEnv::new(&scene, &[stiff]).expect("env");
+        env.reset(0).expect("reset");
+        let zero = vec![0.0; env.spec().action.dim()];
+        let err = (0..5)
+            .find_map(|_| env.step(&zero).err())
+            .expect("diverges");
+        assert!(err.to_string().contains("diverged"), "{err}");
     }
 }

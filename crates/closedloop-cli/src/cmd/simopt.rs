@@ -1,0 +1,232 @@
+//! `closedloop simopt`: the SimOpt loop (closedloop-sim2real, thesis Alg. 3) on a task
+//! against a held-out reality — a scene with hidden overrides (`--reality drawer_v1
+//! --reality-override body.pos:cabinet=0.15,0.95,0`) or a LeRobot dataset folder.
+//!
+//! The run folder holds `iterations.jsonl` (one record per SimOpt iteration: the
+//! distribution trained on, PPO's last statistics, real success/return, every REPS update
+//! with its distribution), `distribution-<i>.json` (p_{i+1}), `policy-<i>/` (the PPO
+//! checkpoint trained on p_i), `real-<i>.json` (the real episodes' observations and
+//! actions), `summary.json`, `distribution.png` (each parameter's mean ± std per update) and
+//! `discrepancy.png` (mean sample discrepancy per update).
+
+use super::ppo_run;
+use super::simopt_io::{Outputs, load_params, parse_observed};
+use crate::Global;
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use closedloop_data::RunDir;
+use closedloop_rl::PpoConfig;
+use closedloop_sim::{MujocoEnv, Override, Scene};
+use closedloop_sim2real::{
+    DatasetReality, Event, ParamDistribution, ParamSpace, Reality, RolloutMode, SceneReality,
+    SimOpt, SimOptConfig,
+};
+use std::path::PathBuf;
+
+/// Arguments of `simopt`.
+#[derive(Args, Debug)]
+pub struct SimOptArgs {
+    /// Task (scene name or MJCF path) trained and randomised.
+    #[arg(long, default_value = "drawer_v1")]
+    pub task: String,
+    /// The reality: a scene (name or path; with `--reality-override`) or a LeRobot dataset
+    /// folder.
+    #[arg(long)]
+    pub reality: String,
+    /// Hidden overrides of a scene reality, e.g. `body.pos:cabinet=0.15,0.95,0` (repeatable).
+    #[arg(long = "reality-override")]
+    pub reality_overrides: Vec<String>,
+    /// Parameter space: `cabinet-x`, `robot-and-cabinet` (drawer_v1 presets) or a JSON file
+    /// with a list of parameter specs.
+    #[arg(long, default_value = "cabinet-x")]
+    pub params: String,
+    /// Initial mean per parameter (default: the task scene's nominal values).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub init_mean: Option<Vec<f64>>,
+    /// Initial standard deviation per parameter (one value: the same for all).
+    #[arg(long, value_delimiter = ',', default_value = "0.02")]
+    pub init_std: Vec<f64>,
+    /// Observed dimensions and weights of the discrepancy, `name=w,...` (default: the
+    /// task's Table A.3 set: joint angles 0.5, handle position 1.0).
+    #[arg(long, value_delimiter = ',')]
+    pub observe: Option<Vec<String>>,
+    /// Leave the handle's x out of the discrepancy (Sec. 7.4.5).
+    #[arg(long)]
+    pub hide_handle_x: bool,
+    /// `closed-loop` (the policy in simulation) or `open-loop` (replay the real actions).
+    #[arg(long, default_value = "closed-loop")]
+    pub mode: String,
+    /// SimOpt iterations.
+    #[arg(long, default_value_t = 3)]
+    pub iterations: usize,
+    /// PPO iterations in the first SimOpt iteration.
+    #[arg(long, default_value_t = 100)]
+    pub rl_first: usize,
+    /// PPO iterations after a warm start.
+    #[arg(long, default_value_t = 20)]
+    pub rl_warm: usize,
+    /// Real rollouts per iteration.
+    #[arg(long, default_value_t = 3)]
+    pub real_episodes: usize,
+    /// REPS updates per iteration.
+    #[arg(long, default_value_t = 20)]
+    pub updates: usize,
+    /// Parameter samples per update.
+    #[arg(long, default_value_t = 200)]
+    pub samples: usize,
+    /// PPO agents (default 32).
+    #[arg(long, default_value_t = 32)]
+    pub agents: usize,
+    /// PPO steps per agent per iteration (default: one episode).
+    #[arg(long)]
+    pub steps: Option<usize>,
+    /// Run name (default `simopt-<task>`).
+    #[arg(long)]
+    pub run: Option<String>,
+    /// Root folder of run folders.
+    #[arg(long, default_value = "checkpoints")]
+    pub checkpoints: PathBuf,
+    /// Replace an existing run folder.
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+fn reality(a: &SimOptArgs, task: &Scene) -> Result<Box<dyn Reality>> {
+    let path = PathBuf::from(&a.reality);
+    if path.join("meta").join("info.json").is_file() {
+        if !a.reality_overrides.is_empty() {
+            bail!("--reality-override applies to a scene reality, not to a dataset");
+        }
+        return Ok(Box::new(DatasetReality::open(&path, task)?));
+    }
+    let scene = Scene::load(&a.reality).with_context(|| {
+        format!(
+            "--reality {}: neither a LeRobot dataset nor a scene",
+            a.reality
+        )
+    })?;
+    let hidden: Vec<Override> = a
+        .reality_overrides
+        .iter()
+        .map(|s| s.parse())
+        .collect::<Result<_, _>>()?;
+    Ok(Box::new(SceneReality::new(scene, hidden)?))
+}
+
+/// Runs `simopt`.
+pub fn run(g: Global, a: SimOptArgs) -> Result<()> {
+    let scene = Scene::load(&a.task)?;
+    let run = RunDir::new(
+        &a.checkpoints,
+        a.run
+            .as_deref()
+            .unwrap_or(&format!("simopt-{}", scene.name)),
+    )?;
+    run.check_replaceable(a.overwrite)?;
+    let space = ParamSpace::new(load_params(&a.params)?, &scene)?;
+    let mean = a.init_mean.clone().unwrap_or_else(|| space.nominal());
+    let std = if a.init_std.len() == 1 {
+        vec![a.init_std[0]; space.dim()]
+    } else {
+        a.init_std.clone()
+    };
+    space.check(&mean).context("--init-mean")?;
+    let init = ParamDistribution::diagonal(&mean, &std).context("--init-mean/--init-std")?;
+    let mode = match a.mode.as_str() {
+        "closed-loop" => RolloutMode::ClosedLoop,
+        "open-loop" => RolloutMode::OpenLoop,
+        m => bail!("--mode {m}: expected closed-loop or open-loop"),
+    };
+    let observed = parse_observed(a.observe.as_deref(), &scene.name, a.hide_handle_x)?;
+    let probe = MujocoEnv::new(&scene, &[])?;
+    let spec = closedloop_core::Env::spec(&probe).clone();
+    let ppo = PpoConfig {
+        agents: a.agents,
+        steps_per_agent: a.steps.unwrap_or(spec.max_episode_steps),
+        seed: g.seed,
+        ..PpoConfig::drawer()
+    };
+    let cfg = SimOptConfig {
+        iterations: a.iterations,
+        rl_iterations_first: a.rl_first,
+        rl_iterations_warm: a.rl_warm,
+        real_episodes: a.real_episodes,
+        updates_per_iteration: a.updates,
+        samples_per_update: a.samples,
+        observed,
+        mode,
+        ppo,
+        seed: g.seed,
+        ..SimOptConfig::default()
+    };
+    let mut reality = reality(&a, &scene)?;
+    let mut opt = SimOpt::new(cfg.clone(), scene.clone(), space.clone(), Vec::new(), init)?;
+    run.recreate()?;
+    let mut out = Outputs::new(run.path(), &space)?;
+    out.write_json(
+        "config.json",
+        &serde_json::json!({
+            "task": scene.name, "reality": reality.describe(), "params": space.specs, "simopt": cfg,
+        }),
+    )?;
+    for i in 0..a.iterations {
+        if !g.quiet {
+            eprintln!("SimOpt iteration {i}: {}", out.describe(opt.distribution()));
+        }
+        let pb = crate::progress::bar(1, "ppo", g.quiet);
+        let mut on_event = |e: Event<'_>| match e {
+            Event::Rl {
+                index,
+                total,
+                stats,
+            } => {
+                pb.set_length(total as u64);
+                pb.set_position(index as u64 + 1);
+                pb.set_message(format!("ppo {:.2}", stats.mean_return));
+            }
+            Event::Update {
+                index,
+                total,
+                record,
+            } => {
+                pb.set_length(total as u64);
+                pb.set_position(index as u64 + 1);
+                pb.set_message(format!("D {:.3}", record.mean_cost));
+            }
+        };
+        let record = opt.iteration(reality.as_mut(), &mut on_event)?;
+        pb.finish_and_clear();
+        if let Some(p) = opt.policy() {
+            let named = closedloop_nets::named_tensors(&p.model)?;
+            ppo_run::save(
+                &run.path().join(format!("policy-{i}")),
+                &scene.name,
+                &spec,
+                "ppo",
+                &serde_json::to_value(&cfg.ppo)?,
+                named,
+                &p.normalizer,
+                &serde_json::json!({ "simopt_iteration": i, "real_success": record.real_success }),
+            )?;
+        }
+        out.record(&record)?;
+        if !g.quiet {
+            eprintln!(
+                "  sim return {:.2} (success {:.0}%), real success {}, D {:.3} → {:.3}",
+                record.sim_return,
+                100.0 * record.sim_success,
+                record
+                    .real_success
+                    .map_or("unknown".into(), |s| format!("{:.0}%", 100.0 * s)),
+                record.updates.first().map_or(f64::NAN, |u| u.mean_cost),
+                record.updates.last().map_or(f64::NAN, |u| u.mean_cost),
+            );
+        }
+    }
+    out.finish(opt.distribution())?;
+    if !g.quiet {
+        println!("final: {}", out.describe(opt.distribution()));
+        println!("saved {}", run.path().display());
+    }
+    Ok(())
+}

@@ -1,0 +1,153 @@
+//! What `simopt` and `randomize` read and write besides checkpoints: parameter-space
+//! presets or JSON files, `name=weight` observation lists, and the SimOpt run folder's
+//! records and plots (atomic writes throughout).
+
+use anyhow::{Context, Result, bail};
+use closedloop_data::atomic::write_file;
+use closedloop_repro::plot::{LinePlot, Series};
+use closedloop_sim2real::presets::{drawer_cabinet_x, drawer_observed, drawer_robot_and_cabinet};
+use closedloop_sim2real::{IterationRecord, ParamDistribution, ParamSpace, ParamSpec};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// A preset name (`cabinet-x`, `robot-and-cabinet`) or a JSON file of parameter specs.
+pub fn load_params(spec: &str) -> Result<Vec<ParamSpec>> {
+    Ok(match spec {
+        "cabinet-x" => drawer_cabinet_x(),
+        "robot-and-cabinet" => drawer_robot_and_cabinet(),
+        path => {
+            let text = std::fs::read_to_string(path).with_context(|| {
+                format!("--params {path}: not a preset (cabinet-x, robot-and-cabinet) nor a readable file")
+            })?;
+            serde_json::from_str(&text)
+                .with_context(|| format!("{path}: a JSON list of parameter specs"))?
+        }
+    })
+}
+
+/// `name=weight` items, or the task's default observed set.
+pub fn parse_observed(
+    items: Option<&[String]>,
+    task: &str,
+    hide_handle_x: bool,
+) -> Result<Vec<(String, f64)>> {
+    let Some(items) = items else {
+        if task != "drawer_v1" {
+            bail!("--observe is needed for task {task} (no default observed set)");
+        }
+        return Ok(drawer_observed(!hide_handle_x));
+    };
+    items
+        .iter()
+        .map(|it| {
+            let (n, w) = it.split_once('=').unwrap_or((it, "1"));
+            let w: f64 = w
+                .parse()
+                .with_context(|| format!("--observe {it}: weight is not a number"))?;
+            Ok((n.to_string(), w))
+        })
+        .collect()
+}
+
+/// The SimOpt run folder's writer.
+pub struct Outputs {
+    root: PathBuf,
+    names: Vec<String>,
+    jsonl: std::fs::File,
+    /// Per update: (update index over the run, mean, std) of every parameter.
+    trace: Vec<(f64, Vec<f64>, Vec<f64>)>,
+    costs: Vec<(f64, f64)>,
+}
+
+impl Outputs {
+    /// Opens `iterations.jsonl` in `root`.
+    pub fn new(root: &Path, space: &ParamSpace) -> Result<Self> {
+        Ok(Self {
+            root: root.to_path_buf(),
+            names: space.names(),
+            jsonl: std::fs::File::create(root.join("iterations.jsonl"))?,
+            trace: Vec::new(),
+            costs: Vec::new(),
+        })
+    }
+
+    /// `name = mean ± std` for every parameter.
+    pub fn describe(&self, d: &ParamDistribution) -> String {
+        let s: Vec<String> = self
+            .names
+            .iter()
+            .zip(d.mean.iter().zip(d.std()))
+            .map(|(n, (m, s))| format!("{n} = {m:.4} ± {s:.4}"))
+            .collect();
+        s.join(", ")
+    }
+
+    /// Writes a JSON file atomically.
+    pub fn write_json(&self, name: &str, v: &impl serde::Serialize) -> Result<()> {
+        Ok(write_file(
+            &self.root.join(name),
+            serde_json::to_string_pretty(v)?.as_bytes(),
+        )?)
+    }
+
+    /// Appends an iteration's record and writes its distribution and real episodes.
+    pub fn record(&mut self, r: &IterationRecord) -> Result<()> {
+        writeln!(self.jsonl, "{}", serde_json::to_string(r)?)?;
+        let i = r.iteration;
+        let next = r.updates.last().map_or(&r.trained_on, |u| &u.distribution);
+        self.write_json(&format!("distribution-{i}.json"), next)?;
+        self.write_json(&format!("real-{i}.json"), &r.real)?;
+        if self.trace.is_empty() {
+            self.trace
+                .push((0.0, r.trained_on.mean.clone(), r.trained_on.std()));
+        }
+        for u in &r.updates {
+            let k = self.trace.len() as f64;
+            self.trace
+                .push((k, u.distribution.mean.clone(), u.distribution.std()));
+            self.costs.push((k, u.mean_cost));
+        }
+        Ok(())
+    }
+
+    /// Writes `summary.json` and the plots.
+    pub fn finish(&self, d: &ParamDistribution) -> Result<()> {
+        self.write_json(
+            "summary.json",
+            &serde_json::json!({ "parameters": self.names, "final": d }),
+        )?;
+        let series = self
+            .names
+            .iter()
+            .enumerate()
+            .map(|(p, n)| Series {
+                name: n.clone(),
+                x: self.trace.iter().map(|t| t.0).collect(),
+                mean: self.trace.iter().map(|t| t.1[p]).collect(),
+                std: Some(self.trace.iter().map(|t| t.2[p]).collect()),
+            })
+            .collect();
+        LinePlot {
+            title: "SimOpt parameter distribution".into(),
+            x_label: "REPS update".into(),
+            y_label: "mean ± std".into(),
+            series,
+            log_x: false,
+        }
+        .render(&self.root.join("distribution.png"))?;
+        LinePlot {
+            title: "SimOpt discrepancy".into(),
+            x_label: "REPS update".into(),
+            y_label: "mean D over parameter samples".into(),
+            series: vec![Series {
+                name: "mean D".into(),
+                x: self.costs.iter().map(|c| c.0).collect(),
+                mean: self.costs.iter().map(|c| c.1).collect(),
+                std: None,
+            }],
+            log_x: false,
+        }
+        .render(&self.root.join("discrepancy.png"))?;
+        Ok(())
+    }
+}

@@ -1,0 +1,373 @@
+//! The SimOpt loop (thesis Alg. 3, Sec. 7.3.2–7.3.3): train a policy with PPO on the scene
+//! randomised by p_i (warm-started from the previous iteration's policy, Sec. 7.4.3), roll
+//! it out in the held-out reality, then run several REPS updates of p from those same real
+//! rollouts — each one samples ξ ~ p, simulates the policy for every ξ from every real
+//! episode's start (closed loop by default, or replaying the real actions), scores each ξ
+//! by the mean Eq. 7.4 discrepancy over the real episodes, and moves p within the KL bound.
+//!
+//! Not here: files and progress bars (the CLI), the choice of parameters (the caller's
+//! [`ParamSpace`]).
+
+use crate::Sim2RealError;
+use crate::discrepancy::{DiscrepancyConfig, discrepancy};
+use crate::distribution::{ParamDistribution, UpdateInfo};
+use crate::params::ParamSpace;
+use crate::policy::{BatchPolicy, MeanPolicy};
+use crate::randomized::{Randomization, train_randomized};
+use crate::reality::Reality;
+use crate::rollout::{Episode, RolloutMode, simulate};
+use closedloop_core::rng_from_seed;
+use closedloop_rl::{IterationStats, PpoConfig};
+use closedloop_sim::{Override, Scene};
+use closedloop_traj::reps::RepsConfig;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// Settings of the loop (Table A.3 for the update; CPU-sized counts by default).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SimOptConfig {
+    /// SimOpt iterations (RL, real rollouts, updates).
+    pub iterations: usize,
+    /// PPO iterations in the first SimOpt iteration (thesis: 200).
+    pub rl_iterations_first: usize,
+    /// PPO iterations when warm-started (thesis: 10).
+    pub rl_iterations_warm: usize,
+    /// Real rollouts per SimOpt iteration (thesis: 3).
+    pub real_episodes: usize,
+    /// REPS updates per SimOpt iteration from the same real rollouts (thesis: 20 drawer, 3 peg).
+    pub updates_per_iteration: usize,
+    /// Parameter samples per update (thesis: 9600).
+    pub samples_per_update: usize,
+    /// REPS: KL bound 1.0, minimum temperature 0.001 (Table A.3).
+    pub reps: RepsConfig,
+    /// Eq. 7.4 settings.
+    pub discrepancy: DiscrepancyConfig,
+    /// Observation names the discrepancy sees, with their importance weights W.
+    pub observed: Vec<(String, f64)>,
+    /// Closed-loop policy rollouts or open-loop replay of the real actions.
+    pub mode: RolloutMode,
+    /// PPO settings.
+    pub ppo: PpoConfig,
+    /// Seed of parameter draws and real-rollout starts.
+    pub seed: u64,
+}
+
+impl Default for SimOptConfig {
+    fn default() -> Self {
+        Self {
+            iterations: 3,
+            rl_iterations_first: 100,
+            rl_iterations_warm: 20,
+            real_episodes: 3,
+            updates_per_iteration: 20,
+            samples_per_update: 200,
+            reps: RepsConfig {
+                kl_bound: 1.0,
+                min_temperature: 1e-3,
+                min_variance: 1e-10,
+            },
+            discrepancy: DiscrepancyConfig::default(),
+            observed: Vec::new(),
+            mode: RolloutMode::ClosedLoop,
+            ppo: PpoConfig::default(),
+            seed: 0,
+        }
+    }
+}
+
+/// One REPS update of one SimOpt iteration.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct UpdateRecord {
+    /// Mean discrepancy of the usable samples.
+    pub mean_cost: f64,
+    /// Lowest discrepancy.
+    pub min_cost: f64,
+    /// What REPS did.
+    #[serde(flatten)]
+    pub info: UpdateInfo,
+    /// The distribution after the update.
+    pub distribution: ParamDistribution,
+}
+
+/// What one SimOpt iteration did.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct IterationRecord {
+    /// 0-based iteration.
+    pub iteration: usize,
+    /// p_i, the distribution the policy was trained on.
+    pub trained_on: ParamDistribution,
+    /// Jitter added to p_i's covariance to make it positive definite (0: none needed).
+    pub jitter: f64,
+    /// PPO iterations run, and the last one's statistics.
+    pub rl_iterations: usize,
+    /// Last PPO iteration's mean return in simulation.
+    pub sim_return: f64,
+    /// Last PPO iteration's success rate in simulation.
+    pub sim_success: f64,
+    /// Success of the real rollouts (None when the reality cannot tell).
+    pub real_success: Option<f64>,
+    /// Mean return of the real rollouts (None when unknown).
+    pub real_return: Option<f64>,
+    /// The REPS updates, in order; the last one's distribution is p_{i+1}.
+    pub updates: Vec<UpdateRecord>,
+    /// Parameter draws the randomised envs had to redraw.
+    pub redraws: usize,
+    /// The real episodes the updates were fitted to (written separately by callers).
+    #[serde(skip)]
+    pub real: Vec<Episode>,
+}
+
+/// The SimOpt state: scene, parameters, distribution and the policy being trained.
+pub struct SimOpt {
+    config: SimOptConfig,
+    scene: Scene,
+    space: ParamSpace,
+    fixed: Vec<Override>,
+    distribution: ParamDistribution,
+    policy: Option<MeanPolicy>,
+    iteration: usize,
+}
+
+/// What the loop reports while it runs.
+pub enum Event<'a> {
+    /// A PPO iteration finished (`index` of `total`).
+    Rl {
+        /// Index.
+        index: usize,
+        /// Of.
+        total: usize,
+        /// Its statistics.
+        stats: &'a IterationStats,
+    },
+    /// A REPS update finished.
+    Update {
+        /// Index.
+        index: usize,
+        /// Of.
+        total: usize,
+        /// The record.
+        record: &'a UpdateRecord,
+    },
+}
+
+impl SimOpt {
+    /// A loop starting from `initial` over `space` on `scene` (with `fixed` overrides).
+    pub fn new(
+        config: SimOptConfig,
+        scene: Scene,
+        space: ParamSpace,
+        fixed: Vec<Override>,
+        mut initial: ParamDistribution,
+    ) -> Result<Self, Sim2RealError> {
+        initial.validate(&space)?;
+        if config.observed.is_empty() {
+            return Err(Sim2RealError::Config(
+                "SimOpt needs at least one observed dimension for the discrepancy".into(),
+            ));
+        }
+        if config.real_episodes == 0 || config.samples_per_update < 2 {
+            return Err(Sim2RealError::Config(
+                "SimOpt needs ≥ 1 real episode and ≥ 2 samples per update".into(),
+            ));
+        }
+        Ok(Self {
+            config,
+            scene,
+            space,
+            fixed,
+            distribution: initial,
+            policy: None,
+            iteration: 0,
+        })
+    }
+
+    /// The current distribution.
+    pub fn distribution(&self) -> &ParamDistribution {
+        &self.distribution
+    }
+
+    /// The parameter space.
+    pub fn space(&self) -> &ParamSpace {
+        &self.space
+    }
+
+    /// The current policy, once trained.
+    pub fn policy(&mut self) -> Option<&mut MeanPolicy> {
+        self.policy.as_mut()
+    }
+
+    /// Trains PPO on the scene randomised by the current distribution for `iterations`
+    /// iterations, warm-starting from the current policy if there is one.
+    pub fn train(
+        &mut self,
+        iterations: usize,
+        on_event: &mut dyn FnMut(Event<'_>),
+    ) -> Result<(Option<IterationStats>, usize), Sim2RealError> {
+        let source = Arc::new(Randomization {
+            scene: self.scene.clone(),
+            space: self.space.clone(),
+            distribution: self.distribution.clone(),
+            fixed: self.fixed.clone(),
+        });
+        let mut cfg = self.config.ppo.clone();
+        cfg.seed = cfg.seed.wrapping_add(1000 * self.iteration as u64);
+        let trained = train_randomized(
+            source,
+            cfg,
+            self.policy.as_ref(),
+            iterations,
+            &mut |index, stats| {
+                on_event(Event::Rl {
+                    index,
+                    total: iterations,
+                    stats,
+                })
+            },
+        )?;
+        self.policy = Some(trained.policy);
+        Ok((trained.stats.last().cloned(), trained.redraws))
+    }
+
+    /// The observed names and weights, split.
+    fn observed(&self) -> (Vec<String>, Vec<f64>) {
+        self.config.observed.iter().cloned().unzip()
+    }
+
+    /// Mean discrepancy, per parameter sample, of `policy`'s simulated rollouts (or, open
+    /// loop, of the real actions replayed) against `real`; NaN for a sample whose
+    /// simulation diverged.
+    pub fn costs(
+        &self,
+        xi: &[Vec<f64>],
+        real: &[Episode],
+        policy: &mut dyn BatchPolicy,
+    ) -> Result<Vec<f64>, Sim2RealError> {
+        let (names, weights) = self.observed();
+        let overrides: Vec<Vec<Override>> = xi
+            .iter()
+            .map(|x| {
+                let mut o = self.fixed.clone();
+                o.extend(self.space.overrides(x)?);
+                Ok(o)
+            })
+            .collect::<Result<_, Sim2RealError>>()?;
+        let starts: Vec<_> = real.iter().map(|e| e.start.clone()).collect();
+        let replays: Vec<Vec<Vec<f64>>> = real.iter().map(|e| e.actions.clone()).collect();
+        let max_steps = real.iter().map(|e| e.observations.len()).max().unwrap_or(1);
+        let open = self.config.mode == RolloutMode::OpenLoop;
+        let sims = simulate(
+            &self.scene,
+            &overrides,
+            &starts,
+            open.then_some(replays.as_slice()),
+            &names,
+            policy,
+            max_steps,
+        )?;
+        let cfg = &self.config.discrepancy;
+        sims.par_iter()
+            .map(|s| match s {
+                None => Ok(f64::NAN),
+                Some(eps) => {
+                    let mut total = 0.0;
+                    for (sim, re) in eps.iter().zip(real) {
+                        total += discrepancy(&sim.observations, &re.observations, &weights, cfg)?;
+                    }
+                    Ok(total / real.len() as f64)
+                }
+            })
+            .collect()
+    }
+
+    /// `updates_per_iteration` REPS updates of the distribution from the same `real`
+    /// episodes (Alg. 3 lines 7–10, repeated as Sec. 7.4.4 does).
+    pub fn fit(
+        &mut self,
+        real: &[Episode],
+        policy: &mut dyn BatchPolicy,
+        seed: u64,
+        on_event: &mut dyn FnMut(Event<'_>),
+    ) -> Result<Vec<UpdateRecord>, Sim2RealError> {
+        let mut rng = rng_from_seed(seed ^ 0xa5a5);
+        let mut updates = Vec::new();
+        let total = self.config.updates_per_iteration;
+        for index in 0..total {
+            let xi =
+                self.distribution
+                    .sample(&self.space, self.config.samples_per_update, &mut rng);
+            let costs = self.costs(&xi, real, policy)?;
+            let info = self
+                .distribution
+                .reps_update(&xi, &costs, &self.config.reps)?;
+            let ok: Vec<f64> = costs.iter().copied().filter(|c| c.is_finite()).collect();
+            let record = UpdateRecord {
+                mean_cost: ok.iter().sum::<f64>() / ok.len() as f64,
+                min_cost: ok.iter().copied().fold(f64::INFINITY, f64::min),
+                info,
+                distribution: self.distribution.clone(),
+            };
+            on_event(Event::Update {
+                index,
+                total,
+                record: &record,
+            });
+            updates.push(record);
+        }
+        Ok(updates)
+    }
+
+    /// One SimOpt iteration against `reality`.
+    pub fn iteration(
+        &mut self,
+        reality: &mut dyn Reality,
+        on_event: &mut dyn FnMut(Event<'_>),
+    ) -> Result<IterationRecord, Sim2RealError> {
+        let jitter = self.distribution.validate(&self.space)?;
+        let trained_on = self.distribution.clone();
+        let rl_iterations = if self.policy.is_none() {
+            self.config.rl_iterations_first
+        } else {
+            self.config.rl_iterations_warm
+        };
+        let (last, redraws) = self.train(rl_iterations, on_event)?;
+        let (names, _) = self.observed();
+        let seed = self.config.seed.wrapping_add(7919 * self.iteration as u64);
+        let real = {
+            let policy = self
+                .policy
+                .as_mut()
+                .ok_or_else(|| Sim2RealError::Config("no policy after training".into()))?;
+            reality.rollouts(policy, &names, self.config.real_episodes, seed)?
+        };
+        let known = |f: fn(&Episode) -> Option<f64>| -> Option<f64> {
+            let v: Option<Vec<f64>> = real.iter().map(f).collect();
+            v.map(|v| v.iter().sum::<f64>() / v.len().max(1) as f64)
+        };
+        let real_success = known(|e| e.success.map(f64::from));
+        let real_return = known(|e| e.episode_return);
+        let mut policy = self
+            .policy
+            .take()
+            .ok_or_else(|| Sim2RealError::Config("no policy after training".into()))?;
+        let updates = self.fit(&real, &mut policy, seed, on_event);
+        self.policy = Some(policy);
+        let updates = updates?;
+        let out = IterationRecord {
+            iteration: self.iteration,
+            trained_on,
+            jitter,
+            rl_iterations,
+            sim_return: last.as_ref().map_or(f64::NAN, |s| s.mean_return),
+            sim_success: last.as_ref().map_or(f64::NAN, |s| s.success_rate),
+            real_success,
+            real_return,
+            updates,
+            redraws,
+            real,
+        };
+        self.iteration += 1;
+        Ok(out)
+    }
+}
