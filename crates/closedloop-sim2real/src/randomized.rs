@@ -157,7 +157,7 @@ pub fn train_randomized(
         Backend::Flex,
     )?;
     if let Some(p) = warm {
-        ppo.warm_start(p.model.clone(), p.normalizer.clone());
+        ppo.warm_start(&p.model, p.normalizer.clone())?;
     }
     let mut stats = Vec::with_capacity(iterations);
     for i in 0..iterations {

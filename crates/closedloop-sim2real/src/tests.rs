@@ -151,3 +151,28 @@ fn a_sample_that_blows_up_the_simulation_is_discarded_and_counted() {
     assert_eq!((info.used, info.discarded), (2, 1));
     assert!(d.mean[0].is_finite() && d.mean[0] < 0.5);
 }
+
+#[test]
+fn ppo_warm_starts_on_the_randomised_scene() {
+    let scene = Scene::load("drawer_v1").expect("scene");
+    let space = ParamSpace::new(drawer_cabinet_x(), &scene).expect("space");
+    let source = std::sync::Arc::new(crate::Randomization {
+        scene,
+        space,
+        distribution: ParamDistribution::diagonal(&[0.0], &[0.05]).expect("dist"),
+        fixed: Vec::new(),
+    });
+    let cfg = closedloop_rl::PpoConfig {
+        agents: 4,
+        steps_per_agent: 100,
+        ..closedloop_rl::PpoConfig::drawer()
+    };
+    let mut first = crate::train_randomized(source.clone(), cfg.clone(), None, 1, &mut |_, _| {})
+        .expect("first");
+    let obs = vec![vec![0.0; 25]; 3];
+    first.policy.act(&obs).expect("act");
+    closedloop_nets::named_tensors(&first.policy.model).expect("named");
+    let second =
+        crate::train_randomized(source, cfg, Some(&first.policy), 1, &mut |_, _| {}).expect("warm");
+    assert!(second.stats[0].update.approx_kl.is_finite());
+}

@@ -86,11 +86,19 @@ impl Ppo {
         })
     }
 
-    /// Replaces the actor-critic and normaliser (warm start from a previous policy,
-    /// thesis Sec. 7.4.3).
-    pub fn warm_start(&mut self, model: ActorCritic, normalizer: ObsNormalizer) {
-        self.core.model = model.fork(&self.core.device);
+    /// Replaces the actor-critic's parameters and the normaliser with `model`'s (warm start
+    /// from a previous policy, thesis Sec. 7.4.3). The values are copied into this learner's
+    /// own trainable nets, so `model` may come from [`Ppo::model`] (inference device);
+    /// mismatched shapes are an error and leave the learner unchanged.
+    pub fn warm_start(
+        &mut self,
+        model: &ActorCritic,
+        normalizer: ObsNormalizer,
+    ) -> Result<(), RlError> {
+        let named = closedloop_nets::named_tensors(model)?;
+        self.core.model = closedloop_nets::load_named(self.core.model.clone(), &named)?;
         self.core.normalizer = normalizer;
+        Ok(())
     }
 
     /// One iteration: collect `steps_per_agent` steps on each of `envs` (one env per agent),

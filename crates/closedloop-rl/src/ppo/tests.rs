@@ -10,6 +10,32 @@ fn mean_eval(ppo: &Ppo, envs: &mut [MujocoEnv]) -> f64 {
 
 /// 25 iterations × 1600 steps: the deterministic policy's return must rise from the
 /// untrained ≈ −37 to above −10 (measured: about −4 to −5 after 25 iterations).
+/// A learner warm-started from another's inference model acts exactly like it and keeps
+/// training (the SimOpt warm start, Sec. 7.4.3).
+#[test]
+fn warm_start_copies_the_policy_and_keeps_training() {
+    let cfg = PpoConfig {
+        agents: 2,
+        steps_per_agent: 20,
+        minibatch_per_agent: 10,
+        seed: 1,
+        ..PpoConfig::default()
+    };
+    let mut envs = envs("point_mass_v1", cfg.agents);
+    let (obs, act) = {
+        let s = closedloop_core::Env::spec(&envs[0]);
+        (s.observation.dim(), s.action.dim())
+    };
+    let mut a = Ppo::new(cfg.clone(), obs, act, Backend::Flex).expect("ppo");
+    a.iteration(&mut envs).expect("iteration");
+    let mut b = Ppo::new(PpoConfig { seed: 9, ..cfg }, obs, act, Backend::Flex).expect("ppo");
+    b.warm_start(&a.model(), a.normalizer().clone())
+        .expect("warm start");
+    assert_eq!(mean_eval(&a, &mut envs), mean_eval(&b, &mut envs));
+    let s = b.iteration(&mut envs).expect("training after a warm start");
+    assert!(s.update.approx_kl.is_finite());
+}
+
 #[test]
 fn ppo_learns_point_mass_reaching() {
     let cfg = PpoConfig {
