@@ -66,6 +66,16 @@ fn reacher_comparison_runs_at_the_tiny_budget() {
 }
 
 #[test]
+fn drawer_domain_randomisation_runs_at_the_tiny_budget() {
+    check("fig7.4-drawer-dr", &["σ = 2 cm", "σ = 10 cm"]);
+}
+
+#[test]
+fn drawer_simopt_runs_at_the_tiny_budget() {
+    check("fig7.4-drawer-simopt", &["real cabinet at 15 cm"]);
+}
+
+#[test]
 fn unknown_experiments_and_budgets_are_clear_errors() {
     closedloop()
         .args(["experiment", "fig9.9", "--out", "/tmp/never"])

@@ -12,6 +12,9 @@ pub enum ReproError {
     /// A policy-gradient learner failed.
     #[error(transparent)]
     Rl(#[from] closedloop_rl::RlError),
+    /// SimOpt failed.
+    #[error(transparent)]
+    Sim2Real(#[from] closedloop_sim2real::Sim2RealError),
     /// Writing the report failed.
     #[error(transparent)]
     Data(#[from] closedloop_data::DataError),

@@ -1,6 +1,8 @@
 //! The reproductions by CLI name, and dispatch.
 
-use crate::{Budget, Report, ReproError, door, gripper, point_mass, reacher};
+use crate::{
+    Budget, Report, ReproError, door, drawer_dr, drawer_simopt, gripper, point_mass, reacher,
+};
 
 /// The experiments by CLI name.
 pub const EXPERIMENTS: &[(&str, &str)] = &[
@@ -20,6 +22,14 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         "fig3.4-door",
         "Fig. 3.4 left: MDGPS with PILQR / LQR-FLM / PI2, door opening",
     ),
+    (
+        "fig7.4-drawer-dr",
+        "Fig. 7.4 left: domain randomisation of the cabinet position, σ 2-10 cm, drawer opening",
+    ),
+    (
+        "fig7.4-drawer-simopt",
+        "Sec. 7.4.3-7.4.5 / Fig. 7.4 right, 7.5: SimOpt with the real cabinet 15 / 22 cm away; closed vs open loop",
+    ),
 ];
 
 /// Runs experiment `name`.
@@ -35,6 +45,8 @@ pub fn run_experiment(
         "fig2.6-point-mass" => point_mass::run(budget, seed, threads, progress),
         "fig3.3-reacher" => reacher::run(budget, seed, threads, progress),
         "fig3.4-door" => door::run(budget, seed, threads, progress),
+        "fig7.4-drawer-dr" => drawer_dr::run(budget, seed, threads, progress),
+        "fig7.4-drawer-simopt" => drawer_simopt::run(budget, seed, threads, progress),
         other => Err(ReproError::Usage(format!(
             "unknown experiment '{other}'; known: {}",
             EXPERIMENTS

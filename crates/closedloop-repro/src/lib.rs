@@ -7,15 +7,20 @@
 //!   reacher ([`reacher_eval`]: its final-distance test measure).
 //! - [`point_mass`]: Fig. 2.6 — PI-GPS vs PI-GPS-W vs REPS on the point mass (linear and
 //!   MLP global policies).
+//! - [`drawer_dr`]: Fig. 7.4 (left) — domain randomisation of the cabinet position.
+//! - [`drawer_simopt`]: Sec. 7.4.3–7.4.5 — SimOpt against a shifted cabinet, closed vs open
+//!   loop with the handle's x hidden.
 //! - [`experiments`]: the registry by CLI name.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
 //! - [`plot`], [`report`], [`budget`]: learning-curve PNGs, report folders, budgets.
 //!
-//! It holds no algorithm: every number comes from closedloop-traj and closedloop-rl on
-//! closedloop-sim.
+//! It holds no algorithm: every number comes from closedloop-traj, closedloop-rl and
+//! closedloop-sim2real on closedloop-sim.
 
 pub mod budget;
 pub mod door;
+pub mod drawer_dr;
+pub mod drawer_simopt;
 pub mod error;
 pub mod experiments;
 pub mod gripper;

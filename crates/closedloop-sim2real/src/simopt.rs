@@ -198,6 +198,11 @@ impl SimOpt {
         self.policy.as_mut()
     }
 
+    /// Takes the current policy out (the next iteration then trains from scratch).
+    pub fn take_policy(&mut self) -> Option<MeanPolicy> {
+        self.policy.take()
+    }
+
     /// Trains PPO on the scene randomised by the current distribution for `iterations`
     /// iterations, warm-starting from the current policy if there is one.
     pub fn train(
