@@ -12,7 +12,9 @@
      (closed .. open) driving the left finger's slide joint by a position servo; the right
      finger follows through an equality constraint. Each finger ends in an inward tip, so a
      closed gripper traps the vertical handle bar and can pull the drawer.
-     The drawer slides out along -y on the joint `drawer` (0 .. 0.25 m) with spring
+     The cabinet stands 0.85 m in front of the robot; its handle is within reach for lateral
+     positions up to about +-0.3 m. The drawer slides out along -y on the joint `drawer`
+     (0 .. 0.25 m) with spring
      stiffness 5 N/m (towards closed) and damping 2 N*s/m.
      20 Hz control (timestep 0.005 s, frame_skip 10). No shadows, no multisampling. -->
 <mujoco model="drawer_v1">
@@ -73,7 +75,7 @@
         </body>
       </body>
     </body>
-    <body name="cabinet" pos="0 0.95 0">
+    <body name="cabinet" pos="0 0.85 0">
       <geom name="carcass_top" type="box" pos="0 0 0.56" size="0.2 0.2 0.01" rgba="0.45 0.32 0.2 1"/>
       <geom name="carcass_bottom" type="box" pos="0 0 0.24" size="0.2 0.2 0.01" rgba="0.45 0.32 0.2 1"/>
       <geom name="carcass_left" type="box" pos="-0.2 0 0.4" size="0.01 0.2 0.16" rgba="0.45 0.32 0.2 1"/>

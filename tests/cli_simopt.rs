@@ -18,7 +18,7 @@ fn simopt_writes_distributions_policies_real_rollouts_and_plots() {
             "--reality",
             "drawer_v1",
             "--reality-override",
-            "body.pos:cabinet=0.1,0.95,0",
+            "body.pos:cabinet=0.1,0.85,0",
             "--init-std",
             "0.05",
             "--iterations",

@@ -8,9 +8,10 @@
 //! the number of SimOpt iterations until it opens the real drawer (thesis: 3 for 15 cm, 5
 //! for 22 cm). Iteration 0's policy is plain domain randomisation on p_0.
 //!
-//! Part 2 (Sec. 7.4.5): the handle's x hidden from the discrepancy; one set of updates from
-//! the same real rollouts with closed-loop policy rollouts and with open-loop replay of the
-//! real actions — how far each moves p towards the real cabinet.
+//! Part 2 (Sec. 7.4.5): the handle's x hidden from the discrepancy (and, harder, the whole
+//! handle: joint angles only); one set of updates from the same real rollouts with
+//! closed-loop policy rollouts and with open-loop replay of the real actions — how far each
+//! moves p towards the real cabinet.
 
 use crate::drawer_dr::drawer_ppo;
 use crate::plot::{LinePlot, Series};
@@ -31,7 +32,7 @@ struct Sizes {
 }
 
 fn reality(scene: &Scene, x: f64) -> Result<SceneReality, ReproError> {
-    let o: Override = format!("body.pos:cabinet={x},0.95,0")
+    let o: Override = format!("body.pos:cabinet={x},0.85,0")
         .parse()
         .map_err(ReproError::Sim)?;
     Ok(SceneReality::new(scene.clone(), vec![o])?)
@@ -165,7 +166,7 @@ pub fn run(
             log_x: false,
         },
     ));
-    // Part 2: handle x hidden, closed- vs open-loop, from the same policy and real rollouts.
+    // Part 2: partial observations, closed- vs open-loop, same policy and real rollouts.
     progress("hidden handle x: closed vs open loop");
     let x = offsets[0];
     let mut real = reality(&scene, x)?;
@@ -177,36 +178,63 @@ pub fn run(
         p0.clone(),
     )?;
     closed.train(z.rl_first, &mut |_| {})?;
-    let names: Vec<String> = drawer_observed(false).into_iter().map(|(n, _)| n).collect();
+    let all: Vec<String> = drawer_observed(true).into_iter().map(|(n, _)| n).collect();
     let mut policy = closed
         .take_policy()
         .ok_or_else(|| ReproError::Usage("no policy".into()))?;
-    let eps = real.rollouts(&mut policy, &names, 3, seed)?;
+    let eps_all = real.rollouts(&mut policy, &all, 3, seed)?;
+    let joints_only: Vec<(String, f64)> = drawer_observed(true)
+        .into_iter()
+        .filter(|(n, _)| n.starts_with("qpos:"))
+        .collect();
     let mut hidden_series = Vec::new();
     let mut hidden = Vec::new();
-    for (label, mode) in [
-        ("closed loop", RolloutMode::ClosedLoop),
-        ("open loop", RolloutMode::OpenLoop),
+    for (variant, observed) in [
+        ("handle x hidden", drawer_observed(false)),
+        ("joint angles only", joints_only),
     ] {
-        let mut opt = SimOpt::new(
-            config(&z, drawer_observed(false), mode, seed),
-            scene.clone(),
-            space.clone(),
-            Vec::new(),
-            p0.clone(),
-        )?;
-        let ups = opt.fit(&eps, &mut policy, seed, &mut |_| {})?;
-        let mut m = vec![p0.mean[0]];
-        m.extend(ups.iter().map(|u| u.distribution.mean[0]));
-        let mut s = vec![p0.std()[0]];
-        s.extend(ups.iter().map(|u| u.distribution.std()[0]));
-        hidden.push(serde_json::json!({ "mode": label, "mean": m, "std": s }));
-        hidden_series.push(Series {
-            name: label.into(),
-            x: (0..m.len()).map(|i| i as f64).collect(),
-            mean: m,
-            std: Some(s),
-        });
+        let keep: Vec<usize> = observed
+            .iter()
+            .filter_map(|(n, _)| all.iter().position(|m| m == n))
+            .collect();
+        let eps: Vec<_> = eps_all
+            .iter()
+            .map(|e| {
+                let mut e = e.clone();
+                e.observations = e
+                    .observations
+                    .iter()
+                    .map(|o| keep.iter().map(|&k| o[k]).collect())
+                    .collect();
+                e
+            })
+            .collect();
+        for (label, mode) in [
+            ("closed loop", RolloutMode::ClosedLoop),
+            ("open loop", RolloutMode::OpenLoop),
+        ] {
+            let mut opt = SimOpt::new(
+                config(&z, observed.clone(), mode, seed),
+                scene.clone(),
+                space.clone(),
+                Vec::new(),
+                p0.clone(),
+            )?;
+            let ups = opt.fit(&eps, &mut policy, seed, &mut |_| {})?;
+            let mut m = vec![p0.mean[0]];
+            m.extend(ups.iter().map(|u| u.distribution.mean[0]));
+            let mut sd = vec![p0.std()[0]];
+            sd.extend(ups.iter().map(|u| u.distribution.std()[0]));
+            hidden.push(
+                serde_json::json!({ "observed": variant, "mode": label, "mean": m, "std": sd }),
+            );
+            hidden_series.push(Series {
+                name: format!("{variant}, {label}"),
+                x: (0..m.len()).map(|i| i as f64).collect(),
+                mean: m,
+                std: Some(sd),
+            });
+        }
     }
     plots.push((
         "hidden_x.png".into(),
@@ -228,22 +256,34 @@ pub fn run(
             None => format!("- real cabinet at {:.0} cm: no policy opened the real drawer in {} iterations ({w:.0} s)", 100.0 * x, z.iterations),
         })
         .collect();
-    let hidden_line = |k: usize| {
-        hidden[k]["mean"]
-            .as_array()
-            .and_then(|a| a.last())
-            .and_then(|v| v.as_f64())
-            .unwrap_or(f64::NAN)
-    };
+    let hidden_lines: Vec<String> = hidden
+        .iter()
+        .map(|h| {
+            let last = |k: &str| {
+                h[k].as_array()
+                    .and_then(|a| a.last())
+                    .and_then(|v| v.as_f64())
+                    .unwrap_or(f64::NAN)
+            };
+            format!(
+                "| {} | {} | {:.3} ± {:.3} m |",
+                h["observed"].as_str().unwrap_or(""),
+                h["mode"].as_str().unwrap_or(""),
+                last("mean"),
+                last("std")
+            )
+        })
+        .collect();
     let markdown = format!(
         "# SimOpt on drawer opening (thesis Sec. 7.4.3, Fig. 7.4 right, Fig. 7.5, Sec. 7.4.5)\n\n\
          Budget `{}`: {} SimOpt iterations; PPO {} iterations first, {} warm-started, {} agents × 100 steps; \
          3 real rollouts; {} REPS updates × {} parameter samples per iteration; p_0 = N(0, (2 cm)²).\n\n\
          {}\n\n{table}\n\
          ![distribution, 15 cm](simopt_15cm.png)\n\n![real success](real_success.png)\n\n\
-         ## Handle x hidden from the discrepancy (Sec. 7.4.5)\n\n\
-         Same policy (trained on p_0) and the same 3 real rollouts; {} updates each. Final mean of cabinet x: \
-         closed loop {:.3} m, open loop {:.3} m (real: {x} m).\n\n![hidden x](hidden_x.png)\n",
+         ## Partial observations: closed vs open loop (Sec. 7.4.5)\n\n\
+         Same policy (trained on p_0) and the same 3 real rollouts (real cabinet at {x} m); {} updates each \
+         from p_0; the distribution after the last update:\n\n\
+         | observed in D | simulated rollouts | cabinet x |\n|---|---|---|\n{}\n\n![partial observations](hidden_x.png)\n",
         budget.pick("tiny", "small", "full"),
         z.iterations,
         z.rl_first,
@@ -253,8 +293,7 @@ pub fn run(
         z.samples,
         solved.join("\n"),
         z.updates,
-        hidden_line(0),
-        hidden_line(1),
+        hidden_lines.join("\n"),
     );
     Ok(Report {
         markdown,
@@ -262,7 +301,7 @@ pub fn run(
             "experiment": "fig7.4-drawer-simopt",
             "budget": budget.pick("tiny", "small", "full"),
             "results": results,
-            "hidden_handle_x": hidden,
+            "partial_observations": hidden,
         }),
         plots,
     })

@@ -78,7 +78,8 @@ impl Param {
         }
     }
 
-    fn object_kind(self) -> ObjKind {
+    /// The kind of MJCF object the parameter belongs to.
+    pub fn object_kind(self) -> ObjKind {
         match self {
             Param::JointDamping
             | Param::JointFrictionloss

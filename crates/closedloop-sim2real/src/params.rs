@@ -28,7 +28,9 @@ pub struct ParamSpec {
     pub name: String,
     /// Which override parameter it sets.
     pub param: Param,
-    /// The MJCF object (joint, actuator, body or geom name).
+    /// The MJCF object (joint, actuator, body or geom name); a trailing `*` matches every
+    /// object of that kind whose name starts with the rest (`rope_bend*`: one parameter
+    /// setting all of them to the same value).
     pub object: String,
     /// Which component of a multi-valued parameter (body.pos x = 0, geom.friction sliding = 0).
     #[serde(default)]
@@ -66,8 +68,19 @@ impl ParamSpec {
 pub struct ParamSpace {
     /// The parameters, in ξ order.
     pub specs: Vec<ParamSpec>,
-    /// Per parameter: the model's full value of its quantity (all components).
-    base: Vec<Vec<f64>>,
+    /// Per parameter: every matched object with the model's full value of its quantity.
+    base: Vec<Vec<(String, Vec<f64>)>>,
+}
+
+/// The objects a (possibly wildcard) name stands for.
+fn matches(scene: &Scene, param: Param, object: &str) -> Vec<String> {
+    match object.strip_suffix('*') {
+        None => vec![object.to_string()],
+        Some(prefix) => closedloop_sim::probe::names(&scene.model, param.object_kind())
+            .into_iter()
+            .filter(|n| n.starts_with(prefix))
+            .collect(),
+    }
 }
 
 impl ParamSpace {
@@ -88,23 +101,35 @@ impl ParamSpace {
             }) {
                 return Err(bad("appears twice".into()));
             }
-            let probe = Override {
-                param: s.param,
-                object: s.object.clone(),
-                value: vec![0.0],
-            };
-            let value = probe
-                .current(&scene.model)
-                .map_err(|e| bad(e.to_string()))?;
-            if s.component >= value.len() {
+            let objects = matches(scene, s.param, &s.object);
+            if objects.is_empty() {
                 return Err(bad(format!(
-                    "component {} of {} which has {} values",
-                    s.component,
-                    s.param.label(),
-                    value.len()
+                    "'{}' matches no {}",
+                    s.object,
+                    s.param.label()
                 )));
             }
-            base.push(value);
+            let mut values = Vec::new();
+            for object in objects {
+                let probe = Override {
+                    param: s.param,
+                    object: object.clone(),
+                    value: vec![0.0],
+                };
+                let value = probe
+                    .current(&scene.model)
+                    .map_err(|e| bad(e.to_string()))?;
+                if s.component >= value.len() {
+                    return Err(bad(format!(
+                        "component {} of {} which has {} values",
+                        s.component,
+                        s.param.label(),
+                        value.len()
+                    )));
+                }
+                values.push((object, value));
+            }
+            base.push(values);
         }
         Ok(Self { specs, base })
     }
@@ -124,7 +149,7 @@ impl ParamSpace {
         self.specs
             .iter()
             .zip(&self.base)
-            .map(|(s, b)| s.from_mjcf(b[s.component]))
+            .map(|(s, b)| s.from_mjcf(b[0].1[s.component]))
             .collect()
     }
 
@@ -165,22 +190,24 @@ impl ParamSpace {
     pub fn overrides(&self, xi: &[f64]) -> Result<Vec<Override>, Sim2RealError> {
         self.check(xi)?;
         let mut out: Vec<Override> = Vec::new();
-        for ((s, b), &v) in self.specs.iter().zip(&self.base).zip(xi) {
-            let slot = match out
-                .iter()
-                .position(|o| o.param == s.param && o.object == s.object)
-            {
-                Some(i) => i,
-                None => {
-                    out.push(Override {
-                        param: s.param,
-                        object: s.object.clone(),
-                        value: b.clone(),
-                    });
-                    out.len() - 1
-                }
-            };
-            out[slot].value[s.component] = s.to_mjcf(v);
+        for ((s, objects), &v) in self.specs.iter().zip(&self.base).zip(xi) {
+            for (object, b) in objects {
+                let slot = match out
+                    .iter()
+                    .position(|o| o.param == s.param && &o.object == object)
+                {
+                    Some(i) => i,
+                    None => {
+                        out.push(Override {
+                            param: s.param,
+                            object: object.clone(),
+                            value: b.clone(),
+                        });
+                        out.len() - 1
+                    }
+                };
+                out[slot].value[s.component] = s.to_mjcf(v);
+            }
         }
         Ok(out)
     }
@@ -221,11 +248,40 @@ mod tests {
         };
         let space = ParamSpace::new(vec![cabinet_x(), y, damping], &scene).expect("space");
         let nominal = space.nominal();
-        assert!((nominal[1] - 0.95).abs() < 1e-12 && (nominal[2] - 2f64.log10()).abs() < 1e-12);
+        assert!((nominal[1] - 0.85).abs() < 1e-12 && (nominal[2] - 2f64.log10()).abs() < 1e-12);
         let o = space.overrides(&[0.15, 1.0, 1.0]).expect("overrides");
         assert_eq!(o.len(), 2);
         assert_eq!(o[0].value, vec![0.15, 1.0, 0.0]);
         assert!((o[1].value[0] - 10.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_wildcard_sets_every_matching_object() {
+        let scene = Scene::load("drawer_v1").expect("scene");
+        let all = ParamSpec {
+            name: "arm_damping".into(),
+            param: Param::JointDamping,
+            object: "joint*".into(),
+            component: 0,
+            scale: Scale::Linear,
+            unit: "N·m·s/rad".into(),
+            range: [0.0, 5.0],
+        };
+        let space = ParamSpace::new(vec![all.clone()], &scene).expect("space");
+        let o = space.overrides(&[1.5]).expect("overrides");
+        assert_eq!(o.len(), 7);
+        assert!(
+            o.iter()
+                .all(|x| x.value == vec![1.5] && x.object.starts_with("joint"))
+        );
+        let none = ParamSpec {
+            object: "rope*".into(),
+            ..all
+        };
+        let e = ParamSpace::new(vec![none], &scene)
+            .expect_err("no match")
+            .to_string();
+        assert!(e.contains("matches no joint.damping"), "{e}");
     }
 
     #[test]

@@ -13,7 +13,7 @@ use closedloop_sim::{Override, Scene};
 
 fn hidden(x: f64) -> Vec<Override> {
     vec![
-        format!("body.pos:cabinet={x},0.95,0")
+        format!("body.pos:cabinet={x},0.85,0")
             .parse()
             .expect("override"),
     ]

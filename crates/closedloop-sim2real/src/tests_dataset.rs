@@ -45,7 +45,7 @@ fn write(root: &Path, names: Vec<String>, eps: &[crate::Episode], fps: u32) {
 fn a_recorded_dataset_replays_at_its_true_parameters() {
     let scene = Scene::load("drawer_v1").expect("scene");
     let names: Vec<String> = drawer_observed(true).into_iter().map(|(n, _)| n).collect();
-    let hidden = vec!["body.pos:cabinet=0.1,0.95,0".parse().expect("override")];
+    let hidden = vec!["body.pos:cabinet=0.1,0.85,0".parse().expect("override")];
     let mut real = SceneReality::new(scene.clone(), hidden).expect("reality");
     let mut push = ConstantPolicy(vec![0.3, -0.2, 0.1, -0.4, 0.0, 0.2, 0.0, -1.0]);
     let eps = real.rollouts(&mut push, &names, 2, 0).expect("episodes");

@@ -24,6 +24,8 @@ pub enum BenchCmd {
     Nets(super::bench_nets::NetsBenchArgs),
     /// PPO environment steps/s on reacher_v1 vs a cleanrl-style PyTorch PPO.
     Ppo(super::bench_ppo::PpoBenchArgs),
+    /// SimOpt parameter samples/s on drawer_v1 (1 vs all threads) vs the raw simulator rate.
+    Simopt(super::bench_simopt::SimOptBenchArgs),
 }
 
 /// Arguments of `bench sim`.
@@ -148,6 +150,7 @@ pub fn run(g: Global, c: BenchCmd) -> Result<()> {
         BenchCmd::Traj(a) => super::bench_traj::run(g, a),
         BenchCmd::Nets(a) => super::bench_nets::run(g, a),
         BenchCmd::Ppo(a) => super::bench_ppo::run(g, a),
+        BenchCmd::Simopt(a) => super::bench_simopt::run(g, a),
         BenchCmd::Sim(a) => {
             let scene = Scene::load(&a.scene)?;
             let mut rust = serde_json::Map::new();

@@ -1,6 +1,6 @@
 //! `closedloop simopt`: the SimOpt loop (closedloop-sim2real, thesis Alg. 3) on a task
 //! against a held-out reality — a scene with hidden overrides (`--reality drawer_v1
-//! --reality-override body.pos:cabinet=0.15,0.95,0`) or a LeRobot dataset folder.
+//! --reality-override body.pos:cabinet=0.15,0.85,0`) or a LeRobot dataset folder.
 //!
 //! The run folder holds `iterations.jsonl` (one record per SimOpt iteration: the
 //! distribution trained on, PPO's last statistics, real success/return, every REPS update
@@ -33,7 +33,7 @@ pub struct SimOptArgs {
     /// folder.
     #[arg(long)]
     pub reality: String,
-    /// Hidden overrides of a scene reality, e.g. `body.pos:cabinet=0.15,0.95,0` (repeatable).
+    /// Hidden overrides of a scene reality, e.g. `body.pos:cabinet=0.15,0.85,0` (repeatable).
     #[arg(long = "reality-override")]
     pub reality_overrides: Vec<String>,
     /// Parameter space: `cabinet-x`, `robot-and-cabinet` (drawer_v1 presets) or a JSON file

@@ -27,7 +27,7 @@ use rand::RngExt;
 pub const DRAWER_JOINTS: [&str; 7] = [
     "joint1", "joint2", "joint3", "joint4", "joint5", "joint6", "joint7",
 ];
-/// The home pose: the gripper horizontal, pointing at the cabinet, ≈ 0.18 m short of the
+/// The home pose: the gripper horizontal, pointing at the cabinet, ≈ 0.09 m short of the
 /// handle.
 const HOME: [f64; 7] = [0.0, -0.7, 0.0, 1.6, 0.0, -0.9, 0.0];
 /// Opening the reward asks for (m).
@@ -226,7 +226,12 @@ impl Task for DrawerTask {
             0..25 => ([h[0], h[1] - 0.07, h[2]], 1.0),
             25..50 => (h, 1.0),
             50..58 => (h, -1.0),
-            _ => ([h[0], h[1] - 0.1, h[2]], -1.0),
+            // Pull until the drawer is 0.22 m out (its limit is 0.25 m: pulling against the
+            // stop would pry the fingers open).
+            _ => {
+                let missing = (0.22 - data.qpos()[self.drawer_qpos]).clamp(0.0, 0.1);
+                ([h[0], h[1] - missing, h[2]], -1.0)
+            }
         };
         let mut a = self.reach(data, target);
         a.push(grip);
