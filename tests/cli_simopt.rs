@@ -59,6 +59,8 @@ fn simopt_writes_distributions_policies_real_rollouts_and_plots() {
         let real = json(&run.join(format!("real-{i}.json")));
         assert_eq!(real[0]["observations"].as_array().expect("obs").len(), 101);
         assert!(run.join(format!("policy-{i}/model.safetensors")).is_file());
+        let sim = json(&run.join(format!("sim-{i}.json")));
+        assert_eq!(sim[0]["observations"].as_array().expect("obs").len(), 101);
     }
     for png in ["distribution.png", "discrepancy.png"] {
         assert_eq!(&std::fs::read(run.join(png)).expect("png")[..4], b"\x89PNG");

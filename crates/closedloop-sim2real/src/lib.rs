@@ -12,7 +12,8 @@
 //! - [`rollout`]: lock-stepped simulated rollouts of every (ξ, real episode) pair, closed- or
 //!   open-loop, in parallel; [`policy`]: batched policies.
 //! - [`randomized`]: domain randomisation as an `Env` (ξ redrawn at every reset).
-//! - [`simopt`]: the Alg. 3 loop — PPO on p_i, real rollouts, REPS updates of p.
+//! - [`simopt`]: the Alg. 3 loop — PPO on p_i, real rollouts, REPS updates of p;
+//!   [`record`]: what it records per update and iteration.
 //! - [`presets`]: the thesis tasks' parameter spaces and observed dimensions.
 //!
 //! It does not train networks itself (PPO is `closedloop-rl`'s) nor write files (the CLI
@@ -26,6 +27,7 @@ pub mod policy;
 pub mod presets;
 pub mod randomized;
 pub mod reality;
+pub mod record;
 pub mod rollout;
 pub mod simopt;
 
@@ -36,8 +38,9 @@ pub use params::{ParamSpace, ParamSpec, Scale};
 pub use policy::{BatchPolicy, ConstantPolicy, MeanPolicy};
 pub use randomized::{Randomization, RandomizedEnv, Trained, train_randomized};
 pub use reality::{DatasetReality, Reality, SceneReality};
+pub use record::{Event, IterationRecord, UpdateRecord};
 pub use rollout::{Episode, RolloutMode, Start};
-pub use simopt::{Event, IterationRecord, SimOpt, SimOptConfig, UpdateRecord};
+pub use simopt::{SimOpt, SimOptConfig};
 
 #[cfg(test)]
 mod tests;

@@ -10,11 +10,12 @@
 
 use crate::Sim2RealError;
 use crate::discrepancy::{DiscrepancyConfig, discrepancy};
-use crate::distribution::{ParamDistribution, UpdateInfo};
+use crate::distribution::ParamDistribution;
 use crate::params::ParamSpace;
 use crate::policy::{BatchPolicy, MeanPolicy};
 use crate::randomized::{Randomization, train_randomized};
 use crate::reality::Reality;
+use crate::record::{Event, IterationRecord, UpdateRecord};
 use crate::rollout::{Episode, RolloutMode, simulate};
 use closedloop_core::rng_from_seed;
 use closedloop_rl::{IterationStats, PpoConfig};
@@ -77,48 +78,6 @@ impl Default for SimOptConfig {
     }
 }
 
-/// One REPS update of one SimOpt iteration.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct UpdateRecord {
-    /// Mean discrepancy of the usable samples.
-    pub mean_cost: f64,
-    /// Lowest discrepancy.
-    pub min_cost: f64,
-    /// What REPS did.
-    #[serde(flatten)]
-    pub info: UpdateInfo,
-    /// The distribution after the update.
-    pub distribution: ParamDistribution,
-}
-
-/// What one SimOpt iteration did.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct IterationRecord {
-    /// 0-based iteration.
-    pub iteration: usize,
-    /// p_i, the distribution the policy was trained on.
-    pub trained_on: ParamDistribution,
-    /// Jitter added to p_i's covariance to make it positive definite (0: none needed).
-    pub jitter: f64,
-    /// PPO iterations run, and the last one's statistics.
-    pub rl_iterations: usize,
-    /// Last PPO iteration's mean return in simulation.
-    pub sim_return: f64,
-    /// Last PPO iteration's success rate in simulation.
-    pub sim_success: f64,
-    /// Success of the real rollouts (None when the reality cannot tell).
-    pub real_success: Option<f64>,
-    /// Mean return of the real rollouts (None when unknown).
-    pub real_return: Option<f64>,
-    /// The REPS updates, in order; the last one's distribution is p_{i+1}.
-    pub updates: Vec<UpdateRecord>,
-    /// Parameter draws the randomised envs had to redraw.
-    pub redraws: usize,
-    /// The real episodes the updates were fitted to (written separately by callers).
-    #[serde(skip)]
-    pub real: Vec<Episode>,
-}
-
 /// The SimOpt state: scene, parameters, distribution and the policy being trained.
 pub struct SimOpt {
     config: SimOptConfig,
@@ -128,28 +87,6 @@ pub struct SimOpt {
     distribution: ParamDistribution,
     policy: Option<MeanPolicy>,
     iteration: usize,
-}
-
-/// What the loop reports while it runs.
-pub enum Event<'a> {
-    /// A PPO iteration finished (`index` of `total`).
-    Rl {
-        /// Index.
-        index: usize,
-        /// Of.
-        total: usize,
-        /// Its statistics.
-        stats: &'a IterationStats,
-    },
-    /// A REPS update finished.
-    Update {
-        /// Index.
-        index: usize,
-        /// Of.
-        total: usize,
-        /// The record.
-        record: &'a UpdateRecord,
-    },
 }
 
 impl SimOpt {
@@ -240,16 +177,15 @@ impl SimOpt {
         self.config.observed.iter().cloned().unzip()
     }
 
-    /// Mean discrepancy, per parameter sample, of `policy`'s simulated rollouts (or, open
-    /// loop, of the real actions replayed) against `real`; NaN for a sample whose
-    /// simulation diverged.
-    pub fn costs(
+    /// The simulated counterparts of `real` for every sample in `xi` (None where the
+    /// simulation diverged): closed loop with `policy`, or replaying the real actions.
+    pub fn rollouts_for(
         &self,
         xi: &[Vec<f64>],
         real: &[Episode],
         policy: &mut dyn BatchPolicy,
-    ) -> Result<Vec<f64>, Sim2RealError> {
-        let (names, weights) = self.observed();
+    ) -> Result<Vec<Option<Vec<Episode>>>, Sim2RealError> {
+        let (names, _) = self.observed();
         let overrides: Vec<Vec<Override>> = xi
             .iter()
             .map(|x| {
@@ -271,6 +207,20 @@ impl SimOpt {
             policy,
             max_steps,
         )?;
+        Ok(sims)
+    }
+
+    /// Mean discrepancy, per parameter sample, of `policy`'s simulated rollouts (or, open
+    /// loop, of the real actions replayed) against `real`; NaN for a sample whose
+    /// simulation diverged.
+    pub fn costs(
+        &self,
+        xi: &[Vec<f64>],
+        real: &[Episode],
+        policy: &mut dyn BatchPolicy,
+    ) -> Result<Vec<f64>, Sim2RealError> {
+        let (_, weights) = self.observed();
+        let sims = self.rollouts_for(xi, real, policy)?;
         let cfg = &self.config.discrepancy;
         sims.par_iter()
             .map(|s| match s {
@@ -356,9 +306,13 @@ impl SimOpt {
             .policy
             .take()
             .ok_or_else(|| Sim2RealError::Config("no policy after training".into()))?;
-        let updates = self.fit(&real, &mut policy, seed, on_event);
+        let fitted = self.fit(&real, &mut policy, seed, on_event).and_then(|u| {
+            let mean = self.space.clip(&self.distribution.mean);
+            let at_mean = self.rollouts_for(&[mean], &real, &mut policy)?;
+            Ok((u, at_mean.into_iter().next().flatten().unwrap_or_default()))
+        });
         self.policy = Some(policy);
-        let updates = updates?;
+        let (updates, sim_at_mean) = fitted?;
         let out = IterationRecord {
             iteration: self.iteration,
             trained_on,
@@ -371,6 +325,7 @@ impl SimOpt {
             updates,
             redraws,
             real,
+            sim_at_mean,
         };
         self.iteration += 1;
         Ok(out)

@@ -176,3 +176,47 @@ fn ppo_warm_starts_on_the_randomised_scene() {
         crate::train_randomized(source, cfg, Some(&first.policy), 1, &mut |_, _| {}).expect("warm");
     assert!(second.stats[0].update.approx_kl.is_finite());
 }
+
+/// Diagnostic (run with --ignored --nocapture): PPO returns after a warm start on a shifted
+/// cabinet.
+#[test]
+#[ignore]
+fn diagnose_warm_start_on_a_shifted_cabinet() {
+    let scene = Scene::load("drawer_v1").expect("scene");
+    let space = ParamSpace::new(drawer_cabinet_x(), &scene).expect("space");
+    let src = |x: f64, s: f64| {
+        std::sync::Arc::new(crate::Randomization {
+            scene: scene.clone(),
+            space: space.clone(),
+            distribution: ParamDistribution::diagonal(&[x], &[s]).expect("dist"),
+            fixed: Vec::new(),
+        })
+    };
+    let cfg = closedloop_rl::PpoConfig {
+        agents: 32,
+        steps_per_agent: 100,
+        ..closedloop_rl::PpoConfig::drawer()
+    };
+    let first = crate::train_randomized(src(0.0, 0.02), cfg.clone(), None, 100, &mut |i, s| {
+        if i % 10 == 9 {
+            eprintln!(
+                "p0 {i}: {:.2} {:.2} lr {:.1e} kl {:.4}",
+                s.mean_return, s.success_rate, s.learning_rate, s.update.approx_kl
+            );
+        }
+    })
+    .expect("first");
+    crate::train_randomized(
+        src(0.22, 1e-5),
+        cfg,
+        Some(&first.policy),
+        30,
+        &mut |i, s| {
+            eprintln!(
+                "warm {i}: {:.2} {:.2} lr {:.1e} kl {:.4} epochs {}",
+                s.mean_return, s.success_rate, s.learning_rate, s.update.approx_kl, s.update.epochs
+            );
+        },
+    )
+    .expect("warm");
+}

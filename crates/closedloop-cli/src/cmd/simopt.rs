@@ -6,7 +6,8 @@
 //! distribution trained on, PPO's last statistics, real success/return, every REPS update
 //! with its distribution), `distribution-<i>.json` (p_{i+1}), `policy-<i>/` (the PPO
 //! checkpoint trained on p_i), `real-<i>.json` (the real episodes' observations and
-//! actions), `summary.json`, `distribution.png` (each parameter's mean ± std per update) and
+//! actions), `sim-<i>.json` (the policy simulated at p_{i+1}'s mean from the same starts),
+//! `summary.json`, `distribution.png` (each parameter's mean ± std per update) and
 //! `discrepancy.png` (mean sample discrepancy per update).
 
 use super::ppo_run;

@@ -97,6 +97,7 @@ impl Outputs {
         let next = r.updates.last().map_or(&r.trained_on, |u| &u.distribution);
         self.write_json(&format!("distribution-{i}.json"), next)?;
         self.write_json(&format!("real-{i}.json"), &r.real)?;
+        self.write_json(&format!("sim-{i}.json"), &r.sim_at_mean)?;
         if self.trace.is_empty() {
             self.trace
                 .push((0.0, r.trained_on.mean.clone(), r.trained_on.std()));

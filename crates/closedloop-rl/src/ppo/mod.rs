@@ -49,6 +49,7 @@ pub struct Ppo {
     core: OnPolicy,
     optim: ModuleOptimizer,
     learning_rate: f64,
+    normalizer_frozen: bool,
 }
 
 impl Ppo {
@@ -83,6 +84,7 @@ impl Ppo {
             config,
             core,
             optim,
+            normalizer_frozen: false,
         })
     }
 
@@ -90,6 +92,11 @@ impl Ppo {
     /// from a previous policy, thesis Sec. 7.4.3). The values are copied into this learner's
     /// own trainable nets, so `model` may come from [`Ppo::model`] (inference device);
     /// mismatched shapes are an error and leave the learner unchanged.
+    ///
+    /// The normaliser is frozen from then on: it is part of the warm policy's input map, and
+    /// updating its running statistics with observations from a shifted distribution (a
+    /// cabinet 22 cm away) changes what every input means at once — measured on `drawer_v1`,
+    /// that took a policy opening the drawer 47% of the time to 0% after one update.
     pub fn warm_start(
         &mut self,
         model: &ActorCritic,
@@ -98,6 +105,7 @@ impl Ppo {
         let named = closedloop_nets::named_tensors(model)?;
         self.core.model = closedloop_nets::load_named(self.core.model.clone(), &named)?;
         self.core.normalizer = normalizer;
+        self.normalizer_frozen = true;
         Ok(())
     }
 
@@ -122,7 +130,7 @@ impl Ppo {
         )?;
         self.core.check_finite(&model)?;
         self.core.model = model;
-        if self.config.normalize_observations {
+        if self.config.normalize_observations && !self.normalizer_frozen {
             self.core.normalizer.update(&batch.raw_obs);
         }
         let used_lr = self.learning_rate;

@@ -34,6 +34,11 @@ fn warm_start_copies_the_policy_and_keeps_training() {
     assert_eq!(mean_eval(&a, &mut envs), mean_eval(&b, &mut envs));
     let s = b.iteration(&mut envs).expect("training after a warm start");
     assert!(s.update.approx_kl.is_finite());
+    assert_eq!(
+        b.normalizer(),
+        a.normalizer(),
+        "the warm normaliser stays frozen"
+    );
 }
 
 #[test]
