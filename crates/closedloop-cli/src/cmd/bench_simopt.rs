@@ -1,9 +1,11 @@
 //! `closedloop bench simopt`: how fast SimOpt evaluates parameter samples on `drawer_v1` —
 //! every sample simulated closed-loop from each real episode's start with one batched policy
 //! forward per control step (closedloop-sim2real's lock-stepped rollouts) — on 1 thread and
-//! on all threads, against the foundation's raw single-thread simulator rate on the same
-//! scene (`bench sim`'s workload: no policy, no observation reads). The policy is an
-//! untrained 2×64 tanh actor (the same cost as a trained one).
+//! on all threads, as a speed-up over the same evaluation on one thread, beside the
+//! foundation's raw single-thread simulator rate on the scene (`bench sim`'s workload:
+//! pseudo-random controls from qpos0, no policy — a different contact load, so that ratio
+//! is context, not a like-for-like comparison). The policy is an untrained 2×64 tanh actor
+//! (the same cost as a trained one).
 
 use super::bench::write_json;
 use crate::Global;
@@ -84,9 +86,16 @@ pub fn run(g: Global, a: SimOptBenchArgs) -> Result<()> {
         }));
     }
     let raw = sim_throughput(&scene, 16, 1000, 1)?;
+    let one = rows
+        .iter()
+        .find(|r| r["threads"] == 1)
+        .and_then(|r| r["samples_per_s"].as_f64());
     for r in &mut rows {
         let v = r["sim_steps_per_s"].as_f64().unwrap_or(f64::NAN);
         r["ratio_to_raw_single_thread"] = (v / raw.per_second).into();
+        if let (Some(one), Some(s)) = (one, r["samples_per_s"].as_f64()) {
+            r["speedup_vs_1_thread"] = (s / one).into();
+        }
     }
     let out = serde_json::json!({
         "scene": "drawer_v1",
