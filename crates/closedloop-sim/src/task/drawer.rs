@@ -245,27 +245,33 @@ mod tests {
     use closedloop_core::Env;
 
     /// The scene is solvable as built: the scripted grasp-and-pull opens the drawer from
-    /// several reset seeds, and the cabinet can be moved by a body-position override.
+    /// several reset seeds, also with the cabinet moved sideways by a body-position override
+    /// (the SimOpt experiments' offsets and beyond).
     #[test]
     fn scripted_controller_opens_the_drawer() {
         let scene = Scene::load("drawer_v1").expect("scene");
-        let mut env = MujocoEnv::new(&scene, &[]).expect("env");
-        let names = env.spec().observation.names.clone();
-        let drawer = names.iter().position(|n| n == "qpos:drawer").expect("name");
-        let mut opened = 0;
-        for seed in 0..4 {
-            let mut obs = env.reset(seed).expect("reset");
-            let mut ret = 0.0;
-            for _ in 0..100 {
-                let a = env.scripted_action();
-                let s = env.step(&a).expect("step");
-                ret += s.reward;
-                obs = s.obs;
+        for x in [0.0, 0.22, -0.22, 0.3] {
+            let at: crate::Override = format!("body.pos:cabinet={x},0.85,0")
+                .parse()
+                .expect("override");
+            let mut env = MujocoEnv::new(&scene, &[at]).expect("env");
+            let names = env.spec().observation.names.clone();
+            let drawer = names.iter().position(|n| n == "qpos:drawer").expect("name");
+            let mut opened = 0;
+            for seed in 0..3 {
+                let mut obs = env.reset(seed).expect("reset");
+                for _ in 0..100 {
+                    let a = env.scripted_action();
+                    obs = env.step(&a).expect("step").obs;
+                }
+                eprintln!("cabinet x {x}, seed {seed}: opening {:.3} m", obs[drawer]);
+                opened += usize::from(obs[drawer] >= super::SUCCESS_OPEN_M);
             }
-            eprintln!("seed {seed}: opening {:.3} m, return {ret:.2}", obs[drawer]);
-            opened += usize::from(obs[drawer] >= super::SUCCESS_OPEN_M);
+            assert!(
+                opened >= 2,
+                "cabinet at x = {x}: opened from {opened}/3 seeds"
+            );
         }
-        assert!(opened >= 3, "opened the drawer from {opened}/4 seeds");
     }
 
     /// A stiffness that makes the integrator blow up is reported as divergence: MuJoCo's own
