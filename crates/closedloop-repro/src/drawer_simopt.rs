@@ -240,7 +240,7 @@ pub fn run(
         "hidden_x.png".into(),
         LinePlot {
             title: format!(
-                "Handle x hidden from D; real cabinet at {:.0} cm",
+                "Partial observations in D; real cabinet at {:.0} cm",
                 100.0 * x
             ),
             x_label: "REPS update".into(),
