@@ -9,7 +9,7 @@
 use crate::plot::{LinePlot, Series};
 use crate::{Budget, Report, ReproError};
 use closedloop_rl::PpoConfig;
-use closedloop_rl::eval::evaluate;
+use closedloop_rl::eval::{EvalSummary, evaluate};
 use closedloop_sim::{MujocoEnv, Scene};
 use closedloop_sim2real::presets::drawer_cabinet_x;
 use closedloop_sim2real::{
@@ -27,19 +27,15 @@ pub fn drawer_ppo(agents: usize, seed: u64) -> PpoConfig {
     }
 }
 
-/// Success rate and mean return of `episodes` deterministic episodes.
+/// Summary of `episodes` deterministic episodes of `policy`.
 pub fn success<E: closedloop_core::Env + Send>(
     policy: &closedloop_sim2real::MeanPolicy,
     envs: &mut [E],
     episodes: usize,
     seed: u64,
-) -> Result<(f64, f64), ReproError> {
+) -> Result<EvalSummary, ReproError> {
     let eps = evaluate(&policy.model, &policy.normalizer, envs, episodes, seed)?;
-    let n = eps.len().max(1) as f64;
-    Ok((
-        eps.iter().filter(|e| e.success).count() as f64 / n,
-        eps.iter().map(|e| e.episode_return).sum::<f64>() / n,
-    ))
+    Ok(EvalSummary::of(&eps))
 }
 
 /// Runs the experiment.
@@ -95,9 +91,11 @@ pub fn run(
                     eval_episodes,
                     seed ^ 0xE7A1,
                 )?
-                .0,
+                .success_rate,
             );
-            s_nom.push(success(&trained.policy, &mut nominal, eval_episodes, seed ^ 0xE7A1)?.0);
+            s_nom.push(
+                success(&trained.policy, &mut nominal, eval_episodes, seed ^ 0xE7A1)?.success_rate,
+            );
         }
         let wall = started.elapsed().as_secs_f64();
         let (m, sd) = scalar_mean_std(&finals);

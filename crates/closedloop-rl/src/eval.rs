@@ -29,6 +29,39 @@ pub struct EpisodeResult {
     pub success: bool,
 }
 
+/// Episodes, mean and (population) standard deviation of the return, and success rate of a
+/// set of evaluated episodes (zeros for none).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EvalSummary {
+    /// Episodes.
+    pub episodes: usize,
+    /// Mean undiscounted return.
+    pub mean_return: f64,
+    /// Standard deviation of the return.
+    pub std_return: f64,
+    /// Fraction of episodes whose success predicate held at the end.
+    pub success_rate: f64,
+}
+
+impl EvalSummary {
+    /// Summarises `eps`.
+    pub fn of(eps: &[EpisodeResult]) -> Self {
+        let n = eps.len().max(1) as f64;
+        let mean = eps.iter().map(|e| e.episode_return).sum::<f64>() / n;
+        let var = eps
+            .iter()
+            .map(|e| (e.episode_return - mean).powi(2))
+            .sum::<f64>()
+            / n;
+        Self {
+            episodes: eps.len(),
+            mean_return: mean,
+            std_return: var.sqrt(),
+            success_rate: eps.iter().filter(|e| e.success).count() as f64 / n,
+        }
+    }
+}
+
 /// Runs `episodes` deterministic episodes with reset seeds `seed, seed+1, …`, spread over
 /// `envs` (the result does not depend on how many).
 pub fn evaluate<E: Env + Send>(

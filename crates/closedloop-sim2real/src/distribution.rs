@@ -173,7 +173,8 @@ impl ParamDistribution {
             cov: self.cov_mat(),
         };
         let eta = search.update(&kept, &c, cfg);
-        let (w, _) = closedloop_traj::reps::reps_weights(&c, cfg);
+        // The weights the update used, at its temperature (no second dual search).
+        let (w, _) = closedloop_traj::pi2::softmax_weights(&c, eta);
         self.set(&search.mean, &search.cov);
         Ok(UpdateInfo {
             used: kept.len(),

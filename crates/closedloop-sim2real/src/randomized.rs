@@ -27,6 +27,15 @@ pub struct Randomization {
     pub fixed: Vec<Override>,
 }
 
+impl Randomization {
+    /// The full override list for ξ: the fixed overrides, then ξ's.
+    pub fn overrides(&self, xi: &[f64]) -> Result<Vec<Override>, Sim2RealError> {
+        let mut o = self.fixed.clone();
+        o.extend(self.space.overrides(xi)?);
+        Ok(o)
+    }
+}
+
 /// An env that re-randomises its parameters on every reset.
 pub struct RandomizedEnv {
     source: Arc<Randomization>,
@@ -42,9 +51,7 @@ impl RandomizedEnv {
     /// An env over `source`, starting at the distribution's mean (clipped).
     pub fn new(source: Arc<Randomization>) -> Result<Self, Sim2RealError> {
         let xi = source.space.clip(&source.distribution.mean);
-        let mut o = source.fixed.clone();
-        o.extend(source.space.overrides(&xi)?);
-        let env = MujocoEnv::new(&source.scene, &o)?;
+        let env = MujocoEnv::new(&source.scene, &source.overrides(&xi)?)?;
         let spec = env.spec().clone();
         Ok(Self {
             source,
@@ -83,14 +90,9 @@ impl Env for RandomizedEnv {
         for _ in 0..10 {
             let xi = src.distribution.sample(&src.space, 1, &mut rng).remove(0);
             let built = src
-                .space
                 .overrides(&xi)
                 .map_err(|e| e.to_string())
-                .and_then(|o| {
-                    let mut all = src.fixed.clone();
-                    all.extend(o);
-                    MujocoEnv::new(&src.scene, &all).map_err(|e| e.to_string())
-                });
+                .and_then(|o| MujocoEnv::new(&src.scene, &o).map_err(|e| e.to_string()));
             match built {
                 Ok(mut env) => match env.reset(seed) {
                     Ok(obs) => {

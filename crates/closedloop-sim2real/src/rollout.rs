@@ -56,7 +56,8 @@ struct Slot {
     probes: Vec<Probe>,
     obs: Vec<f64>,
     episode: Episode,
-    replay: Option<Vec<Vec<f64>>>,
+    /// Index of the real episode this one mirrors (its start, and its actions in open loop).
+    real: usize,
     ret: f64,
     done: bool,
     failed: bool,
@@ -135,7 +136,7 @@ pub fn simulate(
                     success: None,
                     episode_return: None,
                 },
-                replay: replays.map(|r| r[j].clone()),
+                real: j,
                 ret: 0.0,
                 done: false,
                 failed: false,
@@ -153,11 +154,11 @@ pub fn simulate(
         if active.is_empty() {
             break;
         }
-        let closed: Vec<usize> = active
-            .iter()
-            .copied()
-            .filter(|&k| slots[k].as_ref().is_some_and(|s| s.replay.is_none()))
-            .collect();
+        let closed: Vec<usize> = if replays.is_some() {
+            Vec::new()
+        } else {
+            active
+        };
         let batch: Vec<Vec<f64>> = closed
             .iter()
             .filter_map(|&k| slots[k].as_ref().map(|s| s.obs.clone()))
@@ -176,7 +177,7 @@ pub fn simulate(
                 if s.done {
                     return;
                 }
-                let a = match (&s.replay, action) {
+                let a = match (replays.map(|r| &r[s.real]), action) {
                     (Some(r), _) => match r.get(t) {
                         Some(a) => a.clone(),
                         None => {

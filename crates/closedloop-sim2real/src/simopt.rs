@@ -78,13 +78,18 @@ impl Default for SimOptConfig {
     }
 }
 
+/// What one iteration observed and fitted after training.
+struct Observed {
+    real: Vec<Episode>,
+    updates: Vec<UpdateRecord>,
+    sim_at_mean: Vec<Episode>,
+}
+
 /// The SimOpt state: scene, parameters, distribution and the policy being trained.
 pub struct SimOpt {
     config: SimOptConfig,
-    scene: Scene,
-    space: ParamSpace,
-    fixed: Vec<Override>,
-    distribution: ParamDistribution,
+    /// Scene, parameter space, fixed overrides and the current distribution p_i.
+    world: Randomization,
     policy: Option<MeanPolicy>,
     iteration: usize,
 }
@@ -111,10 +116,12 @@ impl SimOpt {
         }
         Ok(Self {
             config,
-            scene,
-            space,
-            fixed,
-            distribution: initial,
+            world: Randomization {
+                scene,
+                space,
+                distribution: initial,
+                fixed,
+            },
             policy: None,
             iteration: 0,
         })
@@ -122,12 +129,12 @@ impl SimOpt {
 
     /// The current distribution.
     pub fn distribution(&self) -> &ParamDistribution {
-        &self.distribution
+        &self.world.distribution
     }
 
     /// The parameter space.
     pub fn space(&self) -> &ParamSpace {
-        &self.space
+        &self.world.space
     }
 
     /// The current policy, once trained.
@@ -147,12 +154,7 @@ impl SimOpt {
         iterations: usize,
         on_event: &mut dyn FnMut(Event<'_>),
     ) -> Result<(Option<IterationStats>, usize), Sim2RealError> {
-        let source = Arc::new(Randomization {
-            scene: self.scene.clone(),
-            space: self.space.clone(),
-            distribution: self.distribution.clone(),
-            fixed: self.fixed.clone(),
-        });
+        let source = Arc::new(self.world.clone());
         let mut cfg = self.config.ppo.clone();
         cfg.seed = cfg.seed.wrapping_add(1000 * self.iteration as u64);
         let trained = train_randomized(
@@ -188,21 +190,17 @@ impl SimOpt {
         let (names, _) = self.observed();
         let overrides: Vec<Vec<Override>> = xi
             .iter()
-            .map(|x| {
-                let mut o = self.fixed.clone();
-                o.extend(self.space.overrides(x)?);
-                Ok(o)
-            })
-            .collect::<Result<_, Sim2RealError>>()?;
+            .map(|x| self.world.overrides(x))
+            .collect::<Result<_, _>>()?;
         let starts: Vec<_> = real.iter().map(|e| e.start.clone()).collect();
-        let replays: Vec<Vec<Vec<f64>>> = real.iter().map(|e| e.actions.clone()).collect();
+        let replays: Option<Vec<Vec<Vec<f64>>>> = (self.config.mode == RolloutMode::OpenLoop)
+            .then(|| real.iter().map(|e| e.actions.clone()).collect());
         let max_steps = real.iter().map(|e| e.observations.len()).max().unwrap_or(1);
-        let open = self.config.mode == RolloutMode::OpenLoop;
         let sims = simulate(
-            &self.scene,
+            &self.world.scene,
             &overrides,
             &starts,
-            open.then_some(replays.as_slice()),
+            replays.as_deref(),
             &names,
             policy,
             max_steps,
@@ -249,11 +247,14 @@ impl SimOpt {
         let mut updates = Vec::new();
         let total = self.config.updates_per_iteration;
         for index in 0..total {
-            let xi =
-                self.distribution
-                    .sample(&self.space, self.config.samples_per_update, &mut rng);
+            let xi = self.world.distribution.sample(
+                &self.world.space,
+                self.config.samples_per_update,
+                &mut rng,
+            );
             let costs = self.costs(&xi, real, policy)?;
             let info = self
+                .world
                 .distribution
                 .reps_update(&xi, &costs, &self.config.reps)?;
             let ok: Vec<f64> = costs.iter().copied().filter(|c| c.is_finite()).collect();
@@ -261,7 +262,7 @@ impl SimOpt {
                 mean_cost: ok.iter().sum::<f64>() / ok.len() as f64,
                 min_cost: ok.iter().copied().fold(f64::INFINITY, f64::min),
                 info,
-                distribution: self.distribution.clone(),
+                distribution: self.world.distribution.clone(),
             };
             on_event(Event::Update {
                 index,
@@ -279,40 +280,32 @@ impl SimOpt {
         reality: &mut dyn Reality,
         on_event: &mut dyn FnMut(Event<'_>),
     ) -> Result<IterationRecord, Sim2RealError> {
-        let jitter = self.distribution.validate(&self.space)?;
-        let trained_on = self.distribution.clone();
+        let jitter = self.world.distribution.validate(&self.world.space)?;
+        let trained_on = self.world.distribution.clone();
         let rl_iterations = if self.policy.is_none() {
             self.config.rl_iterations_first
         } else {
             self.config.rl_iterations_warm
         };
         let (last, redraws) = self.train(rl_iterations, on_event)?;
-        let (names, _) = self.observed();
         let seed = self.config.seed.wrapping_add(7919 * self.iteration as u64);
-        let real = {
-            let policy = self
-                .policy
-                .as_mut()
-                .ok_or_else(|| Sim2RealError::Config("no policy after training".into()))?;
-            reality.rollouts(policy, &names, self.config.real_episodes, seed)?
-        };
+        let mut policy = self
+            .policy
+            .take()
+            .ok_or_else(|| Sim2RealError::Config("no policy after training".into()))?;
+        let observed = self.observe_and_fit(reality, &mut policy, seed, on_event);
+        self.policy = Some(policy);
+        let Observed {
+            real,
+            updates,
+            sim_at_mean,
+        } = observed?;
         let known = |f: fn(&Episode) -> Option<f64>| -> Option<f64> {
             let v: Option<Vec<f64>> = real.iter().map(f).collect();
             v.map(|v| v.iter().sum::<f64>() / v.len().max(1) as f64)
         };
         let real_success = known(|e| e.success.map(f64::from));
         let real_return = known(|e| e.episode_return);
-        let mut policy = self
-            .policy
-            .take()
-            .ok_or_else(|| Sim2RealError::Config("no policy after training".into()))?;
-        let fitted = self.fit(&real, &mut policy, seed, on_event).and_then(|u| {
-            let mean = self.space.clip(&self.distribution.mean);
-            let at_mean = self.rollouts_for(&[mean], &real, &mut policy)?;
-            Ok((u, at_mean.into_iter().next().flatten().unwrap_or_default()))
-        });
-        self.policy = Some(policy);
-        let (updates, sim_at_mean) = fitted?;
         let out = IterationRecord {
             iteration: self.iteration,
             trained_on,
@@ -329,5 +322,26 @@ impl SimOpt {
         };
         self.iteration += 1;
         Ok(out)
+    }
+
+    /// Alg. 3 lines 6–10 with a trained `policy`: the real rollouts, the REPS updates from
+    /// them, and the policy simulated at the updated mean from the same starts.
+    fn observe_and_fit(
+        &mut self,
+        reality: &mut dyn Reality,
+        policy: &mut MeanPolicy,
+        seed: u64,
+        on_event: &mut dyn FnMut(Event<'_>),
+    ) -> Result<Observed, Sim2RealError> {
+        let (names, _) = self.observed();
+        let real = reality.rollouts(policy, &names, self.config.real_episodes, seed)?;
+        let updates = self.fit(&real, policy, seed, on_event)?;
+        let mean = self.world.space.clip(&self.world.distribution.mean);
+        let at_mean = self.rollouts_for(&[mean], &real, policy)?;
+        Ok(Observed {
+            real,
+            updates,
+            sim_at_mean: at_mean.into_iter().next().flatten().unwrap_or_default(),
+        })
     }
 }

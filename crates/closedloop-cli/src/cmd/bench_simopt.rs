@@ -13,8 +13,8 @@ use anyhow::Result;
 use clap::Args;
 use closedloop_nets::{Activation, Backend};
 use closedloop_rl::{ActorCritic, ObsNormalizer};
-use closedloop_sim::Scene;
 use closedloop_sim::bench::sim_throughput;
+use closedloop_sim::{MujocoEnv, Scene};
 use closedloop_sim2real::presets::{drawer_cabinet_x, drawer_observed};
 use closedloop_sim2real::{
     MeanPolicy, ParamDistribution, ParamSpace, Reality, SceneReality, SimOpt, SimOptConfig,
@@ -50,10 +50,16 @@ pub fn run(g: Global, a: SimOptBenchArgs) -> Result<()> {
     };
     let init = ParamDistribution::diagonal(&[0.0], &[0.05])?;
     let opt = SimOpt::new(cfg, scene.clone(), space.clone(), Vec::new(), init.clone())?;
+    let env = MujocoEnv::new(&scene, &[])?;
+    let (obs_dim, act_dim) = {
+        let spec = closedloop_core::Env::spec(&env);
+        (spec.observation.dim(), spec.action.dim())
+    };
+    let frame_skip = env.task().frame_skip() as f64;
     let device = Backend::Flex.device()?;
     let mut policy = MeanPolicy {
-        model: ActorCritic::new(25, 8, &[64, 64], Activation::Tanh, -0.5, &device),
-        normalizer: ObsNormalizer::new(25),
+        model: ActorCritic::new(obs_dim, act_dim, &[64, 64], Activation::Tanh, -0.5, &device),
+        normalizer: ObsNormalizer::new(obs_dim),
     };
     let hidden = vec!["body.pos:cabinet=0.15,0.85,0".parse()?];
     let mut real = SceneReality::new(scene.clone(), hidden)?;
@@ -65,7 +71,6 @@ pub fn run(g: Global, a: SimOptBenchArgs) -> Result<()> {
         a.samples,
         &mut closedloop_core::rng_from_seed(g.seed),
     );
-    let frame_skip = 10.0;
     let mut rows = Vec::new();
     for &t in &a.threads {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;

@@ -128,15 +128,12 @@ fn eval_ppo(g: Global, a: &EvalArgs) -> Result<()> {
         a.episodes,
         g.seed ^ 0x7E57,
     )?;
-    let n = eps.len().max(1) as f64;
-    let mean = eps.iter().map(|e| e.episode_return).sum::<f64>() / n;
-    let sd = (eps
-        .iter()
-        .map(|e| (e.episode_return - mean).powi(2))
-        .sum::<f64>()
-        / n)
-        .sqrt();
-    let success = eps.iter().filter(|e| e.success).count() as f64 / n;
+    let summary = closedloop_rl::eval::EvalSummary::of(&eps);
+    let (mean, sd, success) = (
+        summary.mean_return,
+        summary.std_return,
+        summary.success_rate,
+    );
     if !g.quiet {
         println!(
             "policy on {}: {} episodes, mean return {mean:.4} ± {sd:.4}, success {:.1}%",

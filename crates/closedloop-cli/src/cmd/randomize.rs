@@ -5,19 +5,16 @@
 //! episodes on the nominal scene and on the randomised one.
 
 use super::ppo_run;
-use super::simopt_io::load_params;
+use super::simopt_io::{initial_distribution, load_params, ppo_config};
 use crate::Global;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use closedloop_data::RunDir;
 use closedloop_data::atomic::write_file;
 use closedloop_repro::plot::{LinePlot, Series};
-use closedloop_rl::PpoConfig;
-use closedloop_rl::eval::evaluate;
+use closedloop_rl::eval::{EvalSummary, evaluate};
 use closedloop_sim::{MujocoEnv, Scene};
-use closedloop_sim2real::{
-    ParamDistribution, ParamSpace, Randomization, RandomizedEnv, train_randomized,
-};
+use closedloop_sim2real::{ParamSpace, Randomization, RandomizedEnv, train_randomized};
 use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -71,22 +68,11 @@ pub fn run(g: Global, a: RandomizeArgs) -> Result<()> {
     )?;
     run.check_replaceable(a.overwrite)?;
     let space = ParamSpace::new(load_params(&a.params)?, &scene)?;
-    let mean = a.mean.clone().unwrap_or_else(|| space.nominal());
-    space.check(&mean).context("--mean")?;
-    let std = if a.std.len() == 1 {
-        vec![a.std[0]; space.dim()]
-    } else {
-        a.std.clone()
-    };
-    let distribution = ParamDistribution::diagonal(&mean, &std).context("--mean/--std")?;
+    let distribution =
+        initial_distribution(&space, a.mean.as_deref(), &a.std, ("--mean", "--std"))?;
     let probe = MujocoEnv::new(&scene, &[])?;
     let spec = closedloop_core::Env::spec(&probe).clone();
-    let cfg = PpoConfig {
-        agents: a.agents,
-        steps_per_agent: a.steps.unwrap_or(spec.max_episode_steps),
-        seed: g.seed,
-        ..PpoConfig::drawer()
-    };
+    let cfg = ppo_config(&spec, a.agents, a.steps, g.seed);
     let source = Arc::new(Randomization {
         scene: scene.clone(),
         space,
@@ -132,18 +118,10 @@ pub fn run(g: Global, a: RandomizeArgs) -> Result<()> {
     let mut randomized: Vec<RandomizedEnv> = (0..2)
         .map(|_| RandomizedEnv::new(Arc::clone(&source)))
         .collect::<Result<_, _>>()?;
-    let summarize = |eps: &[closedloop_rl::eval::EpisodeResult]| {
-        let n = eps.len().max(1) as f64;
-        serde_json::json!({
-            "episodes": eps.len(),
-            "mean_return": eps.iter().map(|e| e.episode_return).sum::<f64>() / n,
-            "success_rate": eps.iter().filter(|e| e.success).count() as f64 / n,
-        })
-    };
     let seed = g.seed ^ 0xE7A1;
     let eval = serde_json::json!({
-        "nominal": summarize(&evaluate(&policy.model, &policy.normalizer, &mut nominal, a.eval_episodes, seed)?),
-        "randomized": summarize(&evaluate(&policy.model, &policy.normalizer, &mut randomized, a.eval_episodes, seed)?),
+        "nominal": EvalSummary::of(&evaluate(&policy.model, &policy.normalizer, &mut nominal, a.eval_episodes, seed)?),
+        "randomized": EvalSummary::of(&evaluate(&policy.model, &policy.normalizer, &mut randomized, a.eval_episodes, seed)?),
         "redraws": trained.redraws,
         "distribution": source.distribution,
         "parameters": source.space.names(),

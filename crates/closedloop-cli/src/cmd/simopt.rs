@@ -11,16 +11,14 @@
 //! `discrepancy.png` (mean sample discrepancy per update).
 
 use super::ppo_run;
-use super::simopt_io::{Outputs, load_params, parse_observed};
+use super::simopt_io::{Outputs, initial_distribution, load_params, parse_observed, ppo_config};
 use crate::Global;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use closedloop_data::RunDir;
-use closedloop_rl::PpoConfig;
 use closedloop_sim::{MujocoEnv, Override, Scene};
 use closedloop_sim2real::{
-    DatasetReality, Event, ParamDistribution, ParamSpace, Reality, RolloutMode, SceneReality,
-    SimOpt, SimOptConfig,
+    DatasetReality, Event, ParamSpace, Reality, RolloutMode, SceneReality, SimOpt, SimOptConfig,
 };
 use std::path::PathBuf;
 
@@ -125,14 +123,12 @@ pub fn run(g: Global, a: SimOptArgs) -> Result<()> {
     )?;
     run.check_replaceable(a.overwrite)?;
     let space = ParamSpace::new(load_params(&a.params)?, &scene)?;
-    let mean = a.init_mean.clone().unwrap_or_else(|| space.nominal());
-    let std = if a.init_std.len() == 1 {
-        vec![a.init_std[0]; space.dim()]
-    } else {
-        a.init_std.clone()
-    };
-    space.check(&mean).context("--init-mean")?;
-    let init = ParamDistribution::diagonal(&mean, &std).context("--init-mean/--init-std")?;
+    let init = initial_distribution(
+        &space,
+        a.init_mean.as_deref(),
+        &a.init_std,
+        ("--init-mean", "--init-std"),
+    )?;
     let mode = match a.mode.as_str() {
         "closed-loop" => RolloutMode::ClosedLoop,
         "open-loop" => RolloutMode::OpenLoop,
@@ -141,12 +137,7 @@ pub fn run(g: Global, a: SimOptArgs) -> Result<()> {
     let observed = parse_observed(a.observe.as_deref(), &scene.name, a.hide_handle_x)?;
     let probe = MujocoEnv::new(&scene, &[])?;
     let spec = closedloop_core::Env::spec(&probe).clone();
-    let ppo = PpoConfig {
-        agents: a.agents,
-        steps_per_agent: a.steps.unwrap_or(spec.max_episode_steps),
-        seed: g.seed,
-        ..PpoConfig::drawer()
-    };
+    let ppo = ppo_config(&spec, a.agents, a.steps, g.seed);
     let cfg = SimOptConfig {
         iterations: a.iterations,
         rl_iterations_first: a.rl_first,

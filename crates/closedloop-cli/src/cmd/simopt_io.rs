@@ -3,8 +3,10 @@
 //! records and plots (atomic writes throughout).
 
 use anyhow::{Context, Result, bail};
+use closedloop_core::EnvSpec;
 use closedloop_data::atomic::write_file;
 use closedloop_repro::plot::{LinePlot, Series};
+use closedloop_rl::PpoConfig;
 use closedloop_sim2real::presets::{drawer_cabinet_x, drawer_observed, drawer_robot_and_cabinet};
 use closedloop_sim2real::{IterationRecord, ParamDistribution, ParamSpace, ParamSpec};
 use std::io::Write;
@@ -23,6 +25,35 @@ pub fn load_params(spec: &str) -> Result<Vec<ParamSpec>> {
                 .with_context(|| format!("{path}: a JSON list of parameter specs"))?
         }
     })
+}
+
+/// N(mean, diag(std²)) over `space`: `mean` defaults to the scene's nominal values and must
+/// lie in the valid ranges; one `std` value applies to every parameter. `flags` names the
+/// two options in errors (`("--mean", "--std")`).
+pub fn initial_distribution(
+    space: &ParamSpace,
+    mean: Option<&[f64]>,
+    std: &[f64],
+    flags: (&str, &str),
+) -> Result<ParamDistribution> {
+    let mean = mean.map_or_else(|| space.nominal(), <[f64]>::to_vec);
+    space.check(&mean).with_context(|| flags.0.to_string())?;
+    let std = match std {
+        [one] => vec![*one; space.dim()],
+        all => all.to_vec(),
+    };
+    ParamDistribution::diagonal(&mean, &std).with_context(|| format!("{}/{}", flags.0, flags.1))
+}
+
+/// Table A.3's PPO settings with `agents` agents, `steps` steps per agent (default: one
+/// episode of `spec`) and `seed`.
+pub fn ppo_config(spec: &EnvSpec, agents: usize, steps: Option<usize>, seed: u64) -> PpoConfig {
+    PpoConfig {
+        agents,
+        steps_per_agent: steps.unwrap_or(spec.max_episode_steps),
+        seed,
+        ..PpoConfig::drawer()
+    }
 }
 
 /// `name=weight` items, or the task's default observed set.

@@ -271,8 +271,8 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
     if a.eval_episodes > 0 {
         let (_, norm, model) = learner.parts()?;
         let eps = evaluate(&model, norm, &mut envs, a.eval_episodes, g.seed ^ 0xE7A1)?;
-        let mean = eps.iter().map(|e| e.episode_return).sum::<f64>() / eps.len() as f64;
-        let success = eps.iter().filter(|e| e.success).count() as f64 / eps.len() as f64;
+        let summary = closedloop_rl::eval::EvalSummary::of(&eps);
+        let (mean, success) = (summary.mean_return, summary.success_rate);
         final_metrics["eval_mean_return"] = mean.into();
         final_metrics["eval_success_rate"] = success.into();
         if !g.quiet {
