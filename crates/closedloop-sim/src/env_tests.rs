@@ -16,6 +16,7 @@ fn every_scene_passes_check_env() {
         "gripper_pusher_v1",
         "door_v1",
         "drawer_v1",
+        "swing_peg_v1",
     ] {
         check_env(&mut env(name)).unwrap_or_else(|e| panic!("{e}"));
     }

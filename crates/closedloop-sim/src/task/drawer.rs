@@ -15,7 +15,7 @@
 //! with ±0.05 rad noise per joint, gripper open, drawer closed. 100 steps of 0.05 s (the
 //! thesis' episodes are 150 steps; this arm reaches the handle sooner).
 
-use super::{Data, Task, action_term};
+use super::{Data, Task, action_term, dls};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup};
 use closedloop_core::seed::Rng;
@@ -71,74 +71,11 @@ impl DrawerTask {
         })
     }
 
-    /// Joint velocities (clipped to ±1 rad/s) moving the ee towards `target` while turning the
-    /// gripper's axis towards world +y: damped least squares on the 6-D site Jacobian,
-    /// q̇ = Jᵀ (J Jᵀ + 0.01 I)⁻¹ [5 (x* − x); 2 (a × ŷ)].
+    /// Joint velocities moving the ee towards `target` with the gripper's axis turning
+    /// towards world +y (see [`super::dls`]).
     fn reach(&self, data: &Data, target: [f64; 3]) -> Vec<f64> {
-        let nv = data.model().ffi().nv as usize;
-        let (jacp, jacr) = data.jac_site(true, true, self.ee);
-        let x = data.site_xpos()[self.ee];
-        let m = data.site_xmat()[self.ee];
-        // The site's x axis in world coordinates is the first column of its rotation.
-        let a = [m[0], m[3], m[6]];
-        let err = [
-            5.0 * (target[0] - x[0]),
-            5.0 * (target[1] - x[1]),
-            5.0 * (target[2] - x[2]),
-            2.0 * -a[2],
-            0.0,
-            2.0 * a[0],
-        ];
-        let row = |r: usize, dof: usize| {
-            if r < 3 {
-                jacp[r * nv + dof]
-            } else {
-                jacr[(r - 3) * nv + dof]
-            }
-        };
-        let mut jjt = [[0.0; 6]; 6];
-        for (r, jr) in jjt.iter_mut().enumerate() {
-            for (c, v) in jr.iter_mut().enumerate() {
-                *v = self
-                    .arm_dofs
-                    .iter()
-                    .map(|&d| row(r, d) * row(c, d))
-                    .sum::<f64>()
-                    + if r == c { 0.01 } else { 0.0 };
-            }
-        }
-        let y = solve6(jjt, err);
-        self.arm_dofs
-            .iter()
-            .map(|&d| {
-                (0..6)
-                    .map(|r| row(r, d) * y[r])
-                    .sum::<f64>()
-                    .clamp(-1.0, 1.0)
-            })
-            .collect()
+        dls::reach(data, self.ee, &self.arm_dofs, target, [0.0, 1.0, 0.0])
     }
-}
-
-/// Solves A y = b for a symmetric positive-definite 6×6 A (Gaussian elimination; A is
-/// J Jᵀ + 0.01 I, so no pivot is below 0.01).
-fn solve6(mut a: [[f64; 6]; 6], mut b: [f64; 6]) -> [f64; 6] {
-    for k in 0..6 {
-        let pivot = a[k];
-        for r in k + 1..6 {
-            let f = a[r][k] / pivot[k];
-            for (x, p) in a[r][k..].iter_mut().zip(&pivot[k..]) {
-                *x -= f * p;
-            }
-            b[r] -= f * b[k];
-        }
-    }
-    let mut y = [0.0; 6];
-    for k in (0..6).rev() {
-        let s: f64 = (k + 1..6).map(|c| a[k][c] * y[c]).sum();
-        y[k] = (b[k] - s) / a[k][k];
-    }
-    y
 }
 
 fn axis_term(axis: &str, offset: f64) -> Component {

@@ -3,6 +3,7 @@
 //! l(z), Eq. A.1), when it succeeds, and a scripted controller used to record
 //! demonstrations. Scenes are matched to tasks by name; any other MJCF gets [`GenericTask`].
 
+mod dls;
 mod door;
 mod drawer;
 mod generic;
@@ -10,6 +11,7 @@ mod gripper_pusher;
 mod point_mass;
 mod reach;
 mod reacher;
+mod swing_peg;
 
 pub use door::DoorTask;
 pub use drawer::{DRAWER_JOINTS, DrawerTask, OPEN_TARGET_M, SUCCESS_OPEN_M};
@@ -17,6 +19,7 @@ pub use generic::GenericTask;
 pub use gripper_pusher::GripperPusherTask;
 pub use point_mass::PointMassTask;
 pub use reacher::ReacherTask;
+pub use swing_peg::{SUCCESS_RADIUS_M, SWING_PEG_JOINTS, SwingPegTask};
 
 use crate::SimError;
 use closedloop_core::seed::Rng;
@@ -74,6 +77,8 @@ pub enum TaskKind {
     Door,
     /// `drawer_v1`
     Drawer,
+    /// `swing_peg_v1`
+    SwingPeg,
     /// Any other MJCF: all joints observed, zero reward, zero scripted action.
     Generic,
 }
@@ -87,6 +92,7 @@ impl TaskKind {
             "gripper_pusher_v1" => TaskKind::GripperPusher,
             "door_v1" => TaskKind::Door,
             "drawer_v1" => TaskKind::Drawer,
+            "swing_peg_v1" => TaskKind::SwingPeg,
             _ => TaskKind::Generic,
         }
     }
@@ -99,6 +105,7 @@ impl TaskKind {
             TaskKind::GripperPusher => Box::new(GripperPusherTask::new(model)?),
             TaskKind::Door => Box::new(DoorTask::new(model)?),
             TaskKind::Drawer => Box::new(DrawerTask::new(model)?),
+            TaskKind::SwingPeg => Box::new(SwingPegTask::new(model)?),
             TaskKind::Generic => Box::new(GenericTask::new(scene_name, model)),
         })
     }
