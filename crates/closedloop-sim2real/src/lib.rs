@@ -46,3 +46,5 @@ pub use simopt::{SimOpt, SimOptConfig};
 mod tests;
 #[cfg(test)]
 mod tests_dataset;
+#[cfg(test)]
+mod tests_swing_peg;
