@@ -157,6 +157,6 @@ pub fn run(
     Ok(Report {
         markdown,
         json: json!({"experiment": "fig3.4-door", "budget": budget, "seed": seed, "results": results}),
-        plots: vec![("door_min_angle.png".into(), plot)],
+        plots: vec![("door_min_angle.png".into(), plot.into())],
     })
 }

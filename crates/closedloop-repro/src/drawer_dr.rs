@@ -146,7 +146,8 @@ pub fn run(
                 y_label: "mean episode return".into(),
                 series,
                 log_x: false,
-            },
+            }
+            .into(),
         )],
     })
 }

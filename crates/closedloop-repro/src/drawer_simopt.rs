@@ -73,7 +73,7 @@ pub fn run(
     let scene = Scene::load("drawer_v1")?;
     let space = ParamSpace::new(drawer_cabinet_x(), &scene)?;
     let p0 = ParamDistribution::diagonal(&[0.0], &[0.02])?;
-    let mut plots = Vec::new();
+    let mut plots: Vec<(String, crate::Figure)> = Vec::new();
     let mut results = Vec::new();
     let mut success_series = Vec::new();
     let mut table = String::from(
@@ -137,7 +137,8 @@ pub fn run(
                     },
                 ],
                 log_x: false,
-            },
+            }
+            .into(),
         ));
         success_series.push(Series {
             name: format!("real cabinet at {:.0} cm", 100.0 * x),
@@ -164,7 +165,8 @@ pub fn run(
             y_label: "real success rate (3 rollouts)".into(),
             series: success_series,
             log_x: false,
-        },
+        }
+        .into(),
     ));
     // Part 2: partial observations, closed- vs open-loop, same policy and real rollouts.
     progress("hidden handle x: closed vs open loop");
@@ -247,7 +249,8 @@ pub fn run(
             y_label: "cabinet x (m), mean ± std".into(),
             series: hidden_series,
             log_x: false,
-        },
+        }
+        .into(),
     ));
     let solved: Vec<String> = solved_at
         .iter()

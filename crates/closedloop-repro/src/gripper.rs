@@ -54,7 +54,7 @@ pub fn run(
             samples: 10 * samples,
         });
     }
-    let mut plots = Vec::new();
+    let mut plots: Vec<(String, crate::Figure)> = Vec::new();
     let mut table = String::from(
         "| condition | method | rollouts | final distance (m), mean ± std | solved (< 0.05 m) |\n|---|---|---|---|---|\n",
     );
@@ -124,7 +124,8 @@ pub fn run(
                 y_label: "avg final block-goal distance (m)".into(),
                 series,
                 log_x: false,
-            },
+            }
+            .into(),
         ));
     }
     let images: String = plots

@@ -132,11 +132,11 @@ pub fn run(
         plots: vec![
             (
                 "point_mass_cost.png".into(),
-                plot("linear global policy", linear_series),
+                plot("linear global policy", linear_series).into(),
             ),
             (
                 "point_mass_cost_mlp.png".into(),
-                plot("2×40 ReLU global policy", mlp_series),
+                plot("2×40 ReLU global policy", mlp_series).into(),
             ),
         ],
     })

@@ -302,6 +302,6 @@ fn write_up(budget: Budget, seed: u64, p: &Protocol, methods: &[Curves]) -> Repo
     Report {
         markdown,
         json: json!({"experiment": "fig3.3-reacher", "budget": budget, "seed": seed, "results": results}),
-        plots: vec![("reacher_final_distance.png".into(), plot)],
+        plots: vec![("reacher_final_distance.png".into(), plot.into())],
     }
 }

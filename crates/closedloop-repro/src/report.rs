@@ -2,9 +2,41 @@
 //! written atomically (a crashed run never leaves half a report).
 
 use crate::ReproError;
+use crate::heatmap::HeatMaps;
 use crate::plot::LinePlot;
 use closedloop_data::atomic::write_file;
 use std::path::{Path, PathBuf};
+
+/// One PNG of a report.
+#[derive(Debug, Clone)]
+pub enum Figure {
+    /// Curves with ±std bands.
+    Lines(LinePlot),
+    /// Matrix heat maps.
+    Heat(HeatMaps),
+}
+
+impl Figure {
+    /// Renders to a PNG.
+    pub fn render(&self, path: &Path) -> Result<(), ReproError> {
+        match self {
+            Figure::Lines(p) => p.render(path),
+            Figure::Heat(h) => h.render(path),
+        }
+    }
+}
+
+impl From<LinePlot> for Figure {
+    fn from(p: LinePlot) -> Self {
+        Figure::Lines(p)
+    }
+}
+
+impl From<HeatMaps> for Figure {
+    fn from(h: HeatMaps) -> Self {
+        Figure::Heat(h)
+    }
+}
 
 /// A finished reproduction.
 #[derive(Debug, Clone)]
@@ -13,8 +45,8 @@ pub struct Report {
     pub markdown: String,
     /// Machine-readable results.
     pub json: serde_json::Value,
-    /// PNG file name → plot.
-    pub plots: Vec<(String, LinePlot)>,
+    /// PNG file name → figure.
+    pub plots: Vec<(String, Figure)>,
 }
 
 impl Report {
