@@ -2,6 +2,7 @@
 
 use crate::{
     Budget, Report, ReproError, door, drawer_dr, drawer_simopt, gripper, point_mass, reacher,
+    swing_peg,
 };
 
 /// The experiments by CLI name.
@@ -30,6 +31,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         "fig7.4-drawer-simopt",
         "Sec. 7.4.3-7.4.5 / Fig. 7.4 right, 7.5: SimOpt with the real cabinet 15 / 22 cm away; closed vs open loop",
     ),
+    (
+        "fig7.7-swing-peg",
+        "Sec. 7.4.4 / Fig. 7.6 left, 7.7: SimOpt on swing-peg-in-hole against perturbed rope and robot, covariance heat maps",
+    ),
 ];
 
 /// Runs experiment `name`.
@@ -47,6 +52,7 @@ pub fn run_experiment(
         "fig3.4-door" => door::run(budget, seed, threads, progress),
         "fig7.4-drawer-dr" => drawer_dr::run(budget, seed, threads, progress),
         "fig7.4-drawer-simopt" => drawer_simopt::run(budget, seed, threads, progress),
+        "fig7.7-swing-peg" => swing_peg::run(budget, seed, threads, progress),
         other => Err(ReproError::Usage(format!(
             "unknown experiment '{other}'; known: {}",
             EXPERIMENTS

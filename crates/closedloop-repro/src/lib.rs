@@ -10,9 +10,12 @@
 //! - [`drawer_dr`]: Fig. 7.4 (left) — domain randomisation of the cabinet position.
 //! - [`drawer_simopt`]: Sec. 7.4.3–7.4.5 — SimOpt against a shifted cabinet, closed vs open
 //!   loop with the handle's x hidden.
+//! - [`swing_peg`]: Sec. 7.4.4 / Fig. 7.7 — SimOpt on swing-peg-in-hole against a perturbed
+//!   rope and robot, with covariance heat maps.
 //! - [`experiments`]: the registry by CLI name.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
-//! - [`plot`], [`report`], [`budget`]: learning-curve PNGs, report folders, budgets.
+//! - [`plot`], [`heatmap`], [`report`], [`budget`]: learning-curve and heat-map PNGs,
+//!   report folders, budgets.
 //!
 //! It holds no algorithm: every number comes from closedloop-traj, closedloop-rl and
 //! closedloop-sim2real on closedloop-sim.
@@ -24,14 +27,16 @@ pub mod drawer_simopt;
 pub mod error;
 pub mod experiments;
 pub mod gripper;
+pub mod heatmap;
 pub mod plot;
 pub mod point_mass;
 pub mod reacher;
 pub mod reacher_eval;
 pub mod report;
 pub mod run;
+pub mod swing_peg;
 
 pub use budget::Budget;
 pub use error::ReproError;
 pub use experiments::{EXPERIMENTS, run_experiment};
-pub use report::Report;
+pub use report::{Figure, Report};

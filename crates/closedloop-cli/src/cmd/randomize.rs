@@ -5,7 +5,7 @@
 //! episodes on the nominal scene and on the randomised one.
 
 use super::ppo_run;
-use super::simopt_io::{initial_distribution, load_params, ppo_config};
+use super::simopt_io::{default_std, initial_distribution, load_params, ppo_config};
 use crate::Global;
 use anyhow::Result;
 use clap::Args;
@@ -25,15 +25,17 @@ pub struct RandomizeArgs {
     /// Task (scene name or MJCF path).
     #[arg(long, default_value = "drawer_v1")]
     pub task: String,
-    /// Parameter space: `cabinet-x`, `robot-and-cabinet` or a JSON file of parameter specs.
+    /// Parameter space: `cabinet-x`, `robot-and-cabinet`, `robot-and-rope` or a JSON file
+    /// of parameter specs.
     #[arg(long, default_value = "cabinet-x")]
     pub params: String,
     /// Mean per parameter (default: the scene's nominal values).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub mean: Option<Vec<f64>>,
-    /// Standard deviation per parameter (one value: the same for all).
-    #[arg(long, value_delimiter = ',', default_value = "0.02")]
-    pub std: Vec<f64>,
+    /// Standard deviation per parameter (one value: the same for all; default: the
+    /// preset's — robot-and-rope has its own — else 0.02).
+    #[arg(long, value_delimiter = ',')]
+    pub std: Option<Vec<f64>>,
     /// PPO iterations.
     #[arg(long, default_value_t = 100)]
     pub iterations: usize,
@@ -68,11 +70,11 @@ pub fn run(g: Global, a: RandomizeArgs) -> Result<()> {
     )?;
     run.check_replaceable(a.overwrite)?;
     let space = ParamSpace::new(load_params(&a.params)?, &scene)?;
-    let distribution =
-        initial_distribution(&space, a.mean.as_deref(), &a.std, ("--mean", "--std"))?;
+    let std = a.std.clone().unwrap_or_else(|| default_std(&a.params));
+    let distribution = initial_distribution(&space, a.mean.as_deref(), &std, ("--mean", "--std"))?;
     let probe = MujocoEnv::new(&scene, &[])?;
     let spec = closedloop_core::Env::spec(&probe).clone();
-    let cfg = ppo_config(&spec, a.agents, a.steps, g.seed);
+    let cfg = ppo_config(&scene.name, &spec, a.agents, a.steps, g.seed);
     let source = Arc::new(Randomization {
         scene: scene.clone(),
         space,

@@ -11,7 +11,9 @@
 //! `discrepancy.png` (mean sample discrepancy per update).
 
 use super::ppo_run;
-use super::simopt_io::{Outputs, initial_distribution, load_params, parse_observed, ppo_config};
+use super::simopt_io::{
+    Outputs, default_std, initial_distribution, load_params, parse_observed, ppo_config,
+};
 use crate::Global;
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -35,18 +37,20 @@ pub struct SimOptArgs {
     /// Hidden overrides of a scene reality, e.g. `body.pos:cabinet=0.15,0.85,0` (repeatable).
     #[arg(long = "reality-override")]
     pub reality_overrides: Vec<String>,
-    /// Parameter space: `cabinet-x`, `robot-and-cabinet` (drawer_v1 presets) or a JSON file
-    /// with a list of parameter specs.
+    /// Parameter space: `cabinet-x`, `robot-and-cabinet` (drawer_v1 presets),
+    /// `robot-and-rope` (swing_peg_v1) or a JSON file with a list of parameter specs.
     #[arg(long, default_value = "cabinet-x")]
     pub params: String,
     /// Initial mean per parameter (default: the task scene's nominal values).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub init_mean: Option<Vec<f64>>,
-    /// Initial standard deviation per parameter (one value: the same for all).
-    #[arg(long, value_delimiter = ',', default_value = "0.02")]
-    pub init_std: Vec<f64>,
+    /// Initial standard deviation per parameter (one value: the same for all; default: the
+    /// preset's — robot-and-rope has its own — else 0.02).
+    #[arg(long, value_delimiter = ',')]
+    pub init_std: Option<Vec<f64>>,
     /// Observed dimensions and weights of the discrepancy, `name=w,...` (default: the
-    /// task's Table A.3 set: joint angles 0.5, handle position 1.0).
+    /// task's set — drawer_v1: Table A.3's joint angles 0.5, handle position 1.0;
+    /// swing_peg_v1: Table A.4's joint angles 0.05, peg position and motion 1.0).
     #[arg(long, value_delimiter = ',')]
     pub observe: Option<Vec<String>>,
     /// Leave the handle's x out of the discrepancy (Sec. 7.4.5).
@@ -126,7 +130,7 @@ pub fn run(g: Global, a: SimOptArgs) -> Result<()> {
     let init = initial_distribution(
         &space,
         a.init_mean.as_deref(),
-        &a.init_std,
+        &a.init_std.clone().unwrap_or_else(|| default_std(&a.params)),
         ("--init-mean", "--init-std"),
     )?;
     let mode = match a.mode.as_str() {
@@ -137,7 +141,7 @@ pub fn run(g: Global, a: SimOptArgs) -> Result<()> {
     let observed = parse_observed(a.observe.as_deref(), &scene.name, a.hide_handle_x)?;
     let probe = MujocoEnv::new(&scene, &[])?;
     let spec = closedloop_core::Env::spec(&probe).clone();
-    let ppo = ppo_config(&spec, a.agents, a.steps, g.seed);
+    let ppo = ppo_config(&scene.name, &spec, a.agents, a.steps, g.seed);
     let cfg = SimOptConfig {
         iterations: a.iterations,
         rl_iterations_first: a.rl_first,

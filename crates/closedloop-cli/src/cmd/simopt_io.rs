@@ -7,24 +7,38 @@ use closedloop_core::EnvSpec;
 use closedloop_data::atomic::write_file;
 use closedloop_repro::plot::{LinePlot, Series};
 use closedloop_rl::PpoConfig;
-use closedloop_sim2real::presets::{drawer_cabinet_x, drawer_observed, drawer_robot_and_cabinet};
+use closedloop_sim2real::presets::{
+    drawer_cabinet_x, drawer_observed, drawer_robot_and_cabinet, swing_peg_initial_std,
+    swing_peg_observed, swing_peg_robot_and_rope,
+};
 use closedloop_sim2real::{IterationRecord, ParamDistribution, ParamSpace, ParamSpec};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// A preset name (`cabinet-x`, `robot-and-cabinet`) or a JSON file of parameter specs.
+/// A preset name (`cabinet-x`, `robot-and-cabinet` for drawer_v1, `robot-and-rope` for
+/// swing_peg_v1) or a JSON file of parameter specs.
 pub fn load_params(spec: &str) -> Result<Vec<ParamSpec>> {
     Ok(match spec {
         "cabinet-x" => drawer_cabinet_x(),
         "robot-and-cabinet" => drawer_robot_and_cabinet(),
+        "robot-and-rope" => swing_peg_robot_and_rope(),
         path => {
             let text = std::fs::read_to_string(path).with_context(|| {
-                format!("--params {path}: not a preset (cabinet-x, robot-and-cabinet) nor a readable file")
+                format!("--params {path}: not a preset (cabinet-x, robot-and-cabinet, robot-and-rope) nor a readable file")
             })?;
             serde_json::from_str(&text)
                 .with_context(|| format!("{path}: a JSON list of parameter specs"))?
         }
     })
+}
+
+/// The standard deviations a parameter preset starts from when none are given:
+/// `robot-and-rope`'s own (Table A.2 in spirit), 0.02 for every other parameter.
+pub fn default_std(params: &str) -> Vec<f64> {
+    match params {
+        "robot-and-rope" => swing_peg_initial_std(),
+        _ => vec![0.02],
+    }
 }
 
 /// N(mean, diag(std²)) over `space`: `mean` defaults to the scene's nominal values and must
@@ -45,14 +59,25 @@ pub fn initial_distribution(
     ParamDistribution::diagonal(&mean, &std).with_context(|| format!("{}/{}", flags.0, flags.1))
 }
 
-/// Table A.3's PPO settings with `agents` agents, `steps` steps per agent (default: one
-/// episode of `spec`) and `seed`.
-pub fn ppo_config(spec: &EnvSpec, agents: usize, steps: Option<usize>, seed: u64) -> PpoConfig {
+/// The thesis' PPO settings for `task` (Table A.4 for swing_peg_v1, Table A.3 otherwise)
+/// with `agents` agents, `steps` steps per agent (default: one episode of `spec`) and `seed`.
+pub fn ppo_config(
+    task: &str,
+    spec: &EnvSpec,
+    agents: usize,
+    steps: Option<usize>,
+    seed: u64,
+) -> PpoConfig {
+    let base = if task == "swing_peg_v1" {
+        PpoConfig::peg()
+    } else {
+        PpoConfig::drawer()
+    };
     PpoConfig {
         agents,
         steps_per_agent: steps.unwrap_or(spec.max_episode_steps),
         seed,
-        ..PpoConfig::drawer()
+        ..base
     }
 }
 
@@ -63,10 +88,11 @@ pub fn parse_observed(
     hide_handle_x: bool,
 ) -> Result<Vec<(String, f64)>> {
     let Some(items) = items else {
-        if task != "drawer_v1" {
-            bail!("--observe is needed for task {task} (no default observed set)");
-        }
-        return Ok(drawer_observed(!hide_handle_x));
+        return match task {
+            "drawer_v1" => Ok(drawer_observed(!hide_handle_x)),
+            "swing_peg_v1" => Ok(swing_peg_observed()),
+            _ => bail!("--observe is needed for task {task} (no default observed set)"),
+        };
     };
     items
         .iter()
