@@ -76,6 +76,11 @@ fn drawer_simopt_runs_at_the_tiny_budget() {
 }
 
 #[test]
+fn swing_peg_simopt_runs_at_the_tiny_budget() {
+    check("fig7.7-swing-peg", &["SimOpt", "control"]);
+}
+
+#[test]
 fn unknown_experiments_and_budgets_are_clear_errors() {
     closedloop()
         .args(["experiment", "fig9.9", "--out", "/tmp/never"])

@@ -134,3 +134,48 @@ fn bad_simopt_requests_fail_clearly() {
         "no run folder written"
     );
 }
+
+#[test]
+fn simopt_on_swing_peg_uses_its_presets() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    closedloop()
+        .args([
+            "--quiet",
+            "simopt",
+            "--task",
+            "swing_peg_v1",
+            "--reality",
+            "swing_peg_v1",
+            "--reality-override",
+            "actuator.gain:joint2=12",
+            "--params",
+            "robot-and-rope",
+            "--iterations",
+            "1",
+            "--rl-first",
+            "1",
+            "--updates",
+            "1",
+            "--samples",
+            "4",
+            "--real-episodes",
+            "1",
+            "--agents",
+            "2",
+            "--run",
+            "peg",
+            "--checkpoints",
+        ])
+        .arg(tmp.path())
+        .assert()
+        .success();
+    let run = tmp.path().join("peg");
+    let d = json(&run.join("distribution-0.json"));
+    assert_eq!(d["mean"].as_array().expect("mean").len(), 10);
+    let real = json(&run.join("real-0.json"));
+    // Table A.4's observed set: 7 joint angles, the peg's position and its velocity.
+    assert_eq!(
+        real[0]["observations"][0].as_array().expect("obs").len(),
+        13
+    );
+}

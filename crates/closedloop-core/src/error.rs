@@ -35,4 +35,13 @@ pub enum CoreError {
     /// The underlying simulator failed.
     #[error("simulator: {0}")]
     Simulator(String),
+    /// The physics became non-finite or exploded (e.g. under an extreme sampled parameter);
+    /// the episode cannot go on, but a fresh reset can.
+    #[error(
+        "simulator: simulation diverged at t = {time_s} s (non-finite or exploding state); check the controls and the model"
+    )]
+    Diverged {
+        /// Simulation time of the failure (s).
+        time_s: f64,
+    },
 }

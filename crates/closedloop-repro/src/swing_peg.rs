@@ -61,11 +61,12 @@ impl Sizes {
 }
 
 /// The hidden "real" parameters, in [`swing_peg_robot_and_rope`]'s order and units: slower
-/// servos (action scaling 0.6 instead of 1), a five times stiffer and more damped rope, a
-/// peg twice as heavy, and peg and box surfaces nearly twice as grippy.
+/// servos (action scaling 0.5 instead of 1, as the thesis' Yumi's 0.5 → 0.25–0.44), a five
+/// times stiffer and more damped rope, a peg twice as heavy, and peg and box surfaces
+/// nearly twice as grippy.
 pub fn truth(nominal: &[f64]) -> Vec<f64> {
     let mut t = nominal.to_vec();
-    t[1] = 12.0; // arm action gain
+    t[1] = 10.0; // arm action gain
     t[2] = -1.3; // rope bending stiffness (log10)
     t[3] = -2.3; // rope bending damping (log10)
     t[7] = 0.03; // peg mass
@@ -140,7 +141,13 @@ fn run_arm(
         let policy = opt
             .policy()
             .ok_or_else(|| ReproError::Usage("no policy after an iteration".into()))?;
-        eval_success.push(success(policy, &mut envs, z.eval, seed ^ 0x5EED)?.success_rate);
+        let s = success(policy, &mut envs, z.eval, seed ^ 0x5EED)?.success_rate;
+        progress(&format!(
+            "swing peg, {label}: policy {i} succeeds in {:.0}% of {} real episodes",
+            100.0 * s,
+            z.eval
+        ));
+        eval_success.push(s);
         records.push(r);
     }
     Ok(Arm {
@@ -280,8 +287,9 @@ pub fn run(
         w1 = simopt.wall_s,
         w2 = control.wall_s,
     );
-    let arm_json = |a: &Arm| {
+    let arm_json = |method: &str, a: &Arm| {
         serde_json::json!({
+            "method": method,
             "eval_success": a.eval_success,
             "real_rollout_success": real3(a),
             "iterations": a.records,
@@ -300,8 +308,7 @@ pub fn run(
             "parameters": names,
             "initial_std": s0,
             "real_parameters": xi_real,
-            "simopt": arm_json(&simopt),
-            "control": arm_json(&control),
+            "results": [arm_json("SimOpt", &simopt), arm_json("control", &control)],
             "covariance_scaled": panels,
         }),
         plots,

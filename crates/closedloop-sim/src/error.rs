@@ -88,6 +88,7 @@ impl From<SimError> for closedloop_core::CoreError {
     fn from(e: SimError) -> Self {
         match e {
             SimError::Env(inner) => inner,
+            SimError::Diverged { time_s } => closedloop_core::CoreError::Diverged { time_s },
             other => closedloop_core::CoreError::Simulator(other.to_string()),
         }
     }

@@ -5,8 +5,8 @@
 //! - [`probe`]: named reads of the simulator state (`qpos:<joint>`, `site:<site>:x`, ...),
 //!   the same names datasets use for their features.
 //! - [`task`]: reset distributions, cost/reward terms and success predicates for the scenes
-//!   (`point_mass_v1`, `reacher_v1`, `gripper_pusher_v1`, `door_v1`, `drawer_v1`) and a
-//!   generic task for any MJCF.
+//!   (`point_mass_v1`, `reacher_v1`, `gripper_pusher_v1`, `door_v1`, `drawer_v1`,
+//!   `swing_peg_v1`) and a generic task for any MJCF.
 //! - [`env`]: [`MujocoEnv`], the [`closedloop_core::Env`] over a scene and a task, with frame
 //!   skip, action clipping and full state get/set.
 //! - [`overrides`]: per-instance parameter overrides (joint damping/frictionloss/armature/

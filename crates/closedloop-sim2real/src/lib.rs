@@ -40,7 +40,7 @@ pub use randomized::{Randomization, RandomizedEnv, Trained, train_randomized};
 pub use reality::{DatasetReality, Reality, SceneReality};
 pub use record::{Event, IterationRecord, UpdateRecord};
 pub use rollout::{Episode, RolloutMode, Start};
-pub use simopt::{SimOpt, SimOptConfig};
+pub use simopt::{SimOpt, SimOptConfig, TrainOutcome};
 
 #[cfg(test)]
 mod tests;

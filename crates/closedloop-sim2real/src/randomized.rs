@@ -2,13 +2,13 @@
 //! and rebuilds the scene's private model with ξ's overrides, so PPO's many agents see a
 //! fresh simulated world per episode (thesis Eq. 7.1, Sec. 7.3.1). The draw is clipped to the
 //! valid ranges; a draw whose model cannot be built or reset is redrawn (up to 10 times) and
-//! counted.
+//! counted, and a draw that diverges mid-episode ends its episode (truncated) and is counted.
 
 use crate::Sim2RealError;
 use crate::distribution::ParamDistribution;
 use crate::params::ParamSpace;
 use crate::policy::MeanPolicy;
-use closedloop_core::{CoreError, Env, EnvSpec, EnvState, Step, rng_from_seed};
+use closedloop_core::{CoreError, Env, EnvSpec, EnvState, Outcome, Step, StepInfo, rng_from_seed};
 use closedloop_nets::Backend;
 use closedloop_rl::{IterationStats, Ppo, PpoConfig};
 use closedloop_sim::{MujocoEnv, Override, Scene};
@@ -43,6 +43,8 @@ pub struct RandomizedEnv {
     spec: EnvSpec,
     xi: Vec<f64>,
     redraws: usize,
+    diverged: usize,
+    last_obs: Vec<f64>,
 }
 
 const SALT: u64 = 0x5157_0a7e_d1ce_f00d;
@@ -59,6 +61,8 @@ impl RandomizedEnv {
             spec,
             xi,
             redraws: 0,
+            diverged: 0,
+            last_obs: Vec::new(),
         })
     }
 
@@ -70,6 +74,11 @@ impl RandomizedEnv {
     /// Draws that had to be redrawn so far.
     pub fn redraws(&self) -> usize {
         self.redraws
+    }
+
+    /// Episodes cut short because their draw diverged mid-episode.
+    pub fn diverged(&self) -> usize {
+        self.diverged
     }
 
     /// The current episode's simulator env.
@@ -98,6 +107,7 @@ impl Env for RandomizedEnv {
                     Ok(obs) => {
                         self.env = env;
                         self.xi = xi;
+                        self.last_obs.clone_from(&obs);
                         return Ok(obs);
                     }
                     Err(e) => last = Some(e.to_string()),
@@ -112,8 +122,28 @@ impl Env for RandomizedEnv {
         )))
     }
 
+    /// A step of the current draw. A draw whose simulation diverges mid-episode (an extreme
+    /// ξ from a wide distribution) ends that episode as if its time were up — truncated at
+    /// the last finite observation with zero reward, so learners bootstrap from it and a
+    /// blow-up is neither a reward nor a penalty — and is counted in [`Self::diverged`];
+    /// the next reset draws again.
     fn step(&mut self, action: &[f64]) -> Result<Step, CoreError> {
-        self.env.step(action)
+        match self.env.step(action) {
+            Err(CoreError::Diverged { .. }) => {
+                self.diverged += 1;
+                Ok(Step {
+                    obs: self.last_obs.clone(),
+                    reward: 0.0,
+                    outcome: Outcome::Truncated,
+                    info: StepInfo::default(),
+                })
+            }
+            Ok(step) => {
+                self.last_obs.clone_from(&step.obs);
+                Ok(step)
+            }
+            Err(e) => Err(e),
+        }
     }
 
     fn get_state(&self) -> EnvState {
@@ -137,6 +167,8 @@ pub struct Trained {
     pub stats: Vec<IterationStats>,
     /// Parameter draws that had to be redrawn.
     pub redraws: usize,
+    /// Episodes cut short because their draw diverged mid-episode.
+    pub diverged: usize,
 }
 
 /// PPO (`cfg.agents` randomised envs) for `iterations` iterations on `source`, warm-started
@@ -174,5 +206,6 @@ pub fn train_randomized(
         },
         stats,
         redraws: envs.iter().map(RandomizedEnv::redraws).sum(),
+        diverged: envs.iter().map(RandomizedEnv::diverged).sum(),
     })
 }

@@ -44,6 +44,9 @@ pub struct IterationRecord {
     pub updates: Vec<UpdateRecord>,
     /// Parameter draws the randomised envs had to redraw.
     pub redraws: usize,
+    /// PPO episodes cut short because their parameter draw diverged mid-episode.
+    #[serde(default)]
+    pub diverged: usize,
     /// The real episodes the updates were fitted to (written separately by callers).
     #[serde(skip)]
     pub real: Vec<Episode>,

@@ -78,6 +78,17 @@ impl Default for SimOptConfig {
     }
 }
 
+/// What [`SimOpt::train`] reports.
+#[derive(Debug, Clone)]
+pub struct TrainOutcome {
+    /// The last PPO iteration's statistics (None for zero iterations).
+    pub last: Option<IterationStats>,
+    /// Parameter draws that had to be redrawn at reset.
+    pub redraws: usize,
+    /// Training episodes cut short because their draw diverged.
+    pub diverged: usize,
+}
+
 /// What one iteration observed and fitted after training.
 struct Observed {
     real: Vec<Episode>,
@@ -153,7 +164,7 @@ impl SimOpt {
         &mut self,
         iterations: usize,
         on_event: &mut dyn FnMut(Event<'_>),
-    ) -> Result<(Option<IterationStats>, usize), Sim2RealError> {
+    ) -> Result<TrainOutcome, Sim2RealError> {
         let source = Arc::new(self.world.clone());
         let mut cfg = self.config.ppo.clone();
         cfg.seed = cfg.seed.wrapping_add(1000 * self.iteration as u64);
@@ -171,7 +182,11 @@ impl SimOpt {
             },
         )?;
         self.policy = Some(trained.policy);
-        Ok((trained.stats.last().cloned(), trained.redraws))
+        Ok(TrainOutcome {
+            last: trained.stats.last().cloned(),
+            redraws: trained.redraws,
+            diverged: trained.diverged,
+        })
     }
 
     /// The observed names and weights, split.
@@ -287,7 +302,11 @@ impl SimOpt {
         } else {
             self.config.rl_iterations_warm
         };
-        let (last, redraws) = self.train(rl_iterations, on_event)?;
+        let TrainOutcome {
+            last,
+            redraws,
+            diverged,
+        } = self.train(rl_iterations, on_event)?;
         let seed = self.config.seed.wrapping_add(7919 * self.iteration as u64);
         let mut policy = self
             .policy
@@ -317,6 +336,7 @@ impl SimOpt {
             real_return,
             updates,
             redraws,
+            diverged,
             real,
             sim_at_mean,
         };

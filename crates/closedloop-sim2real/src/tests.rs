@@ -153,6 +153,35 @@ fn a_sample_that_blows_up_the_simulation_is_discarded_and_counted() {
 }
 
 #[test]
+fn a_draw_that_diverges_mid_episode_truncates_it_and_is_counted() {
+    use closedloop_core::{Env, Outcome};
+    let scene = Scene::load("drawer_v1").expect("scene");
+    let stiffness = ParamSpec {
+        name: "joint4_stiffness".into(),
+        param: Param::JointStiffness,
+        object: "joint4".into(),
+        component: 0,
+        scale: Scale::Log10,
+        unit: "log10 N·m/rad".into(),
+        range: [-3.0, 10.0],
+    };
+    let space = ParamSpace::new(vec![stiffness], &scene).expect("space");
+    let source = std::sync::Arc::new(crate::Randomization {
+        scene,
+        space,
+        distribution: ParamDistribution::diagonal(&[9.0], &[1e-3]).expect("dist"),
+        fixed: Vec::new(),
+    });
+    let mut env = crate::RandomizedEnv::new(source).expect("env");
+    let first = env.reset(0).expect("the reset itself does not step");
+    let step = env.step(&[0.0; 8]).expect("a truncation, not an error");
+    assert_eq!(step.outcome, Outcome::Truncated);
+    assert_eq!(step.obs, first, "the last finite observation");
+    assert_eq!((step.reward, env.diverged()), (0.0, 1));
+    env.reset(1).expect("a fresh draw after the blow-up");
+}
+
+#[test]
 fn ppo_warm_starts_on_the_randomised_scene() {
     let scene = Scene::load("drawer_v1").expect("scene");
     let space = ParamSpace::new(drawer_cabinet_x(), &scene).expect("space");

@@ -125,6 +125,7 @@ pub fn run(g: Global, a: RandomizeArgs) -> Result<()> {
         "nominal": EvalSummary::of(&evaluate(&policy.model, &policy.normalizer, &mut nominal, a.eval_episodes, seed)?),
         "randomized": EvalSummary::of(&evaluate(&policy.model, &policy.normalizer, &mut randomized, a.eval_episodes, seed)?),
         "redraws": trained.redraws,
+        "diverged": trained.diverged,
         "distribution": source.distribution,
         "parameters": source.space.names(),
     });
