@@ -111,27 +111,33 @@ struct Arm {
     wall_s: f64,
 }
 
+/// What both arms share: the source scene and space, p_0, and the real scene's hidden
+/// overrides.
+struct Setup {
+    scene: Scene,
+    space: ParamSpace,
+    p0: ParamDistribution,
+    hidden: Vec<Override>,
+}
+
 fn run_arm(
     z: &Sizes,
     updates: usize,
     seed: u64,
-    scene: &Scene,
-    space: &ParamSpace,
-    p0: &ParamDistribution,
-    hidden: &[Override],
+    w: &Setup,
     progress: &dyn Fn(&str),
 ) -> Result<Arm, ReproError> {
     let label = if updates > 0 { "SimOpt" } else { "control" };
-    let mut real = SceneReality::new(scene.clone(), hidden.to_vec())?;
+    let mut real = SceneReality::new(w.scene.clone(), w.hidden.clone())?;
     let mut opt = SimOpt::new(
         config(z, updates, seed),
-        scene.clone(),
-        space.clone(),
+        w.scene.clone(),
+        w.space.clone(),
         Vec::new(),
-        p0.clone(),
+        w.p0.clone(),
     )?;
     let mut envs: Vec<MujocoEnv> = (0..2)
-        .map(|_| MujocoEnv::new(scene, hidden))
+        .map(|_| MujocoEnv::new(&w.scene, &w.hidden))
         .collect::<Result<_, _>>()?;
     let started = std::time::Instant::now();
     let (mut records, mut eval_success) = (Vec::new(), Vec::new());
@@ -172,9 +178,15 @@ pub fn run(
     let s0 = swing_peg_initial_std();
     let p0 = ParamDistribution::diagonal(&nominal, &s0)?;
     let xi_real = truth(&nominal);
-    let hidden = space.overrides(&xi_real)?;
-    let simopt = run_arm(&z, z.updates, seed, &scene, &space, &p0, &hidden, progress)?;
-    let control = run_arm(&z, 0, seed, &scene, &space, &p0, &hidden, progress)?;
+    let setup = Setup {
+        hidden: space.overrides(&xi_real)?,
+        scene,
+        space,
+        p0,
+    };
+    let simopt = run_arm(&z, z.updates, seed, &setup, progress)?;
+    let control = run_arm(&z, 0, seed, &setup, progress)?;
+    let Setup { space, p0, .. } = setup;
 
     // Heat maps: p_0, then every update.
     let mut panels = vec![("p0 (initial)".to_string(), scaled_cov(&p0, &s0))];
@@ -260,6 +272,21 @@ pub fn run(
             .collect::<Vec<_>>()
             .join(" → ")
     };
+    let returns: String = simopt
+        .records
+        .iter()
+        .zip(&control.records)
+        .map(|(a, c)| {
+            format!(
+                "| {} | {:.1} | {:.1} | {:.1} | {:.1} |\n",
+                a.iteration,
+                a.sim_return,
+                a.real_return.unwrap_or(f64::NAN),
+                c.sim_return,
+                c.real_return.unwrap_or(f64::NAN)
+            )
+        })
+        .collect();
     let markdown = format!(
         "# SimOpt on swing-peg-in-hole (thesis Sec. 7.4.4, Fig. 7.6 left, Fig. 7.7)\n\n\
          Budget `{b}`: {it} SimOpt iterations; PPO {rf} iterations first, {rw} warm-started, \
@@ -271,6 +298,10 @@ pub fn run(
          | SimOpt | {s1} | {w1:.0} s |\n| control (no updates) | {s2} | {w2:.0} s |\n\
          | SimOpt, the 3 rollouts the update used | {s3} | |\n\n\
          ![real success](real_success.png)\n\n\
+         Returns per iteration — the last PPO iteration's mean in simulation, and the 3 real \
+         rollouts' mean — show whether training fits the simulation at the cost of reality:\n\n\
+         | iteration | SimOpt: sim return | SimOpt: real return | control: sim return | control: real return |\n\
+         |---|---|---|---|---|\n{returns}\n\
          ## The distribution\n\n{mean_table}\n\
          ![covariance heat maps](covariance.png)\n",
         b = budget.pick("tiny", "small", "full"),
