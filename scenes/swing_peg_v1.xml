@@ -42,7 +42,7 @@
   </visual>
   <worldbody>
     <light name="top" pos="0 0.5 3" dir="0 0 -1" diffuse="0.6 0.6 0.6"/>
-    <camera name="side" pos="1.3 0.45 0.7" xyaxes="0 1 0 -0.3 0 0.95" fovy="50"/>
+    <camera name="side" pos="1.7 0.3 0.75" xyaxes="0 1 0 -0.25 0 0.97" fovy="55"/>
     <geom name="floor" type="plane" size="2 2 0.01" rgba="0.55 0.55 0.5 1" contype="1" conaffinity="1"/>
     <body name="robot" pos="0 0 0" euler="0 0 1.5707963">
       <geom name="pedestal" type="cylinder" pos="0 0 0.375" size="0.07 0.375" rgba="0.9 0.9 0.9 1"/>
