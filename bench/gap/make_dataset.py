@@ -5,11 +5,13 @@ v3.0 dataset. Uses only the `mujoco` wheel, numpy and pyarrow — no effect impl
 shared with closedloop's Rust diagnosis.
 
 Controller: every actuator that drives a hinge or slide joint tracks a smooth random target
-(a sum of three sinusoids of 0.2-1.5 Hz inside the joint's range, plus a chirp on one
+(a sum of three sinusoids of 0.1-0.8 Hz inside the joint's range, plus a chirp on one
 joint per episode) from the *reported* observations (noise, bias and delay included), as a
-real robot's controller would: position-type actuators get the target as their command,
-force-type actuators a PD torque clipped to their control range. The command is computed at
-the control rate and held for one frame.
+real robot's controller would: position-type actuators get the target as their command;
+force-type actuators a PD torque (1.5 Hz bandwidth, critically damped, from the joint's
+inertia at the start) plus gravity compensation computed with the *nominal* model at the
+observed joint positions, clipped to their control range. The command is computed at the
+control rate and held for one frame.
 
 Effects (names as in closedloop's library; values in SI units, "total" values replace the
 nominal, scales multiply it):
@@ -136,8 +138,8 @@ class Targets:
             span = hi - lo
             lo, hi = lo + 0.15 * span, hi - 0.15 * span
             centre = rng.uniform(lo + 0.3 * (hi - lo), hi - 0.3 * (hi - lo))
-            amp = rng.uniform(0.1, 0.25, 3) * (hi - lo)
-            freq = rng.uniform(0.2, 1.5, 3)
+            amp = rng.uniform(0.03, 0.08, 3) * (hi - lo)
+            freq = rng.uniform(0.1, 0.8, 3)
             phase = rng.uniform(0, 2 * np.pi, 3)
             self.lo.append(lo), self.hi.append(hi)
             self.terms.append((centre, amp, freq, phase))
@@ -148,7 +150,7 @@ class Targets:
         for k, (c, a, f, p) in enumerate(self.terms):
             v = c + np.sum(a * np.sin(2 * np.pi * f * t + p))
             if k == self.chirp:
-                v += 0.1 * (self.hi[k] - self.lo[k]) * np.sin(2 * np.pi * (0.3 + 0.6 * t) * t)
+                v += 0.05 * (self.hi[k] - self.lo[k]) * np.sin(2 * np.pi * (0.2 + 0.4 * t) * t)
             q.append(np.clip(v, self.lo[k], self.hi[k]))
         return np.array(q)
 
@@ -169,6 +171,8 @@ def main():
     a = ap.parse_args()
 
     m = mujoco.MjModel.from_xml_path(a.scene)
+    nominal = mujoco.MjModel.from_xml_path(a.scene)
+    dn = mujoco.MjData(nominal)
     skip = 1.0 / (a.fps * m.opt.timestep)
     if abs(skip - round(skip)) > 1e-9:
         raise SystemExit(f"--fps {a.fps} does not divide the timestep {m.opt.timestep}")
@@ -195,6 +199,13 @@ def main():
         for k, j in enumerate(driven):
             d.qpos[m.jnt_qposadr[j]] = q0[k]
         mujoco.mj_forward(m, d)
+        dn.qpos[:] = d.qpos
+        mujoco.mj_forward(nominal, dn)
+        full = np.zeros((nominal.nv, nominal.nv))
+        mujoco.mj_fullM(nominal, dn, full)
+        omega = 2 * np.pi * 1.5
+        inertia = {act: full[m.jnt_dofadr[driven[k]], m.jnt_dofadr[driven[k]]]
+                   for act, k in act_of.items()}
         delay_cmd = {t: v for n, t, v in effects if n == "actuator_delay"}
         pending = []  # (apply_at_time, ctrl)
         history = []  # (time, true observation) per physics step, for sensor delays
@@ -215,6 +226,11 @@ def main():
             seen[:n_q] += rng.normal(0, a.qpos_noise, n_q)
             seen[n_q:] += rng.normal(0, a.qvel_noise, len(names) - n_q)
             goal = targets(step / a.fps)
+            # The controller's model: nominal dynamics at the observed joint positions.
+            for k, j in enumerate(driven):
+                dn.qpos[nominal.jnt_qposadr[j]] = seen[k]
+                dn.qvel[nominal.jnt_dofadr[j]] = 0.0
+            mujoco.mj_forward(nominal, dn)
             cmd = np.zeros(m.nu)
             for act, k in act_of.items():
                 lo, hi = m.actuator_ctrlrange[act] if m.actuator_ctrllimited[act] else (-1.0, 1.0)
@@ -224,7 +240,10 @@ def main():
                     cmd[act] = np.clip(goal[k], lo, hi)
                 else:
                     err, vel = goal[k] - seen[k], seen[n_q + k]
-                    cmd[act] = np.clip((hi - lo) / 2 * (err / 0.15 - 0.15 * vel), lo, hi)
+                    dof = m.jnt_dofadr[driven[k]]
+                    tau = inertia[act] * (omega ** 2 * err - 2 * omega * vel) + dn.qfrc_bias[dof]
+                    per_cmd = nominal.actuator_gear[act, 0] * nominal.actuator_gainprm[act, 0]
+                    cmd[act] = np.clip(tau / per_cmd, lo, hi)
             obs_rows.append(seen)
             act_rows.append(cmd.copy())
             for _ in range(skip):
