@@ -26,6 +26,9 @@ pub struct EpisodeMeta {
     pub tasks: Vec<String>,
     /// Data file (chunk, file) holding the episode.
     pub data_file: (usize, usize),
+    /// Other per-episode float-list columns of the episode table (e.g. `initial_qpos`),
+    /// by name; LeRobot's own `stats/...` columns are left out.
+    pub float_lists: BTreeMap<String, Vec<f64>>,
 }
 
 /// An opened dataset with all frames in memory.
@@ -213,6 +216,16 @@ impl Dataset {
                 .column_by_name("tasks")
                 .map(|c| list_of_strings(c.as_ref()))
                 .unwrap_or_default();
+            let extra: Vec<(String, Vec<Vec<f64>>)> = b
+                .schema()
+                .fields()
+                .iter()
+                .filter(|f| !f.name().starts_with("stats/"))
+                .filter_map(|f| {
+                    let col = b.column_by_name(f.name())?;
+                    Some((f.name().clone(), list_of_floats(col.as_ref())?))
+                })
+                .collect();
             for i in 0..b.num_rows() {
                 out.push(EpisodeMeta {
                     index: to_usize(ep[i], &path, "episode_index")?,
@@ -224,6 +237,10 @@ impl Dataset {
                         to_usize(chunk[i], &path, "data/chunk_index")?,
                         to_usize(file[i], &path, "data/file_index")?,
                     ),
+                    float_lists: extra
+                        .iter()
+                        .map(|(n, rows)| (n.clone(), rows[i].clone()))
+                        .collect(),
                 });
             }
         }
@@ -263,4 +280,20 @@ fn list_of_strings(col: &dyn Array) -> Vec<Vec<String>> {
                 .unwrap_or_default()
         })
         .collect()
+}
+
+/// A list<float64> or list<float32> column as rows of f64 (None for other types; nulls
+/// become NaN).
+fn list_of_floats(col: &dyn Array) -> Option<Vec<Vec<f64>>> {
+    let l = col.as_list_opt::<i32>()?;
+    let rows = (0..l.len()).map(|i| {
+        let v = l.value(i);
+        if let Some(p) = v.as_primitive_opt::<arrow::datatypes::Float64Type>() {
+            Some(p.iter().map(|x| x.unwrap_or(f64::NAN)).collect())
+        } else {
+            v.as_primitive_opt::<arrow::datatypes::Float32Type>()
+                .map(|p| p.iter().map(|x| x.map_or(f64::NAN, f64::from)).collect())
+        }
+    });
+    rows.collect()
 }

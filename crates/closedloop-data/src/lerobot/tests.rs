@@ -72,6 +72,41 @@ fn round_trip() {
 }
 
 #[test]
+fn extra_float_list_columns_of_the_episode_table_are_read() {
+    use arrow::array::{ArrayRef, ListArray, RecordBatch};
+    use arrow::datatypes::{Field, Float64Type, Schema};
+    use std::sync::Arc;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let root = dir.path().join("ds");
+    write_small(&root);
+    assert!(
+        Dataset::open(&root).expect("open").episodes[0]
+            .float_lists
+            .is_empty(),
+        "LeRobot's own stats/... columns are not extras"
+    );
+    // Add an `initial_qpos` column, as a dataset made elsewhere may carry.
+    let path = root.join("meta/episodes/chunk-000/file-000.parquet");
+    let b = tables::read(&path).expect("read");
+    let rows = (0..b.num_rows()).map(|i| Some(vec![Some(i as f64), Some(-1.0)]));
+    let col: ArrayRef = Arc::new(ListArray::from_iter_primitive::<Float64Type, _, _>(rows));
+    let mut fields: Vec<Field> = b
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| f.as_ref().clone())
+        .collect();
+    fields.push(Field::new("initial_qpos", col.data_type().clone(), true));
+    let mut cols = b.columns().to_vec();
+    cols.push(col);
+    let b = RecordBatch::try_new(Arc::new(Schema::new(fields)), cols).expect("batch");
+    tables::write(&path, &b, &[]).expect("write");
+    let ds = Dataset::open(&root).expect("open");
+    assert_eq!(ds.episodes[2].float_lists["initial_qpos"], vec![2.0, -1.0]);
+    assert_eq!(ds.episodes[0].float_lists.len(), 1);
+}
+
+#[test]
 fn writer_rejects_nan_and_leaves_nothing() {
     let dir = tempfile::tempdir().expect("tempdir");
     let root = dir.path().join("ds");
