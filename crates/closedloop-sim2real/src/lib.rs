@@ -15,6 +15,7 @@
 //! - [`simopt`]: the Alg. 3 loop — PPO on p_i, real rollouts, REPS updates of p;
 //!   [`record`]: what it records per update and iteration.
 //! - [`presets`]: the thesis tasks' parameter spaces and observed dimensions.
+//! - [`gap`]: the sim-to-real gap diagnosis (in progress: its input contract).
 //!
 //! It does not train networks itself (PPO is `closedloop-rl`'s) nor write files (the CLI
 //! does, through `closedloop-data`).
@@ -22,6 +23,7 @@
 pub mod discrepancy;
 pub mod distribution;
 pub mod error;
+pub mod gap;
 pub mod params;
 pub mod policy;
 pub mod presets;
