@@ -166,6 +166,10 @@ def main():
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--qpos-noise", type=float, default=2e-4, help="rad or m (std)")
     ap.add_argument("--qvel-noise", type=float, default=5e-3, help="rad/s or m/s (std)")
+    ap.add_argument("--initial-state", action="store_true",
+                    help="store each episode's full initial qpos/qvel in the episode table "
+                         "(initial_qpos, initial_qvel); otherwise it starts at rest at its "
+                         "first observed joint positions")
     ap.add_argument("--truth", help="where to write the injected effects (JSON), kept out of "
                     "the dataset so the diagnosis never sees them")
     a = ap.parse_args()
@@ -191,14 +195,19 @@ def main():
     act_names = [f"ctrl:{mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i)}" for i in range(m.nu)]
     rng = np.random.default_rng(a.seed)
     n_q = len(names) // 2
-    episodes = []
+    episodes, initial = [], []
     for ep in range(a.episodes):
-        mujoco.mj_resetData(m, d)
-        targets = Targets(m, driven, rng, chirp_joint=ep % max(1, len(driven)))
-        q0 = targets(0.0)
-        for k, j in enumerate(driven):
-            d.qpos[m.jnt_qposadr[j]] = q0[k]
-        mujoco.mj_forward(m, d)
+        # A start without contacts (e.g. the arm inside a pushed object), up to 50 draws.
+        for _ in range(50):
+            mujoco.mj_resetData(m, d)
+            targets = Targets(m, driven, rng, chirp_joint=ep % max(1, len(driven)))
+            q0 = targets(0.0)
+            for k, j in enumerate(driven):
+                d.qpos[m.jnt_qposadr[j]] = q0[k]
+            mujoco.mj_forward(m, d)
+            if d.ncon == 0 or all(d.contact[c].dist > -1e-4 for c in range(d.ncon)):
+                break
+        initial.append((d.qpos.copy(), d.qvel.copy()))
         dn.qpos[:] = d.qpos
         mujoco.mj_forward(nominal, dn)
         full = np.zeros((nominal.nv, nominal.nv))
@@ -272,8 +281,11 @@ def main():
                 mujoco.mj_step(m, d)
                 history.append((d.time, read(m, d, names)))
         episodes.append({"observation.state": np.array(obs_rows), "action": np.array(act_rows)})
+    extra = None
+    if a.initial_state:
+        extra = {"initial_qpos": [q for q, _ in initial], "initial_qvel": [v for _, v in initial]}
     lerobot.write_dataset(a.out, a.fps, {"observation.state": names, "action": act_names},
-                          episodes, robot_type=os.path.basename(a.scene))
+                          episodes, robot_type=os.path.basename(a.scene), episode_columns=extra)
     if a.truth:
         with open(a.truth, "w") as f:
             json.dump([{"effect": n, "target": t, "value": v} for n, t, v in effects], f)
