@@ -15,6 +15,7 @@
 //! - [`render`]: EGL offscreen RGB and depth from any named camera, plus the pinhole
 //!   projection that tests use to check image content.
 //! - [`parallel`]: rollouts over cores with rayon, one `MjData` per worker.
+//! - [`shooter`]: a bare simulator for re-simulating recorded data from anchored states.
 //!
 //! It does not know about Burn, datasets or files other than MJCF.
 
@@ -26,6 +27,7 @@ pub mod parallel;
 pub mod probe;
 pub mod render;
 pub mod scene;
+pub mod shooter;
 pub mod task;
 
 pub use env::MujocoEnv;
@@ -34,6 +36,7 @@ pub use overrides::Override;
 pub use probe::Probe;
 pub use render::{CameraImage, OffscreenCamera};
 pub use scene::Scene;
+pub use shooter::Shooter;
 pub use task::{Task, TaskKind};
 
 /// The MuJoCo version this crate links (`mj_versionString`).

@@ -279,6 +279,14 @@ impl Probe {
         }
     }
 
+    /// The `qvel` address this probe reads, if it is a `qvel:` probe.
+    pub fn qvel_address(&self) -> Option<usize> {
+        match self.source {
+            Source::Qvel(a) => Some(a),
+            _ => None,
+        }
+    }
+
     /// Reads the probe's value (positions need `mj_forward`/`mj_step` to be current).
     pub fn read<M: ModelType>(&self, data: &MjData<M>) -> f64 {
         match self.source {

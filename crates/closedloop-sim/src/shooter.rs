@@ -1,0 +1,158 @@
+//! A bare simulator for re-simulating recorded data (the gap diagnosis' multiple shooting):
+//! set the observed part of the state from an observation, keep the unobserved part,
+//! step single simulator steps with given controls, read named probes. Unlike
+//! [`crate::MujocoEnv`] it has no task, reward, frame skip or action clipping beyond the
+//! actuators' own `ctrlrange` — the caller owns timing and command processing.
+
+use crate::overrides::{Override, apply_all};
+use crate::probe::Probe;
+use crate::{Scene, SimError};
+use mujoco_rs::mujoco_c::mjtWarning;
+use mujoco_rs::prelude::{MjData, MjModel};
+use std::sync::Arc;
+
+/// A scene (with overrides) and probes over it.
+pub struct Shooter {
+    data: MjData<Arc<MjModel>>,
+    probes: Vec<Probe>,
+}
+
+impl Shooter {
+    /// The scene with `overrides` applied, reading `names`.
+    pub fn new(scene: &Scene, overrides: &[Override], names: &[String]) -> Result<Self, SimError> {
+        let model = if overrides.is_empty() {
+            Arc::clone(&scene.model)
+        } else {
+            let mut m = (*scene.model).clone();
+            apply_all(&mut m, overrides)?;
+            Arc::new(m)
+        };
+        let probes = Probe::parse_all(&model, names)?;
+        let data = MjData::try_new(model)
+            .map_err(|e| SimError::Render(format!("MjData allocation: {e}")))?;
+        Ok(Self { data, probes })
+    }
+
+    /// Simulator timestep (s).
+    pub fn timestep(&self) -> f64 {
+        self.data.model().opt().timestep
+    }
+
+    /// Number of actuators.
+    pub fn nu(&self) -> usize {
+        self.data.model().ffi().nu as usize
+    }
+
+    /// Starts from `qpos`/`qvel` if given (full vectors), else from the model's qpos0 at
+    /// rest; then overwrites the observed joint coordinates with `observed` (values in
+    /// probe order) and recomputes the derived quantities.
+    pub fn start(
+        &mut self,
+        qpos: Option<&[f64]>,
+        qvel: Option<&[f64]>,
+        observed: &[f64],
+    ) -> Result<(), SimError> {
+        self.data.reset();
+        if let Some(q) = qpos {
+            copy_checked(self.data.qpos_mut(), q, "initial qpos")?;
+        }
+        if let Some(v) = qvel {
+            copy_checked(self.data.qvel_mut(), v, "initial qvel")?;
+        }
+        if qpos.is_none() {
+            self.anchor(observed, false);
+        }
+        self.data.forward();
+        Ok(())
+    }
+
+    /// Overwrites the observed joint positions (and velocities, when `with_velocities`)
+    /// with `observed` (probe order), keeping every unobserved coordinate, then runs
+    /// `mj_forward`.
+    pub fn anchor(&mut self, observed: &[f64], with_velocities: bool) {
+        for (p, v) in self.probes.iter().zip(observed) {
+            if let Some(a) = p.qpos_address() {
+                self.data.qpos_mut()[a] = *v;
+            } else if let (true, Some(a)) = (with_velocities, p.qvel_address()) {
+                self.data.qvel_mut()[a] = *v;
+            }
+        }
+        self.data.forward();
+    }
+
+    /// One simulator step with `ctrl` (actuator order); a non-finite or exploding state is
+    /// [`SimError::Diverged`].
+    pub fn step(&mut self, ctrl: &[f64]) -> Result<(), SimError> {
+        let warnings =
+            |d: &MjData<Arc<MjModel>>| d.ffi().warning[mjtWarning::mjWARN_BADQACC as usize].number;
+        self.data.ctrl_mut().copy_from_slice(ctrl);
+        let before = warnings(&self.data);
+        self.data.step();
+        let finite = self
+            .data
+            .qpos()
+            .iter()
+            .chain(self.data.qvel())
+            .all(|v| v.is_finite());
+        if !finite || warnings(&self.data) != before {
+            return Err(SimError::Diverged {
+                time_s: self.data.time(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The probes' current values.
+    pub fn read(&self) -> Vec<f64> {
+        self.probes.iter().map(|p| p.read(&self.data)).collect()
+    }
+
+    /// Simulation time (s).
+    pub fn time(&self) -> f64 {
+        self.data.time()
+    }
+}
+
+fn copy_checked(dst: &mut [f64], src: &[f64], what: &str) -> Result<(), SimError> {
+    if dst.len() != src.len() {
+        return Err(SimError::InvalidValue {
+            target: what.into(),
+            reason: format!("{} values, the model has {}", src.len(), dst.len()),
+        });
+    }
+    dst.copy_from_slice(src);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Stepping from an anchored state reproduces the same steps from the same state, and
+    /// the anchor keeps what is not observed.
+    #[test]
+    fn anchors_keep_the_unobserved_state_and_steps_are_deterministic() {
+        let scene = Scene::load("gap_arm_v1").expect("scene");
+        let names: Vec<String> = ["qpos:elbow", "qvel:elbow"].map(String::from).to_vec();
+        let mut s = Shooter::new(&scene, &[], &names).expect("shooter");
+        s.start(None, None, &[0.3, 0.0]).expect("start");
+        assert_eq!(s.read(), vec![0.3, 0.0]);
+        let ctrl = vec![1.0, -2.0, 0.5];
+        for _ in 0..50 {
+            s.step(&ctrl).expect("step");
+        }
+        let a = s.read();
+        assert!(a[1].abs() > 1e-3, "the elbow moves: {a:?}");
+        s.start(None, None, &[0.3, 0.0]).expect("start");
+        for _ in 0..50 {
+            s.step(&ctrl).expect("step");
+        }
+        assert_eq!(s.read(), a);
+        s.anchor(&[-0.2, 0.7], true);
+        assert_eq!(s.read(), vec![-0.2, 0.7]);
+        let err = s
+            .start(Some(&[0.0; 2]), None, &[])
+            .expect_err("wrong length");
+        assert!(err.to_string().contains("initial qpos"), "{err}");
+    }
+}
