@@ -255,7 +255,7 @@ def main():
                     cmd[act] = np.clip(tau / per_cmd, lo, hi)
             obs_rows.append(seen)
             act_rows.append(cmd.copy())
-            for _ in range(skip):
+            for sub in range(skip):
                 applied = cmd.copy()
                 for n, t, v in effects:
                     if n == "actuator_deadzone":
@@ -263,6 +263,9 @@ def main():
                             if t in ("all", act_names[act][5:]):
                                 u = applied[act]
                                 applied[act] = np.sign(u) * max(abs(u) - v, 0.0)
+                if step == 0 and sub == 0:
+                    # Before recording, the robot held its first command at rest.
+                    ctrl = applied.copy()
                 for t_name, v in delay_cmd.items():
                     pending.append((d.time + v, applied.copy(), t_name))
                 due = [p for p in pending if p[0] <= d.time + 1e-12]

@@ -3,10 +3,14 @@
 //! effect is added.
 //!
 //! - [`data`]: the input contract — a LeRobot dataset checked against any MJCF scene.
+//! - [`shoot`]: multiple-shooting prediction of an episode under a hypothesis (model
+//!   overrides plus command delay/deadzone and sensor bias/delay).
 
 pub mod data;
+pub mod shoot;
 
 pub use data::{RealData, RealEpisode, frame_skip};
+pub use shoot::{Runtime, ShootConfig, predict};
 
 #[cfg(test)]
 mod tests;

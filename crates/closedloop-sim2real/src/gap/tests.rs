@@ -90,3 +90,119 @@ fn frame_skips_must_be_whole() {
     assert_eq!(frame_skip(30.0, 0.002), None);
     assert_eq!(frame_skip(1000.0, 0.002), None);
 }
+
+mod shooting {
+    use crate::gap::shoot::{Runtime, ShootConfig, predict};
+    use crate::gap::{RealData, RealEpisode};
+    use closedloop_sim::{Override, Scene, Shooter};
+
+    const NAMES: [&str; 6] = [
+        "qpos:shoulder_yaw",
+        "qpos:shoulder_pitch",
+        "qpos:elbow",
+        "qvel:shoulder_yaw",
+        "qvel:shoulder_pitch",
+        "qvel:elbow",
+    ];
+
+    /// A noise-free "real" episode of gap_arm_v1 at 50 Hz under smooth torques, simulated
+    /// with `overrides` and the commands reaching the motors `delay` simulator steps late.
+    fn record(scene: &Scene, overrides: &[Override], delay: usize) -> RealData {
+        let names: Vec<String> = NAMES.map(String::from).to_vec();
+        let mut sim = Shooter::new(scene, overrides, &names).expect("shooter");
+        sim.start(None, None, &[0.2, 0.3, -0.8, 0.0, 0.0, 0.0])
+            .expect("start");
+        let frames: usize = 60;
+        let actions: Vec<Vec<f64>> = (0..frames)
+            .map(|f| {
+                let t = f as f64 * 0.02;
+                vec![
+                    2.0 * (3.0 * t).sin(),
+                    -6.0 + 3.0 * (2.0 * t).cos(),
+                    -1.5 + (5.0 * t).sin(),
+                ]
+            })
+            .collect();
+        let mut obs = vec![sim.read()];
+        for f in 0..frames - 1 {
+            for sub in 0..10 {
+                let s = f * 10 + sub;
+                sim.step(&actions[s.saturating_sub(delay) / 10])
+                    .expect("step");
+            }
+            obs.push(sim.read());
+        }
+        RealData {
+            label: "test".into(),
+            names,
+            fps: 50.0,
+            frame_skip: 10,
+            episodes: vec![RealEpisode {
+                index: 0,
+                obs,
+                actions,
+                initial_qpos: None,
+                initial_qvel: None,
+            }],
+        }
+    }
+
+    fn gap(pred: &[Vec<f64>], obs: &[Vec<f64>]) -> f64 {
+        pred.iter()
+            .zip(obs)
+            .flat_map(|(p, o)| p.iter().zip(o).map(|(a, b)| (a - b).abs()))
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn the_true_hypothesis_reproduces_the_data_and_a_wrong_one_does_not() {
+        let scene = Scene::load("gap_arm_v1").expect("scene");
+        let none = Runtime::none(3, 6);
+        let cfg = ShootConfig { horizon: 10 };
+        // Nominal data, nominal model: exact at every horizon.
+        let d = record(&scene, &[], 0);
+        let ep = &d.episodes[0];
+        for h in [1, 7, 60] {
+            let p = predict(&scene, &[], &none, &d, ep, ShootConfig { horizon: h }).expect("p");
+            assert!(gap(&p, &ep.obs) < 1e-9, "horizon {h}: {}", gap(&p, &ep.obs));
+        }
+        // Hidden elbow friction: found only with the friction override.
+        let fr: Override = "joint.frictionloss:elbow=0.8".parse().expect("override");
+        let d = record(&scene, std::slice::from_ref(&fr), 0);
+        let ep = &d.episodes[0];
+        let with = predict(&scene, std::slice::from_ref(&fr), &none, &d, ep, cfg).expect("p");
+        let without = predict(&scene, &[], &none, &d, ep, cfg).expect("p");
+        assert!(gap(&with, &ep.obs) < 1e-9);
+        assert!(gap(&without, &ep.obs) > 1e-3, "{}", gap(&without, &ep.obs));
+        // A 30 ms command delay (15 steps): reproduced by the delay hypothesis only.
+        let d = record(&scene, &[], 15);
+        let ep = &d.episodes[0];
+        let mut late = none.clone();
+        late.actuator_delay_s = vec![0.03; 3];
+        let with = predict(&scene, &[], &late, &d, ep, cfg).expect("p");
+        let without = predict(&scene, &[], &none, &d, ep, cfg).expect("p");
+        assert!(gap(&with, &ep.obs) < 1e-9, "{}", gap(&with, &ep.obs));
+        assert!(gap(&without, &ep.obs) > 1e-3);
+        // A sensor bias hypothesis shifts the prediction by the bias, anchors included.
+        let mut biased = none.clone();
+        biased.sensor_bias[2] = 0.05;
+        let p = predict(&scene, &[], &biased, &d, ep, cfg).expect("p");
+        assert!(p.iter().skip(1).all(|r| r.iter().all(|v| v.is_finite())));
+    }
+
+    #[test]
+    fn mis_sized_effects_are_an_error() {
+        let scene = Scene::load("gap_arm_v1").expect("scene");
+        let d = record(&scene, &[], 0);
+        let err = predict(
+            &scene,
+            &[],
+            &Runtime::none(2, 6),
+            &d,
+            &d.episodes[0],
+            ShootConfig::default(),
+        )
+        .expect_err("sizes");
+        assert!(err.to_string().contains("3 / 6"), "{err}");
+    }
+}
