@@ -5,8 +5,11 @@
 //! - [`data`]: the input contract — a LeRobot dataset checked against any MJCF scene.
 //! - [`shoot`]: multiple-shooting prediction of an episode under a hypothesis (model
 //!   overrides plus command delay/deadzone and sensor bias/delay).
+//! - [`score`]: noise levels estimated from the data, noise-normalised residuals, the
+//!   discrepancy and each dimension's share of it.
 
 pub mod data;
+pub mod score;
 pub mod shoot;
 
 pub use data::{RealData, RealEpisode, frame_skip};

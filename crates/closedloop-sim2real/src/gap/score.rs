@@ -1,0 +1,171 @@
+//! How far predictions are from the recording, made comparable across dimensions of
+//! different units: each observed dimension's residual is divided by that dimension's
+//! *noise level* estimated from the data itself, so that a perfect model scores about the
+//! noise floor whatever the units.
+//!
+//! Noise level: for white measurement noise of standard deviation σ on a smooth signal,
+//! the second difference x[t+1] − 2x[t] + x[t−1] has variance 6σ² (the signal's own
+//! curvature adds a little; the median-based estimate below is robust to the occasional
+//! large curvature at contacts). It does not localise phases or onsets.
+
+use super::data::RealData;
+
+/// Per-dimension noise levels (σ in the dimension's unit), floored at `floor` times the
+/// dimension's overall spread (a noise-free dimension would otherwise divide by zero).
+pub fn noise_levels(data: &RealData, floor: f64) -> Vec<f64> {
+    let n = data.names.len();
+    (0..n)
+        .map(|k| {
+            let mut d2: Vec<f64> = Vec::new();
+            let mut all: Vec<f64> = Vec::new();
+            for ep in &data.episodes {
+                all.extend(ep.obs.iter().map(|o| o[k]));
+                d2.extend(
+                    ep.obs
+                        .windows(3)
+                        .map(|w| (w[2][k] - 2.0 * w[1][k] + w[0][k]).abs()),
+                );
+            }
+            // Median |Δ²x| = 0.6745 · sqrt(6) σ for Gaussian noise.
+            let med = median(&mut d2);
+            let sigma = med / (0.6745 * 6f64.sqrt());
+            let spread = std_dev(&all);
+            sigma.max(floor * spread).max(1e-12)
+        })
+        .collect()
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    let m = v.len() / 2;
+    if v.len() % 2 == 1 {
+        v[m]
+    } else {
+        0.5 * (v[m - 1] + v[m])
+    }
+}
+
+fn std_dev(v: &[f64]) -> f64 {
+    let n = v.len().max(1) as f64;
+    let m = v.iter().sum::<f64>() / n;
+    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt()
+}
+
+/// Squared, noise-normalised residuals of one episode: `r[f][k] = ((pred − obs) / σ_k)²`,
+/// with segment-start frames (every `horizon`-th, where the prediction is the observation
+/// by construction) set to NaN so that callers skip them.
+pub fn residuals(
+    pred: &[Vec<f64>],
+    obs: &[Vec<f64>],
+    sigma: &[f64],
+    horizon: usize,
+) -> Vec<Vec<f64>> {
+    pred.iter()
+        .zip(obs)
+        .enumerate()
+        .map(|(f, (p, o))| {
+            if f % horizon.max(1) == 0 {
+                vec![f64::NAN; o.len()]
+            } else {
+                p.iter()
+                    .zip(o)
+                    .zip(sigma)
+                    .map(|((a, b), s)| ((a - b) / s).powi(2))
+                    .collect()
+            }
+        })
+        .collect()
+}
+
+/// Mean of the finite entries of residual tables (the discrepancy: ≈ 1–2 for a model that
+/// is right up to measurement noise).
+pub fn mean_residual(tables: &[Vec<Vec<f64>>]) -> f64 {
+    let (mut s, mut n) = (0.0, 0usize);
+    for v in tables.iter().flatten().flatten() {
+        if v.is_finite() {
+            s += v;
+            n += 1;
+        }
+    }
+    if n == 0 { f64::NAN } else { s / n as f64 }
+}
+
+/// Each dimension's share of the total residual (sums to 1), by dimension index.
+pub fn dimension_shares(tables: &[Vec<Vec<f64>>], dims: usize) -> Vec<f64> {
+    let mut per = vec![0.0; dims];
+    for row in tables.iter().flatten() {
+        for (k, v) in row.iter().enumerate() {
+            if v.is_finite() {
+                per[k] += v;
+            }
+        }
+    }
+    let total: f64 = per.iter().sum();
+    if total > 0.0 {
+        per.iter_mut().for_each(|p| *p /= total);
+    }
+    per
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gap::{RealData, RealEpisode};
+    use closedloop_core::seed::rng_from_seed;
+    use rand::RngExt;
+
+    fn gaussian(rng: &mut closedloop_core::seed::Rng) -> f64 {
+        // Box–Muller.
+        let (u, v): (f64, f64) = (rng.random_range(1e-12..1.0), rng.random_range(0.0..1.0));
+        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+    }
+
+    #[test]
+    fn noise_levels_are_recovered_from_smooth_noisy_signals() {
+        let mut rng = rng_from_seed(3);
+        let sig = [1e-3, 0.05];
+        let obs: Vec<Vec<f64>> = (0..2000)
+            .map(|t| {
+                let x = t as f64 * 0.02;
+                vec![
+                    0.8 * (1.3 * x).sin() + sig[0] * gaussian(&mut rng),
+                    40.0 * (0.7 * x).cos() + sig[1] * gaussian(&mut rng),
+                ]
+            })
+            .collect();
+        let data = RealData {
+            label: "t".into(),
+            names: vec!["a".into(), "b".into()],
+            fps: 50.0,
+            frame_skip: 1,
+            episodes: vec![RealEpisode {
+                index: 0,
+                actions: vec![vec![]; obs.len()],
+                obs,
+                initial_qpos: None,
+                initial_qvel: None,
+            }],
+        };
+        let est = noise_levels(&data, 1e-9);
+        for (e, s) in est.iter().zip(sig) {
+            assert!((e / s - 1.0).abs() < 0.15, "estimated {e}, true {s}");
+        }
+    }
+
+    #[test]
+    fn residuals_skip_anchors_and_shares_point_at_the_wrong_dimension() {
+        let obs = vec![vec![0.0, 0.0]; 6];
+        let pred: Vec<Vec<f64>> = (0..6).map(|f| vec![0.1, 0.01 * f as f64]).collect();
+        let r = residuals(&pred, &obs, &[0.1, 0.01], 3);
+        assert!(r[0][0].is_nan() && r[3][1].is_nan());
+        assert!((r[1][0] - 1.0).abs() < 1e-12 && (r[2][1] - 4.0).abs() < 1e-12);
+        let shares = dimension_shares(&[r.clone()], 2);
+        assert!((shares.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert!(shares[1] > shares[0], "{shares:?}");
+        // Frames 1, 2, 4, 5: dim 0 gives 1 each, dim 1 gives 1, 4, 16, 25.
+        assert!((mean_residual(&[r]) - (4.0 + 46.0) / 8.0).abs() < 1e-12);
+    }
+}
