@@ -162,7 +162,7 @@ mod tests {
         let r = residuals(&pred, &obs, &[0.1, 0.01], 3);
         assert!(r[0][0].is_nan() && r[3][1].is_nan());
         assert!((r[1][0] - 1.0).abs() < 1e-12 && (r[2][1] - 4.0).abs() < 1e-12);
-        let shares = dimension_shares(&[r.clone()], 2);
+        let shares = dimension_shares(std::slice::from_ref(&r), 2);
         assert!((shares.iter().sum::<f64>() - 1.0).abs() < 1e-12);
         assert!(shares[1] > shares[0], "{shares:?}");
         // Frames 1, 2, 4, 5: dim 0 gives 1 each, dim 1 gives 1, 4, 16, 25.
