@@ -16,7 +16,8 @@ control rate and held for one frame.
 Effects (names as in closedloop's library; values in SI units, "total" values replace the
 nominal, scales multiply it):
     actuator_delay      s      commands reach the actuator this much later
-    actuator_gain       scale  actuator gain (gainprm[0]) x value
+    actuator_gain       scale  actuator gain x value (a position servo's kp: gainprm[0] and
+                               biasprm[1] together)
     actuator_deadzone   cmd    |u| <= d gives 0, otherwise u - sign(u) d
     actuator_saturation N·m/N  |gear x actuator force| <= value
     joint_friction      N·m    dof_frictionloss = value (total)
@@ -80,7 +81,13 @@ def inject_model(m, name, target, value):
                   mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_GEOM)
     if name == "actuator_gain":
         for a in ids(m, A, target, m.nu):
+            # A position servo's gain is its stiffness kp, which MuJoCo keeps in both
+            # gainprm[0] and biasprm[1] = -kp: a gain error scales both.
+            servo = (m.actuator_biastype[a] == BIAS_AFFINE
+                     and m.actuator_biasprm[a, 1] == -m.actuator_gainprm[a, 0])
             m.actuator_gainprm[a, 0] *= value
+            if servo:
+                m.actuator_biasprm[a, 1] *= value
     elif name == "actuator_saturation":
         for a in ids(m, A, target, m.nu):
             lim = value / abs(m.actuator_gear[a, 0])
