@@ -35,6 +35,10 @@ pub enum Param {
     /// Actuator gain `gainprm[0]` (for position servos the matching bias term moves with it).
     #[serde(rename = "actuator.gain")]
     ActuatorGain,
+    /// Symmetric limit |force| ≤ v of an actuator's force (in the actuator's own units,
+    /// before the gear), turning its force limiting on (a saturating motor).
+    #[serde(rename = "actuator.forcelimit")]
+    ActuatorForceLimit,
     /// Body mass; the inertia tensor is scaled by the same ratio (same shape, new density).
     #[serde(rename = "body.mass")]
     BodyMass,
@@ -51,12 +55,13 @@ pub enum Param {
 
 impl Param {
     /// Every parameter, in a fixed order.
-    pub const ALL: [Param; 9] = [
+    pub const ALL: [Param; 10] = [
         Param::JointDamping,
         Param::JointFrictionloss,
         Param::JointArmature,
         Param::JointStiffness,
         Param::ActuatorGain,
+        Param::ActuatorForceLimit,
         Param::BodyMass,
         Param::GeomFriction,
         Param::GeomSolref,
@@ -71,6 +76,7 @@ impl Param {
             Param::JointArmature => "joint.armature",
             Param::JointStiffness => "joint.stiffness",
             Param::ActuatorGain => "actuator.gain",
+            Param::ActuatorForceLimit => "actuator.forcelimit",
             Param::BodyMass => "body.mass",
             Param::GeomFriction => "geom.friction",
             Param::GeomSolref => "geom.solref",
@@ -85,7 +91,7 @@ impl Param {
             | Param::JointFrictionloss
             | Param::JointArmature
             | Param::JointStiffness => ObjKind::Joint,
-            Param::ActuatorGain => ObjKind::Actuator,
+            Param::ActuatorGain | Param::ActuatorForceLimit => ObjKind::Actuator,
             Param::BodyMass | Param::BodyPos => ObjKind::Body,
             Param::GeomFriction | Param::GeomSolref => ObjKind::Geom,
         }
@@ -183,6 +189,9 @@ impl Override {
         let nonneg = self.value.iter().all(|v| *v >= 0.0);
         match self.param {
             Param::BodyMass if self.value[0] <= 0.0 => Err(invalid("mass must be positive".into())),
+            Param::ActuatorForceLimit if self.value[0] <= 0.0 => {
+                Err(invalid("a force limit must be positive".into()))
+            }
             Param::GeomSolref if self.value[0] <= 0.0 => {
                 Err(invalid("solref timeconst must be positive".into()))
             }
@@ -209,6 +218,10 @@ impl Override {
             }
             Param::JointStiffness => model.jnt_stiffness_mut()[id] = v[0],
             Param::ActuatorGain => set_actuator_gain(model, id, v[0]),
+            Param::ActuatorForceLimit => {
+                model.actuator_forcelimited_mut()[id] = true;
+                model.actuator_forcerange_mut()[id] = [-v[0], v[0]];
+            }
             Param::BodyMass => {
                 let old = model.body_mass()[id];
                 let ratio = if old > 0.0 { v[0] / old } else { 1.0 };
@@ -236,6 +249,13 @@ impl Override {
             Param::JointArmature => vec![model.dof_armature()[joint_dofs(model, id).0]],
             Param::JointStiffness => vec![model.jnt_stiffness()[id]],
             Param::ActuatorGain => vec![model.actuator_gainprm()[id][0]],
+            // The largest magnitude the range allows; infinite when not force-limited.
+            Param::ActuatorForceLimit => vec![if model.actuator_forcelimited()[id] {
+                let r = model.actuator_forcerange()[id];
+                r[0].abs().max(r[1].abs())
+            } else {
+                f64::INFINITY
+            }],
             Param::BodyMass => vec![model.body_mass()[id]],
             Param::GeomFriction => model.geom_friction()[id].to_vec(),
             Param::GeomSolref => model.geom_solref()[id].to_vec(),
@@ -315,6 +335,7 @@ mod tests {
             "body.mass:block=0.4",
             "actuator.gain:gripper=80",
             "geom.solref:block=0.02,1",
+            "actuator.forcelimit:j1=0.5",
         ]
         .iter()
         .map(|s| s.parse().expect("parses"))
@@ -331,6 +352,21 @@ mod tests {
             model.actuator_biasprm()[g][1],
             -80.0,
             "servo bias follows the gain"
+        );
+        // The saturated motor delivers at most its limit for a full command.
+        let j1 = lookup(&model, ObjKind::Actuator, "j1").expect("j1");
+        let model = std::sync::Arc::new(model);
+        let mut data = MjData::new(std::sync::Arc::clone(&model));
+        data.ctrl_mut()[j1] = 1.0;
+        data.forward();
+        assert_eq!(data.actuator_force()[j1], 0.5);
+        let mut model = (*model).clone();
+        assert!(
+            "actuator.forcelimit:j1=0"
+                .parse::<Override>()
+                .expect("parses")
+                .validate()
+                .is_err()
         );
         let unknown: Override = "joint.damping:nope=1".parse().expect("parses");
         let e = unknown.apply(&mut model).unwrap_err().to_string();
