@@ -10,7 +10,7 @@
 //! - [`env`]: [`MujocoEnv`], the [`closedloop_core::Env`] over a scene and a task, with frame
 //!   skip, action clipping and full state get/set.
 //! - [`overrides`]: per-instance parameter overrides (joint damping/frictionloss/armature/
-//!   stiffness, actuator gain, body mass and position, geom friction/solref) — the hooks for domain
+//!   stiffness, actuator gain and force limit, body mass and position, geom friction/solref) — the hooks for domain
 //!   randomisation and sim-to-real gap diagnosis.
 //! - [`render`]: EGL offscreen RGB and depth from any named camera, plus the pinhole
 //!   projection that tests use to check image content.
