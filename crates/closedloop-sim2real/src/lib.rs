@@ -8,7 +8,7 @@
 //! - [`discrepancy`]: D(τ_sim, τ_real) of Eq. 7.4 with Gaussian smoothing and explicit
 //!   handling of unequal lengths.
 //! - [`reality`]: held-out sources of "real" rollouts — a differently-parameterised scene, or
-//!   a LeRobot dataset.
+//!   a LeRobot dataset ([`recorded`]: such a dataset checked against a scene).
 //! - [`rollout`]: lock-stepped simulated rollouts of every (ξ, real episode) pair, closed- or
 //!   open-loop, in parallel; [`policy`]: batched policies.
 //! - [`randomized`]: domain randomisation as an `Env` (ξ redrawn at every reset).
@@ -30,6 +30,7 @@ pub mod presets;
 pub mod randomized;
 pub mod reality;
 pub mod record;
+pub mod recorded;
 pub mod rollout;
 pub mod simopt;
 

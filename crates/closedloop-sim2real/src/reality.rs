@@ -11,10 +11,10 @@
 
 use crate::Sim2RealError;
 use crate::policy::BatchPolicy;
+use crate::recorded::{RealData, RealEpisode};
 use crate::rollout::{Episode, Start, simulate};
 use closedloop_core::Env;
-use closedloop_data::Dataset;
-use closedloop_sim::{MujocoEnv, Override, Probe, Scene};
+use closedloop_sim::{MujocoEnv, Override, Scene};
 use std::path::Path;
 
 /// A source of "real" episodes.
@@ -89,127 +89,50 @@ impl Reality for SceneReality {
 
 /// Recorded episodes from a LeRobot dataset.
 pub struct DatasetReality {
-    label: String,
-    /// Every observed name, in dataset column order.
-    names: Vec<String>,
-    /// The recorded episodes.
-    episodes: Vec<Recorded>,
-}
-
-/// One recorded episode: observations over all names, actions in the env's actuator order.
-struct Recorded {
-    obs: Vec<Vec<f64>>,
-    act: Vec<Vec<f64>>,
-}
-
-fn feature_names(ds: &Dataset, key: &str) -> Vec<String> {
-    ds.info
-        .features
-        .get(key)
-        .and_then(|f| f.names.clone())
-        .unwrap_or_default()
+    /// The checked dataset.
+    data: RealData,
 }
 
 impl DatasetReality {
-    /// Opens `root` and checks it against `scene`: every observation name must be a probe of
-    /// the scene, every action name `ctrl:<actuator>` of it, and the frame rate must be the
-    /// task's control rate.
+    /// Opens `root` and checks it against `scene` ([`RealData::open`]: every observation
+    /// name a probe of the scene, every actuator's `ctrl:<actuator>` command recorded, no
+    /// NaN frames), and the frame rate must be the task's control rate.
     pub fn open(root: &Path, scene: &Scene) -> Result<Self, Sim2RealError> {
-        let label = root.display().to_string();
-        let bad = |reason: String| Sim2RealError::Reality {
-            reality: label.clone(),
-            reason,
-        };
-        let ds = Dataset::open(root)?;
+        let data = RealData::open(root, scene, 1)?;
         let env = MujocoEnv::new(scene, &[])?;
         let rate = 1.0 / env.spec().dt_s;
-        if (f64::from(ds.info.fps) - rate).abs() > 1e-6 * rate {
-            return Err(bad(format!(
-                "recorded at {} fps, the scene's task is controlled at {} Hz",
-                ds.info.fps,
-                (rate * 1e6).round() / 1e6
-            )));
+        if (data.fps - rate).abs() > 1e-6 * rate {
+            return Err(Sim2RealError::Reality {
+                reality: data.label.clone(),
+                reason: format!(
+                    "recorded at {} fps, the scene's task is controlled at {} Hz",
+                    data.fps,
+                    (rate * 1e6).round() / 1e6
+                ),
+            });
         }
-        let keys = ["observation.state", "observation.environment_state"];
-        let mut names = Vec::new();
-        for k in keys {
-            names.extend(feature_names(&ds, k));
-        }
-        if names.is_empty() {
-            return Err(bad("no named observation.state features".into()));
-        }
-        let unknown: Vec<&String> = names
-            .iter()
-            .filter(|n| Probe::parse(env.model(), n).is_err())
-            .collect();
-        if !unknown.is_empty() {
-            return Err(bad(format!(
-                "observation names not found in scene {}: {unknown:?}",
-                scene.name
-            )));
-        }
-        let act_names = feature_names(&ds, "action");
-        let env_actions = &env.spec().action.names;
-        let order: Vec<usize> = env_actions
-            .iter()
-            .map(|a| {
-                act_names.iter().position(|n| n == a).ok_or_else(|| {
-                    bad(format!(
-                        "action '{a}' of scene {} is not recorded (dataset actions: {act_names:?})",
-                        scene.name
-                    ))
-                })
-            })
-            .collect::<Result<_, _>>()?;
-        let mut episodes = Vec::new();
-        for ep in 0..ds.episodes.len() {
-            let rows = ds
-                .episode_rows(ep)
-                .ok_or_else(|| bad(format!("episode {ep} has no rows")))?;
-            let mut obs = Vec::with_capacity(rows.len());
-            let mut act = Vec::with_capacity(rows.len());
-            for i in rows {
-                let mut o = Vec::with_capacity(names.len());
-                for k in keys {
-                    if let Some(c) = ds.column(k) {
-                        o.extend_from_slice(c.float_row(i).unwrap_or(&[]));
-                    }
-                }
-                obs.push(o);
-                let a = ds
-                    .column("action")
-                    .and_then(|c| c.float_row(i))
-                    .ok_or_else(|| bad(format!("episode {ep}: no action at frame {i}")))?;
-                act.push(order.iter().map(|&k| a[k]).collect());
-            }
-            episodes.push(Recorded { obs, act });
-        }
-        Ok(Self {
-            label,
-            names,
-            episodes,
-        })
+        Ok(Self { data })
     }
 
     /// Every observed name.
     pub fn names(&self) -> &[String] {
-        &self.names
+        &self.data.names
     }
 
     /// Number of recorded episodes.
     pub fn len(&self) -> usize {
-        self.episodes.len()
+        self.data.episodes.len()
     }
 
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
-        self.episodes.is_empty()
+        self.data.episodes.is_empty()
     }
 }
 
 impl Reality for DatasetReality {
     fn describe(&self) -> String {
-        format!("dataset {}", self.label)
+        format!("dataset {}", self.data.label)
     }
 
     fn rollouts(
@@ -219,24 +142,26 @@ impl Reality for DatasetReality {
         episodes: usize,
         _seed: u64,
     ) -> Result<Vec<Episode>, Sim2RealError> {
-        let idx: Vec<usize> = names
-            .iter()
-            .map(|n| {
-                self.names
-                    .iter()
-                    .position(|m| m == n)
-                    .ok_or_else(|| Sim2RealError::Reality {
-                        reality: self.describe(),
-                        reason: format!("'{n}' is not observed (it has {:?})", self.names),
+        let idx: Vec<usize> =
+            names
+                .iter()
+                .map(|n| {
+                    self.data.names.iter().position(|m| m == n).ok_or_else(|| {
+                        Sim2RealError::Reality {
+                            reality: self.describe(),
+                            reason: format!("'{n}' is not observed (it has {:?})", self.data.names),
+                        }
                     })
-            })
-            .collect::<Result<_, _>>()?;
+                })
+                .collect::<Result<_, _>>()?;
         Ok(self
+            .data
             .episodes
             .iter()
             .take(episodes.max(1))
-            .map(|Recorded { obs, act }| {
+            .map(|RealEpisode { obs, actions, .. }| {
                 let joints = self
+                    .data
                     .names
                     .iter()
                     .zip(&obs[0])
@@ -251,7 +176,7 @@ impl Reality for DatasetReality {
                         .iter()
                         .map(|o| idx.iter().map(|&k| o[k]).collect())
                         .collect(),
-                    actions: act[..act.len().saturating_sub(1)].to_vec(),
+                    actions: actions[..actions.len().saturating_sub(1)].to_vec(),
                     success: None,
                     episode_return: None,
                 }

@@ -8,7 +8,7 @@
 //! curvature adds a little; the median-based estimate below is robust to the occasional
 //! large curvature at contacts). It does not localise phases or onsets.
 
-use super::data::RealData;
+use crate::recorded::RealData;
 
 /// Per-dimension noise levels (σ in the dimension's unit), floored at `floor` times the
 /// dimension's overall spread (a noise-free dimension would otherwise divide by zero).

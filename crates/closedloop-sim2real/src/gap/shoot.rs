@@ -13,8 +13,8 @@
 //! Commands before the first frame are taken as the first frame's (the robot held its
 //! first command while at rest). It does not score predictions; see the callers.
 
-use super::data::{RealData, RealEpisode};
 use crate::Sim2RealError;
+use crate::recorded::{RealData, RealEpisode};
 use closedloop_sim::{Override, Scene, Shooter};
 
 /// Effects that are not model parameters.

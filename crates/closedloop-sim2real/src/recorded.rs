@@ -1,5 +1,5 @@
-//! The gap diagnosis' input (issue contract): a LeRobot v3.0 dataset recorded on the "real"
-//! system, checked against any MJCF scene.
+//! Recorded "real" rollouts: a LeRobot v3.0 dataset checked against any MJCF scene — the
+//! gap diagnosis' input contract, and what SimOpt's [`crate::DatasetReality`] replays.
 //!
 //! - `action` holds the command of every actuator (`ctrl:<actuator>`), held for one frame;
 //! - `observation.state` (and optionally `observation.environment_state`) are probe names
