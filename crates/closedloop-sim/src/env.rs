@@ -5,7 +5,7 @@
 //! A control step holds the action for `frame_skip` simulator steps. Actions are clipped to
 //! the actuators' `ctrlrange`; a non-finite state after a step is an error, not NaNs.
 
-use crate::overrides::{Override, apply_all};
+use crate::overrides::Override;
 use crate::probe::Probe;
 use crate::task::{Data, Task, TaskKind};
 use crate::{Scene, SimError};
@@ -16,7 +16,6 @@ use closedloop_core::{
 };
 use mujoco_rs::mujoco_c::mjtWarning;
 use mujoco_rs::prelude::{MjData, MjModel, MjtState};
-use std::sync::Arc;
 
 const STATE_SPEC: u32 = MjtState::mjSTATE_INTEGRATION as u32;
 
@@ -80,13 +79,7 @@ impl MujocoEnv {
         kind: TaskKind,
         overrides: &[Override],
     ) -> Result<Self, SimError> {
-        let model = if overrides.is_empty() {
-            Arc::clone(&scene.model)
-        } else {
-            let mut m = (*scene.model).clone();
-            apply_all(&mut m, overrides)?;
-            Arc::new(m)
-        };
+        let model = scene.model_with(overrides)?;
         let task = kind.build(&scene.name, &model)?;
         let obs_names = task.observation_names();
         let probes = Probe::parse_all(&model, &obs_names)?;
@@ -180,18 +173,19 @@ impl MujocoEnv {
     pub fn time_s(&self) -> f64 {
         self.data.time()
     }
+}
 
-    fn bad_acceleration_warnings(&self) -> i32 {
-        self.data.ffi().warning[mjtWarning::mjWARN_BADQACC as usize].number
-    }
+/// MuJoCo's count of bad-acceleration warnings so far.
+pub(crate) fn bad_acceleration_warnings(data: &Data) -> i32 {
+    data.ffi().warning[mjtWarning::mjWARN_BADQACC as usize].number
+}
 
-    fn finite(&self) -> bool {
-        self.data
-            .qpos()
-            .iter()
-            .chain(self.data.qvel())
-            .all(|v| v.is_finite())
-    }
+/// Whether steps taken since the warning count was `before` blew up: MuJoCo answers a
+/// NaN/huge acceleration by silently resetting mjData to qpos0 (auto-reset), so a blown-up
+/// step looks finite and only its warning counter tells.
+pub(crate) fn diverged(data: &Data, before: i32) -> bool {
+    let finite = data.qpos().iter().chain(data.qvel()).all(|v| v.is_finite());
+    !finite || bad_acceleration_warnings(data) != before
 }
 
 impl Env for MujocoEnv {
@@ -221,13 +215,11 @@ impl Env for MujocoEnv {
         let mut a = action.to_vec();
         self.spec.action.clip(&mut a);
         self.data.ctrl_mut().copy_from_slice(&a);
-        let bad_before = self.bad_acceleration_warnings();
+        let bad_before = bad_acceleration_warnings(&self.data);
         for _ in 0..self.frame_skip {
             self.data.step();
         }
-        // MuJoCo answers a NaN/huge acceleration by silently resetting mjData to qpos0
-        // (auto-reset), so a blown-up step looks finite: its warning counter tells.
-        if !self.finite() || self.bad_acceleration_warnings() != bad_before {
+        if diverged(&self.data, bad_before) {
             self.running = false;
             return Err(SimError::Diverged {
                 time_s: self.data.time(),

@@ -147,6 +147,17 @@ impl Scene {
         })
     }
 
+    /// The compiled model with `overrides` applied: the shared model itself when there are
+    /// none, else a private copy.
+    pub fn model_with(&self, overrides: &[crate::Override]) -> Result<Arc<MjModel>, SimError> {
+        if overrides.is_empty() {
+            return Ok(Arc::clone(&self.model));
+        }
+        let mut m = (*self.model).clone();
+        crate::overrides::apply_all(&mut m, overrides)?;
+        Ok(Arc::new(m))
+    }
+
     /// Control-free simulator timestep in seconds.
     pub fn timestep_s(&self) -> f64 {
         self.model.opt().timestep

@@ -4,29 +4,23 @@
 //! [`crate::MujocoEnv`] it has no task, reward, frame skip or action clipping beyond the
 //! actuators' own `ctrlrange` — the caller owns timing and command processing.
 
-use crate::overrides::{Override, apply_all};
+use crate::env::{bad_acceleration_warnings, diverged};
+use crate::overrides::Override;
 use crate::probe::Probe;
+use crate::task::Data;
 use crate::{Scene, SimError};
-use mujoco_rs::mujoco_c::mjtWarning;
-use mujoco_rs::prelude::{MjData, MjModel};
-use std::sync::Arc;
+use mujoco_rs::prelude::MjData;
 
 /// A scene (with overrides) and probes over it.
 pub struct Shooter {
-    data: MjData<Arc<MjModel>>,
+    data: Data,
     probes: Vec<Probe>,
 }
 
 impl Shooter {
     /// The scene with `overrides` applied, reading `names`.
     pub fn new(scene: &Scene, overrides: &[Override], names: &[String]) -> Result<Self, SimError> {
-        let model = if overrides.is_empty() {
-            Arc::clone(&scene.model)
-        } else {
-            let mut m = (*scene.model).clone();
-            apply_all(&mut m, overrides)?;
-            Arc::new(m)
-        };
+        let model = scene.model_with(overrides)?;
         let probes = Probe::parse_all(&model, names)?;
         let data = MjData::try_new(model)
             .map_err(|e| SimError::Render(format!("MjData allocation: {e}")))?;
@@ -83,18 +77,10 @@ impl Shooter {
     /// One simulator step with `ctrl` (actuator order); a non-finite or exploding state is
     /// [`SimError::Diverged`].
     pub fn step(&mut self, ctrl: &[f64]) -> Result<(), SimError> {
-        let warnings =
-            |d: &MjData<Arc<MjModel>>| d.ffi().warning[mjtWarning::mjWARN_BADQACC as usize].number;
         self.data.ctrl_mut().copy_from_slice(ctrl);
-        let before = warnings(&self.data);
+        let before = bad_acceleration_warnings(&self.data);
         self.data.step();
-        let finite = self
-            .data
-            .qpos()
-            .iter()
-            .chain(self.data.qvel())
-            .all(|v| v.is_finite());
-        if !finite || warnings(&self.data) != before {
+        if diverged(&self.data, before) {
             return Err(SimError::Diverged {
                 time_s: self.data.time(),
             });
