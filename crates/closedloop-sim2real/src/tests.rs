@@ -110,9 +110,9 @@ fn reps_recovers_a_hidden_cabinet_offset() {
     assert!(records.last().expect("record").mean_cost < records[0].mean_cost);
 }
 
-#[test]
-fn a_sample_that_blows_up_the_simulation_is_discarded_and_counted() {
-    let scene = Scene::load("drawer_v1").expect("scene");
+/// Joint 4's spring stiffness on a log10 scale up to 1e10 N·m/rad — far enough to blow the
+/// simulation up.
+fn joint4_stiffness(scene: &Scene) -> ParamSpace {
     let stiffness = ParamSpec {
         name: "joint4_stiffness".into(),
         param: Param::JointStiffness,
@@ -122,7 +122,13 @@ fn a_sample_that_blows_up_the_simulation_is_discarded_and_counted() {
         unit: "log10 N·m/rad".into(),
         range: [-3.0, 10.0],
     };
-    let space = ParamSpace::new(vec![stiffness], &scene).expect("space");
+    ParamSpace::new(vec![stiffness], scene).expect("space")
+}
+
+#[test]
+fn a_sample_that_blows_up_the_simulation_is_discarded_and_counted() {
+    let scene = Scene::load("drawer_v1").expect("scene");
+    let space = joint4_stiffness(&scene);
     let cfg = SimOptConfig {
         updates_per_iteration: 1,
         samples_per_update: 4,
@@ -156,16 +162,7 @@ fn a_sample_that_blows_up_the_simulation_is_discarded_and_counted() {
 fn a_draw_that_diverges_mid_episode_truncates_it_and_is_counted() {
     use closedloop_core::{Env, Outcome};
     let scene = Scene::load("drawer_v1").expect("scene");
-    let stiffness = ParamSpec {
-        name: "joint4_stiffness".into(),
-        param: Param::JointStiffness,
-        object: "joint4".into(),
-        component: 0,
-        scale: Scale::Log10,
-        unit: "log10 N·m/rad".into(),
-        range: [-3.0, 10.0],
-    };
-    let space = ParamSpace::new(vec![stiffness], &scene).expect("space");
+    let space = joint4_stiffness(&scene);
     let source = std::sync::Arc::new(crate::Randomization {
         scene,
         space,

@@ -165,15 +165,7 @@ pub fn predict(
                     history.remove(0);
                 }
             }
-            pred[f + 1] = if max_lag == 0 {
-                let last = &history[history.len() - 1];
-                last.iter()
-                    .zip(&rt.sensor_bias)
-                    .map(|(v, b)| v + b)
-                    .collect()
-            } else {
-                reported(&history)
-            };
+            pred[f + 1] = reported(&history);
         }
     }
     Ok(pred)
