@@ -15,30 +15,59 @@ use closedloop_sim2real::{IterationRecord, ParamDistribution, ParamSpace, ParamS
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// A preset name (`cabinet-x`, `robot-and-cabinet` for drawer_v1, `robot-and-rope` for
-/// swing_peg_v1) or a JSON file of parameter specs.
-pub fn load_params(spec: &str) -> Result<Vec<ParamSpec>> {
-    Ok(match spec {
-        "cabinet-x" => drawer_cabinet_x(),
-        "robot-and-cabinet" => drawer_robot_and_cabinet(),
-        "robot-and-rope" => swing_peg_robot_and_rope(),
-        path => {
-            let text = std::fs::read_to_string(path).with_context(|| {
-                format!("--params {path}: not a preset (cabinet-x, robot-and-cabinet, robot-and-rope) nor a readable file")
-            })?;
-            serde_json::from_str(&text)
-                .with_context(|| format!("{path}: a JSON list of parameter specs"))?
-        }
-    })
+/// A named parameter space, and the standard deviations p_0 starts from when none are given.
+struct Preset {
+    name: &'static str,
+    specs: fn() -> Vec<ParamSpec>,
+    std: fn() -> Vec<f64>,
 }
 
-/// The standard deviations a parameter preset starts from when none are given:
-/// `robot-and-rope`'s own (Table A.2 in spirit), 0.02 for every other parameter.
-pub fn default_std(params: &str) -> Vec<f64> {
-    match params {
-        "robot-and-rope" => swing_peg_initial_std(),
-        _ => vec![0.02],
+fn std_0_02() -> Vec<f64> {
+    vec![0.02]
+}
+
+/// `cabinet-x`, `robot-and-cabinet` (drawer_v1) and `robot-and-rope` (swing_peg_v1, with its
+/// own Table A.2-like stds; the others start from 0.02 for every parameter).
+const PRESETS: [Preset; 3] = [
+    Preset {
+        name: "cabinet-x",
+        specs: drawer_cabinet_x,
+        std: std_0_02,
+    },
+    Preset {
+        name: "robot-and-cabinet",
+        specs: drawer_robot_and_cabinet,
+        std: std_0_02,
+    },
+    Preset {
+        name: "robot-and-rope",
+        specs: swing_peg_robot_and_rope,
+        std: swing_peg_initial_std,
+    },
+];
+
+/// A preset name (see [`PRESETS`]) or a JSON file of parameter specs.
+pub fn load_params(spec: &str) -> Result<Vec<ParamSpec>> {
+    if let Some(p) = PRESETS.iter().find(|p| p.name == spec) {
+        return Ok((p.specs)());
     }
+    let text = std::fs::read_to_string(spec).with_context(|| {
+        let names: Vec<&str> = PRESETS.iter().map(|p| p.name).collect();
+        format!(
+            "--params {spec}: not a preset ({}) nor a readable file",
+            names.join(", ")
+        )
+    })?;
+    serde_json::from_str(&text).with_context(|| format!("{spec}: a JSON list of parameter specs"))
+}
+
+/// The standard deviations a parameter preset starts from when none are given (0.02 for a
+/// parameter file).
+pub fn default_std(params: &str) -> Vec<f64> {
+    PRESETS
+        .iter()
+        .find(|p| p.name == params)
+        .map_or_else(std_0_02, |p| (p.std)())
 }
 
 /// N(mean, diag(std²)) over `space`: `mean` defaults to the scene's nominal values and must
