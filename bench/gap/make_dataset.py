@@ -200,6 +200,13 @@ def main():
         if m.actuator_trntype[act] == TRN_JOINT and m.actuator_trnid[act, 0] in driven:
             act_of[act] = driven.index(m.actuator_trnid[act, 0])
     act_names = [f"ctrl:{mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i)}" for i in range(m.nu)]
+    # Per actuator: command delay (s) and deadzone (command units).
+    delay, deadzone = np.zeros(m.nu), np.zeros(m.nu)
+    for n, t, v in effects:
+        if n in COMMAND_EFFECTS:
+            for act in range(m.nu):
+                if t in ("all", act_names[act][5:]):
+                    (delay if n == "actuator_delay" else deadzone)[act] = v
     rng = np.random.default_rng(a.seed)
     n_q = len(names) // 2
     episodes, initial = [], []
@@ -222,8 +229,7 @@ def main():
         omega = 2 * np.pi * 1.5
         inertia = {act: full[m.jnt_dofadr[driven[k]], m.jnt_dofadr[driven[k]]]
                    for act, k in act_of.items()}
-        delay_cmd = {t: v for n, t, v in effects if n == "actuator_delay"}
-        pending = []  # (apply_at_time, ctrl)
+        pending = []  # (apply_at_time, actuator, command)
         history = []  # (time, true observation) per physics step, for sensor delays
         obs_rows, act_rows = [], []
         ctrl = np.zeros(m.nu)
@@ -262,31 +268,25 @@ def main():
                     cmd[act] = np.clip(tau / per_cmd, lo, hi)
             obs_rows.append(seen)
             act_rows.append(cmd.copy())
-            for sub in range(skip):
-                applied = cmd.copy()
-                for n, t, v in effects:
-                    if n == "actuator_deadzone":
-                        for act in range(m.nu):
-                            if t in ("all", act_names[act][5:]):
-                                u = applied[act]
-                                applied[act] = np.sign(u) * max(abs(u) - v, 0.0)
-                if step == 0 and sub == 0:
-                    # Before recording, the robot held its first command at rest.
-                    ctrl = applied.copy()
-                for t_name, v in delay_cmd.items():
-                    pending.append((d.time + v, applied.copy(), t_name))
-                due = [p for p in pending if p[0] <= d.time + 1e-12]
-                for p in due:
-                    for act in range(m.nu):
-                        if p[2] in ("all", act_names[act][5:]):
-                            ctrl[act] = p[1][act]
+            # What reaches each actuator: the command through its deadzone, `delay` late.
+            applied = cmd.copy()
+            for act in range(m.nu):
+                if deadzone[act] > 0:
+                    u = applied[act]
+                    applied[act] = np.sign(u) * max(abs(u) - deadzone[act], 0.0)
+            if step == 0:
+                # Before recording, the robot held its first command at rest.
+                ctrl = applied.copy()
+            for _ in range(skip):
+                for act in range(m.nu):
+                    if delay[act] > 0:
+                        pending.append((d.time + delay[act], act, applied[act]))
+                    else:
+                        ctrl[act] = applied[act]
+                for due, act, u in pending:
+                    if due <= d.time + 1e-12:
+                        ctrl[act] = u
                 pending = [p for p in pending if p[0] > d.time + 1e-12]
-                if not delay_cmd:
-                    ctrl = applied
-                else:
-                    for act in range(m.nu):
-                        if not any(t in ("all", act_names[act][5:]) for t in delay_cmd):
-                            ctrl[act] = applied[act]
                 d.ctrl[:] = ctrl
                 mujoco.mj_step(m, d)
                 history.append((d.time, read(m, d, names)))
