@@ -2,8 +2,10 @@
      benchmark (bench/gap/): contact between the arm's tip and the puck, and sliding
      friction between the puck and the table (geoms `puck` and `table`, sliding friction
      0.3). Torque motors (gear 1, |u| <= 6 N*m and 3 N*m), joint damping 0.1 N*m*s/rad,
-     armature 0.005 kg*m^2. The puck (0.2 kg, radius 0.04 m) moves on slide joints puck_x,
-     puck_y (no rotation), starting 0.45 m in front of the shoulder in the tip's sweep.
+     armature 0.005 kg*m^2. The puck (0.2 kg, radius 0.05 m) moves on slide joints puck_x,
+     puck_y and puck_z (no rotation; gravity presses it on the table, so table friction
+     acts), starting 0.52 m in front of the shoulder where the stretched arm sweeps (about
+     half the episodes of bench/gap/make_dataset.py push it).
      Timestep 0.002 s; record at 50 Hz. -->
 <mujoco model="gap_push_v1">
   <compiler angle="radian" inertiafromgeom="true"/>
@@ -30,10 +32,11 @@
         <geom name="tip" type="sphere" pos="0.25 0 0" size="0.025" mass="0.1" contype="2" conaffinity="2" friction="0.3 0.005 0.0001" rgba="0.8 0.3 0.2 1"/>
       </body>
     </body>
-    <body name="puck" pos="0.45 0.12 0.04">
+    <body name="puck" pos="0.52 0.0 0.02">
       <joint name="puck_x" type="slide" axis="1 0 0" damping="0" armature="0"/>
       <joint name="puck_y" type="slide" axis="0 1 0" damping="0" armature="0"/>
-      <geom name="puck" type="cylinder" size="0.04 0.02" mass="0.2" contype="3" conaffinity="3" friction="0.3 0.005 0.0001" rgba="0.2 0.4 0.8 1"/>
+      <joint name="puck_z" type="slide" axis="0 0 1" damping="0" armature="0"/>
+      <geom name="puck" type="cylinder" size="0.05 0.02" mass="0.2" contype="3" conaffinity="3" friction="0.3 0.005 0.0001" rgba="0.2 0.4 0.8 1"/>
     </body>
   </worldbody>
   <actuator>

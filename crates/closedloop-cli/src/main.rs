@@ -44,6 +44,9 @@ enum Command {
     /// SimOpt (thesis ch. 7): learn the simulation-parameter distribution from a held-out
     /// reality while training a policy on it.
     Simopt(cmd::simopt::SimOptArgs),
+    /// Sim-to-real gap diagnosis against a recorded dataset, and patched scenes.
+    #[command(subcommand)]
+    Gap(cmd::gap::GapCmd),
     /// Plain domain randomisation: PPO on a fixed parameter distribution.
     Randomize(cmd::randomize::RandomizeArgs),
     /// The versioned scenes in scenes/.
@@ -84,6 +87,7 @@ fn main() {
         Command::Experiment(a) => cmd::experiment::run(g, a),
         Command::Simopt(a) => cmd::simopt::run(g, a),
         Command::Randomize(a) => cmd::randomize::run(g, a),
+        Command::Gap(c) => cmd::gap::run(g, c),
     };
     if let Err(e) = result {
         let msg = format!("{e:#}").replace('\n', " ");

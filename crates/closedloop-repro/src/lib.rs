@@ -14,12 +14,13 @@
 //!   rope and robot, with covariance heat maps.
 //! - [`experiments`]: the registry by CLI name.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
-//! - [`plot`], [`heatmap`], [`report`], [`budget`]: learning-curve and heat-map PNGs,
+//! - [`plot`], [`heatmap`], [`bars`], [`report`], [`budget`]: learning-curve, heat-map and bar PNGs,
 //!   report folders, budgets.
 //!
 //! It holds no algorithm: every number comes from closedloop-traj, closedloop-rl and
 //! closedloop-sim2real on closedloop-sim.
 
+pub mod bars;
 pub mod budget;
 pub mod door;
 pub mod drawer_dr;

@@ -2,6 +2,7 @@
 //! written atomically (a crashed run never leaves half a report).
 
 use crate::ReproError;
+use crate::bars::BarChart;
 use crate::heatmap::HeatMaps;
 use crate::plot::LinePlot;
 use closedloop_data::atomic::write_file;
@@ -14,6 +15,8 @@ pub enum Figure {
     Lines(LinePlot),
     /// Matrix heat maps.
     Heat(HeatMaps),
+    /// Horizontal bars.
+    Bars(BarChart),
 }
 
 impl Figure {
@@ -22,6 +25,7 @@ impl Figure {
         match self {
             Figure::Lines(p) => p.render(path),
             Figure::Heat(h) => h.render(path),
+            Figure::Bars(b) => b.render(path),
         }
     }
 }
@@ -29,6 +33,12 @@ impl Figure {
 impl From<LinePlot> for Figure {
     fn from(p: LinePlot) -> Self {
         Figure::Lines(p)
+    }
+}
+
+impl From<BarChart> for Figure {
+    fn from(b: BarChart) -> Self {
+        Figure::Bars(b)
     }
 }
 
@@ -50,8 +60,14 @@ pub struct Report {
 }
 
 impl Report {
-    /// Writes everything into `dir` (created if missing); returns the written paths.
+    /// Writes everything into `dir` (created if missing), the JSON as `results.json`;
+    /// returns the written paths.
     pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, ReproError> {
+        self.write_as(dir, "results.json")
+    }
+
+    /// As [`Report::write`], with the JSON file called `json_name`.
+    pub fn write_as(&self, dir: &Path, json_name: &str) -> Result<Vec<PathBuf>, ReproError> {
         std::fs::create_dir_all(dir)
             .map_err(|e| ReproError::Usage(format!("{}: {e}", dir.display())))?;
         let mut out = Vec::new();
@@ -66,7 +82,7 @@ impl Report {
         let md = dir.join("report.md");
         write_file(&md, self.markdown.as_bytes())?;
         out.push(md);
-        let js = dir.join("results.json");
+        let js = dir.join(json_name);
         write_file(&js, serde_json::to_string_pretty(&self.json)?.as_bytes())?;
         out.push(js);
         Ok(out)

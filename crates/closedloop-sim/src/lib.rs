@@ -15,11 +15,13 @@
 //! - [`render`]: EGL offscreen RGB and depth from any named camera, plus the pinhole
 //!   projection that tests use to check image content.
 //! - [`parallel`]: rollouts over cores with rayon, one `MjData` per worker.
-//! - [`shooter`]: a bare simulator for re-simulating recorded data from anchored states.
+//! - [`shooter`]: a bare simulator for re-simulating recorded data from anchored states;
+//!   [`elements`]: the joints, actuators, bodies and colliding geoms an effect can sit on.
 //!
 //! It does not know about Burn, datasets or files other than MJCF.
 
 pub mod bench;
+pub mod elements;
 pub mod env;
 pub mod error;
 pub mod overrides;

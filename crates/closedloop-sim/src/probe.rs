@@ -35,7 +35,7 @@ pub enum ObjKind {
 }
 
 impl ObjKind {
-    fn obj(self) -> MjtObjBase {
+    pub(crate) fn obj(self) -> MjtObjBase {
         match self {
             ObjKind::Joint => MjtObjBase::mjOBJ_JOINT,
             ObjKind::Body => MjtObjBase::mjOBJ_BODY,

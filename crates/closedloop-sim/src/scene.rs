@@ -158,6 +158,32 @@ impl Scene {
         Ok(Arc::new(m))
     }
 
+    /// The scene's MJCF with `overrides` applied, as MuJoCo writes it back from the
+    /// compiled model (`mj_saveLastXML`): joint, actuator and geom parameters round-trip;
+    /// MuJoCo's writer decides how masses appear (an explicit inertial where it has one).
+    pub fn patched_xml(&self, overrides: &[crate::Override]) -> Result<String, SimError> {
+        // mj_saveLastXML writes the XML of the process' last mj_loadXML: load and save under
+        // one lock so that no other load comes in between.
+        static LAST_XML: std::sync::Mutex<()> = std::sync::Mutex::new(());
+        let _guard = LAST_XML.lock().unwrap_or_else(|e| e.into_inner());
+        let fresh = Self::load_path(&self.path)?;
+        let mut m = (*fresh.model).clone();
+        crate::overrides::apply_all(&mut m, overrides)?;
+        let tmp = std::env::temp_dir().join(format!(
+            "closedloop-patched-{}-{}.xml",
+            std::process::id(),
+            self.name
+        ));
+        let fail = |message: String| SimError::Compile {
+            path: self.path.clone(),
+            message,
+        };
+        m.save_last_xml(&tmp).map_err(|e| fail(e.to_string()))?;
+        let xml = std::fs::read_to_string(&tmp).map_err(|e| fail(e.to_string()));
+        let _ = std::fs::remove_file(&tmp);
+        xml
+    }
+
     /// Control-free simulator timestep in seconds.
     pub fn timestep_s(&self) -> f64 {
         self.model.opt().timestep

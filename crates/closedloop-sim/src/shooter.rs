@@ -93,6 +93,11 @@ impl Shooter {
         self.probes.iter().map(|p| p.read(&self.data)).collect()
     }
 
+    /// Number of active contacts after the last step or anchor.
+    pub fn contacts(&self) -> usize {
+        self.data.ffi().ncon.max(0) as usize
+    }
+
     /// Simulation time (s).
     pub fn time(&self) -> f64 {
         self.data.time()

@@ -10,6 +10,8 @@ pub mod dataset;
 pub mod eval;
 pub mod experiment;
 pub mod export;
+pub mod gap;
+pub mod gap_report;
 pub mod ppo_run;
 pub mod randomize;
 pub mod render;

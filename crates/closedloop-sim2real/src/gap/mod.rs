@@ -9,11 +9,22 @@
 //! - [`score`]: noise levels estimated from the data, noise-normalised residuals, the
 //!   discrepancy and each dimension's share of it.
 
+pub mod diagnose;
+pub mod effects;
+pub mod evaluate;
+pub mod fit;
+pub mod locate;
+pub mod report;
+pub mod scales;
 pub mod score;
+pub mod select;
 pub mod shoot;
 
 pub use crate::recorded::{RealData, RealEpisode, frame_skip};
-pub use shoot::{Runtime, ShootConfig, predict};
+pub use diagnose::{DiagnoseConfig, diagnose};
+pub use effects::{Candidate, Effect};
+pub use report::{ChosenEffect, Corrected, Diagnosis};
+pub use shoot::{Commands, Prediction, Runtime, ShootConfig, predict};
 
 #[cfg(test)]
 mod tests;

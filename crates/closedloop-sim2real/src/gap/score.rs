@@ -3,10 +3,11 @@
 //! *noise level* estimated from the data itself, so that a perfect model scores about the
 //! noise floor whatever the units.
 //!
-//! Noise level: for white measurement noise of standard deviation σ on a smooth signal,
-//! the second difference x[t+1] − 2x[t] + x[t−1] has variance 6σ² (the signal's own
-//! curvature adds a little; the median-based estimate below is robust to the occasional
-//! large curvature at contacts). It does not localise phases or onsets.
+//! Noise level: for white measurement noise of standard deviation σ, the k-th difference
+//! Δᵏx has standard deviation σ·√C(2k, k), while a smooth signal's k-th difference shrinks
+//! like (ωΔt)ᵏ. Orders 2 to 6 are tried and the smallest robust (median-based) estimate is
+//! kept: low orders are inflated by the signal's curvature, high orders are not, and the
+//! median ignores the occasional jump at a contact. It does not localise phases or onsets.
 
 use crate::recorded::RealData;
 
@@ -16,23 +17,49 @@ pub fn noise_levels(data: &RealData, floor: f64) -> Vec<f64> {
     let n = data.names.len();
     (0..n)
         .map(|k| {
-            let mut d2: Vec<f64> = Vec::new();
             let mut all: Vec<f64> = Vec::new();
-            for ep in &data.episodes {
-                all.extend(ep.obs.iter().map(|o| o[k]));
-                d2.extend(
-                    ep.obs
-                        .windows(3)
-                        .map(|w| (w[2][k] - 2.0 * w[1][k] + w[0][k]).abs()),
-                );
+            let mut best = f64::INFINITY;
+            for order in 2..=6usize {
+                let coef = binomial_row(order);
+                let mut d: Vec<f64> = Vec::new();
+                for ep in &data.episodes {
+                    if order == 2 {
+                        all.extend(ep.obs.iter().map(|o| o[k]));
+                    }
+                    d.extend(ep.obs.windows(order + 1).map(|w| {
+                        w.iter()
+                            .zip(&coef)
+                            .map(|(o, c)| c * o[k])
+                            .sum::<f64>()
+                            .abs()
+                    }));
+                }
+                if d.is_empty() {
+                    continue;
+                }
+                // Var(Δᵏ noise) = σ² Σ c² = σ² C(2k, k); median |N(0, s²)| = 0.6745 s.
+                let scale = coef.iter().map(|c| c * c).sum::<f64>().sqrt();
+                best = best.min(median(&mut d) / (0.6745 * scale));
             }
-            // Median |Δ²x| = 0.6745 · sqrt(6) σ for Gaussian noise.
-            let med = median(&mut d2);
-            let sigma = med / (0.6745 * 6f64.sqrt());
             let spread = std_dev(&all);
+            let sigma = if best.is_finite() { best } else { 0.0 };
             sigma.max(floor * spread).max(1e-12)
         })
         .collect()
+}
+
+/// Signed binomial coefficients of the k-th difference, (−1)^(k−i) C(k, i).
+fn binomial_row(k: usize) -> Vec<f64> {
+    let mut row = vec![1.0f64];
+    for _ in 0..k {
+        let mut next = vec![0.0; row.len() + 1];
+        for (i, c) in row.iter().enumerate() {
+            next[i] -= c;
+            next[i + 1] += c;
+        }
+        row = next;
+    }
+    row
 }
 
 fn median(v: &mut [f64]) -> f64 {

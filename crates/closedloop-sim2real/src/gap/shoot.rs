@@ -6,12 +6,15 @@
 //! model (an arm under gravity is open-loop unstable and the first observed state is
 //! noisy), so the episode is cut into segments of [`ShootConfig::horizon`] frames: at each
 //! segment's start the simulator's observed joint coordinates are set from the observation
-//! (corrected for the hypothesised sensor bias and delay; unobserved coordinates are
-//! carried over from the previous segment) and the recorded commands are replayed, through
+//! (corrected for the hypothesised sensor bias and delay from that frame and earlier ones
+//! only; unobserved coordinates are carried over from the previous segment) and the recorded commands are replayed, through
 //! the hypothesised actuator delay and deadzone, for the rest of the segment.
 //!
-//! Commands before the first frame are taken as the first frame's (the robot held its
-//! first command while at rest). It does not score predictions; see the callers.
+//! Commands come from the recording ([`Commands::Replay`], open loop within a segment) or
+//! from a policy run on the predicted observations ([`Commands::Policy`], closed loop;
+//! Sec. 7.4.5: a gap can hide in how the policy reacts to the simulated state). Commands
+//! before the first frame are taken as the first frame's (the robot held its first command
+//! while at rest). It does not score predictions; see the callers.
 
 use crate::Sim2RealError;
 use crate::recorded::{RealData, RealEpisode};
@@ -57,23 +60,96 @@ impl Default for ShootConfig {
     }
 }
 
-/// The value of column `k` at (fractional) frame `x` of `obs`, linearly interpolated and
-/// clamped to the episode.
-fn at_frame(obs: &[Vec<f64>], k: usize, x: f64) -> f64 {
-    let last = obs.len() - 1;
+/// Where the commands of a prediction come from.
+#[derive(Clone, Copy)]
+pub enum Commands<'a> {
+    /// The recorded commands, open loop.
+    Replay,
+    /// A policy: reported observation (dataset order) → command (actuator order), run on
+    /// the predicted observations from each segment's anchor on.
+    Policy(&'a (dyn Fn(&[f64]) -> Vec<f64> + Sync)),
+}
+
+/// A predicted episode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prediction {
+    /// Predicted reported observations, one row per frame (as the episode's `obs`).
+    pub obs: Vec<Vec<f64>>,
+    /// Per frame: whether the simulation had an active contact during the frame before it.
+    pub contact: Vec<bool>,
+}
+
+/// The sensor delay every observed dimension shares, if they all have the same one (s).
+fn common_delay(rt: &Runtime) -> f64 {
+    let first = rt.sensor_delay_s.first().copied().unwrap_or(0.0).max(0.0);
+    if rt
+        .sensor_delay_s
+        .iter()
+        .all(|d| (d.max(0.0) - first).abs() < 1e-12)
+    {
+        first
+    } else {
+        0.0
+    }
+}
+
+/// For each observed dimension, the dimension holding its rate: a `qpos:<joint>`
+/// dimension's `qvel:<joint>`, if observed.
+fn rate_columns(names: &[String]) -> Vec<Option<usize>> {
+    names
+        .iter()
+        .map(|n| {
+            n.strip_prefix("qpos:")
+                .and_then(|j| names.iter().position(|m| *m == format!("qvel:{j}")))
+        })
+        .collect()
+}
+
+/// Column `k` of `obs` at fractional frame `x` (linear interpolation, clamped to frames
+/// `0..=last`, so that callers can keep to the past).
+fn at_frame(obs: &[Vec<f64>], k: usize, x: f64, last: usize) -> f64 {
     let x = x.clamp(0.0, last as f64);
-    let i = (x.floor() as usize).min(last);
+    let i = x.floor() as usize;
     let j = (i + 1).min(last);
     let w = x - i as f64;
     obs[i][k] * (1.0 - w) + obs[j][k] * w
 }
 
-/// The hypothesised true value of every observed dimension at frame `f`: the observation
-/// `delay` later, minus the bias.
-fn corrected(obs: &[Vec<f64>], f: usize, rt: &Runtime, frame_s: f64) -> Vec<f64> {
+/// The hypothesised value of every observed dimension at frame `f` on the simulation's
+/// clock (which runs `common` s behind the frames), from frames ≤ f only — never a later
+/// observation, which the prediction is scored against: the observation minus the bias,
+/// moved on by the dimension's own delay beyond the common one — along its joint's
+/// observed velocity (trapezoid between now and one delay ago), else along its backward
+/// difference.
+fn corrected(
+    obs: &[Vec<f64>],
+    f: usize,
+    rt: &Runtime,
+    common: f64,
+    frame_s: f64,
+    rate_of: &[Option<usize>],
+) -> Vec<f64> {
     (0..obs[f].len())
-        .map(|k| at_frame(obs, k, f as f64 + rt.sensor_delay_s[k] / frame_s) - rt.sensor_bias[k])
+        .map(|k| {
+            let own = own_delay(rt, k, common);
+            let step = match rate_of[k] {
+                _ if own == 0.0 => 0.0,
+                Some(v) => {
+                    let now = obs[f][v] - rt.sensor_bias[v];
+                    let then = at_frame(obs, v, f as f64 - own / frame_s, f) - rt.sensor_bias[v];
+                    0.5 * own * (now + then)
+                }
+                None if f > 0 => own * (obs[f][k] - obs[f - 1][k]) / frame_s,
+                None => 0.0,
+            };
+            obs[f][k] - rt.sensor_bias[k] + step
+        })
         .collect()
+}
+
+/// Dimension `k`'s sensor delay beyond the common one (s).
+fn own_delay(rt: &Runtime, k: usize, common: f64) -> f64 {
+    (rt.sensor_delay_s[k].max(0.0) - common).max(0.0)
 }
 
 fn deadzone(u: f64, d: f64) -> f64 {
@@ -84,9 +160,9 @@ fn deadzone(u: f64, d: f64) -> f64 {
     }
 }
 
-/// Predicted observations of `ep` (one row per frame, as `ep.obs`) on `scene` with
-/// `overrides` and `runtime`; segment starts reproduce the (hypothesis-corrected)
-/// observation by construction. A diverged simulation is an error.
+/// Predicted observations of `ep` on `scene` with `overrides` and `runtime`, commands from
+/// `commands`; segment starts reproduce the observation by construction. A diverged
+/// simulation is an error.
 pub fn predict(
     scene: &Scene,
     overrides: &[Override],
@@ -94,7 +170,8 @@ pub fn predict(
     data: &RealData,
     ep: &RealEpisode,
     cfg: ShootConfig,
-) -> Result<Vec<Vec<f64>>, Sim2RealError> {
+    commands: Commands<'_>,
+) -> Result<Prediction, Sim2RealError> {
     let mut sim = Shooter::new(scene, overrides, &data.names)?;
     let (nu, nobs, frames) = (sim.nu(), data.names.len(), ep.obs.len());
     if rt.actuator_delay_s.len() != nu
@@ -115,22 +192,29 @@ pub fn predict(
         .iter()
         .map(|d| (d.max(0.0) / dt).round() as usize)
         .collect();
-    // The command applied at simulator step s (from the episode's start).
-    let command = |s: usize, a: usize| -> f64 {
-        let issued = s.saturating_sub(delay_steps[a]) / data.frame_skip;
-        deadzone(ep.actions[issued.min(frames - 1)][a], rt.deadzone[a])
+    // A delay shared by every dimension puts the simulation's clock that far behind the
+    // frames: the anchor is the state at t − d, and commands are applied at their times.
+    let common = common_delay(rt);
+    let common_steps = (common / dt).round() as usize;
+    let rate_of = rate_columns(&data.names);
+    // The frame whose command is applied at simulator step s (from the episode's start).
+    let issued = |s: usize, a: usize| -> usize {
+        (s.saturating_sub(delay_steps[a] + common_steps) / data.frame_skip).min(frames - 1)
     };
     let sensor_delay_steps: Vec<usize> = rt
         .sensor_delay_s
         .iter()
-        .map(|d| (d.max(0.0) / dt).round() as usize)
+        .map(|d| ((d.max(0.0) - common).max(0.0) / dt).round() as usize)
         .collect();
     let max_lag = sensor_delay_steps.iter().copied().max().unwrap_or(0);
     let horizon = cfg.horizon.max(1);
     let mut pred = vec![vec![0.0; nobs]; frames];
+    let mut contact = vec![false; frames];
     let mut ctrl = vec![0.0; nu];
+    // Closed loop: the policy's commands of the current segment, from its start frame on.
+    let mut own: Vec<Vec<f64>> = Vec::with_capacity(horizon);
     for start in (0..frames).step_by(horizon) {
-        let anchor = corrected(&ep.obs, start, rt, frame_s);
+        let anchor = corrected(&ep.obs, start, rt, common, frame_s, &rate_of);
         if start == 0 {
             sim.start(
                 ep.initial_qpos.as_deref(),
@@ -140,8 +224,23 @@ pub fn predict(
         } else {
             sim.anchor(&anchor, true);
         }
-        // True readings per simulator step since the anchor, for delayed sensors.
-        let mut history: Vec<Vec<f64>> = vec![anchor.clone()];
+        // True values per simulator step, for delayed sensors: before the anchor, a ramp
+        // from the reading (the value one delay ago) to the anchor's hypothesised value.
+        let mut history: Vec<Vec<f64>> = (0..=max_lag)
+            .map(|i| {
+                let back = (max_lag - i) as f64 * dt;
+                (0..nobs)
+                    .map(|k| {
+                        let own = own_delay(rt, k, common);
+                        if own == 0.0 {
+                            return anchor[k];
+                        }
+                        let reading = ep.obs[start][k] - rt.sensor_bias[k];
+                        anchor[k] - back / own * (anchor[k] - reading)
+                    })
+                    .collect()
+            })
+            .collect();
         let reported = |history: &[Vec<f64>]| -> Vec<f64> {
             (0..nobs)
                 .map(|k| {
@@ -152,14 +251,31 @@ pub fn predict(
         };
         // At the anchor the reported value is the observation itself.
         pred[start] = ep.obs[start].clone();
+        own.clear();
         let end = (start + horizon).min(frames);
         for f in start..end.saturating_sub(1) {
+            if let Commands::Policy(policy) = commands {
+                let u = policy(&pred[f]);
+                if u.len() != nu {
+                    return Err(Sim2RealError::Config(format!(
+                        "the policy gives {} commands; the scene has {nu} actuators",
+                        u.len()
+                    )));
+                }
+                own.push(u);
+            }
             for sub in 0..data.frame_skip {
                 let s = f * data.frame_skip + sub;
                 for (a, c) in ctrl.iter_mut().enumerate() {
-                    *c = command(s, a);
+                    let i = issued(s, a);
+                    let u = match own.get(i.wrapping_sub(start)) {
+                        Some(row) if i >= start => row[a],
+                        _ => ep.actions[i][a],
+                    };
+                    *c = deadzone(u, rt.deadzone[a]);
                 }
                 sim.step(&ctrl)?;
+                contact[f + 1] |= sim.contacts() > 0;
                 history.push(sim.read());
                 if history.len() > max_lag + 1 {
                     history.remove(0);
@@ -168,5 +284,5 @@ pub fn predict(
             pred[f + 1] = reported(&history);
         }
     }
-    Ok(pred)
+    Ok(Prediction { obs: pred, contact })
 }

@@ -92,7 +92,7 @@ fn frame_skips_must_be_whole() {
 }
 
 mod shooting {
-    use crate::gap::shoot::{Runtime, ShootConfig, predict};
+    use crate::gap::shoot::{Commands, Runtime, ShootConfig, predict};
     use crate::gap::{RealData, RealEpisode};
     use closedloop_sim::{Override, Scene, Shooter};
 
@@ -163,15 +163,37 @@ mod shooting {
         let d = record(&scene, &[], 0);
         let ep = &d.episodes[0];
         for h in [1, 7, 60] {
-            let p = predict(&scene, &[], &none, &d, ep, ShootConfig { horizon: h }).expect("p");
+            let p = predict(
+                &scene,
+                &[],
+                &none,
+                &d,
+                ep,
+                ShootConfig { horizon: h },
+                Commands::Replay,
+            )
+            .expect("p")
+            .obs;
             assert!(gap(&p, &ep.obs) < 1e-9, "horizon {h}: {}", gap(&p, &ep.obs));
         }
         // Hidden elbow friction: found only with the friction override.
         let fr: Override = "joint.frictionloss:elbow=0.8".parse().expect("override");
         let d = record(&scene, std::slice::from_ref(&fr), 0);
         let ep = &d.episodes[0];
-        let with = predict(&scene, std::slice::from_ref(&fr), &none, &d, ep, cfg).expect("p");
-        let without = predict(&scene, &[], &none, &d, ep, cfg).expect("p");
+        let with = predict(
+            &scene,
+            std::slice::from_ref(&fr),
+            &none,
+            &d,
+            ep,
+            cfg,
+            Commands::Replay,
+        )
+        .expect("p")
+        .obs;
+        let without = predict(&scene, &[], &none, &d, ep, cfg, Commands::Replay)
+            .expect("p")
+            .obs;
         assert!(gap(&with, &ep.obs) < 1e-9);
         assert!(gap(&without, &ep.obs) > 1e-3, "{}", gap(&without, &ep.obs));
         // A 30 ms command delay (15 steps): reproduced by the delay hypothesis only.
@@ -179,14 +201,20 @@ mod shooting {
         let ep = &d.episodes[0];
         let mut late = none.clone();
         late.actuator_delay_s = vec![0.03; 3];
-        let with = predict(&scene, &[], &late, &d, ep, cfg).expect("p");
-        let without = predict(&scene, &[], &none, &d, ep, cfg).expect("p");
+        let with = predict(&scene, &[], &late, &d, ep, cfg, Commands::Replay)
+            .expect("p")
+            .obs;
+        let without = predict(&scene, &[], &none, &d, ep, cfg, Commands::Replay)
+            .expect("p")
+            .obs;
         assert!(gap(&with, &ep.obs) < 1e-9, "{}", gap(&with, &ep.obs));
         assert!(gap(&without, &ep.obs) > 1e-3);
         // A sensor bias hypothesis shifts the prediction by the bias, anchors included.
         let mut biased = none.clone();
         biased.sensor_bias[2] = 0.05;
-        let p = predict(&scene, &[], &biased, &d, ep, cfg).expect("p");
+        let p = predict(&scene, &[], &biased, &d, ep, cfg, Commands::Replay)
+            .expect("p")
+            .obs;
         assert!(p.iter().skip(1).all(|r| r.iter().all(|v| v.is_finite())));
     }
 
@@ -201,6 +229,7 @@ mod shooting {
             &d,
             &d.episodes[0],
             ShootConfig::default(),
+            Commands::Replay,
         )
         .expect_err("sizes");
         assert!(err.to_string().contains("3 / 6"), "{err}");

@@ -1,0 +1,264 @@
+//! The human side of `gap diagnose`: `report.md` (verdict, localisation, ranking, horizon,
+//! what was discarded), its PNG plots (per-dimension residual over time before/after for
+//! the three largest dimensions; the candidate ranking), and `corrected.json`.
+
+use closedloop_repro::bars::BarChart;
+use closedloop_repro::plot::{LinePlot, Series};
+use closedloop_repro::report::Report;
+use closedloop_sim::Scene;
+use closedloop_sim2real::gap::effects::{Effect, catalog, realize};
+use closedloop_sim2real::gap::scales::DataScales;
+use closedloop_sim2real::gap::{Corrected, Diagnosis, RealData};
+use std::fmt::Write;
+
+const RUNTIME: [Effect; 4] = [
+    Effect::ActuatorDelay,
+    Effect::ActuatorDeadzone,
+    Effect::SensorBias,
+    Effect::SensorDelay,
+];
+
+/// The chosen effects as overrides (model part) and runtime effects.
+pub fn corrected(scene: &Scene, scene_arg: &str, data: &RealData, d: &Diagnosis) -> Corrected {
+    let cands = catalog(scene, &data.names, &DataScales::measure(scene, data));
+    let h: Vec<_> = d
+        .verdict
+        .effects
+        .iter()
+        .filter_map(|e| {
+            cands
+                .iter()
+                .find(|c| c.effect == e.effect && c.target == e.target)
+                .map(|c| (c, e.value))
+        })
+        .collect();
+    let (overrides, _) = realize(scene, data.names.len(), &h);
+    Corrected {
+        scene: scene_arg.to_string(),
+        effects: d.verdict.effects.clone(),
+        overrides,
+        runtime: d
+            .verdict
+            .effects
+            .iter()
+            .filter(|e| RUNTIME.contains(&e.effect))
+            .cloned()
+            .collect(),
+    }
+}
+
+fn fmt_opt(v: Option<f64>) -> String {
+    v.map_or("diverged".into(), |v| format!("{v:.3}"))
+}
+
+/// The report folder's content.
+pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
+    let mut md = String::new();
+    let v = &d.verdict;
+    writeln!(
+        md,
+        "# Sim-to-real gap: {} against {}\n",
+        scene_arg, d.dataset
+    )?;
+    writeln!(md, "**{}**\n", v.summary)?;
+    writeln!(
+        md,
+        "| held-out discrepancy | nominal | corrected | noise floor | shrink | shrink above noise |\n|---|---|---|---|---|---|\n| mean (residual/σ)² | {:.3} | {:.3} | {:.3} | {:.1}% | {:.1}% |\n",
+        d.discrepancy.baseline_heldout,
+        d.discrepancy.corrected_heldout,
+        d.discrepancy.noise_floor,
+        100.0 * v.heldout_shrink,
+        100.0 * v.excess_shrink
+    )?;
+    writeln!(md, "## Where\n")?;
+    match d.location.onset_s {
+        Some(t) => writeln!(
+            md,
+            "The gap stands above twice the noise floor from **{t:.2} s** on.\n"
+        )?,
+        None => writeln!(
+            md,
+            "The episode-averaged residual never exceeds twice the noise floor.\n"
+        )?,
+    }
+    writeln!(md, "| dimension | share |\n|---|---|")?;
+    for s in d.location.dims.iter().take(8) {
+        writeln!(md, "| {} | {:.1}% |", s.name, 100.0 * s.share)?;
+    }
+    writeln!(
+        md,
+        "\n| phase | frames | residual share | lift |\n|---|---|---|---|"
+    )?;
+    for p in &d.location.phases {
+        writeln!(
+            md,
+            "| {} | {:.1}% | {:.1}% | {:.2} |",
+            p.phase,
+            100.0 * p.frames,
+            100.0 * p.share,
+            p.lift
+        )?;
+    }
+    writeln!(md, "\n![residual over time](residual_over_time.png)\n")?;
+    writeln!(md, "## Candidates (ranked on held-out episodes)\n")?;
+    writeln!(
+        md,
+        "| # | effect | target | value | nominal | train | held-out | shrink | refined |\n|---|---|---|---|---|---|---|---|---|"
+    )?;
+    for (i, c) in d.candidates.iter().enumerate().take(15) {
+        writeln!(
+            md,
+            "| {} | {} | {} | {:.4} | {:.4} | {} | {} | {} | {} |",
+            i + 1,
+            c.effect.name(),
+            c.target,
+            c.value,
+            c.nominal,
+            fmt_opt(c.train),
+            fmt_opt(c.heldout),
+            c.heldout_shrink
+                .map_or("—".into(), |s| format!("{:.1}%", 100.0 * s)),
+            if c.refined { "CEM" } else { "grid" }
+        )?;
+    }
+    writeln!(md, "\n![ranking](ranking.png)\n")?;
+    writeln!(md, "## Forward selection\n")?;
+    for s in &d.selection {
+        let names: Vec<String> = s
+            .effects
+            .iter()
+            .map(|e| format!("{}:{}={:.4}", e.effect.name(), e.target, e.value))
+            .collect();
+        writeln!(
+            md,
+            "- {} → held-out {} ({})",
+            names.join(" + "),
+            fmt_opt(s.heldout),
+            if s.accepted { "kept" } else { "rejected" }
+        )?;
+    }
+    writeln!(md, "\n## Method\n")?;
+    writeln!(
+        md,
+        "- Commands: {}. Train episodes {:?}, held out {:?}.",
+        d.commands, d.train_episodes, d.heldout_episodes
+    )?;
+    writeln!(
+        md,
+        "- Multiple shooting every {} frames ({:.2} s): {}.",
+        d.horizon.frames, d.horizon.seconds, d.horizon.why
+    )?;
+    for t in &d.horizon.tried {
+        writeln!(
+            md,
+            "  - {} frames: nominal {:.3}, floor {:.3}",
+            t.frames, t.baseline, t.floor
+        )?;
+    }
+    writeln!(
+        md,
+        "- Noise levels estimated from second differences: {}.",
+        d.noise
+            .iter()
+            .map(|(n, s)| format!("{n} {s:.2e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )?;
+    writeln!(
+        md,
+        "- {} hypotheses scored, {} discarded (the scene diverged); {:.1} s.",
+        d.evaluated, d.diverged, d.elapsed_s
+    )?;
+    for w in &d.warnings {
+        writeln!(md, "- warning: {w}")?;
+    }
+    let top: Vec<usize> = d
+        .location
+        .dims
+        .iter()
+        .take(3)
+        .filter_map(|s| d.profiles.names.iter().position(|n| *n == s.name))
+        .collect();
+    let smooth = |v: &[Vec<f64>], k: usize| -> Vec<f64> {
+        // Mean over each shooting segment, so that anchor frames (NaN) do not break lines.
+        let h = d.horizon.frames.max(1);
+        (0..v.len())
+            .map(|f| {
+                let s = f - f % h;
+                let w: Vec<f64> = (s..(s + h).min(v.len()))
+                    .map(|i| v[i][k])
+                    .filter(|x| x.is_finite())
+                    .collect();
+                if w.is_empty() {
+                    f64::NAN
+                } else {
+                    w.iter().sum::<f64>() / w.len() as f64
+                }
+            })
+            .collect()
+    };
+    let n = d
+        .profiles
+        .time_s
+        .len()
+        .min(d.profiles.before.len())
+        .min(d.profiles.after.len());
+    let mut series = Vec::new();
+    for &k in &top {
+        for (label, table) in [
+            ("nominal", &d.profiles.before),
+            ("corrected", &d.profiles.after),
+        ] {
+            let y = smooth(&table[..n], k);
+            let (x, mean): (Vec<f64>, Vec<f64>) = d.profiles.time_s[..n]
+                .iter()
+                .copied()
+                .zip(y)
+                .filter(|(_, y)| y.is_finite())
+                .unzip();
+            series.push(Series {
+                name: format!("{} ({label})", d.profiles.names[k]),
+                x,
+                mean,
+                std: None,
+            });
+        }
+    }
+    let mut plots = Vec::new();
+    if series.iter().any(|s| !s.x.is_empty()) {
+        plots.push((
+            "residual_over_time.png".to_string(),
+            LinePlot {
+                title: "held-out residual per segment, top dimensions".into(),
+                x_label: "time (s)".into(),
+                y_label: "mean (residual / σ)²".into(),
+                series,
+                log_x: false,
+            }
+            .into(),
+        ));
+    }
+    let shown: Vec<_> = d.candidates.iter().take(12).collect();
+    plots.push((
+        "ranking.png".to_string(),
+        BarChart {
+            title: "held-out shrink per candidate (1 − after/before)".into(),
+            x_label: "held-out shrink".into(),
+            labels: shown
+                .iter()
+                .map(|c| format!("{}:{}", c.effect.name(), c.target))
+                .collect(),
+            values: shown
+                .iter()
+                .map(|c| c.heldout_shrink.unwrap_or(f64::NAN))
+                .collect(),
+            reference: Some(1.0 - d.discrepancy.noise_floor / d.discrepancy.baseline_heldout),
+        }
+        .into(),
+    ));
+    Ok(Report {
+        markdown: md,
+        json: serde_json::to_value(d)?,
+        plots,
+    })
+}

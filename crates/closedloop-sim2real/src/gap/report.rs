@@ -1,0 +1,181 @@
+//! The diagnosis' machine-readable result (`report.json`) and its corrected-effects file
+//! (`corrected.json`). Field names are the contract; everything else is extra.
+
+use super::effects::Effect;
+use super::locate::Where;
+use closedloop_sim::Override;
+use serde::{Deserialize, Serialize};
+
+/// One fitted candidate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CandidateResult {
+    /// Library name.
+    pub effect: Effect,
+    /// Element or observation name, or `all`.
+    pub target: String,
+    /// Fitted value (see [`super::effects`] for units).
+    pub value: f64,
+    /// The value of the nominal model.
+    pub nominal: f64,
+    /// Training discrepancy at `value`.
+    pub train: Option<f64>,
+    /// Held-out discrepancy at `value` (`None`: the scene diverged).
+    pub heldout: Option<f64>,
+    /// 1 − heldout / baseline held-out.
+    pub heldout_shrink: Option<f64>,
+    /// Whether CEM refined it (otherwise `value` is its best screening grid value).
+    pub refined: bool,
+    /// Fitted parameters.
+    pub params: usize,
+}
+
+/// One chosen effect.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChosenEffect {
+    /// Library name.
+    pub effect: Effect,
+    /// Element or observation name, or `all`.
+    pub target: String,
+    /// Value in SI units.
+    pub value: f64,
+}
+
+/// The answer.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Verdict {
+    /// Whether the chosen effects bring the held-out discrepancy near the noise floor.
+    pub explained: bool,
+    /// The chosen effects (empty when unexplained or when there is no gap).
+    pub effects: Vec<ChosenEffect>,
+    /// The best effects found even when they do not explain the gap.
+    pub closest: Vec<ChosenEffect>,
+    /// 1 − after / before on the held-out episodes (for `closest`).
+    pub heldout_shrink: f64,
+    /// 1 − (after − floor) / (before − floor): the share of the gap above noise removed.
+    pub excess_shrink: f64,
+    /// Held-out discrepancy after the effects over the noise floor.
+    pub residual_over_noise: f64,
+    /// One line for people.
+    pub summary: String,
+}
+
+/// The shooting horizon tried and chosen.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HorizonTrial {
+    /// Frames per segment.
+    pub frames: usize,
+    /// Nominal training discrepancy.
+    pub baseline: f64,
+    /// Its noise floor.
+    pub floor: f64,
+}
+
+/// Horizon choice.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HorizonChoice {
+    /// Frames per segment.
+    pub frames: usize,
+    /// Seconds per segment.
+    pub seconds: f64,
+    /// Why this one.
+    pub why: String,
+    /// Every horizon tried.
+    pub tried: Vec<HorizonTrial>,
+}
+
+/// Discrepancies of the nominal and the corrected model; the held-out ones and the floor
+/// are in the refined noise levels, the candidates' in the fitting ones.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Discrepancies {
+    /// Nominal, training episodes (fitting noise levels).
+    pub baseline_train: f64,
+    /// Nominal, held-out, with the fitting noise levels (the candidates' reference).
+    pub baseline_heldout_fit: f64,
+    /// Nominal, held-out episodes.
+    pub baseline_heldout: f64,
+    /// Corrected (closest effects), held-out.
+    pub corrected_heldout: f64,
+    /// Noise floor on held-out episodes (of the corrected model).
+    pub noise_floor: f64,
+}
+
+/// Per-frame residual profiles (held-out mean) before and after, per dimension.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Profiles {
+    /// Time of each frame (s).
+    pub time_s: Vec<f64>,
+    /// Dimension names.
+    pub names: Vec<String>,
+    /// Nominal model: `[frame][dim]`.
+    pub before: Vec<Vec<f64>>,
+    /// Corrected model: `[frame][dim]`.
+    pub after: Vec<Vec<f64>>,
+}
+
+/// One greedy forward-selection step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SelectionStep {
+    /// The effects of the set tried.
+    pub effects: Vec<ChosenEffect>,
+    /// Its held-out discrepancy.
+    pub heldout: Option<f64>,
+    /// Whether it was kept.
+    pub accepted: bool,
+}
+
+/// The whole diagnosis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Diagnosis {
+    /// Scene name.
+    pub scene: String,
+    /// Dataset folder.
+    pub dataset: String,
+    /// `replay` or `policy`.
+    pub commands: String,
+    /// Dataset episode indices used for fitting.
+    pub train_episodes: Vec<usize>,
+    /// Dataset episode indices held out.
+    pub heldout_episodes: Vec<usize>,
+    /// Noise level per observed dimension (its unit): the smaller of the model-free
+    /// estimate and the corrected model's one-frame prediction spread.
+    pub noise: Vec<(String, f64)>,
+    /// The model-free (difference-based) estimate the fitting was normalised with.
+    pub noise_model_free: Vec<(String, f64)>,
+    /// The multiple-shooting horizon.
+    pub horizon: HorizonChoice,
+    /// Discrepancies.
+    pub discrepancy: Discrepancies,
+    /// Where the nominal model departs from the data (all episodes).
+    #[serde(rename = "where")]
+    pub location: Where,
+    /// Every candidate, ranked (best first).
+    pub candidates: Vec<CandidateResult>,
+    /// Greedy forward selection.
+    pub selection: Vec<SelectionStep>,
+    /// The answer.
+    pub verdict: Verdict,
+    /// Profiles for plots.
+    pub profiles: Profiles,
+    /// Hypotheses discarded because the scene diverged.
+    pub diverged: usize,
+    /// Hypotheses scored.
+    pub evaluated: usize,
+    /// Warnings (e.g. discarded samples).
+    pub warnings: Vec<String>,
+    /// Wall time (s).
+    pub elapsed_s: f64,
+}
+
+/// `corrected.json`: the effects to train with.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Corrected {
+    /// The nominal scene the effects apply to.
+    pub scene: String,
+    /// The effects in library terms.
+    pub effects: Vec<ChosenEffect>,
+    /// The model-parameter part, as overrides (`joint.frictionloss:elbow=0.31`).
+    pub overrides: Vec<Override>,
+    /// Effects that are not model parameters (command delay and deadzone, sensor bias
+    /// and delay): a patched MJCF cannot hold them.
+    pub runtime: Vec<ChosenEffect>,
+}
