@@ -14,6 +14,8 @@ pub struct JointInfo {
     pub name: String,
     /// Joint id.
     pub id: usize,
+    /// Its dof's address in `qvel`.
+    pub dof: usize,
     /// Its dof's damping (N·m·s/rad or N·s/m), frictionloss (N·m or N) and armature.
     pub damping: f64,
     /// Dry friction loss.
@@ -82,6 +84,7 @@ pub fn joints(model: &MjModel) -> Vec<JointInfo> {
             named(model, ObjKind::Joint, j).map(|name| JointInfo {
                 name,
                 id: j,
+                dof,
                 damping: model.dof_damping()[dof],
                 frictionloss: model.dof_frictionloss()[dof],
                 armature: model.dof_armature()[dof],

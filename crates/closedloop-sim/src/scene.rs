@@ -158,6 +158,16 @@ impl Scene {
         Ok(Arc::new(m))
     }
 
+    /// The same scene (name, path) with `overrides` baked into its model, e.g. the effects
+    /// a gap diagnosis found, so that every env made from it trains on the corrected model.
+    pub fn with_overrides(&self, overrides: &[crate::Override]) -> Result<Scene, SimError> {
+        Ok(Scene {
+            name: self.name.clone(),
+            path: self.path.clone(),
+            model: self.model_with(overrides)?,
+        })
+    }
+
     /// The scene's MJCF with `overrides` applied, as MuJoCo writes it back from the
     /// compiled model (`mj_saveLastXML`): joint, actuator and geom parameters round-trip;
     /// MuJoCo's writer decides how masses appear (an explicit inertial where it has one).

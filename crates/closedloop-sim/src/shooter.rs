@@ -93,6 +93,20 @@ impl Shooter {
         self.probes.iter().map(|p| p.read(&self.data)).collect()
     }
 
+    /// The joint-space inertia matrix M(q) at the current state, row-major nv × nv.
+    pub fn mass_matrix(&self) -> Vec<f64> {
+        let nv = self.data.model().ffi().nv as usize;
+        let mut m = vec![0.0; nv * nv];
+        // full_m only fails on a wrongly sized buffer, which this one is not.
+        let _ = self.data.full_m(&mut m);
+        m
+    }
+
+    /// Per probe: the dof address of a `qvel:` probe.
+    pub fn velocity_dofs(&self) -> Vec<Option<usize>> {
+        self.probes.iter().map(Probe::qvel_address).collect()
+    }
+
     /// Number of active contacts after the last step or anchor.
     pub fn contacts(&self) -> usize {
         self.data.ffi().ncon.max(0) as usize
@@ -145,5 +159,12 @@ mod tests {
             .start(Some(&[0.0; 2]), None, &[])
             .expect_err("wrong length");
         assert!(err.to_string().contains("initial qpos"), "{err}");
+        s.anchor(&[-0.2, 0.7], true);
+        let m = s.mass_matrix();
+        assert!(
+            m[0] > 0.0 && m[4] > 0.0 && m[8] > 0.0 && (m[5] - m[7]).abs() < 1e-12,
+            "{m:?}"
+        );
+        assert_eq!(s.velocity_dofs(), vec![None, Some(2)]);
     }
 }

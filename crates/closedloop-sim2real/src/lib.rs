@@ -15,7 +15,8 @@
 //! - [`simopt`]: the Alg. 3 loop — PPO on p_i, real rollouts, REPS updates of p;
 //!   [`record`]: what it records per update and iteration.
 //! - [`presets`]: the thesis tasks' parameter spaces and observed dimensions.
-//! - [`gap`]: the sim-to-real gap diagnosis (in progress: its input contract).
+//! - [`gap`]: the sim-to-real gap diagnosis (issue 6): which unmodelled effect separates a
+//!   scene from recorded data, where, and how far the gap shrinks once it is added.
 //!
 //! It does not train networks itself (PPO is `closedloop-rl`'s) nor write files (the CLI
 //! does, through `closedloop-data`).

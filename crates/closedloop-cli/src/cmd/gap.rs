@@ -114,8 +114,20 @@ fn run_diagnose(g: Global, a: DiagnoseArgs) -> Result<()> {
     if !g.quiet {
         println!("{}", d.verdict.summary);
         if let Some(top) = d.location.dims.first() {
+            let force = d
+                .location
+                .joints
+                .first()
+                .map(|j| {
+                    format!(
+                        "; missing force mostly at joint {} ({:.0}%)",
+                        j.name,
+                        100.0 * j.share
+                    )
+                })
+                .unwrap_or_default();
             println!(
-                "gap mostly in {} ({:.0}% of the residual); report in {}",
+                "gap mostly in {} ({:.0}% of the residual){force}; report in {}",
                 top.name,
                 100.0 * top.share,
                 a.out.display()
@@ -177,6 +189,45 @@ fn policy_fn(dir: &std::path::Path, scene: &Scene, data: &RealData) -> Result<Po
             .map(|&k| u.get(k).copied().unwrap_or(0.0))
             .collect()
     }))
+}
+
+/// `scene` with a `corrected.json`'s model overrides baked in (training commands'
+/// `--effects`); runtime effects (delays, deadzones, sensor bias) are named on stderr, as
+/// the training envs do not simulate them.
+pub fn with_effects(scene: Scene, effects: Option<&std::path::Path>, quiet: bool) -> Result<Scene> {
+    let Some(path) = effects else {
+        return Ok(scene);
+    };
+    let text = std::fs::read_to_string(path).with_context(|| path.display().to_string())?;
+    let c: Corrected = serde_json::from_str(&text).with_context(|| {
+        format!(
+            "{}: not a corrected.json from `gap diagnose`",
+            path.display()
+        )
+    })?;
+    let patched = scene
+        .with_overrides(&c.overrides)
+        .with_context(|| format!("applying {} to scene {}", path.display(), scene.name))?;
+    if !quiet {
+        eprintln!(
+            "effects from {}: {} model override(s){}",
+            path.display(),
+            c.overrides.len(),
+            if c.runtime.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; not simulated in training (runtime effects): {}",
+                    c.runtime
+                        .iter()
+                        .map(|e| format!("{}:{}={}", e.effect.name(), e.target, e.value))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            }
+        );
+    }
+    Ok(patched)
 }
 
 fn patch(g: Global, effects: &std::path::Path, out: &std::path::Path) -> Result<()> {

@@ -61,6 +61,18 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
         scene_arg, d.dataset
     )?;
     writeln!(md, "**{}**\n", v.summary)?;
+    if !v.alternatives.is_empty() {
+        let alt: Vec<String> = v
+            .alternatives
+            .iter()
+            .map(|e| format!("{}:{}={:.4}", e.effect.name(), e.target, e.value))
+            .collect();
+        writeln!(
+            md,
+            "Fits the held-out episodes about as well (the data cannot tell them apart): {}.\n",
+            alt.join(", ")
+        )?;
+    }
     writeln!(
         md,
         "| held-out discrepancy | nominal | corrected | noise floor | shrink | shrink above noise |\n|---|---|---|---|---|---|\n| mean (residual/σ)² | {:.3} | {:.3} | {:.3} | {:.1}% | {:.1}% |\n",

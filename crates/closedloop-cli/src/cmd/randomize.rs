@@ -25,6 +25,9 @@ pub struct RandomizeArgs {
     /// Task (scene name or MJCF path).
     #[arg(long, default_value = "drawer_v1")]
     pub task: String,
+    /// A `corrected.json` from `gap diagnose`: randomise around the scene with its effects.
+    #[arg(long)]
+    pub effects: Option<PathBuf>,
     /// Parameter space: `cabinet-x`, `robot-and-cabinet`, `robot-and-rope` or a JSON file
     /// of parameter specs.
     #[arg(long, default_value = "cabinet-x")]
@@ -61,7 +64,7 @@ pub struct RandomizeArgs {
 
 /// Runs `randomize`.
 pub fn run(g: Global, a: RandomizeArgs) -> Result<()> {
-    let scene = Scene::load(&a.task)?;
+    let scene = super::gap::with_effects(Scene::load(&a.task)?, a.effects.as_deref(), g.quiet)?;
     let run = RunDir::new(
         &a.checkpoints,
         a.run

@@ -30,6 +30,9 @@ pub struct SimOptArgs {
     /// Task (scene name or MJCF path) trained and randomised.
     #[arg(long, default_value = "drawer_v1")]
     pub task: String,
+    /// A `corrected.json` from `gap diagnose`: start SimOpt from the scene with its effects.
+    #[arg(long)]
+    pub effects: Option<PathBuf>,
     /// The reality: a scene (name or path; with `--reality-override`) or a LeRobot dataset
     /// folder.
     #[arg(long)]
@@ -118,7 +121,7 @@ fn reality(a: &SimOptArgs, task: &Scene) -> Result<Box<dyn Reality>> {
 
 /// Runs `simopt`.
 pub fn run(g: Global, a: SimOptArgs) -> Result<()> {
-    let scene = Scene::load(&a.task)?;
+    let scene = super::gap::with_effects(Scene::load(&a.task)?, a.effects.as_deref(), g.quiet)?;
     let run = RunDir::new(
         &a.checkpoints,
         a.run

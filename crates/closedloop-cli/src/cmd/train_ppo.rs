@@ -24,6 +24,9 @@ pub struct PpoArgs {
     /// Task (scene name).
     #[arg(long, default_value = "point_mass_v1")]
     pub task: String,
+    /// A `corrected.json` from `gap diagnose`: train on the scene with its effects.
+    #[arg(long)]
+    pub effects: Option<PathBuf>,
     /// Settings preset: `default`, `drawer` (thesis Table A.3) or `peg` (Table A.4).
     #[arg(long, default_value = "default")]
     pub preset: String,
@@ -206,7 +209,7 @@ fn config_of(g: Global, a: &PpoArgs) -> Result<PpoConfig> {
 
 /// Runs `train ppo` (`algo` = "ppo") or `train trpo` ("trpo").
 pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
-    let scene = Scene::load(&a.task)?;
+    let scene = super::gap::with_effects(Scene::load(&a.task)?, a.effects.as_deref(), g.quiet)?;
     let run_name = a
         .run
         .clone()

@@ -45,6 +45,17 @@ pub struct DiagnoseConfig {
     pub noise_floor_share: f64,
     /// Bootstrap draws of the noise floor.
     pub floor_draws: usize,
+    /// Candidates whose held-out discrepancy is within this share of the best one's are
+    /// reported as indistinguishable alternatives.
+    pub tie: f64,
+    /// Best singles from which the first addition of forward selection is searched.
+    pub beam: usize,
+    /// Best singles that forward selection considers as additions.
+    pub addition_pool: usize,
+    /// Additions per base set refitted jointly with CEM in a forward-selection round.
+    pub pair_jobs: usize,
+    /// Golden-section evaluations per chosen effect when polishing its magnitude.
+    pub polish_steps: usize,
     /// Seed of the split, the bootstrap and CEM.
     pub seed: u64,
 }
@@ -58,9 +69,14 @@ impl Default for DiagnoseConfig {
             max_effects: 2,
             penalty: 0.02,
             min_gain: 0.3,
-            explained_ratio: 1.5,
+            explained_ratio: 2.0,
             noise_floor_share: 1e-6,
             floor_draws: 2,
+            tie: 0.05,
+            beam: 3,
+            addition_pool: 15,
+            pair_jobs: 2,
+            polish_steps: 10,
             seed: 0,
         }
     }
@@ -203,6 +219,14 @@ pub fn diagnose(
                 .map(|c| (c, e.value))
         })
         .collect();
+    let effects: Vec<super::report::ChosenEffect> = chosen
+        .iter()
+        .map(|(c, v)| super::report::ChosenEffect {
+            effect: c.effect,
+            target: c.target.clone(),
+            value: *v,
+        })
+        .collect();
     progress("noise floor and localisation");
     let (diverged0, evaluated0) = ev.counts();
     let corrected = ev.scene_hypothesis(&chosen);
@@ -231,7 +255,7 @@ pub fn diagnose(
     let floor_all = ev
         .floor(&nominal, &everyone, 1, cfg.seed + 1)
         .unwrap_or(floor);
-    let location = locate(
+    let mut location = locate(
         data,
         &everyone,
         &tables,
@@ -239,6 +263,7 @@ pub fn diagnose(
         floor_all,
         horizon.frames,
     );
+    location.joints = super::forces::force_shares(scene, data, &sigma1, &everyone);
     let before_held: Vec<_> = held.iter().map(|&e| tables[e].clone()).collect();
     let (after_tables, _) = ev.tables(&corrected, &held)?;
     let profiles = Profiles {
@@ -247,7 +272,19 @@ pub fn diagnose(
         before: profile(&before_held),
         after: profile(&after_tables),
     };
-    let verdict = verdict(base_held, after, floor, &effects, cfg);
+    let mut verdict = verdict(base_held, after, floor, &effects, cfg);
+    if let Some(best) = results.first().and_then(|r| r.heldout) {
+        verdict.alternatives = results
+            .iter()
+            .skip(1)
+            .filter(|r| r.heldout.is_some_and(|h| h <= best * (1.0 + cfg.tie)))
+            .map(|r| super::report::ChosenEffect {
+                effect: r.effect,
+                target: r.target.clone(),
+                value: r.value,
+            })
+            .collect();
+    }
     let (d1, e1) = ev.counts();
     let (diverged, evaluated) = (diverged0 + d1, evaluated0 + e1);
     let mut warnings = Vec::new();
@@ -321,6 +358,7 @@ fn verdict(
         explained: explained || no_gap,
         effects: if explained { effects.to_vec() } else { vec![] },
         closest: effects.to_vec(),
+        alternatives: vec![],
         heldout_shrink: 1.0 - after / before,
         excess_shrink: 1.0 - (after - floor) / (before - floor),
         residual_over_noise: ratio,

@@ -187,3 +187,59 @@ pub fn refine(
     }
     best
 }
+
+/// Polishes jointly fitted `values` of `terms` on `episodes` by golden-section search on
+/// each coordinate in turn (±20 % in log coordinates, ±20 % or 2 % of the range in linear
+/// ones), `steps` evaluations per coordinate: CEM finds the basin, this its bottom — a
+/// strong effect such as a large dry friction leaves a residual far above noise when
+/// its magnitude is 5 % off. Returns the values and their training discrepancy.
+pub fn polish(
+    ev: &Evaluator<'_>,
+    terms: &[&Candidate],
+    values: &[f64],
+    episodes: &[usize],
+    steps: usize,
+) -> (Vec<f64>, Option<f64>) {
+    let mut v = values.to_vec();
+    let score = |v: &[f64]| -> f64 {
+        ev.batch(&[hypothesis(ev, &[], terms, v)], episodes)[0].unwrap_or(f64::INFINITY)
+    };
+    let mut best = score(&v);
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    for (k, c) in terms.iter().enumerate() {
+        let x0 = c.coord.to_x(v[k]);
+        let w = match c.coord {
+            Coord::Log => 0.2,
+            Coord::Linear => (0.2 * v[k].abs()).max((c.bounds.1 - c.bounds.0) / 50.0),
+        };
+        let lo = c.coord.to_x(c.bounds.0.max(c.coord.to_v(x0 - w)));
+        let hi = c.coord.to_x(c.bounds.1.min(c.coord.to_v(x0 + w)));
+        let at = |x: f64, v: &mut Vec<f64>| {
+            v[k] = c.clamp(c.coord.to_v(x));
+            score(v)
+        };
+        let (mut a, mut b) = (lo, hi);
+        let mut trial = v.clone();
+        let (mut x1, mut x2) = (b - g * (b - a), a + g * (b - a));
+        let (mut f1, mut f2) = (at(x1, &mut trial), at(x2, &mut trial));
+        for _ in 0..steps.saturating_sub(2) {
+            if f1 < f2 {
+                b = x2;
+                (x2, f2) = (x1, f1);
+                x1 = b - g * (b - a);
+                f1 = at(x1, &mut trial);
+            } else {
+                a = x1;
+                (x1, f1) = (x2, f2);
+                x2 = a + g * (b - a);
+                f2 = at(x2, &mut trial);
+            }
+        }
+        let (x, f) = if f1 < f2 { (x1, f1) } else { (x2, f2) };
+        if f < best {
+            best = f;
+            v[k] = c.clamp(c.coord.to_v(x));
+        }
+    }
+    (v, best.is_finite().then_some(best))
+}

@@ -41,6 +41,10 @@ pub struct PhaseShare {
 pub struct Where {
     /// Dimensions by share, largest first.
     pub dims: Vec<DimShare>,
+    /// Joints by their share of the excess generalised-force residual (the nominal model's
+    /// one-frame velocity errors through M(q)), largest first: where a missing force acts.
+    /// Empty without observed joint velocities.
+    pub joints: Vec<super::forces::JointShare>,
     /// Phases by lift, largest first (phases without frames left out).
     pub phases: Vec<PhaseShare>,
     /// First time (s from the episode start) at which the episode-averaged residual,
@@ -195,6 +199,7 @@ pub fn locate(
     });
     Where {
         dims,
+        joints: vec![],
         phases,
         onset_s: onset.map(|f| f as f64 / data.fps),
     }

@@ -8,11 +8,22 @@
 //!   overrides plus command delay/deadzone and sensor bias/delay).
 //! - [`score`]: noise levels estimated from the data, noise-normalised residuals, the
 //!   discrepancy and each dimension's share of it.
+//! - [`effects`]: the 11-effect library, its candidates per element (and `all`) with
+//!   search spaces scaled by [`scales`], and hypotheses → overrides + runtime effects.
+//! - [`evaluate`]: parallel scoring of hypotheses, the bootstrap noise floor and the
+//!   model-based noise refinement; [`fit`]: grid screening, CEM, golden-section polish.
+//! - [`select`]: the shooting horizon and greedy forward selection; [`locate`]: shares per
+//!   dimension and phase, onset; [`forces`]: the joints where the missing generalised
+//!   force acts; [`diagnose`]: the pipeline; [`report`]: its result types.
+//!
+//! It does not write files or plots (the CLI's `gap` command does) nor simulate runtime
+//! effects in training envs (`corrected.json` names them).
 
 pub mod diagnose;
 pub mod effects;
 pub mod evaluate;
 pub mod fit;
+pub mod forces;
 pub mod locate;
 pub mod report;
 pub mod scales;
@@ -28,3 +39,5 @@ pub use shoot::{Commands, Prediction, Runtime, ShootConfig, predict};
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_diagnose;

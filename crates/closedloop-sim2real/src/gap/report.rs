@@ -49,6 +49,10 @@ pub struct Verdict {
     pub effects: Vec<ChosenEffect>,
     /// The best effects found even when they do not explain the gap.
     pub closest: Vec<ChosenEffect>,
+    /// Single effects that fit the held-out episodes about as well as the first one
+    /// (within [`super::DiagnoseConfig::tie`]): the data cannot tell them apart — e.g. a
+    /// delay of every sensor and of every actuator look the same under replayed commands.
+    pub alternatives: Vec<ChosenEffect>,
     /// 1 − after / before on the held-out episodes (for `closest`).
     pub heldout_shrink: f64,
     /// 1 − (after − floor) / (before − floor): the share of the gap above noise removed.

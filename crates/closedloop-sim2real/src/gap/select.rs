@@ -7,7 +7,7 @@
 use super::diagnose::DiagnoseConfig;
 use super::effects::Candidate;
 use super::evaluate::Evaluator;
-use super::fit::{Job, refine, screen};
+use super::fit::{Job, polish, refine, screen};
 use super::report::{CandidateResult, ChosenEffect, HorizonChoice, HorizonTrial, SelectionStep};
 use super::shoot::{Commands, ShootConfig};
 use crate::Sim2RealError;
@@ -91,13 +91,47 @@ fn chosen(terms: &[&Candidate], values: &[f64]) -> Vec<ChosenEffect> {
         .collect()
 }
 
-/// Starts from the best-ranked candidate and adds effects while each removes at least
-/// `cfg.min_gain` of the held-out gap above `floor` (including the first, against the
-/// nominal model's `base_held`).
-#[allow(clippy::too_many_arguments)]
-pub fn forward_select(
+/// Additions screened for one base set: the candidates of `pool` not already in it, as
+/// joint-fit jobs (starting from the base's values and the addition's best grid value)
+/// with their screening discrepancy.
+fn additions<'c>(
     ev: &Evaluator<'_>,
-    cands: &[Candidate],
+    pool: &[&'c Candidate],
+    terms: &[&'c Candidate],
+    values: &[f64],
+    screen_eps: &[usize],
+) -> Vec<(f64, Job<'c>)> {
+    let fixed: Vec<(&Candidate, f64)> = terms.iter().copied().zip(values.iter().copied()).collect();
+    let others: Vec<&Candidate> = pool
+        .iter()
+        .copied()
+        .filter(|c| !terms.iter().any(|t| std::ptr::eq(*t, *c)))
+        .collect();
+    let scr = screen(ev, &others, &fixed, screen_eps);
+    others
+        .iter()
+        .zip(scr)
+        .filter_map(|(c, s)| {
+            let (v, score) = s?;
+            let mut t = terms.to_vec();
+            t.push(c);
+            let mut init = values.to_vec();
+            init.push(v);
+            Some((score, Job { terms: t, init }))
+        })
+        .collect()
+}
+
+/// Starts from the best-ranked candidate and adds effects while the held-out discrepancy
+/// stands above `cfg.explained_ratio` × `floor` and each addition removes at least
+/// `cfg.min_gain` of the gap above `floor` (the first effect must do so against the
+/// nominal model's `base_held`). The first addition is searched from the `cfg.beam` best
+/// singles (additions to the runners-up among the `cfg.addition_pool` best singles), (a pair's best single is often a compromise that neither of its effects is);
+/// later ones from the current set. Every kept set is refitted jointly (CEM) and polished.
+#[allow(clippy::too_many_arguments)]
+pub fn forward_select<'c>(
+    ev: &Evaluator<'_>,
+    cands: &'c [Candidate],
     ranked: &[CandidateResult],
     base_held: f64,
     floor: f64,
@@ -106,28 +140,34 @@ pub fn forward_select(
     cfg: &DiagnoseConfig,
 ) -> Selected {
     let mut steps = Vec::new();
+    let none = |steps| Selected {
+        effects: vec![],
+        heldout: base_held,
+        steps,
+    };
     let find = |e: &CandidateResult| {
         cands
             .iter()
             .find(|c| c.effect == e.effect && c.target == e.target)
     };
     let gain_ok = |before: f64, after: f64| after < before - cfg.min_gain * (before - floor);
+    let heldout = |terms: &[&Candidate], values: &[f64]| {
+        let h: Vec<(&Candidate, f64)> = terms.iter().copied().zip(values.iter().copied()).collect();
+        ev.batch(&[ev.scene_hypothesis(&h)], held)[0]
+    };
     let Some((first, Some(h1))) = ranked.first().map(|r| (r, r.heldout)) else {
-        return Selected {
-            effects: vec![],
-            heldout: base_held,
-            steps,
-        };
+        return none(steps);
     };
     let Some(c1) = find(first) else {
-        return Selected {
-            effects: vec![],
-            heldout: base_held,
-            steps,
-        };
+        return none(steps);
     };
     let mut terms: Vec<&Candidate> = vec![c1];
-    let mut values = vec![first.value];
+    // CEM finds the basin; polish to its bottom before judging the effect or adding more.
+    let (polished, _) = polish(ev, &terms, &[first.value], train, cfg.polish_steps);
+    let (mut values, h1) = match heldout(&terms, &polished) {
+        Some(h) => (polished, h),
+        None => (vec![first.value], h1),
+    };
     let accepted = gain_ok(base_held, h1);
     steps.push(SelectionStep {
         effects: chosen(&terms, &values),
@@ -135,49 +175,46 @@ pub fn forward_select(
         accepted,
     });
     if !accepted {
-        return Selected {
-            effects: vec![],
-            heldout: base_held,
-            steps,
-        };
+        return none(steps);
     }
     let mut current = h1;
     let screen_eps = &train[..cfg.fit.screen_episodes.clamp(1, train.len())];
-    while terms.len() < cfg.max_effects {
-        let fixed: Vec<(&Candidate, f64)> =
-            terms.iter().copied().zip(values.iter().copied()).collect();
-        let others: Vec<&Candidate> = cands
-            .iter()
-            .filter(|c| {
-                !terms
-                    .iter()
-                    .any(|t| t.effect == c.effect && t.target == c.target)
-            })
-            .collect();
-        let scr = screen(ev, &others, &fixed, screen_eps);
-        let mut order: Vec<usize> = (0..others.len()).filter(|&i| scr[i].is_some()).collect();
-        order.sort_by(|&a, &b| {
-            let s = |i: usize| scr[i].map_or(f64::INFINITY, |s| s.1);
-            s(a).total_cmp(&s(b))
-        });
-        let jobs: Vec<Job<'_>> = order
-            .iter()
-            .take(3)
-            .map(|&i| {
-                let mut t = terms.clone();
-                t.push(others[i]);
-                let mut init = values.clone();
-                init.push(scr[i].map_or(others[i].nominal, |s| s.0));
-                Job { terms: t, init }
-            })
-            .collect();
+    // Additions to the best set are searched among all candidates; to the other beam
+    // bases among the candidates that helped most on their own (cheaper; an effect that
+    // does nothing alone rarely completes a pair with a runner-up).
+    let everything: Vec<&Candidate> = cands.iter().collect();
+    let pool: Vec<&Candidate> = ranked
+        .iter()
+        .take(cfg.addition_pool)
+        .filter_map(find)
+        .collect();
+    while terms.len() < cfg.max_effects && current > cfg.explained_ratio * floor {
+        // Per base set, its `cfg.pair_jobs` best additions by screening.
+        let best_of = |mut s: Vec<(f64, Job<'c>)>| -> Vec<Job<'c>> {
+            s.sort_by(|a, b| a.0.total_cmp(&b.0));
+            s.into_iter().take(cfg.pair_jobs).map(|(_, j)| j).collect()
+        };
+        let mut jobs: Vec<Job<'_>> = Vec::new();
+        if terms.len() == 1 {
+            for r in ranked.iter().take(cfg.beam.max(1)) {
+                let Some(c) = find(r) else { continue };
+                let (v, from) = if std::ptr::eq(c, c1) {
+                    (values[0], &everything)
+                } else {
+                    (r.value, &pool)
+                };
+                jobs.extend(best_of(additions(ev, from, &[c], &[v], screen_eps)));
+            }
+        } else {
+            jobs = best_of(additions(ev, &everything, &terms, &values, screen_eps));
+        }
         let fits = refine(ev, &jobs, &[], train, &cfg.fit);
-        let hyps: Vec<_> = jobs
+        let tried: Vec<(&Job<'_>, Vec<f64>)> = jobs
             .iter()
-            .zip(&fits)
-            .filter_map(|(j, f)| f.as_ref().map(|(v, _)| (j, v.clone())))
+            .zip(fits)
+            .filter_map(|(j, f)| f.map(|(v, _)| (j, v)))
             .collect();
-        let realized: Vec<_> = hyps
+        let realized: Vec<_> = tried
             .iter()
             .map(|(j, v)| {
                 let h: Vec<(&Candidate, f64)> =
@@ -186,19 +223,25 @@ pub fn forward_select(
             })
             .collect();
         let scores = ev.batch(&realized, held);
-        let best = hyps
+        let best = tried
             .iter()
             .zip(&scores)
-            .filter_map(|(h, s)| s.map(|s| (h, s)))
+            .filter_map(|(t, s)| s.map(|s| (t, s)))
             .min_by(|a, b| a.1.total_cmp(&b.1));
         let Some(((job, vals), score)) = best else {
             break;
+        };
+        // Polish before judging: a joint CEM fit of coupled effects stops short.
+        let (polished, _) = polish(ev, &job.terms, vals, train, cfg.polish_steps);
+        let (vals, score) = match heldout(&job.terms, &polished) {
+            Some(h) if h < score => (polished, h),
+            _ => (vals.clone(), score),
         };
         let penalised = |h: f64, k: usize| h * (1.0 + cfg.penalty * k as f64);
         let keep = gain_ok(current, score)
             && penalised(score, job.terms.len()) < penalised(current, terms.len());
         steps.push(SelectionStep {
-            effects: chosen(&job.terms, vals),
+            effects: chosen(&job.terms, &vals),
             heldout: Some(score),
             accepted: keep,
         });
@@ -206,9 +249,20 @@ pub fn forward_select(
             break;
         }
         terms = job.terms.clone();
-        values = vals.clone();
+        values = vals;
         current = score;
     }
+    // Name the effects in the order of what each does alone (the ranking), largest first.
+    let rank = |c: &Candidate| {
+        ranked
+            .iter()
+            .position(|r| r.effect == c.effect && r.target == c.target)
+            .unwrap_or(usize::MAX)
+    };
+    let mut order: Vec<usize> = (0..terms.len()).collect();
+    order.sort_by_key(|&i| rank(terms[i]));
+    let terms: Vec<&Candidate> = order.iter().map(|&i| terms[i]).collect();
+    let values: Vec<f64> = order.iter().map(|&i| values[i]).collect();
     Selected {
         effects: chosen(&terms, &values),
         heldout: current,
