@@ -168,10 +168,10 @@ pub fn diagnose(
     }
     progress("ranking on the held-out episodes");
     let nominal = ev.scene_hypothesis(&[]);
-    let base = ev.batch(&[nominal.clone()], &train)[0].ok_or_else(|| {
+    let base = ev.batch(std::slice::from_ref(&nominal), &train)[0].ok_or_else(|| {
         Sim2RealError::Config("the nominal scene diverges on the recorded episodes".into())
     })?;
-    let base_held = ev.batch(&[nominal.clone()], &held)[0].ok_or_else(|| {
+    let base_held = ev.batch(std::slice::from_ref(&nominal), &held)[0].ok_or_else(|| {
         Sim2RealError::Config("the nominal scene diverges on the held-out episodes".into())
     })?;
     let scored: Vec<usize> = (0..cands.len()).filter(|&i| value[i].is_some()).collect();

@@ -52,6 +52,9 @@ fn trimmed_mean(mut segs: Vec<(f64, usize)>, trim: f64) -> Option<f64> {
     (n > 0 && s.is_finite()).then(|| s / n as f64)
 }
 
+/// One episode's normalised squared residuals, `[frame][dimension]`.
+pub type Table = Vec<Vec<f64>>;
+
 /// A hypothesis in simulator terms.
 pub type Realized = (Vec<Override>, Runtime);
 
@@ -162,7 +165,7 @@ impl<'a> Evaluator<'a> {
         &self,
         h: &Realized,
         episodes: &[usize],
-    ) -> Result<(Vec<Vec<Vec<f64>>>, Vec<Vec<bool>>), Sim2RealError> {
+    ) -> Result<(Vec<Table>, Vec<Vec<bool>>), Sim2RealError> {
         let preds: Vec<Result<Prediction, Sim2RealError>> = episodes
             .par_iter()
             .map(|&e| self.predict_episode(h, &self.data.episodes[e]))
