@@ -54,7 +54,7 @@ impl BarChart {
             .margin(14)
             .x_label_area_size(44)
             .y_label_area_size(280)
-            .build_cartesian_2d((lo - pad)..(hi + pad), 0.0..n as f64)
+            .build_cartesian_2d((lo - pad)..(hi + pad), (0..n).into_segmented())
             .map_err(pe)?;
         let labels = self.labels.clone();
         chart
@@ -62,14 +62,10 @@ impl BarChart {
             .disable_y_mesh()
             .x_desc(self.x_label.as_str())
             .y_labels(n)
-            .y_label_formatter(&|y| {
-                let i = n as f64 - y - 0.5;
-                let k = i.round();
-                if (i - k).abs() < 0.01 && k >= 0.0 && (k as usize) < n {
-                    labels[k as usize].clone()
-                } else {
-                    String::new()
-                }
+            .y_label_formatter(&|y| match y {
+                // Bar i (top first) sits in segment n − 1 − i.
+                SegmentValue::CenterOf(k) if *k < n => labels[n - 1 - *k].clone(),
+                _ => String::new(),
             })
             .label_style(("sans-serif", 14))
             .draw()
@@ -77,22 +73,57 @@ impl BarChart {
         let color = RGBColor(31, 119, 180);
         chart
             .draw_series((0..n).filter(|&i| self.values[i].is_finite()).map(|i| {
-                let y = (n - 1 - i) as f64;
-                Rectangle::new(
-                    [(0.0, y + 0.15), (self.values[i], y + 0.85)],
+                let k = n - 1 - i;
+                let mut bar = Rectangle::new(
+                    [
+                        (0.0, SegmentValue::Exact(k)),
+                        (self.values[i], SegmentValue::Exact(k + 1)),
+                    ],
                     color.filled(),
-                )
+                );
+                bar.set_margin(3, 3, 0, 0);
+                bar
             }))
             .map_err(pe)?;
         if let Some(r) = self.reference {
             chart
                 .draw_series(std::iter::once(PathElement::new(
-                    vec![(r, 0.0), (r, n as f64)],
+                    vec![(r, SegmentValue::Exact(0)), (r, SegmentValue::Exact(n))],
                     RGBColor(214, 39, 40).stroke_width(2),
                 )))
                 .map_err(pe)?;
         }
         root.present().map_err(pe)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bars_render_to_png_and_empty_charts_are_errors() {
+        let dir = tempfile::tempdir().expect("tmp");
+        let chart = BarChart {
+            title: "t".into(),
+            x_label: "x".into(),
+            labels: vec!["a".into(), "b".into(), "c".into()],
+            values: vec![0.9, f64::NAN, -0.2],
+            reference: Some(1.0),
+        };
+        let path = dir.path().join("bars.png");
+        chart.render(&path).expect("render");
+        // PNG: the IHDR chunk holds width and height as big-endian u32 at bytes 16..24.
+        let png = std::fs::read(&path).expect("read");
+        assert_eq!(&png[1..4], b"PNG");
+        let be = |i: usize| u32::from_be_bytes([png[i], png[i + 1], png[i + 2], png[i + 3]]);
+        assert_eq!((be(16), be(20)), (900, 120 + 28 * 3));
+        let empty = BarChart {
+            labels: vec![],
+            values: vec![],
+            ..chart
+        };
+        assert!(empty.render(&dir.path().join("e.png")).is_err());
     }
 }

@@ -1,6 +1,6 @@
 //! The human side of `gap diagnose`: `report.md` (verdict, localisation, ranking, horizon,
 //! what was discarded), its PNG plots (per-dimension residual over time before/after for
-//! the three largest dimensions; the candidate ranking), and `corrected.json`.
+//! the two largest dimensions against the noise floor; the candidate ranking), and `corrected.json`.
 
 use closedloop_repro::bars::BarChart;
 use closedloop_repro::plot::{LinePlot, Series};
@@ -169,7 +169,7 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
     }
     writeln!(
         md,
-        "- Noise levels estimated from second differences: {}.",
+        "- Noise levels (from 2nd–6th differences, refined with the corrected model's one-frame errors): {}.",
         d.noise
             .iter()
             .map(|(n, s)| format!("{n} {s:.2e}"))
@@ -188,7 +188,7 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
         .location
         .dims
         .iter()
-        .take(3)
+        .take(2)
         .filter_map(|s| d.profiles.names.iter().position(|n| *n == s.name))
         .collect();
     let smooth = |v: &[Vec<f64>], k: usize| -> Vec<f64> {
@@ -221,7 +221,10 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
             ("nominal", &d.profiles.before),
             ("corrected", &d.profiles.after),
         ] {
-            let y = smooth(&table[..n], k);
+            let y: Vec<f64> = smooth(&table[..n], k)
+                .into_iter()
+                .map(|v| v.max(1e-3).log10())
+                .collect();
             let (x, mean): (Vec<f64>, Vec<f64>) = d.profiles.time_s[..n]
                 .iter()
                 .copied()
@@ -236,14 +239,22 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
             });
         }
     }
+    if d.discrepancy.noise_floor.is_finite() && n > 0 {
+        series.push(Series {
+            name: "noise floor (all dimensions)".into(),
+            x: vec![d.profiles.time_s[0], d.profiles.time_s[n - 1]],
+            mean: vec![d.discrepancy.noise_floor.max(1e-3).log10(); 2],
+            std: None,
+        });
+    }
     let mut plots = Vec::new();
     if series.iter().any(|s| !s.x.is_empty()) {
         plots.push((
             "residual_over_time.png".to_string(),
             LinePlot {
-                title: "held-out residual per segment, top dimensions".into(),
+                title: "held-out residual per shooting segment, the two largest dimensions".into(),
                 x_label: "time (s)".into(),
-                y_label: "mean (residual / σ)²".into(),
+                y_label: "log10 mean (residual / σ)²".into(),
                 series,
                 log_x: false,
             }

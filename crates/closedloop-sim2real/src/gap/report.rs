@@ -15,9 +15,10 @@ pub struct CandidateResult {
     pub target: String,
     /// Fitted value (see [`super::effects`] for units).
     pub value: f64,
-    /// The value of the nominal model.
+    /// The value of the nominal model (`null` in JSON for an unlimited actuator).
     pub nominal: f64,
-    /// Training discrepancy at `value`.
+    /// Training discrepancy at `value` (for candidates not refined: on the screening
+    /// episodes only).
     pub train: Option<f64>,
     /// Held-out discrepancy at `value` (`None`: the scene diverged).
     pub heldout: Option<f64>,
