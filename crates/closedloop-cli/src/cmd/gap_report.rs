@@ -97,6 +97,21 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
     for s in d.location.dims.iter().take(8) {
         writeln!(md, "| {} | {:.1}% |", s.name, 100.0 * s.share)?;
     }
+    if !d.location.joints.is_empty() {
+        writeln!(
+            md,
+            "\nWhere the missing generalised force acts (the nominal model's one-frame velocity errors through M(q), over what noise alone gives):\n\n| joint | share | excess over noise |\n|---|---|---|"
+        )?;
+        for j in &d.location.joints {
+            writeln!(
+                md,
+                "| {} | {:.1}% | {:.2} |",
+                j.name,
+                100.0 * j.share,
+                j.excess
+            )?;
+        }
+    }
     writeln!(
         md,
         "\n| phase | frames | residual share | lift |\n|---|---|---|---|"
