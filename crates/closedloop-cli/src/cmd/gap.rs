@@ -104,7 +104,7 @@ fn run_diagnose(g: Global, a: DiagnoseArgs) -> Result<()> {
         Some(p) => Commands::Policy(p.as_ref()),
     };
     let d = pool.install(|| diagnose(&scene, &data, commands, &cfg, &progress))?;
-    let fixed = corrected(&scene, &a.scene, &data, &d);
+    let fixed = corrected(&a.scene, &d);
     let rep = report(&d, &a.scene)?;
     rep.write_as(&a.out, "report.json")?;
     write_file(
@@ -191,6 +191,26 @@ fn policy_fn(dir: &std::path::Path, scene: &Scene, data: &RealData) -> Result<Po
     }))
 }
 
+/// A `corrected.json` written by `gap diagnose`.
+fn read_corrected(path: &std::path::Path) -> Result<Corrected> {
+    let text = std::fs::read_to_string(path).with_context(|| path.display().to_string())?;
+    serde_json::from_str(&text).with_context(|| {
+        format!(
+            "{}: not a corrected.json from `gap diagnose`",
+            path.display()
+        )
+    })
+}
+
+/// Its runtime effects as `effect:target=value, …`.
+fn runtime_list(c: &Corrected) -> String {
+    c.runtime
+        .iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// `scene` with a `corrected.json`'s model overrides baked in (training commands'
 /// `--effects`); runtime effects (delays, deadzones, sensor bias) are named on stderr, as
 /// the training envs do not simulate them.
@@ -198,13 +218,7 @@ pub fn with_effects(scene: Scene, effects: Option<&std::path::Path>, quiet: bool
     let Some(path) = effects else {
         return Ok(scene);
     };
-    let text = std::fs::read_to_string(path).with_context(|| path.display().to_string())?;
-    let c: Corrected = serde_json::from_str(&text).with_context(|| {
-        format!(
-            "{}: not a corrected.json from `gap diagnose`",
-            path.display()
-        )
-    })?;
+    let c = read_corrected(path)?;
     let patched = scene
         .with_overrides(&c.overrides)
         .with_context(|| format!("applying {} to scene {}", path.display(), scene.name))?;
@@ -218,11 +232,7 @@ pub fn with_effects(scene: Scene, effects: Option<&std::path::Path>, quiet: bool
             } else {
                 format!(
                     "; not simulated in training (runtime effects): {}",
-                    c.runtime
-                        .iter()
-                        .map(|e| format!("{}:{}={}", e.effect.name(), e.target, e.value))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    runtime_list(&c)
                 )
             }
         );
@@ -231,9 +241,7 @@ pub fn with_effects(scene: Scene, effects: Option<&std::path::Path>, quiet: bool
 }
 
 fn patch(g: Global, effects: &std::path::Path, out: &std::path::Path) -> Result<()> {
-    let text = std::fs::read_to_string(effects).with_context(|| effects.display().to_string())?;
-    let c: Corrected =
-        serde_json::from_str(&text).with_context(|| effects.display().to_string())?;
+    let c = read_corrected(effects)?;
     let scene = Scene::load(&c.scene)?;
     let xml = scene.patched_xml(&c.overrides)?;
     write_file(out, xml.as_bytes())?;
@@ -248,11 +256,7 @@ fn patch(g: Global, effects: &std::path::Path, out: &std::path::Path) -> Result<
                 format!(
                     "; {} runtime effect(s) not expressible in MJCF: {}",
                     c.runtime.len(),
-                    c.runtime
-                        .iter()
-                        .map(|e| format!("{}:{}={}", e.effect.name(), e.target, e.value))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    runtime_list(&c)
                 )
             }
         );

@@ -5,43 +5,22 @@
 use closedloop_repro::bars::BarChart;
 use closedloop_repro::plot::{LinePlot, Series};
 use closedloop_repro::report::Report;
-use closedloop_sim::Scene;
-use closedloop_sim2real::gap::effects::{Effect, catalog, realize};
-use closedloop_sim2real::gap::scales::DataScales;
-use closedloop_sim2real::gap::{Corrected, Diagnosis, RealData};
+use closedloop_sim2real::gap::score::finite_mean;
+use closedloop_sim2real::gap::{Corrected, Diagnosis};
 use std::fmt::Write;
 
-const RUNTIME: [Effect; 4] = [
-    Effect::ActuatorDelay,
-    Effect::ActuatorDeadzone,
-    Effect::SensorBias,
-    Effect::SensorDelay,
-];
-
-/// The chosen effects as overrides (model part) and runtime effects.
-pub fn corrected(scene: &Scene, scene_arg: &str, data: &RealData, d: &Diagnosis) -> Corrected {
-    let cands = catalog(scene, &data.names, &DataScales::measure(scene, data));
-    let h: Vec<_> = d
-        .verdict
-        .effects
-        .iter()
-        .filter_map(|e| {
-            cands
-                .iter()
-                .find(|c| c.effect == e.effect && c.target == e.target)
-                .map(|c| (c, e.value))
-        })
-        .collect();
-    let (overrides, _) = realize(scene, data.names.len(), &h);
+/// `corrected.json`: the verdict's effects, their model part as overrides and the rest
+/// (command and sensor effects) named as runtime effects.
+pub fn corrected(scene_arg: &str, d: &Diagnosis) -> Corrected {
     Corrected {
         scene: scene_arg.to_string(),
         effects: d.verdict.effects.clone(),
-        overrides,
+        overrides: d.overrides.clone(),
         runtime: d
             .verdict
             .effects
             .iter()
-            .filter(|e| RUNTIME.contains(&e.effect))
+            .filter(|e| e.effect.is_runtime())
             .cloned()
             .collect(),
     }
@@ -62,11 +41,7 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
     )?;
     writeln!(md, "**{}**\n", v.summary)?;
     if !v.alternatives.is_empty() {
-        let alt: Vec<String> = v
-            .alternatives
-            .iter()
-            .map(|e| format!("{}:{}={:.4}", e.effect.name(), e.target, e.value))
-            .collect();
+        let alt: Vec<String> = v.alternatives.iter().map(|e| format!("{e:.4}")).collect();
         writeln!(
             md,
             "Fits the held-out episodes about as well (the data cannot tell them apart): {}.\n",
@@ -151,11 +126,7 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
     writeln!(md, "\n![ranking](ranking.png)\n")?;
     writeln!(md, "## Forward selection\n")?;
     for s in &d.selection {
-        let names: Vec<String> = s
-            .effects
-            .iter()
-            .map(|e| format!("{}:{}={:.4}", e.effect.name(), e.target, e.value))
-            .collect();
+        let names: Vec<String> = s.effects.iter().map(|e| format!("{e:.4}")).collect();
         writeln!(
             md,
             "- {} → held-out {} ({})",
@@ -212,15 +183,7 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
         (0..v.len())
             .map(|f| {
                 let s = f - f % h;
-                let w: Vec<f64> = (s..(s + h).min(v.len()))
-                    .map(|i| v[i][k])
-                    .filter(|x| x.is_finite())
-                    .collect();
-                if w.is_empty() {
-                    f64::NAN
-                } else {
-                    w.iter().sum::<f64>() / w.len() as f64
-                }
+                finite_mean((s..(s + h).min(v.len())).map(|i| v[i][k]))
             })
             .collect()
     };

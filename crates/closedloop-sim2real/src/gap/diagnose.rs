@@ -9,7 +9,7 @@
 //! discrepancy within `explained_ratio` of the floor, *no gap* when the nominal model is
 //! already there, and *unexplained* otherwise (the localisation is given either way).
 
-use super::effects::{Candidate, catalog};
+use super::effects::{Candidate, catalog, find};
 use super::evaluate::Evaluator;
 use super::fit::{FitConfig, Job, refine, screen};
 use super::locate::{locate, profile};
@@ -212,20 +212,7 @@ pub fn diagnose(
     } = forward_select(&ev, &cands, &results, base_held, floor0, &train, &held, cfg);
     let chosen: Vec<(&Candidate, f64)> = effects
         .iter()
-        .filter_map(|e| {
-            cands
-                .iter()
-                .find(|c| c.effect == e.effect && c.target == e.target)
-                .map(|c| (c, e.value))
-        })
-        .collect();
-    let effects: Vec<super::report::ChosenEffect> = chosen
-        .iter()
-        .map(|(c, v)| super::report::ChosenEffect {
-            effect: c.effect,
-            target: c.target.clone(),
-            value: *v,
-        })
+        .filter_map(|e| find(&cands, e.effect, &e.target).map(|c| (c, e.value)))
         .collect();
     progress("noise floor and localisation");
     let (diverged0, evaluated0) = ev.counts();
@@ -315,6 +302,11 @@ pub fn diagnose(
         location,
         candidates: results,
         selection: steps,
+        overrides: if verdict.effects.is_empty() {
+            vec![]
+        } else {
+            corrected.0
+        },
         verdict,
         profiles,
         diverged,

@@ -86,6 +86,18 @@ impl Effect {
         Effect::ALL.into_iter().find(|e| e.name() == name)
     }
 
+    /// Whether the effect lives outside the MJCF model (command delay and deadzone,
+    /// sensor bias and delay): a patched scene cannot hold it.
+    pub fn is_runtime(self) -> bool {
+        matches!(
+            self,
+            Effect::ActuatorDelay
+                | Effect::ActuatorDeadzone
+                | Effect::SensorBias
+                | Effect::SensorDelay
+        )
+    }
+
     /// The value's unit, for reports.
     pub fn unit(self) -> &'static str {
         match self {
@@ -129,6 +141,19 @@ impl Coord {
     }
 }
 
+/// One element a candidate acts on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Element {
+    /// Joint, actuator, body or geom id, or observation index.
+    pub index: usize,
+    /// Its MJCF (or observation) name.
+    pub name: String,
+    /// The nominal quantity a scale or limit is taken against: the actuator's gain
+    /// (`actuator_gain`), |gear| (`actuator_saturation`), the body's mass (`body_mass`);
+    /// unused (1) otherwise.
+    pub base: f64,
+}
+
 /// One effect on one target, with its search space.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Candidate {
@@ -136,9 +161,9 @@ pub struct Candidate {
     pub effect: Effect,
     /// MJCF element name, observation name, or `all`.
     pub target: String,
-    /// Element ids (joints, actuators, bodies, geoms) or observation indices.
+    /// The elements it acts on (one, or all of `all`'s).
     #[serde(skip)]
-    pub elements: Vec<usize>,
+    pub elements: Vec<Element>,
     /// The value that reproduces the nominal model (mean over `all`'s elements).
     pub nominal: f64,
     /// Smallest and largest value searched.
@@ -169,15 +194,33 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// An element with the nominal value and physical scale its search space is built from.
+struct Item {
+    element: Element,
+    nominal: f64,
+    scale: f64,
+}
+
+fn item(index: usize, name: &str, base: f64, nominal: f64, scale: f64) -> Item {
+    Item {
+        element: Element {
+            index,
+            name: name.to_string(),
+            base,
+        },
+        nominal,
+        scale,
+    }
+}
+
 /// Adds one candidate per element and one for `all` (when there are several elements).
 fn per_element(
     out: &mut Vec<Candidate>,
     effect: Effect,
-    items: &[(String, usize, f64, f64)],
+    items: &[Item],
     make: &dyn Fn(f64, f64) -> ((f64, f64), Coord, Vec<f64>),
 ) {
-    // items: (name, id, nominal, scale)
-    let mut push = |target: String, elements: Vec<usize>, nominal: f64, scale: f64| {
+    let mut push = |target: String, elements: Vec<Element>, nominal: f64, scale: f64| {
         let (bounds, coord, grid) = make(nominal, scale);
         out.push(Candidate {
             effect,
@@ -189,18 +232,19 @@ fn per_element(
             grid,
         });
     };
-    for (name, id, nominal, scale) in items {
-        push(name.clone(), vec![*id], *nominal, *scale);
+    for i in items {
+        push(
+            i.element.name.clone(),
+            vec![i.element.clone()],
+            i.nominal,
+            i.scale,
+        );
     }
     if items.len() > 1 {
-        let nominal = items.iter().map(|i| i.2).sum::<f64>() / items.len() as f64;
-        let scale = median(items.iter().map(|i| i.3).collect());
-        push(
-            "all".into(),
-            items.iter().map(|i| i.1).collect(),
-            nominal,
-            scale,
-        );
+        let nominal = items.iter().map(|i| i.nominal).sum::<f64>() / items.len() as f64;
+        let scale = median(items.iter().map(|i| i.scale).collect());
+        let all = items.iter().map(|i| i.element.clone()).collect();
+        push("all".into(), all, nominal, scale);
     }
 }
 
@@ -210,11 +254,12 @@ pub fn catalog(scene: &Scene, names: &[String], sc: &DataScales) -> Vec<Candidat
     let acts = elements::actuators(m);
     let joints = elements::joints(m);
     let mut out = Vec::new();
-    let a_items = |f: &dyn Fn(&ActuatorInfo) -> (f64, f64)| -> Vec<(String, usize, f64, f64)> {
+    // (base, nominal, scale) per actuator.
+    let a_items = |f: &dyn Fn(&ActuatorInfo) -> (f64, f64, f64)| -> Vec<Item> {
         acts.iter()
             .map(|a| {
-                let (n, s) = f(a);
-                (a.name.clone(), a.id, n, s)
+                let (b, n, s) = f(a);
+                item(a.id, &a.name, b, n, s)
             })
             .collect()
     };
@@ -223,19 +268,19 @@ pub fn catalog(scene: &Scene, names: &[String], sc: &DataScales) -> Vec<Candidat
     per_element(
         &mut out,
         Effect::ActuatorDelay,
-        &a_items(&|_| (0.0, 1.0)),
+        &a_items(&|_| (1.0, 0.0, 1.0)),
         &delay,
     );
     per_element(
         &mut out,
         Effect::ActuatorGain,
-        &a_items(&|_| (1.0, 1.0)),
+        &a_items(&|a| (a.gain, 1.0, 1.0)),
         &scale,
     );
     per_element(
         &mut out,
         Effect::ActuatorDeadzone,
-        &a_items(&|a| (0.0, sc.command_rms[a.id])),
+        &a_items(&|a| (1.0, 0.0, sc.command_rms[a.id])),
         &|_, s| {
             let g = [0.05, 0.15, 0.4, 0.8].map(|k| k * s).to_vec();
             ((1e-4 * s, 2.0 * s), Coord::Log, g)
@@ -244,19 +289,20 @@ pub fn catalog(scene: &Scene, names: &[String], sc: &DataScales) -> Vec<Candidat
     per_element(
         &mut out,
         Effect::ActuatorSaturation,
-        &a_items(&|a| (f64::INFINITY, sc.force_max[a.id])),
+        &a_items(&|a| (a.gear.abs().max(1e-12), f64::INFINITY, sc.force_max[a.id])),
         &|_, s| {
             let g = [0.9, 0.7, 0.5, 0.3].map(|k| k * s).to_vec();
             ((0.02 * s, 1.5 * s), Coord::Log, g)
         },
     );
-    let j_items = |f: &dyn Fn(usize) -> (f64, f64)| -> Vec<(String, usize, f64, f64)> {
+    // (nominal, scale) per joint.
+    let j_items = |f: &dyn Fn(usize) -> (f64, f64)| -> Vec<Item> {
         joints
             .iter()
             .enumerate()
             .map(|(k, j)| {
                 let (n, s) = f(k);
-                (j.name.clone(), j.id, n, s)
+                item(j.id, &j.name, 1.0, n, s)
             })
             .collect()
     };
@@ -285,23 +331,23 @@ pub fn catalog(scene: &Scene, names: &[String], sc: &DataScales) -> Vec<Candidat
         &j_items(&|k| (joints[k].armature, tau[k] / acc[k])),
         &total,
     );
-    let bodies: Vec<(String, usize, f64, f64)> = elements::bodies(m)
-        .into_iter()
-        .map(|b| (b.name, b.id, 1.0, 1.0))
+    let bodies: Vec<Item> = elements::bodies(m)
+        .iter()
+        .map(|b| item(b.id, &b.name, b.mass, 1.0, 1.0))
         .collect();
     per_element(&mut out, Effect::BodyMass, &bodies, &scale);
-    let geoms: Vec<(String, usize, f64, f64)> = elements::colliding_geoms(m)
-        .into_iter()
-        .map(|g| (g.name, g.id, g.friction, g.friction))
+    let geoms: Vec<Item> = elements::colliding_geoms(m)
+        .iter()
+        .map(|g| item(g.id, &g.name, 1.0, g.friction, g.friction))
         .collect();
     per_element(&mut out, Effect::ContactFriction, &geoms, &|n, _| {
         let g = [0.3, 0.6, 1.6, 2.5].map(|k| k * n.max(0.05)).to_vec();
         ((0.01, 3.0), Coord::Log, g)
     });
-    let dims: Vec<(String, usize, f64, f64)> = names
+    let dims: Vec<Item> = names
         .iter()
         .enumerate()
-        .map(|(k, n)| (n.clone(), k, 0.0, sc.obs_spread[k]))
+        .map(|(k, n)| item(k, n, 1.0, 0.0, sc.obs_spread[k]))
         .collect();
     per_element(&mut out, Effect::SensorBias, &dims, &|_, s| {
         let g = [-0.1, -0.03, 0.03, 0.1].map(|k| k * s).to_vec();
@@ -311,69 +357,54 @@ pub fn catalog(scene: &Scene, names: &[String], sc: &DataScales) -> Vec<Candidat
     out
 }
 
+/// The candidate for `effect` on `target` in `cands`.
+pub fn find<'c>(cands: &'c [Candidate], effect: Effect, target: &str) -> Option<&'c Candidate> {
+    cands
+        .iter()
+        .find(|c| c.effect == effect && c.target == target)
+}
+
 /// A hypothesis: candidates with values.
 pub type Hypothesis<'a> = [(&'a Candidate, f64)];
 
 /// The model overrides and runtime effects of a hypothesis, for a scene with `nobs`
 /// observed dimensions.
 pub fn realize(scene: &Scene, nobs: usize, h: &Hypothesis<'_>) -> (Vec<Override>, Runtime) {
-    let m = &scene.model;
-    let acts = elements::actuators(m);
-    let nu = m.ffi().nu as usize;
-    let name_of = |kind, id: usize| -> String {
-        match kind {
-            "joint" => elements::joints(m)
-                .into_iter()
-                .find(|j| j.id == id)
-                .map(|j| j.name),
-            "body" => elements::bodies(m)
-                .into_iter()
-                .find(|b| b.id == id)
-                .map(|b| b.name),
-            _ => elements::colliding_geoms(m)
-                .into_iter()
-                .find(|g| g.id == id)
-                .map(|g| g.name),
-        }
-        .unwrap_or_default()
-    };
-    let act = |id: usize| acts.iter().find(|a| a.id == id);
-    let mut rt = Runtime::none(nu, nobs);
+    let mut rt = Runtime::none(scene.model.ffi().nu as usize, nobs);
     let mut ov = Vec::new();
-    let mut push = |param, object: String, value: f64| {
-        ov.push(Override {
-            param,
-            object,
-            value: vec![value],
-        })
-    };
     for (c, v) in h {
-        for &e in &c.elements {
-            match c.effect {
-                Effect::ActuatorDelay => rt.actuator_delay_s[e] = v.max(0.0),
-                Effect::ActuatorDeadzone => rt.deadzone[e] = v.max(0.0),
-                Effect::SensorBias => rt.sensor_bias[e] = *v,
-                Effect::SensorDelay => rt.sensor_delay_s[e] = v.max(0.0),
-                Effect::ActuatorGain => {
-                    if let Some(a) = act(e) {
-                        push(Param::ActuatorGain, a.name.clone(), a.gain * v);
-                    }
+        let v = *v;
+        for e in &c.elements {
+            let (param, value) = match c.effect {
+                Effect::ActuatorDelay => {
+                    rt.actuator_delay_s[e.index] = v.max(0.0);
+                    continue;
                 }
-                Effect::ActuatorSaturation => {
-                    if let Some(a) = act(e) {
-                        let gear = a.gear.abs().max(1e-12);
-                        push(Param::ActuatorForceLimit, a.name.clone(), v / gear);
-                    }
+                Effect::ActuatorDeadzone => {
+                    rt.deadzone[e.index] = v.max(0.0);
+                    continue;
                 }
-                Effect::JointFriction => push(Param::JointFrictionloss, name_of("joint", e), *v),
-                Effect::JointDamping => push(Param::JointDamping, name_of("joint", e), *v),
-                Effect::JointArmature => push(Param::JointArmature, name_of("joint", e), *v),
-                Effect::BodyMass => {
-                    let mass = m.body_mass()[e];
-                    push(Param::BodyMass, name_of("body", e), mass * v);
+                Effect::SensorBias => {
+                    rt.sensor_bias[e.index] = v;
+                    continue;
                 }
-                Effect::ContactFriction => push(Param::GeomFriction, name_of("geom", e), *v),
-            }
+                Effect::SensorDelay => {
+                    rt.sensor_delay_s[e.index] = v.max(0.0);
+                    continue;
+                }
+                Effect::ActuatorGain => (Param::ActuatorGain, e.base * v),
+                Effect::ActuatorSaturation => (Param::ActuatorForceLimit, v / e.base),
+                Effect::JointFriction => (Param::JointFrictionloss, v),
+                Effect::JointDamping => (Param::JointDamping, v),
+                Effect::JointArmature => (Param::JointArmature, v),
+                Effect::BodyMass => (Param::BodyMass, e.base * v),
+                Effect::ContactFriction => (Param::GeomFriction, v),
+            };
+            ov.push(Override {
+                param,
+                object: e.name.clone(),
+                value: vec![value],
+            });
         }
     }
     (ov, rt)

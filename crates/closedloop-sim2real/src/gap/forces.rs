@@ -48,8 +48,8 @@ pub fn force_shares(
             }
             let (mut tau2, mut noise2) = (vec![0.0; nv], vec![0.0; nv]);
             let mut rng = rng_from_seed(0xF0 ^ e as u64);
-            let one_frame = |sim: &mut Shooter, anchor: &[f64], f: usize| -> Option<Vec<f64>> {
-                sim.anchor(anchor, true);
+            // One frame of the recorded command from the current (anchored) state.
+            let one_frame = |sim: &mut Shooter, f: usize| -> Option<Vec<f64>> {
                 for _ in 0..data.frame_skip {
                     sim.step(&ep.actions[f]).ok()?;
                 }
@@ -72,10 +72,11 @@ pub fn force_shares(
                     .zip(sigma)
                     .map(|(v, s)| v + s * standard_normal(&mut rng))
                     .collect();
-                let moved = one_frame(&mut sim, &noisy, f)?;
+                sim.anchor(&noisy, true);
+                let moved = one_frame(&mut sim, f)?;
                 sim.anchor(&ep.obs[f], true);
                 let m = sim.mass_matrix();
-                let pred = one_frame(&mut sim, &ep.obs[f], f)?;
+                let pred = one_frame(&mut sim, f)?;
                 for i in 0..nv {
                     let (mut t, mut carried, mut fresh) = (0.0, 0.0, 0.0);
                     for (k, d) in vd.iter().enumerate() {

@@ -11,6 +11,7 @@
 //! Joint velocities are the `qvel:` dimensions, or differenced `qpos:` dimensions when the
 //! dataset has no velocities. It only describes residuals; it fits nothing.
 
+use super::score::finite_mean;
 use crate::recorded::RealData;
 use serde::Serialize;
 
@@ -189,14 +190,9 @@ pub fn locate(
         .map(|r| r.iter().sum::<f64>() / n.max(1) as f64)
         .collect();
     let w = horizon.max(1);
-    let onset = (0..total.len()).find(|&f| {
-        let win: Vec<f64> = total[f..(f + w).min(total.len())]
-            .iter()
-            .copied()
-            .filter(|v| v.is_finite())
-            .collect();
-        !win.is_empty() && win.iter().sum::<f64>() / win.len() as f64 > 2.0 * floor
-    });
+    // (A window without finite values has a NaN mean, which is never above.)
+    let onset = (0..total.len())
+        .find(|&f| finite_mean(total[f..(f + w).min(total.len())].iter().copied()) > 2.0 * floor);
     Where {
         dims,
         joints: vec![],
@@ -216,18 +212,7 @@ pub fn profile(tables: &[Vec<Vec<f64>>]) -> Vec<Vec<f64>> {
     (0..len)
         .map(|f| {
             (0..dims)
-                .map(|k| {
-                    let v: Vec<f64> = tables
-                        .iter()
-                        .filter_map(|t| t.get(f).map(|r| r[k]))
-                        .filter(|v| v.is_finite())
-                        .collect();
-                    if v.is_empty() {
-                        f64::NAN
-                    } else {
-                        v.iter().sum::<f64>() / v.len() as f64
-                    }
-                })
+                .map(|k| finite_mean(tables.iter().filter_map(|t| t.get(f).map(|r| r[k]))))
                 .collect()
         })
         .collect()

@@ -6,8 +6,8 @@
 //!   [`crate::recorded`] (shared with SimOpt's dataset reality).
 //! - [`shoot`]: multiple-shooting prediction of an episode under a hypothesis (model
 //!   overrides plus command delay/deadzone and sensor bias/delay).
-//! - [`score`]: noise levels estimated from the data, noise-normalised residuals, the
-//!   discrepancy and each dimension's share of it.
+//! - [`score`]: noise levels estimated from the data, noise-normalised residuals, each
+//!   dimension's share of them.
 //! - [`effects`]: the 11-effect library, its candidates per element (and `all`) with
 //!   search spaces scaled by [`scales`], and hypotheses → overrides + runtime effects.
 //! - [`evaluate`]: parallel scoring of hypotheses, the bootstrap noise floor and the

@@ -41,6 +41,17 @@ pub struct ChosenEffect {
     pub value: f64,
 }
 
+impl std::fmt::Display for ChosenEffect {
+    /// `effect:target=value`, the value to the formatter's precision if one is given.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}=", self.effect.name(), self.target)?;
+        match f.precision() {
+            Some(p) => write!(f, "{:.*}", p, self.value),
+            None => write!(f, "{}", self.value),
+        }
+    }
+}
+
 /// The answer.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Verdict {
@@ -159,6 +170,8 @@ pub struct Diagnosis {
     pub selection: Vec<SelectionStep>,
     /// The answer.
     pub verdict: Verdict,
+    /// The model-parameter part of the verdict's effects, as overrides (empty when none).
+    pub overrides: Vec<Override>,
     /// Profiles for plots.
     pub profiles: Profiles,
     /// Hypotheses discarded because the scene diverged.

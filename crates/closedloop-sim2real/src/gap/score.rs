@@ -107,16 +107,13 @@ pub fn residuals(
         .collect()
 }
 
-/// Mean of the finite entries of residual tables (the discrepancy: ≈ 1–2 for a model that
-/// is right up to measurement noise).
-pub fn mean_residual(tables: &[Vec<Vec<f64>>]) -> f64 {
-    let (mut s, mut n) = (0.0, 0usize);
-    for v in tables.iter().flatten().flatten() {
-        if v.is_finite() {
-            s += v;
-            n += 1;
-        }
-    }
+/// Mean of the finite values (NaN when there are none): residual tables mark anchors and
+/// missing frames with NaN.
+pub fn finite_mean(values: impl IntoIterator<Item = f64>) -> f64 {
+    let (s, n) = values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     if n == 0 { f64::NAN } else { s / n as f64 }
 }
 
@@ -193,6 +190,8 @@ mod tests {
         assert!((shares.iter().sum::<f64>() - 1.0).abs() < 1e-12);
         assert!(shares[1] > shares[0], "{shares:?}");
         // Frames 1, 2, 4, 5: dim 0 gives 1 each, dim 1 gives 1, 4, 16, 25.
-        assert!((mean_residual(&[r]) - (4.0 + 46.0) / 8.0).abs() < 1e-12);
+        let mean = finite_mean(r.iter().flatten().copied());
+        assert!((mean - (4.0 + 46.0) / 8.0).abs() < 1e-12);
+        assert!(finite_mean([f64::NAN]).is_nan());
     }
 }

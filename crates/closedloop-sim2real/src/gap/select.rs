@@ -5,7 +5,7 @@
 //! refitting all chosen effects jointly with CEM.
 
 use super::diagnose::DiagnoseConfig;
-use super::effects::Candidate;
+use super::effects::{Candidate, find};
 use super::evaluate::Evaluator;
 use super::fit::{Job, polish, refine, screen};
 use super::report::{CandidateResult, ChosenEffect, HorizonChoice, HorizonTrial, SelectionStep};
@@ -145,11 +145,7 @@ pub fn forward_select<'c>(
         heldout: base_held,
         steps,
     };
-    let find = |e: &CandidateResult| {
-        cands
-            .iter()
-            .find(|c| c.effect == e.effect && c.target == e.target)
-    };
+    let lookup = |e: &CandidateResult| find(cands, e.effect, &e.target);
     let gain_ok = |before: f64, after: f64| after < before - cfg.min_gain * (before - floor);
     let heldout = |terms: &[&Candidate], values: &[f64]| {
         let h: Vec<(&Candidate, f64)> = terms.iter().copied().zip(values.iter().copied()).collect();
@@ -158,7 +154,7 @@ pub fn forward_select<'c>(
     let Some((first, Some(h1))) = ranked.first().map(|r| (r, r.heldout)) else {
         return none(steps);
     };
-    let Some(c1) = find(first) else {
+    let Some(c1) = lookup(first) else {
         return none(steps);
     };
     let mut terms: Vec<&Candidate> = vec![c1];
@@ -186,7 +182,7 @@ pub fn forward_select<'c>(
     let pool: Vec<&Candidate> = ranked
         .iter()
         .take(cfg.addition_pool)
-        .filter_map(find)
+        .filter_map(lookup)
         .collect();
     while terms.len() < cfg.max_effects && current > cfg.explained_ratio * floor {
         // Per base set, its `cfg.pair_jobs` best additions by screening.
@@ -197,7 +193,7 @@ pub fn forward_select<'c>(
         let mut jobs: Vec<Job<'_>> = Vec::new();
         if terms.len() == 1 {
             for r in ranked.iter().take(cfg.beam.max(1)) {
-                let Some(c) = find(r) else { continue };
+                let Some(c) = lookup(r) else { continue };
                 let (v, from) = if std::ptr::eq(c, c1) {
                     (values[0], &everything)
                 } else {

@@ -91,19 +91,22 @@ fn frame_skips_must_be_whole() {
     assert_eq!(frame_skip(1000.0, 0.002), None);
 }
 
+/// Every joint position and velocity of gap_arm_v1, as the in-process recordings observe.
+pub(super) const ARM_NAMES: [&str; 6] = [
+    "qpos:shoulder_yaw",
+    "qpos:shoulder_pitch",
+    "qpos:elbow",
+    "qvel:shoulder_yaw",
+    "qvel:shoulder_pitch",
+    "qvel:elbow",
+];
+
 mod shooting {
     use crate::gap::shoot::{Commands, Runtime, ShootConfig, predict};
     use crate::gap::{RealData, RealEpisode};
     use closedloop_sim::{Override, Scene, Shooter};
 
-    const NAMES: [&str; 6] = [
-        "qpos:shoulder_yaw",
-        "qpos:shoulder_pitch",
-        "qpos:elbow",
-        "qvel:shoulder_yaw",
-        "qvel:shoulder_pitch",
-        "qvel:elbow",
-    ];
+    use super::ARM_NAMES as NAMES;
 
     /// A noise-free "real" episode of gap_arm_v1 at 50 Hz under smooth torques, simulated
     /// with `overrides` and the commands reaching the motors `delay` simulator steps late.

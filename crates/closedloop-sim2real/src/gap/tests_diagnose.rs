@@ -12,14 +12,7 @@ use closedloop_core::seed::{rng_from_seed, standard_normal};
 use closedloop_sim::overrides::Param;
 use closedloop_sim::{Override, Scene, Shooter};
 
-const NAMES: [&str; 6] = [
-    "qpos:shoulder_yaw",
-    "qpos:shoulder_pitch",
-    "qpos:elbow",
-    "qvel:shoulder_yaw",
-    "qvel:shoulder_pitch",
-    "qvel:elbow",
-];
+use super::tests::ARM_NAMES as NAMES;
 
 /// `episodes` episodes of gap_arm_v1 at 50 Hz under PD tracking of smooth targets computed
 /// from the noisy readings, simulated with `overrides`.
@@ -168,9 +161,7 @@ fn effects_become_the_documented_overrides_and_runtime_effects() {
     };
     let cands = catalog(&scene, &names, &DataScales::measure(&scene, &data));
     let find = |e: Effect, t: &str| {
-        cands
-            .iter()
-            .find(|c| c.effect == e && c.target == t)
+        super::effects::find(&cands, e, t)
             .unwrap_or_else(|| panic!("no candidate {}:{t}", e.name()))
     };
     // Every library effect the scene admits has per-element and `all` candidates.
