@@ -1,5 +1,5 @@
 //! Damped-least-squares reaching for the scripted controllers of the 7-DoF arm scenes
-//! (`drawer_v1`, `swing_peg_v1`): joint velocities that move a site towards a point while
+//! (`drawer_v1`, `swing_peg_v1`, `arm7_door_v1`, `arm7_pickplace_v1`): joint velocities that move a site towards a point while
 //! turning the site's x axis towards a world direction. Not a general IK solver: one step of
 //! a resolved-rate controller, q̇ = Jᵀ (J Jᵀ + 0.01 I)⁻¹ [5 (x* − x); 2 (a × d)], clipped to
 //! the servos' ±1 rad/s.
@@ -15,20 +15,63 @@ pub(crate) fn reach(
     target: [f64; 3],
     toward: [f64; 3],
 ) -> Vec<f64> {
-    let nv = data.model().ffi().nv as usize;
-    let (jacp, jacr) = data.jac_site(true, true, site);
-    let x = data.site_xpos()[site];
     let m = data.site_xmat()[site];
     // The site's x axis in world coordinates is the first column of its rotation.
     let a = [m[0], m[3], m[6]];
-    let d = toward;
+    let r = cross(a, toward);
+    resolve(
+        data,
+        site,
+        dofs,
+        target,
+        [2.0 * r[0], 2.0 * r[1], 2.0 * r[2]],
+    )
+}
+
+/// As [`reach`], but the site's whole frame turns towards the orthonormal axes `x` and `z`
+/// (world coordinates; y = z × x): the rotation error is ½ Σ_i a_i × a*_i over the three
+/// axes, so the gripper's roll is held too.
+pub(crate) fn reach_frame(
+    data: &Data,
+    site: usize,
+    dofs: &[usize],
+    target: [f64; 3],
+    x: [f64; 3],
+    z: [f64; 3],
+) -> Vec<f64> {
+    let m = data.site_xmat()[site];
+    let y = cross(z, x);
+    let mut e = [0.0; 3];
+    for (k, want) in [x, y, z].into_iter().enumerate() {
+        let have = [m[k], m[3 + k], m[6 + k]];
+        let c = cross(have, want);
+        for i in 0..3 {
+            e[i] += c[i];
+        }
+    }
+    resolve(data, site, dofs, target, [e[0], e[1], e[2]])
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// q̇ = Jᵀ (J Jᵀ + 0.01 I)⁻¹ [5 (x* − x); rot], clipped to ±1 rad/s.
+fn resolve(data: &Data, site: usize, dofs: &[usize], target: [f64; 3], rot: [f64; 3]) -> Vec<f64> {
+    let nv = data.model().ffi().nv as usize;
+    let (jacp, jacr) = data.jac_site(true, true, site);
+    let x = data.site_xpos()[site];
     let err = [
         5.0 * (target[0] - x[0]),
         5.0 * (target[1] - x[1]),
         5.0 * (target[2] - x[2]),
-        2.0 * (a[1] * d[2] - a[2] * d[1]),
-        2.0 * (a[2] * d[0] - a[0] * d[2]),
-        2.0 * (a[0] * d[1] - a[1] * d[0]),
+        rot[0],
+        rot[1],
+        rot[2],
     ];
     let row = |r: usize, dof: usize| {
         if r < 3 {

@@ -3,6 +3,9 @@
 //! l(z), Eq. A.1), when it succeeds, and a scripted controller used to record
 //! demonstrations. Scenes are matched to tasks by name; any other MJCF gets [`GenericTask`].
 
+mod arm7;
+mod arm7_door;
+mod arm7_pickplace;
 mod dls;
 mod door;
 mod drawer;
@@ -13,6 +16,9 @@ mod reach;
 mod reacher;
 mod swing_peg;
 
+pub use arm7::{ARM7_HOME, ARM7_JOINTS, robot_state_names};
+pub use arm7_door::{Arm7DoorTask, DOOR_SUCCESS_RAD};
+pub use arm7_pickplace::{Arm7PickPlaceTask, PLACE_SUCCESS_M};
 pub use door::DoorTask;
 pub use drawer::{DRAWER_JOINTS, DrawerTask, OPEN_TARGET_M, SUCCESS_OPEN_M};
 pub use generic::GenericTask;
@@ -79,6 +85,10 @@ pub enum TaskKind {
     Drawer,
     /// `swing_peg_v1`
     SwingPeg,
+    /// `arm7_door_v1`
+    Arm7Door,
+    /// `arm7_pickplace_v1`
+    Arm7PickPlace,
     /// Any other MJCF: all joints observed, zero reward, zero scripted action.
     Generic,
 }
@@ -93,6 +103,8 @@ impl TaskKind {
             "door_v1" => TaskKind::Door,
             "drawer_v1" => TaskKind::Drawer,
             "swing_peg_v1" => TaskKind::SwingPeg,
+            "arm7_door_v1" => TaskKind::Arm7Door,
+            "arm7_pickplace_v1" => TaskKind::Arm7PickPlace,
             _ => TaskKind::Generic,
         }
     }
@@ -106,6 +118,8 @@ impl TaskKind {
             TaskKind::Door => Box::new(DoorTask::new(model)?),
             TaskKind::Drawer => Box::new(DrawerTask::new(model)?),
             TaskKind::SwingPeg => Box::new(SwingPegTask::new(model)?),
+            TaskKind::Arm7Door => Box::new(Arm7DoorTask::new(model)?),
+            TaskKind::Arm7PickPlace => Box::new(Arm7PickPlaceTask::new(model)?),
             TaskKind::Generic => Box::new(GenericTask::new(scene_name, model)),
         })
     }
@@ -136,3 +150,6 @@ fn action_term(name: &str, weight: f64) -> CostTerm {
         weight: Schedule::Constant(weight),
     }
 }
+
+#[cfg(test)]
+mod arm7_tests;

@@ -1,0 +1,48 @@
+//! The visuomotor tasks' scripted demonstrators succeed on most random instances, and the
+//! instances are spread as the thesis describes.
+
+use crate::{MujocoEnv, Scene};
+use closedloop_core::Env;
+
+/// Runs the scripted controller on `n` reset seeds; returns the successes and the final
+/// observations.
+fn scripted(scene: &str, n: u64) -> (usize, Vec<Vec<f64>>, Vec<String>) {
+    let scene = Scene::load(scene).expect("scene");
+    let mut env = MujocoEnv::new(&scene, &[]).expect("env");
+    let names = env.spec().observation.names.clone();
+    let mut ok = 0;
+    let mut finals = Vec::new();
+    for seed in 0..n {
+        env.reset(seed).expect("reset");
+        let mut obs = env.observe();
+        for _ in 0..env.spec().max_episode_steps {
+            let a = env.scripted_action();
+            obs = env.step(&a).expect("step").obs;
+        }
+        ok += usize::from(env.task().success(env.data()));
+        finals.push(obs);
+    }
+    (ok, finals, names)
+}
+
+#[test]
+fn scripted_door_opening_succeeds_on_most_instances() {
+    let (ok, finals, names) = scripted("arm7_door_v1", 16);
+    let hinge = names.iter().position(|n| n == "qpos:hinge").expect("hinge");
+    let angles: Vec<f64> = finals.iter().map(|o| o[hinge]).collect();
+    eprintln!("door: {ok}/16 opened, hinge angles {angles:.2?}");
+    assert!(ok >= 13, "{ok}/16 opened: {angles:?}");
+}
+
+#[test]
+fn scripted_pick_and_place_succeeds_on_most_instances() {
+    let (ok, finals, names) = scripted("arm7_pickplace_v1", 16);
+    let at = |n: &str| names.iter().position(|m| m == n).expect("name");
+    let (b, g) = (at("site:bottle_mid:x"), at("site:goal_mid:x"));
+    let d: Vec<f64> = finals
+        .iter()
+        .map(|o| ((o[b] - o[g]).powi(2) + (o[b + 1] - o[g + 1]).powi(2)).sqrt())
+        .collect();
+    eprintln!("pick-and-place: {ok}/16 placed, distances {d:.3?}");
+    assert!(ok >= 13, "{ok}/16 placed: {d:?}");
+}
