@@ -144,6 +144,51 @@ impl MujocoEnv {
         &mut self.data
     }
 
+    /// Places named single-coordinate (hinge / slide) joints at the given positions at rest
+    /// and recomputes the kinematics (`mj_forward`), leaving the episode's step count alone:
+    /// how tools teleport a robot, e.g. to render pose-labelled images.
+    pub fn place_joints(&mut self, joints: &[(&str, f64)]) -> Result<(), SimError> {
+        let mut at = Vec::with_capacity(joints.len());
+        for (name, value) in joints {
+            let id = crate::probe::lookup(self.model(), crate::probe::ObjKind::Joint, name)?;
+            if crate::probe::joint_width(self.model(), id, false) != 1 {
+                return Err(SimError::InvalidValue {
+                    target: format!("joint {name}"),
+                    reason: "only hinge and slide joints can be placed by one value".into(),
+                });
+            }
+            let (q, v) = (
+                self.model().jnt_qposadr()[id] as usize,
+                self.model().jnt_dofadr()[id] as usize,
+            );
+            at.push((q, v, *value));
+        }
+        for (q, v, value) in at {
+            self.data.qpos_mut()[q] = value;
+            self.data.qvel_mut()[v] = 0.0;
+        }
+        self.data.forward();
+        Ok(())
+    }
+
+    /// The diagonal entry of the joint-space inertia M(q) for a hinge / slide joint at the
+    /// current state (kg·m² or kg), armature included.
+    pub fn joint_inertia(&self, joint: &str) -> Result<f64, SimError> {
+        let id = crate::probe::lookup(self.model(), crate::probe::ObjKind::Joint, joint)?;
+        let nv = self.model().ffi().nv as usize;
+        let v = self.model().jnt_dofadr()[id] as usize;
+        let mut m = vec![0.0; nv * nv];
+        // full_m only fails on a wrongly sized buffer, which this one is not.
+        let _ = self.data.full_m(&mut m);
+        Ok(m[v * nv + v])
+    }
+
+    /// The first gear ratio of a named actuator (force or torque per unit control).
+    pub fn actuator_gear(&self, actuator: &str) -> Result<f64, SimError> {
+        let id = crate::probe::lookup(self.model(), crate::probe::ObjKind::Actuator, actuator)?;
+        Ok(self.model().actuator_gear()[id][0])
+    }
+
     /// The compiled model this env steps (with its overrides applied).
     pub fn model(&self) -> &MjModel {
         self.data.model()

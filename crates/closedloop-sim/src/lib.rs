@@ -23,6 +23,7 @@
 pub mod bench;
 pub mod elements;
 pub mod env;
+mod env_blend;
 pub mod error;
 pub mod overrides;
 pub mod parallel;
@@ -36,7 +37,7 @@ pub use env::MujocoEnv;
 pub use error::SimError;
 pub use overrides::Override;
 pub use probe::Probe;
-pub use render::{CameraImage, OffscreenCamera};
+pub use render::{CameraImage, CameraSel, OffscreenCamera, render_on_thread};
 pub use scene::Scene;
 pub use shooter::Shooter;
 pub use task::{Task, TaskKind};

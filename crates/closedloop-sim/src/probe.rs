@@ -195,7 +195,7 @@ fn index(spec: &str, s: Option<&str>, len: usize) -> Result<usize, SimError> {
     Ok(i)
 }
 
-fn joint_width(model: &MjModel, j: usize, vel: bool) -> usize {
+pub(crate) fn joint_width(model: &MjModel, j: usize, vel: bool) -> usize {
     match model.jnt_type()[j] {
         mjtJoint::mjJNT_FREE => {
             if vel {

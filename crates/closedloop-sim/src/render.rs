@@ -165,6 +165,43 @@ impl OffscreenCamera {
     }
 }
 
+/// A thread's cameras, keyed by (model key, width, height).
+type ThreadCameras = std::cell::RefCell<Vec<((usize, usize, usize), OffscreenCamera)>>;
+
+thread_local! {
+    static CAMERAS: ThreadCameras = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Renders `data` from `camera` with this thread's camera for the model and size, made on
+/// first use and kept for the thread's lifetime (an EGL context is bound to its thread, so
+/// worker threads that step environments in parallel each get their own).
+pub fn render_on_thread(
+    data: &mut Data,
+    camera: CameraSel,
+    width: usize,
+    height: usize,
+) -> Result<CameraImage, SimError> {
+    // The geom and body counts guard against a new model reusing a freed one's address.
+    let f = data.model().ffi();
+    let key = (
+        f as *const _ as usize ^ ((f.ngeom as usize) << 48) ^ ((f.nbody as usize) << 40),
+        width,
+        height,
+    );
+    CAMERAS.with(|cams| {
+        let mut cams = cams.borrow_mut();
+        let i = match cams.iter().position(|(k, _)| *k == key) {
+            Some(i) => i,
+            None => {
+                let cam = OffscreenCamera::new(data.model(), width, height, false)?;
+                cams.push((key, cam));
+                cams.len() - 1
+            }
+        };
+        cams[i].1.render(data, camera)
+    })
+}
+
 /// Projects a world point into pixel coordinates (u right, v down, origin top-left) of
 /// camera `cam` for an image of `width × height`; `None` behind the camera. MuJoCo cameras
 /// look along their −z axis with +y up; `fovy` is the vertical field of view in degrees.

@@ -113,6 +113,16 @@ impl Task for Arm7DoorTask {
             ],
         }
     }
+    fn pose_label_names(&self) -> Vec<String> {
+        site_points(&[
+            "handle",
+            "handle_top",
+            "handle_side",
+            "ee",
+            "ee_top",
+            "ee_side",
+        ])
+    }
     fn success(&self, data: &Data) -> bool {
         data.qpos()[self.hinge_qpos] <= DOOR_SUCCESS_RAD
     }

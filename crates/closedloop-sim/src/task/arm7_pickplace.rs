@@ -131,6 +131,16 @@ impl Task for Arm7PickPlaceTask {
             ],
         }
     }
+    fn pose_label_names(&self) -> Vec<String> {
+        site_points(&[
+            "bottle_bottom",
+            "bottle_mid",
+            "bottle_top",
+            "ee",
+            "ee_top",
+            "ee_side",
+        ])
+    }
     fn success(&self, data: &Data) -> bool {
         let p = |s: usize| data.site_xpos()[s];
         let (mid, goal) = (p(self.bottle_sites[1]), p(self.goal_sites[1]));

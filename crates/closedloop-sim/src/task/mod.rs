@@ -66,6 +66,12 @@ pub trait Task: Send + Sync {
     fn terminated(&self, _data: &Data) -> bool {
         false
     }
+    /// Observation names of the points a pose-regression label is made of (thesis Sec.
+    /// 2.4.4: three points on the object, then three on the end-effector); empty when the
+    /// task has none.
+    fn pose_label_names(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// A scripted (privileged, full-state) controller: the action at step `t`.
     fn scripted_action(&self, data: &Data, t: usize) -> Vec<f64>;
 }

@@ -118,13 +118,43 @@ impl Trainer {
         }
         let stats = if scheme.samples_globally() {
             let policy = policy.expect("checked above");
-            global::iterate(self, envs, cost, policy)?
+            let instances = global::fresh_instances(self);
+            global::iterate(self, envs, cost, policy, instances)?
         } else {
             self.iterate_local(envs, cost, policy)?
         };
         self.iteration += 1;
         self.history.push(stats.clone());
         Ok(stats)
+    }
+
+    /// One global-sampling iteration on caller-chosen instances (e.g. a curriculum that
+    /// widens the instance distribution, thesis Sec. 2.5.3) instead of fresh reset seeds.
+    pub fn iterate_on_instances<E: Env + Send>(
+        &mut self,
+        envs: &mut [E],
+        cost: &ResolvedCost,
+        policy: &mut dyn GlobalPolicy,
+        instances: Vec<Condition>,
+    ) -> Result<IterationStats, TrajError> {
+        if !self.config.scheme.samples_globally() {
+            return Err(TrajError::Config(format!(
+                "scheme {:?} samples fixed conditions, not instances",
+                self.config.scheme
+            )));
+        }
+        if instances.is_empty() {
+            return Err(TrajError::Config("no instances to sample".into()));
+        }
+        let stats = global::iterate(self, envs, cost, policy, instances)?;
+        self.iteration += 1;
+        self.history.push(stats.clone());
+        Ok(stats)
+    }
+
+    /// The reset seeds of the instances the next global-sampling iteration would draw.
+    pub fn next_fresh_instances(&self) -> Vec<Condition> {
+        global::fresh_instances(self)
     }
 
     pub(super) fn iteration_seed(&self, stream: u64) -> u64 {

@@ -30,16 +30,21 @@ enum Weighting {
     Episodes(Vec<f64>),
 }
 
+/// The instances an iteration draws when the caller gives none: fresh reset seeds.
+pub(super) fn fresh_instances(tr: &Trainer) -> Vec<Condition> {
+    (0..tr.conditions.len())
+        .map(|m| Condition::from_seed(SeedSeq::new(tr.iteration_seed(4)).child(m as u64)))
+        .collect()
+}
+
 pub(super) fn iterate<E: Env + Send>(
     tr: &mut Trainer,
     envs: &mut [E],
     cost: &ResolvedCost,
     pi: &mut dyn GlobalPolicy,
+    instances: Vec<Condition>,
 ) -> Result<IterationStats, TrajError> {
     let n = tr.config.samples;
-    let instances: Vec<Condition> = (0..tr.conditions.len())
-        .map(|m| Condition::from_seed(SeedSeq::new(tr.iteration_seed(4)).child(m as u64)))
-        .collect();
     let mut all: Vec<Samples> = Vec::with_capacity(instances.len());
     {
         let noisy = NoisyGlobal::new(pi);

@@ -1,0 +1,133 @@
+//! The one typed configuration of a visuomotor PI-GPS run (thesis Sec. 2.5.3); its defaults
+//! and the two task presets live here only.
+
+use crate::policy::HeadTrainConfig;
+use serde::{Deserialize, Serialize};
+
+/// What follows the initialisation iterations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AfterInit {
+    /// Global policy sampling (Algorithm 1): new random instances every iteration.
+    Global,
+    /// More local sampling on the demonstrated instances (the thesis' comparison).
+    Local,
+}
+
+/// A visuomotor PI-GPS run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct GpsVisionConfig {
+    /// Camera the policy sees through.
+    pub camera: String,
+    /// Demonstrated instances (= instances per global iteration).
+    pub demos: usize,
+    /// Local-sampling (MDGPS with PI2) iterations on the demonstrated instances that
+    /// initialise the global policy (the thesis: 2).
+    pub init_iterations: usize,
+    /// What the remaining iterations do.
+    pub after_init: AfterInit,
+    /// Iterations after the initialisation (door: 5, pick-and-place: 20).
+    pub iterations_after_init: usize,
+    /// Rollouts per instance per iteration (the thesis: 10).
+    pub samples: usize,
+    /// Initial exploration variance of each arm torque command (control units²).
+    pub arm_variance: f64,
+    /// Initial exploration variance of the gripper command.
+    pub gripper_variance: f64,
+    /// Factor on Σ_π when global sampling starts (the thesis raises the control noise so
+    /// that a random instance's handle is touched in ≥ 10 % of the rollouts).
+    pub global_noise_scale: f64,
+    /// Adam step size of the head during initialisation (the thesis: 5e-3).
+    pub lr_init: f64,
+    /// Step size during global sampling (door 1e-3, pick-and-place 1e-4).
+    pub lr_global: f64,
+    /// Head training (epochs, batch); its learning rate is set from the two above.
+    pub head: HeadTrainConfig,
+    /// PI2's KL bound per step (nats).
+    pub kl_step: f64,
+    /// Weight of MDGPS-PI2's −log π(u|x) cost term during initialisation.
+    pub policy_cost_weight: f64,
+    /// Curriculum for global sampling: the instances start this fraction of the way from
+    /// the demonstrated poses to fresh random ones and reach 1 at the last iteration (the
+    /// thesis widened the pick-and-place area this way); `None` samples the whole area.
+    pub curriculum_start: Option<f64>,
+    /// Random test instances the global policy is evaluated on (the thesis: 30).
+    pub test_instances: usize,
+    /// Evaluate after every n-th iteration (and after the last).
+    pub eval_every: usize,
+    /// Root seed (demonstration instances, sampling noise, head initialisation).
+    pub seed: u64,
+}
+
+impl Default for GpsVisionConfig {
+    fn default() -> Self {
+        Self {
+            camera: "shoulder".into(),
+            demos: 5,
+            init_iterations: 2,
+            after_init: AfterInit::Global,
+            iterations_after_init: 5,
+            samples: 10,
+            arm_variance: 0.02,
+            gripper_variance: 1e-4,
+            global_noise_scale: 2.0,
+            lr_init: 5e-3,
+            lr_global: 1e-3,
+            head: HeadTrainConfig::default(),
+            kl_step: 1.0,
+            policy_cost_weight: 0.01,
+            curriculum_start: None,
+            test_instances: 30,
+            eval_every: 1,
+            seed: 0,
+        }
+    }
+}
+
+impl GpsVisionConfig {
+    /// The thesis' settings for a task: `arm7_door_v1` (2 + 5 iterations, lr 5e-3 → 1e-3)
+    /// or `arm7_pickplace_v1` (2 + 20 iterations, lr 5e-3 → 1e-4, widening curriculum).
+    pub fn for_task(scene: &str) -> Self {
+        match scene {
+            "arm7_pickplace_v1" => Self {
+                iterations_after_init: 20,
+                lr_global: 1e-4,
+                curriculum_start: Some(0.25),
+                ..Self::default()
+            },
+            _ => Self::default(),
+        }
+    }
+
+    /// Total iterations.
+    pub fn iterations(&self) -> usize {
+        self.init_iterations + self.iterations_after_init
+    }
+
+    /// Checks values a run cannot work with.
+    pub fn validate(&self) -> Result<(), crate::VisuomotorError> {
+        let bad = |m: &str| Err(crate::VisuomotorError::Config(m.into()));
+        if self.demos == 0 || self.samples < 2 {
+            return bad("at least one demonstration and two samples per instance are needed");
+        }
+        if self.init_iterations == 0 {
+            return bad("the global policy needs at least one initialisation iteration");
+        }
+        if !(self.arm_variance > 0.0
+            && self.gripper_variance > 0.0
+            && self.global_noise_scale > 0.0)
+        {
+            return bad("variances and the noise scale must be positive");
+        }
+        if !(self.lr_init > 0.0 && self.lr_global > 0.0 && self.kl_step > 0.0) {
+            return bad("learning rates and the KL step must be positive");
+        }
+        if let Some(c) = self.curriculum_start
+            && !(0.0..=1.0).contains(&c)
+        {
+            return bad("curriculum_start must be in [0, 1]");
+        }
+        Ok(())
+    }
+}

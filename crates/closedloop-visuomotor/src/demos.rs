@@ -1,0 +1,260 @@
+//! Demonstrations (thesis Sec. 2.5.1): the thesis recorded 5 kinesthetic demonstrations per
+//! task on 5 object poses; here a privileged, full-state scripted demonstrator (the task's
+//! scripted controller) plays the teacher. An instance whose demonstration fails is skipped
+//! and the next seed tried — as a person would redo a failed demonstration. Demonstrations
+//! are stored as a LeRobot dataset (`observation.state` with the task's observation names,
+//! `action`, `next.reward`, `next.success`, and `instance.seed`, the reset seed that
+//! recreates the object pose), and turn into the initial TVLG controllers of PI-GPS:
+//! feed-forward = the demonstrated torques plus a joint-space PD law around the demonstrated
+//! arm trajectory, u_t = ū_t + K_p (q̄_t − q) + K_d (q̄̇_t − q̇), with gains set per joint from
+//! the arm's inertia so that the loop is stable at the control rate.
+//!
+//! Not here: how the demonstrator works (`closedloop-sim`'s tasks) and what PI2 does with
+//! the controllers (`closedloop-traj`).
+
+use crate::VisuomotorError;
+use closedloop_core::{Env, SeedSeq};
+use closedloop_data::{Column, Dataset, DatasetWriter, Dtype, Feature, FeatureValue};
+use closedloop_sim::{MujocoEnv, Scene};
+use closedloop_traj::Tvlg;
+use nalgebra::{DMatrix, DVector};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// One demonstrated episode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Demonstration {
+    /// Reset seed of the instance.
+    pub seed: u64,
+    /// Observations x_0 .. x_{T−1} (the state each action was taken in).
+    pub states: Vec<Vec<f64>>,
+    /// Actions u_0 .. u_{T−1}.
+    pub actions: Vec<Vec<f64>>,
+    /// Whether the task was solved at the end.
+    pub success: bool,
+}
+
+/// Runs the scripted demonstrator on instance seeds drawn from `seed` until `count`
+/// demonstrations succeeded (or `max_attempts` were tried); returns the successful ones and
+/// the number of attempts.
+pub fn record(
+    scene: &Scene,
+    count: usize,
+    max_attempts: usize,
+    seed: u64,
+) -> Result<(Vec<Demonstration>, usize), VisuomotorError> {
+    let mut env = MujocoEnv::new(scene, &[])?;
+    let seeds = SeedSeq::new(seed);
+    let mut out = Vec::new();
+    let mut tried = 0;
+    while out.len() < count && tried < max_attempts {
+        let s = seeds.child(tried as u64);
+        tried += 1;
+        let demo = demonstrate(&mut env, s)?;
+        if demo.success {
+            out.push(demo);
+        }
+    }
+    if out.len() < count {
+        return Err(VisuomotorError::Config(format!(
+            "the scripted demonstrator solved {} of {tried} instances of {}; {count} were asked for",
+            out.len(),
+            scene.name
+        )));
+    }
+    Ok((out, tried))
+}
+
+/// One scripted episode on instance `seed`.
+pub fn demonstrate(env: &mut MujocoEnv, seed: u64) -> Result<Demonstration, VisuomotorError> {
+    let mut x = env.reset(seed)?;
+    let (mut states, mut actions) = (Vec::new(), Vec::new());
+    for _ in 0..env.spec().max_episode_steps {
+        let mut u = env.scripted_action();
+        env.spec().action.clip(&mut u);
+        let step = env.step(&u)?;
+        states.push(std::mem::replace(&mut x, step.obs));
+        actions.push(u);
+    }
+    Ok(Demonstration {
+        seed,
+        states,
+        actions,
+        success: env.task().success(env.data()),
+    })
+}
+
+/// Writes demonstrations of `env`'s task as a LeRobot dataset.
+pub fn write(
+    demos: &[Demonstration],
+    env: &MujocoEnv,
+    out: &Path,
+    overwrite: bool,
+) -> Result<PathBuf, VisuomotorError> {
+    let spec = env.spec();
+    let mut features = BTreeMap::new();
+    features.insert(
+        "observation.state".to_string(),
+        Feature::vector(spec.observation.names.clone()),
+    );
+    features.insert(
+        "action".to_string(),
+        Feature::vector(spec.action.names.clone()),
+    );
+    features.insert("next.success".to_string(), Feature::scalar(Dtype::Bool));
+    features.insert("instance.seed".to_string(), Feature::scalar(Dtype::Int64));
+    let fps = (1.0 / spec.dt_s).round() as u32;
+    let mut w = DatasetWriter::create(out, fps, Some(spec.name.clone()), features, overwrite)?;
+    let task = format!("{}: scripted full-state demonstration", spec.name);
+    for d in demos {
+        let seed = [d.seed as i64];
+        for (t, (x, u)) in d.states.iter().zip(&d.actions).enumerate() {
+            let success = [d.success && t + 1 == d.states.len()];
+            w.add_frame(
+                &[
+                    ("observation.state", FeatureValue::Floats(x)),
+                    ("action", FeatureValue::Floats(u)),
+                    ("next.success", FeatureValue::Bools(&success)),
+                    ("instance.seed", FeatureValue::Ints(&seed)),
+                ],
+                &task,
+            )?;
+        }
+        w.end_episode()?;
+    }
+    Ok(w.finish()?)
+}
+
+/// Reads demonstrations written by [`write`], checking them against `env`'s task: the
+/// observation and action names (hence the joints and their order) must be the task's, and
+/// every episode as long as the task's horizon.
+pub fn read(dir: &Path, env: &MujocoEnv) -> Result<Vec<Demonstration>, VisuomotorError> {
+    let ds = Dataset::open(dir)?;
+    let spec = env.spec();
+    let bad = |m: String| VisuomotorError::Mismatch(format!("{}: {m}", dir.display()));
+    for (key, want) in [
+        ("observation.state", &spec.observation.names),
+        ("action", &spec.action.names),
+    ] {
+        let f = ds
+            .info
+            .features
+            .get(key)
+            .ok_or_else(|| bad(format!("no feature '{key}'")))?;
+        let have = f.names.clone().unwrap_or_default();
+        if &have != want {
+            let first = have
+                .iter()
+                .zip(want.iter())
+                .position(|(a, b)| a != b)
+                .unwrap_or(have.len().min(want.len()));
+            return Err(bad(format!(
+                "'{key}' has {} dimensions, {} has {}; they first differ at {first} ({:?} vs {:?})",
+                have.len(),
+                spec.name,
+                want.len(),
+                have.get(first),
+                want.get(first)
+            )));
+        }
+    }
+    let seeds = ds
+        .column("instance.seed")
+        .and_then(Column::ints)
+        .map(<[i64]>::to_vec)
+        .ok_or_else(|| bad("no integer 'instance.seed' column".into()))?;
+    let (xs, us) = (
+        ds.column("observation.state")
+            .ok_or_else(|| bad("no states".into()))?,
+        ds.column("action")
+            .ok_or_else(|| bad("no actions".into()))?,
+    );
+    let success = match ds.column("next.success") {
+        Some(Column::Bool { values, .. }) => Some(values.clone()),
+        _ => None,
+    };
+    let mut out = Vec::new();
+    for e in 0..ds.episodes.len() {
+        let rows = ds
+            .episode_rows(e)
+            .ok_or_else(|| bad(format!("episode {e}")))?;
+        if rows.len() != spec.max_episode_steps {
+            return Err(bad(format!(
+                "episode {e} has {} frames, {} episodes last {} steps",
+                rows.len(),
+                spec.name,
+                spec.max_episode_steps
+            )));
+        }
+        let row = |c: &Column, i: usize| {
+            c.float_row(i)
+                .map(<[f64]>::to_vec)
+                .ok_or_else(|| bad(format!("frame {i} is not a float row")))
+        };
+        out.push(Demonstration {
+            seed: seeds[rows.start] as u64,
+            states: rows.clone().map(|i| row(xs, i)).collect::<Result<_, _>>()?,
+            actions: rows.clone().map(|i| row(us, i)).collect::<Result<_, _>>()?,
+            success: success.as_ref().is_some_and(|s| s[rows.end - 1]),
+        });
+    }
+    Ok(out)
+}
+
+/// The TVLG that replays `demo` with joint-space PD feedback, over observations of width
+/// `dx` whose first entries are `env`'s task observation (a [`crate::VisualEnv`] appends
+/// feature points after them; their gains are zero). `variance` is the initial exploration
+/// variance per action. Actuators named like a `qpos:` / `qvel:` observation's joint get
+/// the PD law; others (the gripper) replay their command open loop.
+pub fn tvlg(
+    demo: &Demonstration,
+    env: &mut MujocoEnv,
+    dx: usize,
+    variance: &[f64],
+) -> Result<Tvlg, VisuomotorError> {
+    let spec = env.spec().clone();
+    let (du, horizon) = (spec.action.dim(), demo.actions.len());
+    if variance.len() != du {
+        return Err(VisuomotorError::Config(format!(
+            "{} variances for {du} actions",
+            variance.len()
+        )));
+    }
+    env.reset(demo.seed)?;
+    let names = &spec.observation.names;
+    let dt = spec.dt_s;
+    // Per actuator: (qpos index, qvel index, kp, kd) in control units.
+    let mut pd = Vec::with_capacity(du);
+    for a in &spec.action.names {
+        let q = names.iter().position(|n| *n == format!("qpos:{a}"));
+        let v = names.iter().position(|n| *n == format!("qvel:{a}"));
+        pd.push(match (q, v) {
+            (Some(q), Some(v)) => {
+                let m = env.joint_inertia(a)?;
+                let gear = env.actuator_gear(a)?;
+                // kd·dt/M = 0.5 keeps the sampled loop well damped; kp for critical damping.
+                let kd = 0.5 * m / dt;
+                let kp = kd * kd / (4.0 * m);
+                Some((q, v, kp / gear, kd / gear))
+            }
+            _ => None,
+        });
+    }
+    let mut gains = Vec::with_capacity(horizon);
+    let mut offsets = Vec::with_capacity(horizon);
+    for (x, u) in demo.states.iter().zip(&demo.actions) {
+        let mut k = DMatrix::zeros(du, dx);
+        let mut off = DVector::from_column_slice(u);
+        for (i, g) in pd.iter().enumerate() {
+            if let Some((q, v, kp, kd)) = *g {
+                k[(i, q)] = -kp;
+                k[(i, v)] = -kd;
+                off[i] += kp * x[q] + kd * x[v];
+            }
+        }
+        gains.push(k);
+        offsets.push(off);
+    }
+    let cov = DMatrix::from_diagonal(&DVector::from_column_slice(variance));
+    Ok(Tvlg::new(gains, offsets, vec![cov; horizon], 0.0))
+}

@@ -1,0 +1,47 @@
+//! Demonstrations: recorded, stored, read back, refused by the wrong scene, and replayed by
+//! their TVLG to the same outcome.
+
+use crate::demos;
+use closedloop_core::Env;
+use closedloop_sim::{MujocoEnv, Scene};
+
+#[test]
+fn demonstrations_round_trip_and_their_tvlg_replays_them() {
+    let scene = Scene::load("arm7_door_v1").expect("scene");
+    let (demos, tried) = demos::record(&scene, 2, 10, 7).expect("record");
+    assert_eq!(demos.len(), 2);
+    assert!(tried >= 2);
+    let mut env = MujocoEnv::new(&scene, &[]).expect("env");
+    let dir = tempfile::tempdir().expect("tmp");
+    let path = dir.path().join("demos");
+    demos::write(&demos, &env, &path, false).expect("write");
+    let back = demos::read(&path, &env).expect("read");
+    assert_eq!(back.len(), 2);
+    assert_eq!(back[0].seed, demos[0].seed);
+    assert!(back.iter().all(|d| d.success));
+    for (a, b) in back[1].states.iter().zip(&demos[1].states) {
+        for (p, q) in a.iter().zip(b) {
+            assert!((p - q).abs() < 1e-5 * (1.0 + q.abs()), "{p} vs {q}");
+        }
+    }
+    // Noise-free replay of the TVLG on the demonstrated instance solves it again.
+    let dx = env.spec().observation.dim();
+    let c = demos::tvlg(&back[0], &mut env, dx, &[0.01; 8]).expect("tvlg");
+    let mut x = env.reset(back[0].seed).expect("reset");
+    for t in 0..back[0].actions.len() {
+        let u = c.mean_action(t, &x);
+        x = env.step(u.as_slice()).expect("step").obs;
+    }
+    assert!(env.task().success(env.data()), "the TVLG replay failed");
+
+    // The pick-and-place task refuses door demonstrations, naming the first difference.
+    let other =
+        MujocoEnv::new(&Scene::load("arm7_pickplace_v1").expect("scene"), &[]).expect("env");
+    let e = demos::read(&path, &other)
+        .expect_err("wrong scene")
+        .to_string();
+    assert!(
+        e.contains("observation.state") && e.contains("differ"),
+        "{e}"
+    );
+}
