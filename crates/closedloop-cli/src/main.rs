@@ -52,6 +52,9 @@ enum Command {
     /// The versioned scenes in scenes/.
     #[command(subcommand)]
     Scenes(cmd::scenes::ScenesCmd),
+    /// Visuomotor PI-GPS (ch. 2): demonstrations, pose data, training, evaluation.
+    #[command(subcommand)]
+    Visuomotor(cmd::visuomotor::VisuomotorCmd),
 }
 
 /// Options every subcommand sees.
@@ -88,6 +91,7 @@ fn main() {
         Command::Simopt(a) => cmd::simopt::run(g, a),
         Command::Randomize(a) => cmd::randomize::run(g, a),
         Command::Gap(c) => cmd::gap::run(g, c),
+        Command::Visuomotor(c) => cmd::visuomotor::run(g, c),
     };
     if let Err(e) = result {
         let msg = format!("{e:#}").replace('\n', " ");

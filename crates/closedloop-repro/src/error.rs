@@ -15,6 +15,9 @@ pub enum ReproError {
     /// SimOpt failed.
     #[error(transparent)]
     Sim2Real(#[from] closedloop_sim2real::Sim2RealError),
+    /// The visuomotor pipeline failed.
+    #[error(transparent)]
+    Visuomotor(#[from] closedloop_visuomotor::VisuomotorError),
     /// Writing the report failed.
     #[error(transparent)]
     Data(#[from] closedloop_data::DataError),

@@ -1,12 +1,16 @@
 //! The reproductions by CLI name, and dispatch.
 
 use crate::{
-    Budget, Report, ReproError, door, drawer_dr, drawer_simopt, gripper, point_mass, reacher,
-    swing_peg,
+    Budget, Report, ReproError, adaptation, door, drawer_dr, drawer_simopt, gripper, point_mass,
+    reacher, swing_peg,
 };
 
 /// The experiments by CLI name.
 pub const EXPERIMENTS: &[(&str, &str)] = &[
+    (
+        "fig2.4-adaptation",
+        "Fig. 2.4: PI2 vs LQR-FLM adapting a demonstration to a displaced door / bottle",
+    ),
     (
         "fig3.3-gripper",
         "Fig. 3.3 left / A.2: PI2 vs LQR-FLM vs PILQR, gripper pusher",
@@ -46,6 +50,7 @@ pub fn run_experiment(
     progress: &dyn Fn(&str),
 ) -> Result<Report, ReproError> {
     match name {
+        "fig2.4-adaptation" => adaptation::run(budget, seed, threads, progress),
         "fig3.3-gripper" => gripper::run(budget, seed, threads, progress),
         "fig2.6-point-mass" => point_mass::run(budget, seed, threads, progress),
         "fig3.3-reacher" => reacher::run(budget, seed, threads, progress),

@@ -1,6 +1,8 @@
 //! `closedloop-repro`: the thesis' experiments as budgeted, seeded runs over the library
 //! crates, each written up as a report folder (Markdown + PNG learning curves + JSON).
 //!
+//! - [`adaptation`]: Fig. 2.4 — PI2 vs LQR-FLM adapting a demonstrated trajectory to a
+//!   displaced door / bottle.
 //! - [`gripper`]: Fig. 3.3 (left) / A.2 — PI2 vs LQR-FLM vs PILQR on the gripper pusher.
 //! - [`door`]: Fig. 3.4 (left) — MDGPS with PILQR / LQR-FLM / PI2 on door opening.
 //! - [`reacher`]: Fig. 3.3 (right) — MDGPS with LQR-FLM / PILQR / PI2 vs PPO / TRPO on the
@@ -12,14 +14,17 @@
 //!   loop with the handle's x hidden.
 //! - [`swing_peg`]: Sec. 7.4.4 / Fig. 7.7 — SimOpt on swing-peg-in-hole against a perturbed
 //!   rope and robot, with covariance heat maps.
+//! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
 //! - [`experiments`]: the registry by CLI name.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
-//! - [`plot`], [`heatmap`], [`bars`], [`report`], [`budget`]: learning-curve, heat-map and bar PNGs,
+//! - [`plot`], [`heatmap`], [`bars`], [`frames`], [`report`], [`budget`]: learning-curve, heat-map,
+//!   bar and camera-frame PNGs,
 //!   report folders, budgets.
 //!
 //! It holds no algorithm: every number comes from closedloop-traj, closedloop-rl and
 //! closedloop-sim2real on closedloop-sim.
 
+pub mod adaptation;
 pub mod bars;
 pub mod budget;
 pub mod door;
@@ -27,6 +32,7 @@ pub mod drawer_dr;
 pub mod drawer_simopt;
 pub mod error;
 pub mod experiments;
+pub mod frames;
 pub mod gripper;
 pub mod heatmap;
 pub mod plot;
@@ -36,6 +42,7 @@ pub mod reacher_eval;
 pub mod report;
 pub mod run;
 pub mod swing_peg;
+pub mod visuomotor_budget;
 
 pub use budget::Budget;
 pub use error::ReproError;

@@ -3,6 +3,7 @@
 
 use crate::ReproError;
 use crate::bars::BarChart;
+use crate::frames::FrameGrid;
 use crate::heatmap::HeatMaps;
 use crate::plot::LinePlot;
 use closedloop_data::atomic::write_file;
@@ -17,6 +18,8 @@ pub enum Figure {
     Heat(HeatMaps),
     /// Horizontal bars.
     Bars(BarChart),
+    /// Camera frames.
+    Frames(FrameGrid),
 }
 
 impl Figure {
@@ -26,6 +29,7 @@ impl Figure {
             Figure::Lines(p) => p.render(path),
             Figure::Heat(h) => h.render(path),
             Figure::Bars(b) => b.render(path),
+            Figure::Frames(f) => f.render(path),
         }
     }
 }
@@ -39,6 +43,12 @@ impl From<LinePlot> for Figure {
 impl From<BarChart> for Figure {
     fn from(b: BarChart) -> Self {
         Figure::Bars(b)
+    }
+}
+
+impl From<FrameGrid> for Figure {
+    fn from(f: FrameGrid) -> Self {
+        Figure::Frames(f)
     }
 }
 

@@ -183,6 +183,22 @@ impl MujocoEnv {
         Ok(m[v * nv + v])
     }
 
+    /// The joint a named actuator drives when it is a plain motor — force = gear · control,
+    /// no bias (position / velocity servos and tendon, site or body actuators give `None`).
+    pub fn motor_joint(&self, actuator: &str) -> Result<Option<String>, SimError> {
+        let m = self.model();
+        let id = crate::probe::lookup(m, crate::probe::ObjKind::Actuator, actuator)?;
+        if m.actuator_trntype()[id] != mujoco_rs::mujoco_c::mjtTrn::mjTRN_JOINT
+            || m.actuator_biastype()[id] != mujoco_rs::mujoco_c::mjtBias::mjBIAS_NONE
+        {
+            return Ok(None);
+        }
+        let j = m.actuator_trnid()[id][0] as usize;
+        Ok(m.id_to_name(crate::probe::ObjKind::Joint.obj(), j)
+            .filter(|n| !n.is_empty())
+            .map(str::to_string))
+    }
+
     /// The first gear ratio of a named actuator (force or torque per unit control).
     pub fn actuator_gear(&self, actuator: &str) -> Result<f64, SimError> {
         let id = crate::probe::lookup(self.model(), crate::probe::ObjKind::Actuator, actuator)?;

@@ -1,7 +1,8 @@
-//! Blending two episode-start states: positions (and mocap poses) interpolated, rotations
-//! by normalised linear interpolation of their quaternions. A curriculum over task
-//! instances uses it to move gradually from demonstrated object poses to random ones
-//! (thesis Sec. 2.5.3, pick-and-place).
+//! Editing task instances after a reset: blending two episode-start states (positions and
+//! mocap poses interpolated, rotations by normalised linear interpolation of their
+//! quaternions — a curriculum moves gradually from demonstrated object poses to random ones,
+//! thesis Sec. 2.5.3), and displacing one object (the thesis' adaptation experiments move
+//! the door by 5 cm and the bottle by 5 cm and 30°, Sec. 2.5.2).
 
 use crate::{MujocoEnv, SimError};
 use closedloop_core::{Env, EnvState};
@@ -82,6 +83,59 @@ impl MujocoEnv {
     }
 }
 
+/// Quaternion product a ⊗ b (w, x, y, z).
+fn qmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+}
+
+impl MujocoEnv {
+    /// Moves body `name` — a mocap body, or a body on a free joint — by `offset` (world
+    /// frame, m) and turns it by `yaw_rad` about the world z axis through its origin; then
+    /// recomputes the kinematics. For displacing an object of the current instance.
+    pub fn displace_body(
+        &mut self,
+        name: &str,
+        offset: [f64; 3],
+        yaw_rad: f64,
+    ) -> Result<(), SimError> {
+        let id = crate::probe::lookup(self.model(), crate::probe::ObjKind::Body, name)?;
+        let turn = [(0.5 * yaw_rad).cos(), 0.0, 0.0, (0.5 * yaw_rad).sin()];
+        let mocap = self.model().body_mocapid()[id];
+        let free = (0..self.model().ffi().njnt as usize).find(|&j| {
+            self.model().jnt_bodyid()[j] as usize == id
+                && self.model().jnt_type()[j] == mjtJoint::mjJNT_FREE
+        });
+        let adr = free.map(|j| self.model().jnt_qposadr()[j] as usize);
+        let d = self.data_mut();
+        if mocap >= 0 {
+            let m = mocap as usize;
+            for (p, o) in d.mocap_pos_mut()[m].iter_mut().zip(offset) {
+                *p += o;
+            }
+            d.mocap_quat_mut()[m] = qmul(turn, d.mocap_quat_mut()[m]);
+        } else if let Some(a) = adr {
+            for (p, o) in d.qpos_mut()[a..a + 3].iter_mut().zip(offset) {
+                *p += o;
+            }
+            let q = &mut d.qpos_mut()[a + 3..a + 7];
+            let r = qmul(turn, [q[0], q[1], q[2], q[3]]);
+            q.copy_from_slice(&r);
+        } else {
+            return Err(SimError::InvalidValue {
+                target: format!("body {name}"),
+                reason: "only mocap bodies and bodies on a free joint can be displaced".into(),
+            });
+        }
+        d.forward();
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use crate::{MujocoEnv, Scene};
@@ -118,5 +172,32 @@ mod tests {
             env.get_state()
         });
         assert!(env.blend_states(&a, &b, 1.5).is_err());
+    }
+
+    #[test]
+    fn displacing_moves_mocap_and_free_bodies_and_refuses_others() {
+        let scene = Scene::load("arm7_door_v1").expect("scene");
+        let mut env = MujocoEnv::new(&scene, &[]).expect("env");
+        let names = env.spec().observation.names.clone();
+        let h = names
+            .iter()
+            .position(|n| n == "site:handle:x")
+            .expect("handle");
+        let before = env.reset(3).expect("reset");
+        env.displace_body("door_frame", [0.05, 0.0, 0.0], 0.0)
+            .expect("move");
+        let after = env.observe();
+        assert!((after[h] - before[h] - 0.05).abs() < 1e-9);
+        assert!(env.displace_body("link1", [0.0; 3], 0.0).is_err());
+        let scene = Scene::load("arm7_pickplace_v1").expect("scene");
+        let mut env = MujocoEnv::new(&scene, &[]).expect("env");
+        env.reset(3).expect("reset");
+        let q0 = env.data().qpos()[9..16].to_vec();
+        env.displace_body("bottle", [0.0, 0.05, 0.0], std::f64::consts::FRAC_PI_6)
+            .expect("move");
+        let q = &env.data().qpos()[9..16];
+        assert!((q[1] - q0[1] - 0.05).abs() < 1e-12);
+        let yaw = |q: &[f64]| 2.0 * q[6].atan2(q[3]);
+        assert!((yaw(q) - yaw(&q0) - std::f64::consts::FRAC_PI_6).abs() < 1e-9);
     }
 }

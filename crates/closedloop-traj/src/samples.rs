@@ -73,6 +73,10 @@ pub struct Samples {
     pub noise: Vec<Vec<DVector<f64>>>,
     /// Stage costs, [N][T+1] (the last is the terminal cost).
     pub cost: Vec<Vec<f64>>,
+    /// The env's success flag after each rollout's last step, [N] (empty for samples not
+    /// made by [`sample`]).
+    #[serde(default)]
+    pub success: Vec<bool>,
 }
 
 impl Samples {
@@ -194,12 +198,14 @@ pub fn sample<E: Env + Send>(
         u: Vec::with_capacity(n),
         noise: Vec::with_capacity(n),
         cost: Vec::with_capacity(n),
+        success: Vec::with_capacity(n),
     };
-    for (x, u, noise, c) in rollouts {
+    for (x, u, noise, c, ok) in rollouts {
         out.x.push(x);
         out.u.push(u);
         out.noise.push(noise);
         out.cost.push(c);
+        out.success.push(ok);
     }
     out.check_finite()?;
     Ok(out)
@@ -237,6 +243,7 @@ type Rollout = (
     Vec<DVector<f64>>,
     Vec<DVector<f64>>,
     Vec<f64>,
+    bool,
 );
 
 fn rollout<E: Env>(
@@ -253,6 +260,7 @@ fn rollout<E: Env>(
     let mut obs = condition.reset(env)?;
     let mut xs = vec![DVector::from_column_slice(&obs)];
     let (mut us, mut es) = (Vec::with_capacity(horizon), Vec::with_capacity(horizon));
+    let mut success = false;
     for t in 0..horizon {
         let eps: Vec<f64> = (0..policy.du())
             .map(|_| standard_normal(&mut rng))
@@ -268,6 +276,7 @@ fn rollout<E: Env>(
         space.clip(&mut u);
         let step = env.step(&u)?;
         obs = step.obs;
+        success = step.info.success;
         xs.push(DVector::from_column_slice(&obs));
         us.push(DVector::from_vec(u));
         es.push(DVector::from_vec(eps));
@@ -279,5 +288,5 @@ fn rollout<E: Env>(
         }
     }
     let c = Samples::stage_costs(cost, &xs, &us);
-    Ok((xs, us, es, c))
+    Ok((xs, us, es, c, success))
 }

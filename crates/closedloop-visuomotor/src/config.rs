@@ -31,8 +31,10 @@ pub struct GpsVisionConfig {
     pub iterations_after_init: usize,
     /// Rollouts per instance per iteration (the thesis: 10).
     pub samples: usize,
-    /// Initial exploration variance of each arm torque command (control units²).
-    pub arm_variance: f64,
+    /// Initial exploration noise of the arm torques as an angular acceleration (rad/s²):
+    /// each joint's torque noise is its inertia times this, so light wrist joints are not
+    /// shaken harder than the shoulder ([`crate::demos::exploration_variance`]).
+    pub arm_accel_std: f64,
     /// Initial exploration variance of the gripper command.
     pub gripper_variance: f64,
     /// Factor on Σ_π when global sampling starts (the thesis raises the control noise so
@@ -69,7 +71,7 @@ impl Default for GpsVisionConfig {
             after_init: AfterInit::Global,
             iterations_after_init: 5,
             samples: 10,
-            arm_variance: 0.02,
+            arm_accel_std: 1.0,
             gripper_variance: 1e-4,
             global_noise_scale: 2.0,
             lr_init: 5e-3,
@@ -114,7 +116,7 @@ impl GpsVisionConfig {
         if self.init_iterations == 0 {
             return bad("the global policy needs at least one initialisation iteration");
         }
-        if !(self.arm_variance > 0.0
+        if !(self.arm_accel_std > 0.0
             && self.gripper_variance > 0.0
             && self.global_noise_scale > 0.0)
         {

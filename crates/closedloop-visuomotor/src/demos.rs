@@ -201,11 +201,57 @@ pub fn read(dir: &Path, env: &MujocoEnv) -> Result<Vec<Demonstration>, Visuomoto
     Ok(out)
 }
 
+/// Per-action exploration variances for `env`'s actuators at instance `seed`'s start
+/// state: a torque motor on an observed joint gets torque noise of standard deviation
+/// M_jj · `accel_std` (so every joint, heavy shoulder or light wrist, is shaken by the same
+/// angular acceleration, rad/s²), divided by its gear into control units; other actuators
+/// (the gripper's position servo) get `other_variance`.
+pub fn exploration_variance(
+    env: &mut MujocoEnv,
+    seed: u64,
+    accel_std: f64,
+    other_variance: f64,
+) -> Result<Vec<f64>, VisuomotorError> {
+    env.reset(seed)?;
+    let spec = env.spec().clone();
+    let mut out = Vec::with_capacity(spec.action.dim());
+    for a in &spec.action.names {
+        out.push(match observed_joint(env, a)? {
+            Some((_, _, joint, actuator)) => {
+                let sd = env.joint_inertia(&joint)? * accel_std / env.actuator_gear(&actuator)?;
+                sd * sd
+            }
+            None => other_variance,
+        });
+    }
+    Ok(out)
+}
+
+/// For an action `ctrl:<actuator>` of a torque motor on a joint whose `qpos:` and `qvel:`
+/// are observed:
+/// (qpos index, qvel index, joint name, actuator name).
+fn observed_joint(
+    env: &MujocoEnv,
+    action: &str,
+) -> Result<Option<(usize, usize, String, String)>, VisuomotorError> {
+    let actuator = action.strip_prefix("ctrl:").unwrap_or(action);
+    let Some(joint) = env.motor_joint(actuator)? else {
+        return Ok(None);
+    };
+    let names = &env.spec().observation.names;
+    let q = names.iter().position(|n| *n == format!("qpos:{joint}"));
+    let v = names.iter().position(|n| *n == format!("qvel:{joint}"));
+    Ok(match (q, v) {
+        (Some(q), Some(v)) => Some((q, v, joint, actuator.to_string())),
+        _ => None,
+    })
+}
+
 /// The TVLG that replays `demo` with joint-space PD feedback, over observations of width
 /// `dx` whose first entries are `env`'s task observation (a [`crate::VisualEnv`] appends
 /// feature points after them; their gains are zero). `variance` is the initial exploration
-/// variance per action. Actuators named like a `qpos:` / `qvel:` observation's joint get
-/// the PD law; others (the gripper) replay their command open loop.
+/// variance per action. Torque motors on joints whose `qpos:` / `qvel:` are observed get
+/// the PD law; other actuators (the gripper's position servo) replay their command.
 pub fn tvlg(
     demo: &Demonstration,
     env: &mut MujocoEnv,
@@ -221,24 +267,27 @@ pub fn tvlg(
         )));
     }
     env.reset(demo.seed)?;
-    let names = &spec.observation.names;
     let dt = spec.dt_s;
     // Per actuator: (qpos index, qvel index, kp, kd) in control units.
     let mut pd = Vec::with_capacity(du);
     for a in &spec.action.names {
-        let q = names.iter().position(|n| *n == format!("qpos:{a}"));
-        let v = names.iter().position(|n| *n == format!("qvel:{a}"));
-        pd.push(match (q, v) {
-            (Some(q), Some(v)) => {
-                let m = env.joint_inertia(a)?;
-                let gear = env.actuator_gear(a)?;
+        pd.push(match observed_joint(env, a)? {
+            Some((q, v, joint, actuator)) => {
+                let m = env.joint_inertia(&joint)?;
+                let gear = env.actuator_gear(&actuator)?;
                 // kd·dt/M = 0.5 keeps the sampled loop well damped; kp for critical damping.
                 let kd = 0.5 * m / dt;
                 let kp = kd * kd / (4.0 * m);
                 Some((q, v, kp / gear, kd / gear))
             }
-            _ => None,
+            None => None,
         });
+    }
+    if pd.iter().all(Option::is_none) {
+        return Err(VisuomotorError::Mismatch(format!(
+            "{}: no actuator drives an observed joint, so the TVLG would have no feedback",
+            spec.name
+        )));
     }
     let mut gains = Vec::with_capacity(horizon);
     let mut offsets = Vec::with_capacity(horizon);

@@ -171,6 +171,27 @@ impl VisionPolicy {
         Ok(named_tensors(&self.inference)?)
     }
 
+    /// The `config.json` of an exported policy checkpoint: kind `visuomotor-policy`, the
+    /// architecture, the observation names the inputs are read from, and Σ_π.
+    pub fn checkpoint_config(&self, observation_names: &[String]) -> serde_json::Value {
+        let names = |v: &[usize]| -> Vec<String> {
+            v.iter()
+                .map(|&i| observation_names.get(i).cloned().unwrap_or_default())
+                .collect()
+        };
+        serde_json::json!({
+            "kind": "visuomotor-policy",
+            "architecture": self.config,
+            "inputs": {
+                "state": names(&self.inputs.state),
+                "points": "feature points of the current frame (from the trunk)",
+                "first_points": "feature points of the episode's first frame",
+            },
+            "covariance": self.cov.iter().collect::<Vec<_>>(),
+            "image": "RGB, channel-first, values in [0, 1]",
+        })
+    }
+
     /// The net's config.
     pub fn config(&self) -> &VisuomotorConfig {
         &self.config

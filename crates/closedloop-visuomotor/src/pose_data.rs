@@ -64,14 +64,42 @@ impl Default for PoseDataConfig {
     }
 }
 
-/// Writes the dataset; returns its root and the number of frames.
-pub fn generate(
+/// One pose-labelled frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoseFrame {
+    /// Episode index (random-pose and practice episodes alternate).
+    pub episode: usize,
+    /// Whether the frame comes from a practice rollout.
+    pub practice: bool,
+    /// Interleaved RGB bytes, height × width × 3.
+    pub rgb: Vec<u8>,
+    /// The 18-D label (object points, then end-effector points), metres.
+    pub label: Vec<f64>,
+    /// The task observation at the frame.
+    pub state: Vec<f64>,
+}
+
+/// Pose-labelled frames of a scene, with the label names.
+#[derive(Debug, Clone)]
+pub struct PoseFrames {
+    /// Scene (task) name.
+    pub scene: String,
+    /// Control rate of the task (frames of practice episodes are `practice_stride` apart).
+    pub fps: u32,
+    /// Probe names of the label's dimensions.
+    pub label_names: Vec<String>,
+    /// Observation names of `state`.
+    pub state_names: Vec<String>,
+    /// The frames.
+    pub frames: Vec<PoseFrame>,
+}
+
+/// Renders the frames; `progress(done, total)` after each episode.
+pub fn render(
     scene: &Scene,
     config: &PoseDataConfig,
-    out: &Path,
-    overwrite: bool,
     mut progress: impl FnMut(usize, usize),
-) -> Result<(PathBuf, usize), VisuomotorError> {
+) -> Result<PoseFrames, VisuomotorError> {
     let mut env = MujocoEnv::new(scene, &[])?;
     let spec = env.spec().clone();
     let labels = env.task().pose_label_names();
@@ -92,22 +120,6 @@ pub fn generate(
         .collect::<Result<_, _>>()?;
     let camera = CameraSel::by_name(env.model(), &config.camera)?;
     let mut cam = OffscreenCamera::new(env.model(), config.width, config.height, false)?;
-    let image_key = format!("observation.images.{}", config.camera);
-    let mut features = BTreeMap::new();
-    features.insert(
-        image_key.clone(),
-        Feature::image(config.height, config.width),
-    );
-    features.insert(
-        "observation.pose".to_string(),
-        Feature::vector(labels.clone()),
-    );
-    features.insert(
-        "observation.state".to_string(),
-        Feature::vector(names.clone()),
-    );
-    let fps = (1.0 / spec.dt_s).round() as u32;
-    let mut w = DatasetWriter::create(out, fps, Some(spec.name.clone()), features, overwrite)?;
     let arm: Vec<String> = spec
         .action
         .names
@@ -116,8 +128,7 @@ pub fn generate(
         .cloned()
         .collect();
     let home: Vec<f64> = {
-        env.reset(0)?;
-        let x = env.observe();
+        let x = env.reset(0)?;
         arm.iter()
             .map(|a| {
                 x[names
@@ -129,43 +140,29 @@ pub fn generate(
     };
     let seeds = SeedSeq::new(config.seed);
     let total = config.random_episodes + config.practice_episodes;
-    let (mut frames, mut random_done, mut practice_done) = (0, 0, 0);
+    let (mut random_done, mut practice_done) = (0, 0);
+    let mut frames = Vec::new();
     for e in 0..total {
         let practice = (e % 2 == 1 && practice_done < config.practice_episodes)
             || random_done >= config.random_episodes;
         let mut rng = rng_from_seed(seeds.child(2 * e as u64 + 1));
         env.reset(seeds.child(2 * e as u64))?;
-        let mut shot = |env: &mut MujocoEnv,
-                        w: &mut DatasetWriter,
-                        task: &str|
-         -> Result<(), VisuomotorError> {
+        let mut shot = |env: &mut MujocoEnv| -> Result<PoseFrame, VisuomotorError> {
             let img = cam.render(env.data_mut(), camera)?;
             let x = env.observe();
-            let label: Vec<f64> = label_at.iter().map(|&i| x[i]).collect();
-            w.add_frame(
-                &[
-                    (
-                        image_key.as_str(),
-                        FeatureValue::Rgb {
-                            width: img.width,
-                            height: img.height,
-                            data: &img.rgb,
-                        },
-                    ),
-                    ("observation.pose", FeatureValue::Floats(&label)),
-                    ("observation.state", FeatureValue::Floats(&x)),
-                ],
-                task,
-            )?;
-            Ok(())
+            Ok(PoseFrame {
+                episode: e,
+                practice,
+                rgb: img.rgb,
+                label: label_at.iter().map(|&i| x[i]).collect(),
+                state: x,
+            })
         };
         if practice {
             practice_done += 1;
-            let task = format!("{}: practice with action noise", spec.name);
             for t in 0..spec.max_episode_steps {
                 if t % config.practice_stride.max(1) == 0 {
-                    shot(&mut env, &mut w, &task)?;
-                    frames += 1;
+                    frames.push(shot(&mut env)?);
                 }
                 let mut u = env.scripted_action();
                 for v in &mut u {
@@ -176,33 +173,90 @@ pub fn generate(
             }
         } else {
             random_done += 1;
-            let task = format!(
-                "{}: object in a random pose, arm in random poses",
-                spec.name
-            );
+            let h = config.arm_noise_rad;
             for _ in 0..config.frames_per_episode {
-                let h = config.arm_noise_rad;
                 let placed: Vec<(&str, f64)> = arm
                     .iter()
                     .zip(&home)
                     .map(|(a, q)| {
-                        (
-                            a.as_str(),
-                            q + if h > 0.0 {
-                                rng.random_range(-h..h)
-                            } else {
-                                0.0
-                            },
-                        )
+                        let n = if h > 0.0 {
+                            rng.random_range(-h..h)
+                        } else {
+                            0.0
+                        };
+                        (a.as_str(), q + n)
                     })
                     .collect();
                 env.place_joints(&placed)?;
-                shot(&mut env, &mut w, &task)?;
-                frames += 1;
+                frames.push(shot(&mut env)?);
             }
         }
-        w.end_episode()?;
         progress(e + 1, total);
     }
-    Ok((w.finish()?, frames))
+    Ok(PoseFrames {
+        scene: spec.name.clone(),
+        fps: (1.0 / spec.dt_s).round() as u32,
+        label_names: labels,
+        state_names: names.clone(),
+        frames,
+    })
+}
+
+/// Writes frames as a LeRobot dataset (one episode per source episode).
+pub fn write(
+    data: &PoseFrames,
+    config: &PoseDataConfig,
+    out: &Path,
+    overwrite: bool,
+) -> Result<PathBuf, VisuomotorError> {
+    let image_key = format!("observation.images.{}", config.camera);
+    let mut features = BTreeMap::new();
+    features.insert(
+        image_key.clone(),
+        Feature::image(config.height, config.width),
+    );
+    features.insert(
+        "observation.pose".to_string(),
+        Feature::vector(data.label_names.clone()),
+    );
+    features.insert(
+        "observation.state".to_string(),
+        Feature::vector(data.state_names.clone()),
+    );
+    let mut w =
+        DatasetWriter::create(out, data.fps, Some(data.scene.clone()), features, overwrite)?;
+    let mut current = None;
+    for f in &data.frames {
+        if current.is_some_and(|e| e != f.episode) {
+            w.end_episode()?;
+        }
+        current = Some(f.episode);
+        let task = if f.practice {
+            format!("{}: practice with action noise", data.scene)
+        } else {
+            format!(
+                "{}: object in a random pose, arm in random poses",
+                data.scene
+            )
+        };
+        w.add_frame(
+            &[
+                (
+                    image_key.as_str(),
+                    FeatureValue::Rgb {
+                        width: config.width,
+                        height: config.height,
+                        data: &f.rgb,
+                    },
+                ),
+                ("observation.pose", FeatureValue::Floats(&f.label)),
+                ("observation.state", FeatureValue::Floats(&f.state)),
+            ],
+            &task,
+        )?;
+    }
+    if current.is_some() {
+        w.end_episode()?;
+    }
+    Ok(w.finish()?)
 }

@@ -87,23 +87,18 @@ impl GpsVisionRun {
         let demos = &demos[..config.demos];
         let spec = env.spec();
         let (dx, du) = (spec.observation.dim(), spec.action.dim());
-        let variance: Vec<f64> = spec
-            .action
-            .names
-            .iter()
-            .map(|a| {
-                if a == "gripper" {
-                    config.gripper_variance
-                } else {
-                    config.arm_variance
-                }
-            })
-            .collect();
+        let mut base = MujocoEnv::new(scene, &[])?;
+        let variance = demos::exploration_variance(
+            &mut base,
+            demos[0].seed,
+            config.arm_accel_std,
+            config.gripper_variance,
+        )?;
         let train = TrainConfig {
             algo: Algo::Pi2,
             scheme: Scheme::Mdgps,
             samples: config.samples,
-            init_variance: config.arm_variance,
+            init_variance: variance.iter().sum::<f64>() / du as f64,
             init_variance_per_action: Some(variance.clone()),
             pi2: Pi2Config {
                 kl_step: config.kl_step,
@@ -116,15 +111,23 @@ impl GpsVisionRun {
         let conditions = demos.iter().map(|d| Condition::from_seed(d.seed)).collect();
         let horizon = spec.max_episode_steps;
         let mut trainer = Trainer::new(train, conditions, horizon, dx, &vec![0.0; du])?;
-        let mut base = MujocoEnv::new(scene, &[])?;
         for (local, d) in trainer.locals.iter_mut().zip(demos) {
-            local.controller = demos::tvlg(d, &mut base, dx, &variance)?;
+            let v = demos::exploration_variance(
+                &mut base,
+                d.seed,
+                config.arm_accel_std,
+                config.gripper_variance,
+            )?;
+            local.controller = demos::tvlg(d, &mut base, dx, &v)?;
         }
         let state_names = closedloop_sim::task::robot_state_names();
         let inputs = PolicyInputs::resolve(&spec.observation.names, &state_names, trunk.points())?;
         let mut head = config.head.clone();
         head.learning_rate = config.lr_init;
-        let policy = VisionPolicy::new(trunk, inputs, dx, head, config.arm_variance)?;
+        let mut policy = VisionPolicy::new(trunk, inputs, dx, head, 1.0)?;
+        policy.set_covariance(nalgebra::DMatrix::from_diagonal(
+            &nalgebra::DVector::from_column_slice(&variance),
+        ));
         Ok(Self {
             scene: scene.name.clone(),
             demo_seeds: demos.iter().map(|d| d.seed).collect(),

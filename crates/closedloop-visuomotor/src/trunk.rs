@@ -40,6 +40,42 @@ impl FrozenTrunk {
         })
     }
 
+    /// A trunk from named tensors (e.g. a pose trainer's, in process): the trunk tensors
+    /// are taken, the heads are `config`'s fresh ones.
+    pub fn from_tensors(
+        config: &VisuomotorConfig,
+        tensors: &NamedTensors,
+    ) -> Result<Self, VisuomotorError> {
+        let device = Device::flex();
+        let fresh = seeded(&device, 0, || config.init(&device))?;
+        let trunk: NamedTensors = tensors
+            .iter()
+            .filter(|(n, _)| is_trunk(n))
+            .map(|(n, t)| (n.clone(), t.clone()))
+            .collect();
+        Ok(Self {
+            net: with_trunk(fresh, &trunk)?,
+            config: config.clone(),
+        })
+    }
+
+    /// The architecture stored in a `train pose` checkpoint, with the policy head resized
+    /// to `state_dim` inputs and `action_dim` outputs.
+    pub fn checkpoint_config(
+        dir: &Path,
+        state_dim: usize,
+        action_dim: usize,
+    ) -> Result<VisuomotorConfig, VisuomotorError> {
+        let config = Checkpoint::load_config(dir)?;
+        let arch = config.get("architecture").ok_or_else(|| {
+            VisuomotorError::Mismatch(format!("{}: no architecture in config.json", dir.display()))
+        })?;
+        let c: VisuomotorConfig = serde_json::from_value(arch.clone()).map_err(|e| {
+            VisuomotorError::Mismatch(format!("{}: architecture: {e}", dir.display()))
+        })?;
+        Ok(c.with_state_dim(state_dim).with_action_dim(action_dim))
+    }
+
     /// The trunk of a `train pose` checkpoint (kind `visuomotor`). `config` fixes the heads
     /// the caller wants (robot-state width, actions); the checkpoint's architecture must
     /// agree with it on everything the trunk depends on (image size, stages, channels), and
@@ -89,20 +125,8 @@ impl FrozenTrunk {
                 config.feature_maps
             )));
         }
-        let device = Device::flex();
-        let fresh = seeded(&device, 0, || config.init(&device))?;
-        let trunk: NamedTensors = ck
-            .tensors
-            .iter()
-            .filter(|(n, _)| is_trunk(n))
-            .map(|(n, t)| (n.clone(), t.clone()))
-            .collect();
-        let net = with_trunk(fresh, &trunk)
-            .map_err(|e| VisuomotorError::Mismatch(format!("{}: {e}", dir.display())))?;
-        Ok(Self {
-            net,
-            config: config.clone(),
-        })
+        Self::from_tensors(config, &ck.tensors)
+            .map_err(|e| VisuomotorError::Mismatch(format!("{}: {e}", dir.display())))
     }
 
     /// The network config (heads included).

@@ -22,3 +22,5 @@ pub mod train;
 pub mod train_pose;
 pub mod train_ppo;
 pub mod traj_run;
+pub mod visuomotor;
+pub mod visuomotor_gps;

@@ -153,6 +153,7 @@ mod tests {
             u: vec![],
             noise: vec![],
             cost: vec![],
+            success: vec![],
         };
         for _ in 0..n {
             // Random initial states: from a fixed x_0 the state directions the actions do

@@ -29,6 +29,10 @@ pub struct IterationStats {
     /// Mean over rollouts of the task's headline distance at the final state, per
     /// condition (e.g. block to goal; NaN when the cost has no state term).
     pub final_distance: Vec<f64>,
+    /// Fraction of this iteration's rollouts that ended in success, per condition (or
+    /// instance).
+    #[serde(default)]
+    pub success_rate: Vec<f64>,
     /// Per-condition local-step diagnostics.
     pub local: Vec<LocalStats>,
     /// Weighted MSE of the global policy's supervised step, if any.
@@ -244,6 +248,12 @@ impl Trainer {
             iteration: self.iteration,
             samples_total: self.samples_total,
             final_distance: all.iter().map(|s| final_distance(s, cost)).collect(),
+            success_rate: all
+                .iter()
+                .map(|s| {
+                    s.success.iter().filter(|&&b| b).count() as f64 / s.success.len().max(1) as f64
+                })
+                .collect(),
             mean_cost: local::mean(&costs),
             cost: costs,
             local,

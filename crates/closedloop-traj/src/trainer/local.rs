@@ -219,6 +219,7 @@ mod tests {
             u: u.clone(),
             noise: u,
             cost: vec![vec![0.0; 3]],
+            success: vec![false],
         }
     }
 
