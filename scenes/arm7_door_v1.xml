@@ -48,7 +48,7 @@
   <worldbody>
     <light name="top" pos="0.3 0 3" dir="0 0 -1" diffuse="0.7 0.7 0.7"/>
     <light name="fill" pos="-1 1 1.5" dir="1 -0.5 -0.6" diffuse="0.3 0.3 0.3"/>
-    <camera name="shoulder" pos="-0.4 0.1 1.1" xyaxes="0 -1 0 0.64 0 0.77" fovy="58"/>
+    <camera name="shoulder" pos="-0.4 0.05 1.1" xyaxes="0 -1 0 0.58 0 0.81" fovy="45"/>
     <camera name="side" pos="0.4 -1.5 0.9" xyaxes="1 0 0 0 0.4 0.92" fovy="55"/>
     <geom name="floor" type="plane" size="3 3 0.01" rgba="0.55 0.55 0.5 1" contype="1" conaffinity="1"/>
     <body name="robot" pos="0 0 0">

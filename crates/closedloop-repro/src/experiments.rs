@@ -1,8 +1,8 @@
 //! The reproductions by CLI name, and dispatch.
 
 use crate::{
-    Budget, Report, ReproError, adaptation, door, drawer_dr, drawer_simopt, gripper, point_mass,
-    reacher, swing_peg,
+    Budget, Report, ReproError, adaptation, door, drawer_dr, drawer_simopt, generalisation,
+    gripper, point_mass, reacher, swing_peg,
 };
 
 /// The experiments by CLI name.
@@ -10,6 +10,14 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
     (
         "fig2.4-adaptation",
         "Fig. 2.4: PI2 vs LQR-FLM adapting a demonstration to a displaced door / bottle",
+    ),
+    (
+        "fig2.7-door",
+        "Fig. 2.7 left: visuomotor door opening, global policy sampling vs local sampling",
+    ),
+    (
+        "fig2.7-pickplace",
+        "Fig. 2.7 right: visuomotor pick-and-place, global policy sampling vs local sampling",
     ),
     (
         "fig3.3-gripper",
@@ -51,6 +59,10 @@ pub fn run_experiment(
 ) -> Result<Report, ReproError> {
     match name {
         "fig2.4-adaptation" => adaptation::run(budget, seed, threads, progress),
+        "fig2.7-door" => generalisation::run("arm7_door_v1", budget, seed, threads, progress),
+        "fig2.7-pickplace" => {
+            generalisation::run("arm7_pickplace_v1", budget, seed, threads, progress)
+        }
         "fig3.3-gripper" => gripper::run(budget, seed, threads, progress),
         "fig2.6-point-mass" => point_mass::run(budget, seed, threads, progress),
         "fig3.3-reacher" => reacher::run(budget, seed, threads, progress),

@@ -3,6 +3,8 @@
 //!
 //! - [`adaptation`]: Fig. 2.4 — PI2 vs LQR-FLM adapting a demonstrated trajectory to a
 //!   displaced door / bottle.
+//! - [`generalisation`] (with [`vision_pretrain`]): Fig. 2.7 — visuomotor policies from
+//!   camera images, global policy sampling vs local sampling, door and pick-and-place.
 //! - [`gripper`]: Fig. 3.3 (left) / A.2 — PI2 vs LQR-FLM vs PILQR on the gripper pusher.
 //! - [`door`]: Fig. 3.4 (left) — MDGPS with PILQR / LQR-FLM / PI2 on door opening.
 //! - [`reacher`]: Fig. 3.3 (right) — MDGPS with LQR-FLM / PILQR / PI2 vs PPO / TRPO on the
@@ -33,6 +35,7 @@ pub mod drawer_simopt;
 pub mod error;
 pub mod experiments;
 pub mod frames;
+pub mod generalisation;
 pub mod gripper;
 pub mod heatmap;
 pub mod plot;
@@ -42,6 +45,7 @@ pub mod reacher_eval;
 pub mod report;
 pub mod run;
 pub mod swing_peg;
+pub mod vision_pretrain;
 pub mod visuomotor_budget;
 
 pub use budget::Budget;
