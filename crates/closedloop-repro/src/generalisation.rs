@@ -330,8 +330,8 @@ fn report(
             (
                 "policy_frames.png".into(),
                 FrameGrid {
+                    columns: frames.len(),
                     frames,
-                    columns: 6,
                     scale: 3,
                 }
                 .into(),
