@@ -39,6 +39,10 @@ pub struct PoseArgs {
     /// SGD step size (momentum 0.9).
     #[arg(long, default_value_t = 0.01)]
     pub lr: f64,
+    /// Expected image size WIDTHxHEIGHT (e.g. the size a visuomotor run will render);
+    /// a dataset of other-sized images is refused.
+    #[arg(long, value_parser = super::render::parse_size)]
+    pub size: Option<(usize, usize)>,
     /// Share of episodes held out for the reported error.
     #[arg(long, default_value_t = 0.2)]
     pub holdout: f64,
@@ -104,6 +108,14 @@ fn load(a: &PoseArgs) -> Result<Loaded> {
         let (w, h) = (img.width() as usize, img.height() as usize);
         if *size.get_or_insert((h, w)) != (h, w) {
             bail!("frame {i}: image is {w}x{h}, earlier frames differ");
+        }
+        if let Some((ew, eh)) = a.size
+            && (ew, eh) != (w, h)
+        {
+            bail!(
+                "{}: '{image}' images are {w}x{h}, --size asks for {ew}x{eh}",
+                a.dataset.display()
+            );
         }
         let mut chw = vec![0.0f32; 3 * h * w];
         for (k, p) in img.pixels().enumerate() {

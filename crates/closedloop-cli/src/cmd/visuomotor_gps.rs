@@ -195,9 +195,11 @@ pub fn gps(g: Global, a: GpsArgs) -> Result<()> {
             bail!("--resume: {} has no state.json", dir.path().display());
         }
         dir.check_replaceable(a.overwrite)?;
-        dir.recreate()?;
+        // Everything that can be refused is checked before the folder is (re)made.
         let list = demos::read(&a.demos, &base)?;
-        GpsVisionRun::new(&scene, config, &trunk, &list, &envs[0])?
+        let run = GpsVisionRun::new(&scene, config, &trunk, &list, &envs[0])?;
+        dir.recreate()?;
+        run
     };
     let total = run.config.iterations();
     let pb = crate::progress::bar(total as u64, "iterations", g.quiet);
