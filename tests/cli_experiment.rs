@@ -98,3 +98,65 @@ fn unknown_experiments_and_budgets_are_clear_errors() {
         .success()
         .stdout(contains("fig2.6-point-mass"));
 }
+
+/// Runs a chapter-2 visuomotor experiment at the tiny budget; returns its report folder's
+/// Markdown and JSON (checked for PNGs shown by the report).
+fn run_tiny(name: &str, out: &std::path::Path) -> (String, serde_json::Value) {
+    closedloop()
+        .args(["--quiet", "experiment", name, "--budget", "tiny", "--out"])
+        .arg(out)
+        .assert()
+        .success();
+    let md = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    let json =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("json"))
+            .expect("valid json");
+    for e in std::fs::read_dir(out).expect("dir").filter_map(|e| e.ok()) {
+        let name = e.file_name().to_string_lossy().to_string();
+        if name.ends_with(".png") {
+            assert_eq!(&std::fs::read(e.path()).expect("png")[..4], b"\x89PNG");
+            assert!(md.contains(&name), "report does not show {name}");
+        }
+    }
+    (md, json)
+}
+
+#[test]
+fn visuomotor_adaptation_runs_at_the_tiny_budget() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let (md, json) = run_tiny("fig2.4-adaptation", &tmp.path().join("a"));
+    let cases = json["cases"].as_array().expect("cases");
+    assert_eq!(cases.len(), 3);
+    for c in [
+        "door opening, PI2",
+        "door opening, LQR-FLM",
+        "pick-and-place, PI2",
+    ] {
+        assert!(md.contains(c), "{c}");
+        assert!(cases.iter().any(|r| r["case"] == c));
+    }
+    assert!(
+        cases
+            .iter()
+            .all(|c| c["mean"].as_array().is_some_and(|m| m.len() == 2))
+    );
+}
+
+#[test]
+fn visuomotor_generalisation_runs_at_the_tiny_budget() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let (md, json) = run_tiny("fig2.7-door", &tmp.path().join("d"));
+    let arms = json["arms"].as_array().expect("arms");
+    assert_eq!(arms.len(), 2);
+    assert!(md.contains("global sampling") && md.contains("local sampling only"));
+    assert!(md.contains("320×256"), "the thesis-size timing is reported");
+    for a in arms {
+        assert_eq!(a["history"].as_array().map(Vec::len), Some(2));
+        assert!(a["final_success_percent"].is_number());
+    }
+    assert!(
+        json["frame_cost"][1]["trunk_ms"]
+            .as_f64()
+            .is_some_and(|v| v > 0.0)
+    );
+}
