@@ -16,6 +16,7 @@ use crate::{Budget, ReproError};
 use closedloop_core::Env;
 use closedloop_sim::{MujocoEnv, Scene};
 use closedloop_traj::pi2::Pi2Config;
+use closedloop_traj::samples::sample;
 use closedloop_traj::{Algo, Condition, Scheme, TrainConfig, Trainer};
 use closedloop_visuomotor::demos;
 use serde_json::json;
@@ -57,21 +58,70 @@ const CASES: [Case; 3] = [
     },
 ];
 
-/// Exploration noise of the arm torques as an angular acceleration (rad/s², scaled per
-/// joint by its inertia) and the variance of the gripper command: large enough that some
-/// rollouts reach the displaced handle / bottle (the thesis asked for ≥ 10 % touching).
-const ACCEL_STD: f64 = 4.0;
+/// Candidate exploration noise levels of the arm torques, as angular accelerations (rad/s²,
+/// scaled per joint by its inertia), tried smallest first; and the gripper's variance.
+const ACCEL_LEVELS: [f64; 4] = [2.0, 4.0, 8.0, 16.0];
 const GRIPPER_VARIANCE: f64 = 1e-4;
+/// Probe rollouts per noise level.
+const PROBES: usize = 10;
 
-/// Success rate of the sampled rollouts per iteration, with the noise-free success of the
-/// demonstration's controller on the displaced instance before training.
+/// The thesis' rule for the initial noise (Sec. 2.5.2): enough that at least 10 % of the
+/// rollouts make contact that counts — here, that lower the cost by ≥ 5 % below the
+/// noise-free demonstration controller's on the displaced instance (the door moved, the
+/// bottle moved towards the goal). Returns the level, its probe fraction and its variances.
+fn calibrate(
+    envs: &mut [MujocoEnv],
+    base: &mut MujocoEnv,
+    demo: &demos::Demonstration,
+    displaced: &Condition,
+    cost: &closedloop_core::ResolvedCost,
+    seed: u64,
+) -> Result<(f64, f64, Vec<f64>), ReproError> {
+    let dx = base.spec().observation.dim();
+    let horizon = base.spec().max_episode_steps;
+    let mut last = None;
+    for (k, &level) in ACCEL_LEVELS.iter().enumerate() {
+        let v = demos::exploration_variance(base, demo.seed, level, GRIPPER_VARIANCE)?;
+        let c = demos::tvlg(demo, base, dx, &v)?;
+        let clean = closedloop_traj::eval::evaluate(
+            &mut envs[..1],
+            &[&c],
+            std::slice::from_ref(displaced),
+            horizon,
+            cost,
+        )?[0]
+            .cost;
+        let s = sample(
+            envs,
+            &c,
+            displaced,
+            PROBES,
+            horizon,
+            cost,
+            seed ^ (k as u64 + 1) << 32,
+        )?;
+        let better = s
+            .totals()
+            .iter()
+            .filter(|&&t| t < clean - 0.05 * clean.abs())
+            .count();
+        let frac = better as f64 / PROBES as f64;
+        last = Some((level, frac, v));
+        if frac >= 0.1 {
+            break;
+        }
+    }
+    Ok(last.expect("at least one level"))
+}
+
+/// Adapts the demonstration of one instance to its displaced version.
 fn adapt(
     case: &Case,
     iterations: usize,
     samples: usize,
     seed: u64,
     threads: usize,
-) -> Result<(Vec<f64>, bool, bool), ReproError> {
+) -> Result<Adapted, ReproError> {
     let scene = Scene::load(case.scene)?;
     let (list, _) = demos::record(&scene, 1, 20, seed)?;
     let demo = &list[0];
@@ -86,7 +136,8 @@ fn adapt(
         state: Some(base.get_state()),
     };
     let spec = base.spec().clone();
-    let variance = demos::exploration_variance(&mut base, demo.seed, ACCEL_STD, GRIPPER_VARIANCE)?;
+    let (level, touched, variance) =
+        calibrate(&mut envs, &mut base, demo, &displaced, &cost, seed)?;
     let dx = spec.observation.dim();
     let controller = demos::tvlg(demo, &mut base, dx, &variance)?;
     // Does the demonstration still work on the displaced instance (noise-free)?
@@ -126,7 +177,27 @@ fn adapt(
         rates.push(100.0 * s.success_rate[0]);
     }
     let after = still_works(&mut base, &tr.locals[0].controller)?;
-    Ok((rates, before, after))
+    Ok(Adapted {
+        rates,
+        before,
+        after,
+        level,
+        touched,
+    })
+}
+
+/// What one adaptation run gave.
+struct Adapted {
+    /// Successful samples per iteration (%).
+    rates: Vec<f64>,
+    /// Whether the demonstration's controller solved the displaced instance (noise-free).
+    before: bool,
+    /// Whether the adapted controller does (noise-free).
+    after: bool,
+    /// Chosen noise level (rad/s²).
+    level: f64,
+    /// Share of its probe rollouts that improved on the noise-free demonstration.
+    touched: f64,
 }
 
 /// Runs the experiment.
@@ -144,18 +215,30 @@ pub fn run(
     let mut results = Vec::new();
     for case in &CASES {
         let mut runs = Vec::new();
-        let (mut before, mut after) = (0, 0);
+        let (mut before, mut after, mut noise) = (0, 0, Vec::new());
         for r in 0..repeats {
             progress(&format!("{}: repeat {}/{repeats}", case.label, r + 1));
-            let (rates, b, a) = adapt(case, iterations, samples, seed + r as u64, threads)?;
-            before += usize::from(b);
-            after += usize::from(a);
-            runs.push(rates);
+            let a = adapt(case, iterations, samples, seed + r as u64, threads)?;
+            before += usize::from(a.before);
+            after += usize::from(a.after);
+            noise.push(json!({"accel_std": a.level, "probe_improving_fraction": a.touched}));
+            runs.push(a.rates);
         }
+        let levels: Vec<String> = noise
+            .iter()
+            .map(|n| {
+                format!(
+                    "{} ({:.0} %)",
+                    n["accel_std"],
+                    100.0 * n["probe_improving_fraction"].as_f64().unwrap_or(0.0)
+                )
+            })
+            .collect();
         let (mean, std) = mean_std(&runs);
         rows.push(format!(
-            "| {} | {} | {:.0} % | {:.0} % | {:.0} % | {after}/{repeats} |",
+            "| {} | {} | {} | {:.0} % | {:.0} % | {:.0} % | {after}/{repeats} |",
             case.label,
+            levels.join(", "),
             format_args!("{before}/{repeats}"),
             mean.first().copied().unwrap_or(f64::NAN),
             mean.get(2).copied().unwrap_or(f64::NAN),
@@ -166,6 +249,7 @@ pub fn run(
             "displacement_m": case.offset, "rotation_rad": case.yaw_rad,
             "success_rate_percent": runs, "mean": mean, "std": std,
             "demo_controller_succeeds_before": before, "noise_free_after": after,
+            "noise": noise,
         }));
         series.push(Series {
             name: case.label.into(),
@@ -179,11 +263,14 @@ pub fn run(
          Budget `{budget:?}`: {iterations} iterations × {samples} rollouts, {repeats} repeat(s) \
          (each repeat demonstrates on another instance). The door is moved 5 cm away from the \
          robot; the bottle 5 cm and 30°. The local controller starts from the scripted \
-         full-state demonstration replayed with joint PD feedback; exploration noise on the arm \
-         torques of {ACCEL_STD} rad/s² times each joint's inertia.\n\n\
+         full-state demonstration replayed with joint PD feedback. Exploration noise on the arm \
+         torques is an angular acceleration times each joint's inertia, set per instance as the \
+         thesis did: the smallest of {ACCEL_LEVELS:?} rad/s² at which ≥ 10 % of {PROBES} probe \
+         rollouts improve the cost by ≥ 5 % over the noise-free demonstration controller \
+         (the column gives the level and that fraction).\n\n\
          ![success](adaptation.png)\n\n\
-         | case | demo controller works on the displaced instance | samples succeeding, iteration 0 | iteration 2 | last | noise-free after training |\n\
-         |---|---|---|---|---|---|\n{}\n",
+         | case | noise (rad/s²) | demo controller works on the displaced instance | samples succeeding, iteration 0 | iteration 2 | last | noise-free after training |\n\
+         |---|---|---|---|---|---|---|\n{}\n",
         rows.join("\n")
     );
     Ok(Report {

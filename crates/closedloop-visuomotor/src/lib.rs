@@ -35,6 +35,8 @@ pub use visual_env::{Timers, Timing, VisualEnv};
 #[cfg(test)]
 mod demos_tests;
 #[cfg(test)]
+mod policy_tests;
+#[cfg(test)]
 mod run_tests;
 #[cfg(test)]
 mod visual_env_tests;

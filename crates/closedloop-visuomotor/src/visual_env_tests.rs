@@ -84,33 +84,3 @@ fn rollouts_run_in_parallel_and_do_not_depend_on_the_thread_count() {
     let b = sample(&mut make(2), &c, &cond, 4, horizon, &cost, 9).expect("sample");
     assert_eq!(a.x, b.x);
 }
-
-#[test]
-#[ignore]
-fn timing_probe() {
-    let scene = Scene::load("arm7_door_v1").expect("scene");
-    for cfg in [
-        VisuomotorConfig::small()
-            .with_state_dim(25)
-            .with_action_dim(8),
-        VisuomotorConfig::thesis()
-            .with_state_dim(25)
-            .with_action_dim(8),
-    ] {
-        let trunk = Arc::new(FrozenTrunk::random(&cfg, 3).expect("trunk"));
-        let timers = Arc::new(Timers::default());
-        let mut env = VisualEnv::new(&scene, "shoulder", trunk, timers.clone()).expect("env");
-        env.reset(0).expect("reset");
-        let t0 = std::time::Instant::now();
-        for _ in 0..50 {
-            env.step(&[0.1; 8]).expect("step");
-        }
-        eprintln!(
-            "{}x{}: {:?} wall {:?}",
-            cfg.width,
-            cfg.height,
-            timers.snapshot(),
-            t0.elapsed()
-        );
-    }
-}
