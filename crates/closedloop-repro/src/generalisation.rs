@@ -175,6 +175,14 @@ fn test_curve(run: &GpsVisionRun) -> (Vec<f64>, Vec<f64>) {
         .unzip()
 }
 
+fn final_demonstrated(run: &GpsVisionRun) -> f64 {
+    run.history
+        .iter()
+        .rev()
+        .find_map(|r| r.demonstrated.as_ref())
+        .map_or(f64::NAN, |t| 100.0 * t.success_rate)
+}
+
 fn final_success(run: &GpsVisionRun) -> f64 {
     run.history
         .iter()
@@ -229,10 +237,11 @@ fn report(
         .iter()
         .map(|a| {
             format!(
-                "| {} | {:.0} % | {:.0} % | {} |",
+                "| {} | {:.0} % | {:.0} % | {:.0} % | {} |",
                 a.name,
                 after_init_success(&a.run),
                 final_success(&a.run),
+                final_demonstrated(&a.run),
                 a.run.config.iterations()
             )
         })
@@ -243,7 +252,7 @@ fn report(
          Pose pre-training on {rnd} random-pose + {prac} practice frames of {w}×{h} \
          ({tr} train / {te} held-out): held-out error per point {u:.1} cm untrained → {p:.1} cm \
          after {ep} epochs. Test: {tests} random instances, noise-free policy.\n\n\
-         | training | test success after initialisation | final test success | iterations |\n|---|---|---|---|\n{rows}\n\n\
+         | training | test success after initialisation | final test success | final success on the demonstrated instances | iterations |\n|---|---|---|---|---|\n{rows}\n\n\
          Thesis: {thesis_line}.\n\n![success](success.png)\n\n![pose](pose_training.png)\n\n\
          What the policy saw in a test episode ({outcome}): ![frames](policy_frames.png)\n\n\
          Pose-data examples: ![pose data](pose_frames.png)\n\n\
@@ -294,6 +303,7 @@ fn report(
             "name": a.name, "config": a.run.config, "history": a.run.history,
             "success_after_init_percent": after_init_success(&a.run),
             "final_success_percent": final_success(&a.run),
+            "final_demonstrated_success_percent": final_demonstrated(&a.run),
         })).collect::<Vec<_>>(),
         "frame_cost": costs, "threads": threads,
         "global_iteration": {"wall_s": wall, "frames": n_frames, "sim_s": sim, "render_s": rend, "trunk_s": net,

@@ -22,6 +22,7 @@ mod error;
 pub mod policy;
 pub mod pose_data;
 pub mod run;
+pub mod scaling;
 pub mod trunk;
 pub mod visual_env;
 

@@ -5,12 +5,14 @@
 //! vector that reads only [`PolicyInputs`] — the object's pose is in the vector (the costs
 //! need it) but never reaches the network.
 //!
-//! `fit` is weighted regression with Adam, warm-started from the current weights; the
+//! `fit` is weighted regression with Adam, warm-started from the current weights, on inputs
+//! and targets standardised with statistics fixed at the first fit ([`crate::scaling`]); the
 //! learning rate is settable between phases (Sec. 2.5.3 lowers it for global sampling).
 //! The stored form is the whole net under PyTorch names (trunk included), so a checkpoint
 //! maps images and state to torques on its own.
 
 use crate::VisuomotorError;
+use crate::scaling::HeadScaling;
 use crate::trunk::FrozenTrunk;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams};
@@ -93,6 +95,7 @@ pub struct VisionPolicy {
     inputs: PolicyInputs,
     dx: usize,
     cov: DMatrix<f64>,
+    scaling: Option<HeadScaling>,
 }
 
 /// The serialised form.
@@ -103,7 +106,11 @@ struct Stored {
     inputs: PolicyInputs,
     dx: usize,
     cov: DMatrix<f64>,
-    tensors: NamedTensors,
+    /// Parameters as f32 bit patterns: a decimal round trip through JSON can move an f32 by
+    /// one ulp (parsed as f64, then rounded), and a resumed run must continue exactly.
+    tensors: std::collections::BTreeMap<String, (Vec<usize>, Vec<u32>)>,
+    #[serde(default)]
+    scaling: Option<HeadScaling>,
 }
 
 fn train_device() -> Device {
@@ -163,6 +170,7 @@ impl VisionPolicy {
             inputs,
             dx,
             cov,
+            scaling: None,
         })
     }
 
@@ -188,6 +196,9 @@ impl VisionPolicy {
                 "first_points": "feature points of the episode's first frame",
             },
             "covariance": self.cov.iter().collect::<Vec<_>>(),
+            "scaling": self.scaling,
+            "scaling_note": "inputs (points, first points, state) and outputs are standardised: \
+                             net input = (x - shift) / scale, action = net output * scale + shift",
             "image": "RGB, channel-first, values in [0, 1]",
         })
     }
@@ -202,6 +213,7 @@ impl VisionPolicy {
         &self.inputs
     }
 
+    /// The head's three inputs of each observation, in original units.
     fn split(&self, xs: &[&[f64]]) -> [Vec<Vec<f64>>; 3] {
         let i = &self.inputs;
         [
@@ -211,17 +223,34 @@ impl VisionPolicy {
         ]
     }
 
+    /// The inputs standardised (identity before the first fit).
+    fn scaled(&self, raw: [Vec<Vec<f64>>; 3]) -> [Vec<Vec<f64>>; 3] {
+        match &self.scaling {
+            None => raw,
+            Some(sc) => {
+                let f = |k: usize, rows: Vec<Vec<f64>>| -> Vec<Vec<f64>> {
+                    rows.iter().map(|r| sc.inputs[k].apply(r)).collect()
+                };
+                let [a, b, c] = raw;
+                [f(0, a), f(1, b), f(2, c)]
+            }
+        }
+    }
+
     /// Mean actions of many observations at once.
     pub fn mean_batch(&self, xs: &[&[f64]]) -> Result<Vec<Vec<f64>>, VisuomotorError> {
         let device = Device::flex();
-        let [p, p0, s] = self.split(xs);
+        let [p, p0, s] = self.scaled(self.split(xs));
         let np = self.config.feature_points();
-        let out = self.inference.policy_from_points(
+        let out = rows(self.inference.policy_from_points(
             matrix(&p, np, &device)?,
             matrix(&p0, np, &device)?,
             matrix(&s, self.config.state_dim, &device)?,
-        );
-        Ok(rows(out)?)
+        ))?;
+        Ok(match &self.scaling {
+            None => out,
+            Some(sc) => out.iter().map(|r| sc.targets.invert(r)).collect(),
+        })
     }
 }
 
@@ -261,8 +290,16 @@ impl GlobalPolicy for VisionPolicy {
         }
         let device = train_device();
         let xs: Vec<&[f64]> = x.iter().map(|v| v.as_slice()).collect();
-        let [p, p0, s] = self.split(&xs);
+        let raw = self.split(&xs);
         let ys: Vec<Vec<f64>> = targets.iter().map(|v| v.as_slice().to_vec()).collect();
+        if self.scaling.is_none() {
+            self.scaling = Some(HeadScaling::fit(&raw, &ys));
+        }
+        let [p, p0, s] = self.scaled(raw);
+        let ys: Vec<Vec<f64>> = match &self.scaling {
+            Some(sc) => ys.iter().map(|y| sc.targets.apply(y)).collect(),
+            None => ys,
+        };
         let wsum = weights.iter().sum::<f64>().max(1e-300);
         let w: Vec<f32> = weights
             .iter()
@@ -312,10 +349,33 @@ impl GlobalPolicy for VisionPolicy {
             }
         }
         let final_loss = loss_of(&net, None);
-        let mse = values(final_loss.detach()).map_or(f64::NAN, |v| f64::from(v[0]) / du as f64);
+        let scaled_mse = values(final_loss.detach()).map_or(f64::NAN, |v| f64::from(v[0]));
+        if !scaled_mse.is_finite() {
+            return f64::NAN;
+        }
+        let previous = std::mem::replace(&mut self.inference, net.valid());
+        // The weighted mean squared error in the targets' own units.
+        let mse = match self.mean_batch(&xs) {
+            Ok(pred) => {
+                pred.iter()
+                    .zip(targets)
+                    .zip(weights)
+                    .map(|((p, y), w)| {
+                        w * p
+                            .iter()
+                            .zip(y.iter())
+                            .map(|(a, b)| (a - b).powi(2))
+                            .sum::<f64>()
+                    })
+                    .sum::<f64>()
+                    / (wsum * du as f64)
+            }
+            Err(_) => f64::NAN,
+        };
         if mse.is_finite() {
-            self.inference = net.valid();
             self.net = net;
+        } else {
+            self.inference = previous;
         }
         mse
     }
@@ -329,7 +389,13 @@ impl Serialize for VisionPolicy {
             inputs: self.inputs.clone(),
             dx: self.dx,
             cov: self.cov.clone(),
-            tensors: self.named_tensors().map_err(serde::ser::Error::custom)?,
+            tensors: self
+                .named_tensors()
+                .map_err(serde::ser::Error::custom)?
+                .into_iter()
+                .map(|(n, (shape, v))| (n, (shape, v.iter().map(|x| x.to_bits()).collect())))
+                .collect(),
+            scaling: self.scaling.clone(),
         }
         .serialize(s)
     }
@@ -338,7 +404,14 @@ impl Serialize for VisionPolicy {
 impl<'de> Deserialize<'de> for VisionPolicy {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let st = Stored::deserialize(d)?;
-        Self::from_tensors(st.config, st.train, st.inputs, st.dx, st.cov, &st.tensors)
-            .map_err(serde::de::Error::custom)
+        let tensors: NamedTensors = st
+            .tensors
+            .into_iter()
+            .map(|(n, (shape, v))| (n, (shape, v.into_iter().map(f32::from_bits).collect())))
+            .collect();
+        let mut p = Self::from_tensors(st.config, st.train, st.inputs, st.dx, st.cov, &tensors)
+            .map_err(serde::de::Error::custom)?;
+        p.scaling = st.scaling;
+        Ok(p)
     }
 }

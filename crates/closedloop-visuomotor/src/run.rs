@@ -41,6 +41,10 @@ pub struct IterationRecord {
     pub curriculum: Option<f64>,
     /// Test of the noise-free global policy after the iteration, if run.
     pub test: Option<EvalSummary>,
+    /// The same noise-free policy on the demonstrated instances (run with the test): how
+    /// well it fits where it was taught, and whether global sampling makes it forget.
+    #[serde(default)]
+    pub demonstrated: Option<EvalSummary>,
     /// Simulation / rendering / trunk time of the iteration (thread-seconds; the test
     /// rollouts included).
     pub timing: Timing,
@@ -158,10 +162,32 @@ impl GpsVisionRun {
         envs: &mut [VisualEnv],
         cost: &ResolvedCost,
     ) -> Result<EvalSummary, VisuomotorError> {
-        let conds = self.test_instances();
+        self.evaluate_on(envs, cost, &self.test_instances())
+    }
+
+    /// Noise-free rollouts of the global policy on the demonstrated instances.
+    pub fn on_demonstrated(
+        &self,
+        envs: &mut [VisualEnv],
+        cost: &ResolvedCost,
+    ) -> Result<EvalSummary, VisuomotorError> {
+        let conds: Vec<Condition> = self
+            .demo_seeds
+            .iter()
+            .map(|&s| Condition::from_seed(s))
+            .collect();
+        self.evaluate_on(envs, cost, &conds)
+    }
+
+    fn evaluate_on(
+        &self,
+        envs: &mut [VisualEnv],
+        cost: &ResolvedCost,
+        conds: &[Condition],
+    ) -> Result<EvalSummary, VisuomotorError> {
         let noisy = NoisyGlobal::new(&self.policy);
         let policies: Vec<&dyn closedloop_traj::NoisyPolicy> = vec![&noisy; conds.len()];
-        let eps = evaluate(envs, &policies, &conds, self.trainer.horizon, cost)?;
+        let eps = evaluate(envs, &policies, conds, self.trainer.horizon, cost)?;
         Ok(EvalSummary::of(&eps))
     }
 
@@ -206,10 +232,13 @@ impl GpsVisionRun {
         };
         let last = self.done();
         let e = self.config.eval_every.max(1);
-        let test = if last || (k + 1).is_multiple_of(e) {
-            Some(self.test(envs, cost)?)
+        let (test, demonstrated) = if last || (k + 1).is_multiple_of(e) {
+            (
+                Some(self.test(envs, cost)?),
+                Some(self.on_demonstrated(envs, cost)?),
+            )
         } else {
-            None
+            (None, None)
         };
         self.history.push(IterationRecord {
             iteration: k,
@@ -224,6 +253,7 @@ impl GpsVisionRun {
             stats,
             curriculum,
             test,
+            demonstrated,
             timing: timers.snapshot().since(&t0),
             wall_s: w0.elapsed().as_secs_f64(),
         });

@@ -53,14 +53,24 @@ fn actuator_and_joint_queries_and_teleporting() {
     let scene = Scene::load("arm7_door_v1").expect("scene");
     let mut env = MujocoEnv::new(&scene, &[]).expect("env");
     env.reset(0).expect("reset");
-    assert_eq!(env.motor_joint("joint1").expect("q").as_deref(), Some("joint1"));
-    assert_eq!(env.motor_joint("gripper").expect("q"), None, "a position servo");
+    assert_eq!(
+        env.motor_joint("joint1").expect("q").as_deref(),
+        Some("joint1")
+    );
+    assert_eq!(
+        env.motor_joint("gripper").expect("q"),
+        None,
+        "a position servo"
+    );
     assert_eq!(env.actuator_gear("joint4").expect("gear"), 30.0);
     let (shoulder, wrist) = (
         env.joint_inertia("joint1").expect("m"),
         env.joint_inertia("joint7").expect("m"),
     );
-    assert!(shoulder > 10.0 * wrist && wrist > 0.0, "{shoulder} vs {wrist}");
+    assert!(
+        shoulder > 10.0 * wrist && wrist > 0.0,
+        "{shoulder} vs {wrist}"
+    );
     let names = env.spec().observation.names.clone();
     let q = names.iter().position(|n| n == "qpos:joint2").expect("q");
     let ee = names.iter().position(|n| n == "site:ee:z").expect("ee");
@@ -68,6 +78,9 @@ fn actuator_and_joint_queries_and_teleporting() {
     env.place_joints(&[("joint2", -1.0)]).expect("place");
     let after = env.observe();
     assert_eq!(after[q], -1.0);
-    assert!(after[ee] > before[ee] + 0.1, "raising the shoulder lifts the hand");
+    assert!(
+        after[ee] > before[ee] + 0.1,
+        "raising the shoulder lifts the hand"
+    );
     assert!(env.place_joints(&[("nope", 0.0)]).is_err());
 }
