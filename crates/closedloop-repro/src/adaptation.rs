@@ -66,7 +66,7 @@ const GRIPPER_VARIANCE: f64 = 1e-4;
 const PROBES: usize = 10;
 
 /// The thesis' rule for the initial noise (Sec. 2.5.2): enough that at least 10 % of the
-/// rollouts make contact that counts — here, that lower the cost by ≥ 5 % below the
+/// rollouts make contact that counts — here, that lower the cost by ≥ 20 % below the
 /// noise-free demonstration controller's on the displaced instance (the door moved, the
 /// bottle moved towards the goal). Returns the level, its probe fraction and its variances.
 fn calibrate(
@@ -103,7 +103,7 @@ fn calibrate(
         let better = s
             .totals()
             .iter()
-            .filter(|&&t| t < clean - 0.05 * clean.abs())
+            .filter(|&&t| t < clean - 0.2 * clean.abs())
             .count();
         let frac = better as f64 / PROBES as f64;
         last = Some((level, frac, v));
@@ -266,7 +266,7 @@ pub fn run(
          full-state demonstration replayed with joint PD feedback. Exploration noise on the arm \
          torques is an angular acceleration times each joint's inertia, set per instance as the \
          thesis did: the smallest of {ACCEL_LEVELS:?} rad/s² at which ≥ 10 % of {PROBES} probe \
-         rollouts improve the cost by ≥ 5 % over the noise-free demonstration controller \
+         rollouts improve the cost by ≥ 20 % over the noise-free demonstration controller \
          (the column gives the level and that fraction).\n\n\
          ![success](adaptation.png)\n\n\
          | case | noise (rad/s²) | demo controller works on the displaced instance | samples succeeding, iteration 0 | iteration 2 | last | noise-free after training |\n\

@@ -59,6 +59,12 @@ pub struct GpsArgs {
     /// Stop after this many iterations of this invocation (the run folder can be resumed).
     #[arg(long)]
     pub max_iterations: Option<usize>,
+    /// Hidden widths of the policy head (default: the thesis' 40,40).
+    #[arg(long, value_delimiter = ',')]
+    pub head_hidden: Option<Vec<usize>>,
+    /// Passes over the samples per head fit (default: the budget's).
+    #[arg(long)]
+    pub head_epochs: Option<usize>,
 }
 
 /// Arguments of `visuomotor eval`.
@@ -96,6 +102,9 @@ fn trunk(a: &GpsArgs, state_dim: usize, du: usize, seed: u64) -> Result<FrozenTr
                 cfg.width = w;
                 cfg.height = h;
             }
+            if let Some(hidden) = &a.head_hidden {
+                cfg.hidden = hidden.clone();
+            }
             Ok(FrozenTrunk::load(dir, &cfg)?)
         }
         (None, true) => {
@@ -104,9 +113,12 @@ fn trunk(a: &GpsArgs, state_dim: usize, du: usize, seed: u64) -> Result<FrozenTr
                 .rev()
                 .find(|&s| VisuomotorConfig::new(h, w, s).sizes().is_ok())
                 .with_context(|| format!("{w}x{h} images are too small for the visuomotor net"))?;
-            let cfg = VisuomotorConfig::new(h, w, stages)
+            let mut cfg = VisuomotorConfig::new(h, w, stages)
                 .with_state_dim(state_dim)
                 .with_action_dim(du);
+            if let Some(hidden) = &a.head_hidden {
+                cfg.hidden = hidden.clone();
+            }
             Ok(FrozenTrunk::random(&cfg, seed)?)
         }
         (None, false) => bail!("give --trunk <train pose checkpoint> or --untrained-trunk"),
@@ -159,7 +171,10 @@ pub fn gps(g: Global, a: GpsArgs) -> Result<()> {
     let trunk = Arc::new(trunk(&a, state_dim, du, g.seed)?);
     let timers = Arc::new(Timers::default());
     let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
-    let config = visuomotor_budget::gps_config(&a.scene, a.budget, mode, g.seed);
+    let mut config = visuomotor_budget::gps_config(&a.scene, a.budget, mode, g.seed);
+    if let Some(e) = a.head_epochs {
+        config.head.epochs = e;
+    }
     let mut envs = envs(&scene, &config.camera, &trunk, &timers, threads)?;
     let names = envs[0].spec().observation.names.clone();
     let cost = ResolvedCost::resolve(&base.task().cost(), &names)?;
