@@ -2,6 +2,7 @@
 //! its report (Markdown referencing its PNG plots, and JSON with one entry per method).
 
 use closedloop_e2e::closedloop;
+use predicates::prelude::*;
 use predicates::str::contains;
 
 fn check(name: &str, methods: &[&str]) {
@@ -86,7 +87,7 @@ fn unknown_experiments_and_budgets_are_clear_errors() {
         .args(["experiment", "fig9.9", "--out", "/tmp/never"])
         .assert()
         .failure()
-        .stderr(contains("known: fig3.3-gripper"));
+        .stderr(contains("known: ").and(contains("fig3.3-gripper")));
     closedloop()
         .args(["experiment", "fig3.3-gripper", "--budget", "huge"])
         .assert()
