@@ -65,6 +65,24 @@ const GRIPPER_VARIANCE: f64 = 1e-4;
 /// Probe rollouts per noise level.
 const PROBES: usize = 10;
 
+/// One noise-free episode of `c` from `cond`.
+fn noise_free(
+    envs: &mut [MujocoEnv],
+    c: &closedloop_traj::Tvlg,
+    cond: &Condition,
+    horizon: usize,
+    cost: &closedloop_core::ResolvedCost,
+) -> Result<closedloop_traj::eval::Episode, ReproError> {
+    let mut eps = closedloop_traj::eval::evaluate(
+        &mut envs[..1],
+        &[c],
+        std::slice::from_ref(cond),
+        horizon,
+        cost,
+    )?;
+    Ok(eps.remove(0))
+}
+
 /// The thesis' rule for the initial noise (Sec. 2.5.2): enough that at least 10 % of the
 /// rollouts make contact that counts — here, that lower the cost by ≥ 20 % below the
 /// noise-free demonstration controller's on the displaced instance (the door moved, the
@@ -83,14 +101,7 @@ fn calibrate(
     for (k, &level) in ACCEL_LEVELS.iter().enumerate() {
         let v = demos::exploration_variance(base, demo.seed, level, GRIPPER_VARIANCE)?;
         let c = demos::tvlg(demo, base, dx, &v)?;
-        let clean = closedloop_traj::eval::evaluate(
-            &mut envs[..1],
-            &[&c],
-            std::slice::from_ref(displaced),
-            horizon,
-            cost,
-        )?[0]
-            .cost;
+        let clean = noise_free(envs, &c, displaced, horizon, cost)?.cost;
         let s = sample(
             envs,
             &c,
@@ -141,18 +152,8 @@ fn adapt(
     let dx = spec.observation.dim();
     let controller = demos::tvlg(demo, &mut base, dx, &variance)?;
     // Does the demonstration still work on the displaced instance (noise-free)?
-    let still_works =
-        |env: &mut MujocoEnv, c: &closedloop_traj::Tvlg| -> Result<bool, ReproError> {
-            let mut x = displaced.reset(env)?;
-            for t in 0..c.horizon() {
-                x = env
-                    .step(c.mean_action(t, &x).as_slice())
-                    .map_err(closedloop_traj::TrajError::from)?
-                    .obs;
-            }
-            Ok(env.task().success(env.data()))
-        };
-    let before = still_works(&mut base, &controller)?;
+    let horizon = spec.max_episode_steps;
+    let before = noise_free(&mut envs, &controller, &displaced, horizon, &cost)?.success;
     let config = TrainConfig {
         algo: case.algo,
         scheme: Scheme::Local,
@@ -176,7 +177,14 @@ fn adapt(
         let s = tr.iterate(&mut envs, &cost, None)?;
         rates.push(100.0 * s.success_rate[0]);
     }
-    let after = still_works(&mut base, &tr.locals[0].controller)?;
+    let after = noise_free(
+        &mut envs,
+        &tr.locals[0].controller,
+        &displaced,
+        horizon,
+        &cost,
+    )?
+    .success;
     Ok(Adapted {
         rates,
         before,

@@ -116,9 +116,7 @@ pub fn run(
     let (trunk, pre) = pretrain(&scene, budget, state_dim, du, seed, progress)?;
     let trunk = Arc::new(trunk);
     let timers = Arc::new(Timers::default());
-    let mut envs: Vec<VisualEnv> = (0..threads.max(1))
-        .map(|_| VisualEnv::new(&scene, &global_cfg.camera, trunk.clone(), timers.clone()))
-        .collect::<Result<_, _>>()?;
+    let mut envs = VisualEnv::many(&scene, &global_cfg.camera, &trunk, &timers, threads)?;
     let cost = ResolvedCost::resolve(&base.task().cost(), &envs[0].spec().observation.names)
         .map_err(|e| ReproError::Usage(format!("task cost: {e}")))?;
     let mut arms = Vec::new();

@@ -20,6 +20,7 @@ pub mod config;
 pub mod demos;
 mod error;
 pub mod policy;
+mod policy_store;
 pub mod pose_data;
 pub mod run;
 pub mod scaling;

@@ -87,30 +87,15 @@ impl Default for HeadTrainConfig {
 /// The visuomotor policy: net (frozen trunk), input map, Σ_π.
 #[derive(Debug, Clone)]
 pub struct VisionPolicy {
-    net: VisuomotorNet,
-    inference: VisuomotorNet,
-    config: VisuomotorConfig,
+    pub(crate) net: VisuomotorNet,
+    pub(crate) inference: VisuomotorNet,
+    pub(crate) config: VisuomotorConfig,
     /// Head training settings.
     pub train: HeadTrainConfig,
-    inputs: PolicyInputs,
-    dx: usize,
-    cov: DMatrix<f64>,
-    scaling: Option<HeadScaling>,
-}
-
-/// The serialised form.
-#[derive(Serialize, Deserialize)]
-struct Stored {
-    config: VisuomotorConfig,
-    train: HeadTrainConfig,
-    inputs: PolicyInputs,
-    dx: usize,
-    cov: DMatrix<f64>,
-    /// Parameters as f32 bit patterns: a decimal round trip through JSON can move an f32 by
-    /// one ulp (parsed as f64, then rounded), and a resumed run must continue exactly.
-    tensors: std::collections::BTreeMap<String, (Vec<usize>, Vec<u32>)>,
-    #[serde(default)]
-    scaling: Option<HeadScaling>,
+    pub(crate) inputs: PolicyInputs,
+    pub(crate) dx: usize,
+    pub(crate) cov: DMatrix<f64>,
+    pub(crate) scaling: Option<HeadScaling>,
 }
 
 fn train_device() -> Device {
@@ -151,7 +136,7 @@ impl VisionPolicy {
         )
     }
 
-    fn from_tensors(
+    pub(crate) fn from_tensors(
         config: VisuomotorConfig,
         train: HeadTrainConfig,
         inputs: PolicyInputs,
@@ -323,14 +308,26 @@ impl GlobalPolicy for VisionPolicy {
         let mut rng = rng_from_seed(seed);
         let mut order: Vec<usize> = (0..n).collect();
         let mut net = self.net.clone();
-        let loss_of = |net: &VisuomotorNet, idx: Option<Tensor<1, Int>>| {
+        // Per-dimension weights of the squared error: ones for training on standardised
+        // targets; the targets' variances to report the error in their own units.
+        let variances: Vec<f32> = match &self.scaling {
+            Some(sc) => sc.targets.scale.iter().map(|v| (v * v) as f32).collect(),
+            None => vec![1.0; du],
+        };
+        let (Ok(ones), Ok(units)) = (
+            tensor(vec![1.0f32; du], [1, du], &device),
+            tensor(variances, [1, du], &device),
+        ) else {
+            return f64::NAN;
+        };
+        let loss_of = |net: &VisuomotorNet, idx: Option<Tensor<1, Int>>, dims: &Tensor<2>| {
             let sel = |t: &Tensor<2>| match &idx {
                 Some(i) => t.clone().select(0, i.clone()),
                 None => t.clone(),
             };
-            let err = (net.policy_from_points(sel(&pt), sel(&p0t), sel(&st)) - sel(&yt))
-                .square()
-                .sum_dim(1);
+            let err = ((net.policy_from_points(sel(&pt), sel(&p0t), sel(&st)) - sel(&yt)).square()
+                * dims.clone())
+            .sum_dim(1);
             let m = err.dims()[0];
             let wv = match &idx {
                 Some(i) => wt.clone().select(0, i.clone()),
@@ -343,75 +340,18 @@ impl GlobalPolicy for VisionPolicy {
             for chunk in order.chunks(self.train.batch.max(1)) {
                 let idx: Vec<i64> = chunk.iter().map(|&i| i as i64).collect();
                 let idx = Tensor::<1, Int>::from_data(TensorData::new(idx, [chunk.len()]), &device);
-                let loss = loss_of(&net, Some(idx));
+                let loss = loss_of(&net, Some(idx), &ones);
                 let grads = GradientsParams::from_grads(loss.backward(), &net);
                 net = optim.step(self.train.learning_rate, net, grads);
             }
         }
-        let final_loss = loss_of(&net, None);
-        let scaled_mse = values(final_loss.detach()).map_or(f64::NAN, |v| f64::from(v[0]));
-        if !scaled_mse.is_finite() {
-            return f64::NAN;
-        }
-        let previous = std::mem::replace(&mut self.inference, net.valid());
         // The weighted mean squared error in the targets' own units.
-        let mse = match self.mean_batch(&xs) {
-            Ok(pred) => {
-                pred.iter()
-                    .zip(targets)
-                    .zip(weights)
-                    .map(|((p, y), w)| {
-                        w * p
-                            .iter()
-                            .zip(y.iter())
-                            .map(|(a, b)| (a - b).powi(2))
-                            .sum::<f64>()
-                    })
-                    .sum::<f64>()
-                    / (wsum * du as f64)
-            }
-            Err(_) => f64::NAN,
-        };
+        let final_loss = loss_of(&net, None, &units);
+        let mse = values(final_loss.detach()).map_or(f64::NAN, |v| f64::from(v[0]) / du as f64);
         if mse.is_finite() {
+            self.inference = net.valid();
             self.net = net;
-        } else {
-            self.inference = previous;
         }
         mse
-    }
-}
-
-impl Serialize for VisionPolicy {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        Stored {
-            config: self.config.clone(),
-            train: self.train.clone(),
-            inputs: self.inputs.clone(),
-            dx: self.dx,
-            cov: self.cov.clone(),
-            tensors: self
-                .named_tensors()
-                .map_err(serde::ser::Error::custom)?
-                .into_iter()
-                .map(|(n, (shape, v))| (n, (shape, v.iter().map(|x| x.to_bits()).collect())))
-                .collect(),
-            scaling: self.scaling.clone(),
-        }
-        .serialize(s)
-    }
-}
-
-impl<'de> Deserialize<'de> for VisionPolicy {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let st = Stored::deserialize(d)?;
-        let tensors: NamedTensors = st
-            .tensors
-            .into_iter()
-            .map(|(n, (shape, v))| (n, (shape, v.into_iter().map(f32::from_bits).collect())))
-            .collect();
-        let mut p = Self::from_tensors(st.config, st.train, st.inputs, st.dx, st.cov, &tensors)
-            .map_err(serde::de::Error::custom)?;
-        p.scaling = st.scaling;
-        Ok(p)
     }
 }

@@ -92,12 +92,20 @@ impl GpsVisionRun {
         let spec = env.spec();
         let (dx, du) = (spec.observation.dim(), spec.action.dim());
         let mut base = MujocoEnv::new(scene, &[])?;
-        let variance = demos::exploration_variance(
-            &mut base,
-            demos[0].seed,
-            config.arm_accel_std,
-            config.gripper_variance,
-        )?;
+        // Per demonstrated instance (the inertias depend on its start pose); the first one
+        // also sets the trainer's defaults and Σ_π.
+        let variances = demos
+            .iter()
+            .map(|d| {
+                demos::exploration_variance(
+                    &mut base,
+                    d.seed,
+                    config.arm_accel_std,
+                    config.gripper_variance,
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let variance = variances[0].clone();
         let train = TrainConfig {
             algo: Algo::Pi2,
             scheme: Scheme::Mdgps,
@@ -115,14 +123,8 @@ impl GpsVisionRun {
         let conditions = demos.iter().map(|d| Condition::from_seed(d.seed)).collect();
         let horizon = spec.max_episode_steps;
         let mut trainer = Trainer::new(train, conditions, horizon, dx, &vec![0.0; du])?;
-        for (local, d) in trainer.locals.iter_mut().zip(demos) {
-            let v = demos::exploration_variance(
-                &mut base,
-                d.seed,
-                config.arm_accel_std,
-                config.gripper_variance,
-            )?;
-            local.controller = demos::tvlg(d, &mut base, dx, &v)?;
+        for ((local, d), v) in trainer.locals.iter_mut().zip(demos).zip(&variances) {
+            local.controller = demos::tvlg(d, &mut base, dx, v)?;
         }
         let state_names = closedloop_sim::task::robot_state_names();
         let inputs = PolicyInputs::resolve(&spec.observation.names, &state_names, trunk.points())?;

@@ -66,13 +66,7 @@ impl FrozenTrunk {
         state_dim: usize,
         action_dim: usize,
     ) -> Result<VisuomotorConfig, VisuomotorError> {
-        let config = Checkpoint::load_config(dir)?;
-        let arch = config.get("architecture").ok_or_else(|| {
-            VisuomotorError::Mismatch(format!("{}: no architecture in config.json", dir.display()))
-        })?;
-        let c: VisuomotorConfig = serde_json::from_value(arch.clone()).map_err(|e| {
-            VisuomotorError::Mismatch(format!("{}: architecture: {e}", dir.display()))
-        })?;
+        let c = architecture(dir, &Checkpoint::load_config(dir)?)?;
         Ok(c.with_state_dim(state_dim).with_action_dim(action_dim))
     }
 
@@ -89,12 +83,7 @@ impl FrozenTrunk {
                 ck.config.get("kind")
             )));
         }
-        let arch = ck.config.get("architecture").ok_or_else(|| {
-            VisuomotorError::Mismatch(format!("{}: no architecture in config.json", dir.display()))
-        })?;
-        let theirs: VisuomotorConfig = serde_json::from_value(arch.clone()).map_err(|e| {
-            VisuomotorError::Mismatch(format!("{}: architecture: {e}", dir.display()))
-        })?;
+        let theirs = architecture(dir, &ck.config)?;
         let key = |c: &VisuomotorConfig| {
             (
                 c.height,
@@ -167,6 +156,18 @@ impl FrozenTrunk {
             .map(|r| r.iter().map(|&v| f64::from(v)).collect())
             .collect())
     }
+}
+
+/// The `architecture` entry of a checkpoint's config.json.
+fn architecture(
+    dir: &Path,
+    config: &serde_json::Value,
+) -> Result<VisuomotorConfig, VisuomotorError> {
+    let arch = config.get("architecture").ok_or_else(|| {
+        VisuomotorError::Mismatch(format!("{}: no architecture in config.json", dir.display()))
+    })?;
+    serde_json::from_value(arch.clone())
+        .map_err(|e| VisuomotorError::Mismatch(format!("{}: architecture: {e}", dir.display())))
 }
 
 /// Interleaved RGB bytes → channel-first floats in [0, 1] (what `train pose` feeds the net).

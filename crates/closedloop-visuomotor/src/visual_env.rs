@@ -121,6 +121,19 @@ impl VisualEnv {
         })
     }
 
+    /// `n` (at least one) such envs sharing the trunk and the timers, one per worker thread.
+    pub fn many(
+        scene: &Scene,
+        camera: &str,
+        trunk: &Arc<FrozenTrunk>,
+        timers: &Arc<Timers>,
+        n: usize,
+    ) -> Result<Vec<Self>, VisuomotorError> {
+        (0..n.max(1))
+            .map(|_| Self::new(scene, camera, trunk.clone(), timers.clone()))
+            .collect()
+    }
+
     /// The wrapped task env.
     pub fn inner(&self) -> &MujocoEnv {
         &self.env

@@ -125,25 +125,6 @@ fn trunk(a: &GpsArgs, state_dim: usize, du: usize, seed: u64) -> Result<FrozenTr
     }
 }
 
-fn envs(
-    scene: &Scene,
-    camera: &str,
-    trunk: &Arc<FrozenTrunk>,
-    timers: &Arc<Timers>,
-    n: usize,
-) -> Result<Vec<VisualEnv>> {
-    (0..n.max(1))
-        .map(|_| {
-            Ok(VisualEnv::new(
-                scene,
-                camera,
-                trunk.clone(),
-                timers.clone(),
-            )?)
-        })
-        .collect()
-}
-
 fn save_policy(
     run: &GpsVisionRun,
     dir: &Path,
@@ -175,7 +156,7 @@ pub fn gps(g: Global, a: GpsArgs) -> Result<()> {
     if let Some(e) = a.head_epochs {
         config.head.epochs = e;
     }
-    let mut envs = envs(&scene, &config.camera, &trunk, &timers, threads)?;
+    let mut envs = VisualEnv::many(&scene, &config.camera, &trunk, &timers, threads)?;
     let names = envs[0].spec().observation.names.clone();
     let cost = ResolvedCost::resolve(&base.task().cost(), &names)?;
     let name = a
@@ -332,7 +313,7 @@ pub fn eval(g: Global, a: EvalArgs) -> Result<()> {
     }
     let timers = Arc::new(Timers::default());
     let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
-    let mut envs = envs(
+    let mut envs = VisualEnv::many(
         &scene,
         &run.config.camera,
         &Arc::new(trunk),

@@ -9,7 +9,7 @@ use super::{Data, dls};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup};
 use closedloop_core::seed::Rng;
-use closedloop_core::{Component, CostTerm, LossTerm, Schedule, TermKind};
+use closedloop_core::{Component, CostSpec, CostTerm, LossTerm, Schedule, TermKind};
 use mujoco_rs::prelude::MjModel;
 use rand::RngExt;
 
@@ -137,8 +137,36 @@ impl Arm7 {
     }
 }
 
+/// The cost shape both visuomotor tasks share (thesis Sec. 2.5.1): a goal term l(z) with
+/// α = 1, β = 0.1 on `z`, weighted 10·(t/T)², plus small joint-velocity (1e-3) and torque
+/// (1e-3) costs.
+pub(crate) fn goal_cost(name: &str, z: Vec<Component>, horizon: usize) -> CostSpec {
+    CostSpec {
+        terms: vec![
+            CostTerm {
+                name: name.into(),
+                kind: TermKind::State {
+                    loss: LossTerm::new(1.0, 0.1),
+                    z,
+                },
+                weight: Schedule::QuadraticRamp {
+                    scale: 10.0,
+                    horizon,
+                },
+            },
+            joint_velocity_term(1e-3),
+            super::action_term("torque", 1e-3),
+        ],
+    }
+}
+
+/// Pose-label names: the object's three points, then the end-effector's three.
+pub(crate) fn pose_labels(object: [&str; 3]) -> Vec<String> {
+    site_points(&[object[0], object[1], object[2], "ee", "ee_top", "ee_side"])
+}
+
 /// A small quadratic penalty on the arm's joint velocities (the thesis' joint-velocity cost).
-pub(crate) fn joint_velocity_term(weight: f64) -> CostTerm {
+fn joint_velocity_term(weight: f64) -> CostTerm {
     CostTerm {
         name: "joint_velocity".into(),
         kind: TermKind::State {

@@ -13,12 +13,12 @@
 //! the gripper square to the panel, move onto the bar, close, then pull the bar around the
 //! hinge (a target 0.35 rad further along the arc) until the door is at −0.95 rad.
 
-use super::arm7::{Arm7, joint_velocity_term, robot_state_names, site_points, yaw_quat};
-use super::{Data, Task, action_term};
+use super::arm7::{Arm7, goal_cost, pose_labels, robot_state_names, site_points, yaw_quat};
+use super::{Data, Task};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup, lookup_mocap};
 use closedloop_core::seed::Rng;
-use closedloop_core::{Component, CostSpec, CostTerm, LossTerm, Schedule, TermKind};
+use closedloop_core::{Component, CostSpec};
 use mujoco_rs::prelude::MjModel;
 use rand::RngExt;
 
@@ -95,33 +95,14 @@ impl Task for Arm7DoorTask {
         self.place(data, dx, dy, yaw);
     }
     fn cost(&self) -> CostSpec {
-        CostSpec {
-            terms: vec![
-                CostTerm {
-                    name: "imu".into(),
-                    kind: TermKind::State {
-                        loss: LossTerm::new(1.0, 0.1),
-                        z: Component::axes("sensor:imu", "sensor:imu_open", &["0", "1", "2"]),
-                    },
-                    weight: Schedule::QuadraticRamp {
-                        scale: 10.0,
-                        horizon: HORIZON,
-                    },
-                },
-                joint_velocity_term(1e-3),
-                action_term("torque", 1e-3),
-            ],
-        }
+        goal_cost(
+            "imu",
+            Component::axes("sensor:imu", "sensor:imu_open", &["0", "1", "2"]),
+            HORIZON,
+        )
     }
     fn pose_label_names(&self) -> Vec<String> {
-        site_points(&[
-            "handle",
-            "handle_top",
-            "handle_side",
-            "ee",
-            "ee_top",
-            "ee_side",
-        ])
+        pose_labels(["handle", "handle_top", "handle_side"])
     }
     fn success(&self, data: &Data) -> bool {
         data.qpos()[self.hinge_qpos] <= DOOR_SUCCESS_RAD

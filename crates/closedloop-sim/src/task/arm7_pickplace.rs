@@ -16,12 +16,14 @@
 //! tracking lag takes up), close, lift by 12 cm, carry the bottle (steering by its own position) over the goal,
 //! lower, open, lift the open gripper away.
 
-use super::arm7::{Arm7, heading, joint_velocity_term, robot_state_names, site_points, yaw_quat};
-use super::{Data, Task, action_term};
+use super::arm7::{
+    Arm7, goal_cost, heading, pose_labels, robot_state_names, site_points, yaw_quat,
+};
+use super::{Data, Task};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup};
 use closedloop_core::seed::Rng;
-use closedloop_core::{Component, CostSpec, CostTerm, LossTerm, Schedule, TermKind};
+use closedloop_core::{Component, CostSpec};
 use mujoco_rs::prelude::MjModel;
 use rand::RngExt;
 
@@ -113,33 +115,10 @@ impl Task for Arm7PickPlaceTask {
                 )
             })
             .collect();
-        CostSpec {
-            terms: vec![
-                CostTerm {
-                    name: "bottle_to_goal".into(),
-                    kind: TermKind::State {
-                        loss: LossTerm::new(1.0, 0.1),
-                        z,
-                    },
-                    weight: Schedule::QuadraticRamp {
-                        scale: 10.0,
-                        horizon: HORIZON,
-                    },
-                },
-                joint_velocity_term(1e-3),
-                action_term("torque", 1e-3),
-            ],
-        }
+        goal_cost("bottle_to_goal", z, HORIZON)
     }
     fn pose_label_names(&self) -> Vec<String> {
-        site_points(&[
-            "bottle_bottom",
-            "bottle_mid",
-            "bottle_top",
-            "ee",
-            "ee_top",
-            "ee_side",
-        ])
+        pose_labels(["bottle_bottom", "bottle_mid", "bottle_top"])
     }
     fn success(&self, data: &Data) -> bool {
         let p = |s: usize| data.site_xpos()[s];
