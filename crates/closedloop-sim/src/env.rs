@@ -174,13 +174,37 @@ impl MujocoEnv {
     /// The diagonal entry of the joint-space inertia M(q) for a hinge / slide joint at the
     /// current state (kg·m² or kg), armature included.
     pub fn joint_inertia(&self, joint: &str) -> Result<f64, SimError> {
-        let id = crate::probe::lookup(self.model(), crate::probe::ObjKind::Joint, joint)?;
-        let nv = self.model().ffi().nv as usize;
-        let v = self.model().jnt_dofadr()[id] as usize;
-        let mut m = vec![0.0; nv * nv];
+        Ok(self.inertia_matrix(&[joint])?[0])
+    }
+
+    /// The block of the joint-space inertia M(q) coupling the named hinge / slide joints at
+    /// the current state, row-major n × n in the given order (armature included). Joint-space
+    /// feedback gains need the whole block: a diagonal one mis-damps coupled modes (two
+    /// aligned axes, e.g.) by the ratio of the diagonal to the mode's inertia.
+    pub fn inertia_matrix(&self, joints: &[&str]) -> Result<Vec<f64>, SimError> {
+        let m = self.model();
+        let dofs = joints
+            .iter()
+            .map(|j| {
+                let id = crate::probe::lookup(m, crate::probe::ObjKind::Joint, j)?;
+                if crate::probe::joint_width(m, id, false) != 1 {
+                    return Err(SimError::InvalidValue {
+                        target: format!("joint {j}"),
+                        reason: "only hinge and slide joints have a scalar inertia".into(),
+                    });
+                }
+                Ok(m.jnt_dofadr()[id] as usize)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let nv = m.ffi().nv as usize;
+        let mut full = vec![0.0; nv * nv];
         // full_m only fails on a wrongly sized buffer, which this one is not.
-        let _ = self.data.full_m(&mut m);
-        Ok(m[v * nv + v])
+        let _ = self.data.full_m(&mut full);
+        Ok(dofs
+            .iter()
+            .flat_map(|&a| dofs.iter().map(move |&b| (a, b)))
+            .map(|(a, b)| full[a * nv + b])
+            .collect())
     }
 
     /// The joint a named actuator drives when it is a plain motor — force = gear · control,

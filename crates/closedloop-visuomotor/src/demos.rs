@@ -6,8 +6,11 @@
 //! `action`, `next.reward`, `next.success`, and `instance.seed`, the reset seed that
 //! recreates the object pose), and turn into the initial TVLG controllers of PI-GPS:
 //! feed-forward = the demonstrated torques plus a joint-space PD law around the demonstrated
-//! arm trajectory, u_t = ū_t + K_p (q̄_t − q) + K_d (q̄̇_t − q̇), with gains set per joint from
-//! the arm's inertia so that the loop is stable at the control rate.
+//! arm trajectory, u_t = ū_t + K_p (q̄_t − q) + K_d (q̄̇_t − q̇), with matrix gains from the
+//! arm's inertia block M(q̄_t) so that every mode of the loop is damped alike at the control
+//! rate. (Diagonal gains from M's diagonal made the nearly aligned shoulder-yaw / upper-arm
+//! axes' difference mode — a small inertia under the sum of two joints' damping — oscillate
+//! at the sampling rate with ±20 rad/s under exploration noise.)
 //!
 //! Not here: how the demonstrator works (`closedloop-sim`'s tasks) and what PI2 does with
 //! the controllers (`closedloop-traj`).
@@ -230,7 +233,7 @@ pub fn exploration_variance(
 /// For an action `ctrl:<actuator>` of a torque motor on a joint whose `qpos:` and `qvel:`
 /// are observed:
 /// (qpos index, qvel index, joint name, actuator name).
-fn observed_joint(
+pub(crate) fn observed_joint(
     env: &MujocoEnv,
     action: &str,
 ) -> Result<Option<(usize, usize, String, String)>, VisuomotorError> {
@@ -268,37 +271,39 @@ pub fn tvlg(
     }
     env.reset(demo.seed)?;
     let dt = spec.dt_s;
-    // Per actuator: (qpos index, qvel index, kp, kd) in control units.
+    // (action index, qpos index, qvel index, joint, gear) of each torque motor on an
+    // observed joint.
     let mut pd = Vec::with_capacity(du);
-    for a in &spec.action.names {
-        pd.push(match observed_joint(env, a)? {
-            Some((q, v, joint, actuator)) => {
-                let m = env.joint_inertia(&joint)?;
-                let gear = env.actuator_gear(&actuator)?;
-                // kd·dt/M = 0.5 keeps the sampled loop well damped; kp for critical damping.
-                let kd = 0.5 * m / dt;
-                let kp = kd * kd / (4.0 * m);
-                Some((q, v, kp / gear, kd / gear))
-            }
-            None => None,
-        });
+    for (i, a) in spec.action.names.iter().enumerate() {
+        if let Some((q, v, joint, actuator)) = observed_joint(env, a)? {
+            pd.push((i, q, v, joint, env.actuator_gear(&actuator)?));
+        }
     }
-    if pd.iter().all(Option::is_none) {
+    if pd.is_empty() {
         return Err(VisuomotorError::Mismatch(format!(
             "{}: no actuator drives an observed joint, so the TVLG would have no feedback",
             spec.name
         )));
     }
+    let joints: Vec<&str> = pd.iter().map(|p| p.3.as_str()).collect();
+    let n = pd.len();
     let mut gains = Vec::with_capacity(horizon);
     let mut offsets = Vec::with_capacity(horizon);
     for (x, u) in demo.states.iter().zip(&demo.actions) {
+        // M at the demonstrated pose; Kd = M/(2 dt), Kp = M/(16 dt²): every mode of the
+        // sampled loop gets kd·dt/m = ½ and critical damping (ωn = 1/(4 dt)).
+        let at: Vec<(&str, f64)> = pd.iter().map(|p| (p.3.as_str(), x[p.1])).collect();
+        env.place_joints(&at)?;
+        let m = env.inertia_matrix(&joints)?;
+        let (kd, kp) = (0.5 / dt, 1.0 / (16.0 * dt * dt));
         let mut k = DMatrix::zeros(du, dx);
         let mut off = DVector::from_column_slice(u);
-        for (i, g) in pd.iter().enumerate() {
-            if let Some((q, v, kp, kd)) = *g {
-                k[(i, q)] = -kp;
-                k[(i, v)] = -kd;
-                off[i] += kp * x[q] + kd * x[v];
+        for (a, &(i, _, _, _, gear)) in pd.iter().enumerate() {
+            for (b, &(_, q, v, _, _)) in pd.iter().enumerate() {
+                let mab = m[a * n + b] / gear;
+                k[(i, q)] = -kp * mab;
+                k[(i, v)] = -kd * mab;
+                off[i] += kp * mab * x[q] + kd * mab * x[v];
             }
         }
         gains.push(k);

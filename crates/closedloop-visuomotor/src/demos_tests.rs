@@ -45,3 +45,44 @@ fn demonstrations_round_trip_and_their_tvlg_replays_them() {
         "{e}"
     );
 }
+
+/// Under exploration noise the TVLG's feedback keeps the arm near the demonstrated
+/// velocities: a mis-damped mode would show as a sampling-rate oscillation (it reached
+/// ±20 rad/s with per-joint diagonal gains).
+#[test]
+fn noisy_tvlg_rollouts_stay_near_the_demonstration() {
+    use closedloop_core::seed::{rng_from_seed, standard_normal};
+    let scene = Scene::load("arm7_door_v1").expect("scene");
+    let (demos, _) = demos::record(&scene, 3, 10, 0).expect("record");
+    let mut env = MujocoEnv::new(&scene, &[]).expect("env");
+    let dx = env.spec().observation.dim();
+    let names = env.spec().observation.names.clone();
+    let vel: Vec<usize> = (0..names.len())
+        .filter(|&i| names[i].starts_with("qvel:joint"))
+        .collect();
+    assert_eq!(vel.len(), 7);
+    let mut rng = rng_from_seed(3);
+    for demo in &demos {
+        let var = demos::exploration_variance(&mut env, demo.seed, 1.0, 1e-4).expect("var");
+        let c = demos::tvlg(demo, &mut env, dx, &var).expect("tvlg");
+        let mut worst = 0.0f64;
+        let mut x = env.reset(demo.seed).expect("reset");
+        for t in 0..demo.actions.len() {
+            let mut u = c.mean_action(t, &x);
+            for (ui, v) in u.iter_mut().zip(&var) {
+                *ui += v.sqrt() * standard_normal(&mut rng);
+            }
+            x = env.step(u.as_slice()).expect("step").obs;
+            if let Some(next) = demo.states.get(t + 1) {
+                for &i in &vel {
+                    worst = worst.max((x[i] - next[i]).abs());
+                }
+            }
+        }
+        assert!(
+            worst < 1.5,
+            "seed {}: a joint velocity strayed {worst:.2} rad/s from the demonstration",
+            demo.seed
+        );
+    }
+}

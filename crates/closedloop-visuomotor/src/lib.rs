@@ -10,6 +10,8 @@
 //!   frame), rendered through EGL on every step;
 //! - [`policy`]: the visuomotor net's head as the `GlobalPolicy` of MDGPS / global policy
 //!   sampling, seeing only robot state and feature points;
+//! - [`schedule`]: the gripper, which follows the demonstrations' time schedule instead of
+//!   the policy (the thesis' policy commands the seven arm torques only);
 //! - [`run`] (configured by [`config`]): demonstrations → local sampling → global policy
 //!   sampling, resumable, with test-instance evaluation and timing.
 //!
@@ -24,6 +26,7 @@ mod policy_store;
 pub mod pose_data;
 pub mod run;
 pub mod scaling;
+pub mod schedule;
 pub mod trunk;
 pub mod visual_env;
 
@@ -31,6 +34,7 @@ pub use config::{AfterInit, GpsVisionConfig};
 pub use error::VisuomotorError;
 pub use policy::{HeadTrainConfig, PolicyInputs, VisionPolicy};
 pub use run::{GpsVisionRun, IterationRecord};
+pub use schedule::ActionSchedule;
 pub use trunk::FrozenTrunk;
 pub use visual_env::{Timers, Timing, VisualEnv};
 
@@ -40,5 +44,7 @@ mod demos_tests;
 mod policy_tests;
 #[cfg(test)]
 mod run_tests;
+#[cfg(test)]
+mod schedule_tests;
 #[cfg(test)]
 mod visual_env_tests;

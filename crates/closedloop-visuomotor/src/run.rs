@@ -5,6 +5,8 @@
 //! regression of the head onto the improved actions; lower learning rate, raised noise,
 //! optional widening curriculum) or more local sampling, for comparison. After iterations
 //! (every `eval_every`) the noise-free global policy is tested on random instances.
+//! The policy learns the arm torques; the gripper follows the demonstrations' time schedule
+//! on every rollout ([`ActionSchedule`], applied by the envs).
 //!
 //! The whole run serialises (trainer, policy, history), so the caller can save it after
 //! every iteration and resume a killed run. Files and progress bars are the caller's.
@@ -13,6 +15,7 @@ use crate::VisuomotorError;
 use crate::config::{AfterInit, GpsVisionConfig};
 use crate::demos::{self, Demonstration};
 use crate::policy::{PolicyInputs, VisionPolicy};
+use crate::schedule::ActionSchedule;
 use crate::trunk::FrozenTrunk;
 use crate::visual_env::{Timers, Timing, VisualEnv};
 use closedloop_core::{Env, ResolvedCost, SeedSeq};
@@ -69,6 +72,10 @@ pub struct GpsVisionRun {
     pub history: Vec<IterationRecord>,
     /// Test before any training (the global policy as initialised: meaningless torques).
     pub initial_test: Option<EvalSummary>,
+    /// The open-loop actuators' schedule from the demonstrations (the gripper), which the
+    /// envs apply in place of the policy's output on every rollout ([`ActionSchedule`]).
+    #[serde(default)]
+    pub schedule: ActionSchedule,
 }
 
 impl GpsVisionRun {
@@ -134,7 +141,9 @@ impl GpsVisionRun {
         policy.set_covariance(nalgebra::DMatrix::from_diagonal(
             &nalgebra::DVector::from_column_slice(&variance),
         ));
+        let schedule = ActionSchedule::from_demonstrations(demos, &base)?;
         Ok(Self {
+            schedule,
             scene: scene.name.clone(),
             demo_seeds: demos.iter().map(|d| d.seed).collect(),
             config,
@@ -187,6 +196,7 @@ impl GpsVisionRun {
         cost: &ResolvedCost,
         conds: &[Condition],
     ) -> Result<EvalSummary, VisuomotorError> {
+        self.schedule_on(envs);
         let noisy = NoisyGlobal::new(&self.policy);
         let policies: Vec<&dyn closedloop_traj::NoisyPolicy> = vec![&noisy; conds.len()];
         let eps = evaluate(envs, &policies, conds, self.trainer.horizon, cost)?;
@@ -202,6 +212,7 @@ impl GpsVisionRun {
         timers: &Timers,
     ) -> Result<&IterationRecord, VisuomotorError> {
         let (t0, w0) = (timers.snapshot(), Instant::now());
+        self.schedule_on(envs);
         let k = self.trainer.iteration;
         let init = k < self.config.init_iterations;
         let global = !init && self.config.after_init == AfterInit::Global;
@@ -260,6 +271,13 @@ impl GpsVisionRun {
             wall_s: w0.elapsed().as_secs_f64(),
         });
         Ok(self.history.last().expect("just pushed"))
+    }
+
+    /// Hands the schedule to the envs (they may be fresh, e.g. after a resume).
+    fn schedule_on(&self, envs: &mut [VisualEnv]) {
+        for e in envs {
+            e.set_schedule(self.schedule.clone());
+        }
     }
 
     /// Instances a fraction `alpha` of the way from the demonstrated poses (cycled) to

@@ -7,9 +7,11 @@
 //!
 //! Rendering uses a per-thread EGL camera ([`closedloop_sim::render_on_thread`]), so many
 //! `VisualEnv`s can be stepped in parallel. Time spent in simulation, rendering and the
-//! trunk is accumulated in a shared [`Timers`].
+//! trunk is accumulated in a shared [`Timers`]. An [`ActionSchedule`] set on the env
+//! replaces the action dimensions it covers before each step (the timed gripper).
 
 use crate::VisuomotorError;
+use crate::schedule::ActionSchedule;
 use crate::trunk::FrozenTrunk;
 use closedloop_core::{BoxSpace, CoreError, Env, EnvSpec, EnvState, Step};
 use closedloop_sim::{CameraSel, MujocoEnv, Scene, render_on_thread};
@@ -88,6 +90,8 @@ pub struct VisualEnv {
     current: Vec<f64>,
     first: Vec<f64>,
     timers: Arc<Timers>,
+    schedule: ActionSchedule,
+    t: usize,
 }
 
 impl VisualEnv {
@@ -118,6 +122,8 @@ impl VisualEnv {
             current: vec![0.0; p],
             first: vec![0.0; p],
             timers,
+            schedule: ActionSchedule::default(),
+            t: 0,
         })
     }
 
@@ -132,6 +138,12 @@ impl VisualEnv {
         (0..n.max(1))
             .map(|_| Self::new(scene, camera, trunk.clone(), timers.clone()))
             .collect()
+    }
+
+    /// Actions that follow `schedule` instead of what the caller passes to `step` (counted
+    /// in steps since the last reset or state restore).
+    pub fn set_schedule(&mut self, schedule: ActionSchedule) {
+        self.schedule = schedule;
     }
 
     /// The wrapped task env.
@@ -181,13 +193,21 @@ impl Env for VisualEnv {
         let t = Instant::now();
         let obs = self.env.reset(seed)?;
         add(&self.timers.sim_ns, t);
+        self.t = 0;
         self.see().map_err(core)?;
         self.first = self.current.clone();
         Ok(self.full(obs))
     }
     fn step(&mut self, action: &[f64]) -> Result<Step, CoreError> {
         let t = Instant::now();
-        let mut step = self.env.step(action)?;
+        let mut step = if self.schedule.is_empty() {
+            self.env.step(action)?
+        } else {
+            let mut a = action.to_vec();
+            self.schedule.apply(self.t, &mut a);
+            self.env.step(&a)?
+        };
+        self.t += 1;
         add(&self.timers.sim_ns, t);
         self.see().map_err(core)?;
         step.obs = self.full(std::mem::take(&mut step.obs));
@@ -200,6 +220,7 @@ impl Env for VisualEnv {
     /// episode's first frame (conditions restore states at the start of an episode).
     fn set_state(&mut self, state: &EnvState) -> Result<(), CoreError> {
         self.env.set_state(state)?;
+        self.t = 0;
         self.see().map_err(core)?;
         self.first = self.current.clone();
         Ok(())

@@ -134,6 +134,10 @@ fn save_policy(
     let mut config = run.policy.checkpoint_config(names);
     config["scene"] = run.scene.clone().into();
     config["iteration"] = run.trainer.iteration.into();
+    config["action_schedule"] = serde_json::to_value(&run.schedule)?;
+    config["action_schedule_note"] = "these action dimensions ignore the net's output and \
+                                      follow values[t] at control step t (the gripper)"
+        .into();
     Ok(Checkpoint::save(
         dir,
         &run.policy.named_tensors()?,

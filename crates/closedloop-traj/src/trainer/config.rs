@@ -19,7 +19,8 @@ pub enum Algo {
     Pilqr,
 }
 
-/// How MDGPS linearises the global policy into the TVLG its local steps are bounded against.
+/// How MDGPS and global policy sampling linearise the global policy into the TVLG their
+/// local steps are bounded against.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, Hash)]
 #[serde(rename_all = "kebab-case")]
 pub enum Linearization {
@@ -103,7 +104,8 @@ pub struct TrainConfig {
     pub reps: RepsConfig,
     /// MDGPS-PI2: weight of the −log π(u|x) term added to the costs (Sec. 2.4.3).
     pub policy_cost_weight: f64,
-    /// MDGPS: how the global policy is linearised for the local steps' KL bound.
+    /// MDGPS and global sampling: how the global policy is linearised for the local steps'
+    /// KL bound (and, in global sampling, into the controller whose new means π is fitted to).
     #[serde(default)]
     pub policy_linearization: Linearization,
     /// Root seed.

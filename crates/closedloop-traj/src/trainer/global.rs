@@ -6,16 +6,22 @@
 //! - PI-GPS: one PI2 step per instance on the feed-forward part of the global policy's
 //!   linearisation (so the KL bound is measured against the old global policy, which
 //!   generated the samples), then regression of π onto the new local means at the sampled
-//!   states; Σ_π becomes the average of the local covariances.
+//!   states; Σ_π becomes the average of the local covariances. The linearisation is the
+//!   configured one, by default the regression on the sampled states: the new local mean
+//!   is evaluated at every sampled state, and a network's Jacobian at the mean state
+//!   extrapolates to the far ones — on the door (full-state MLP, 5 instances) the targets
+//!   then grew each iteration until the fit's error reached 10 (control units²) and no
+//!   instance was solved, where the regression kept it at 1e-5.
 //! - PI-GPS-W: the same PI2 weights P_{i,t}, but π is regressed directly onto the sampled
 //!   controls with those weights; Σ_π is the weighted covariance of u − π_old(x).
 //! - REPS: episode weights from the REPS dual on total costs; weighted regression onto the
 //!   sampled controls; Σ_π as for PI-GPS-W.
 
-use super::config::Scheme;
+use super::config::{Linearization, Scheme};
 use super::driver::{IterationStats, Trainer, mean_states};
 use crate::pi2::{feedforward, pi2_update};
 use crate::policy::{GlobalPolicy, NoisyGlobal, linearize};
+use crate::policy_fit::linearize_on_samples;
 use crate::reps::reps_weights;
 use crate::samples::sample;
 use crate::{Condition, Samples, TrajError};
@@ -66,7 +72,10 @@ pub(super) fn iterate<E: Env + Send>(
         let update = if scheme == Scheme::GlobalReps {
             Weighting::Episodes(reps_weights(&s.totals(), &tr.config.reps).0)
         } else {
-            let lin = linearize(&*pi, &mean_states(s));
+            let lin = match tr.config.policy_linearization {
+                Linearization::Jacobian => linearize(&*pi, &mean_states(s)),
+                Linearization::Regression => linearize_on_samples(&*pi, &s.x, 1.0),
+            };
             let ffw = feedforward(&lin, &s.x, &s.u);
             Weighting::Pi2(pi2_update(&lin, &ffw, &s.cost_to_go(), None, &pi2))
         };
