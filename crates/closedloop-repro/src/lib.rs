@@ -48,6 +48,9 @@ pub mod swing_peg;
 pub mod vision_pretrain;
 pub mod visuomotor_budget;
 
+#[cfg(test)]
+mod door_state_probe;
+
 pub use budget::Budget;
 pub use error::ReproError;
 pub use experiments::{EXPERIMENTS, run_experiment};

@@ -44,7 +44,7 @@ fn the_schedule_covers_the_gripper_and_the_env_obeys_it() {
         .iter()
         .position(|n| n == "qpos:finger_l")
         .expect("finger");
-    let mut finger_after = |env: &mut VisualEnv| {
+    let finger_after = |env: &mut VisualEnv| {
         env.reset(demos[0].seed).expect("reset");
         let mut open = vec![0.0; 8];
         open[s.dims[0]] = 1.0;
