@@ -32,6 +32,8 @@ pub enum ObjKind {
     Sensor,
     /// `<actuator>` children
     Actuator,
+    /// `<equality>` children
+    Equality,
 }
 
 impl ObjKind {
@@ -44,6 +46,7 @@ impl ObjKind {
             ObjKind::Camera => MjtObjBase::mjOBJ_CAMERA,
             ObjKind::Sensor => MjtObjBase::mjOBJ_SENSOR,
             ObjKind::Actuator => MjtObjBase::mjOBJ_ACTUATOR,
+            ObjKind::Equality => MjtObjBase::mjOBJ_EQUALITY,
         }
     }
 
@@ -57,6 +60,7 @@ impl ObjKind {
             ObjKind::Camera => "camera",
             ObjKind::Sensor => "sensor",
             ObjKind::Actuator => "actuator",
+            ObjKind::Equality => "equality",
         }
     }
 
@@ -70,6 +74,7 @@ impl ObjKind {
             ObjKind::Camera => f.ncam,
             ObjKind::Sensor => f.nsensor,
             ObjKind::Actuator => f.nu,
+            ObjKind::Equality => f.neq,
         }) as usize
     }
 }

@@ -12,6 +12,7 @@ mod drawer;
 mod generic;
 mod gripper_pusher;
 mod point_mass;
+mod pour;
 mod reach;
 mod reacher;
 mod swing_peg;
@@ -24,6 +25,7 @@ pub use drawer::{DRAWER_JOINTS, DrawerTask, OPEN_TARGET_M, SUCCESS_OPEN_M};
 pub use generic::GenericTask;
 pub use gripper_pusher::GripperPusherTask;
 pub use point_mass::PointMassTask;
+pub use pour::{POURING_DISTANCE_M, PourLabels, PourTask, pour_labels};
 pub use reacher::ReacherTask;
 pub use swing_peg::{SUCCESS_RADIUS_M, SWING_PEG_JOINTS, SwingPegTask};
 
@@ -95,6 +97,8 @@ pub enum TaskKind {
     Arm7Door,
     /// `arm7_pickplace_v1`
     Arm7PickPlace,
+    /// `pour_v1`
+    Pour,
     /// Any other MJCF: all joints observed, zero reward, zero scripted action.
     Generic,
 }
@@ -111,6 +115,7 @@ impl TaskKind {
             "swing_peg_v1" => TaskKind::SwingPeg,
             "arm7_door_v1" => TaskKind::Arm7Door,
             "arm7_pickplace_v1" => TaskKind::Arm7PickPlace,
+            "pour_v1" => TaskKind::Pour,
             _ => TaskKind::Generic,
         }
     }
@@ -126,6 +131,7 @@ impl TaskKind {
             TaskKind::SwingPeg => Box::new(SwingPegTask::new(model)?),
             TaskKind::Arm7Door => Box::new(Arm7DoorTask::new(model)?),
             TaskKind::Arm7PickPlace => Box::new(Arm7PickPlaceTask::new(model)?),
+            TaskKind::Pour => Box::new(PourTask::new(model)?),
             TaskKind::Generic => Box::new(GenericTask::new(scene_name, model)),
         })
     }
@@ -159,3 +165,5 @@ fn action_term(name: &str, weight: f64) -> CostTerm {
 
 #[cfg(test)]
 mod arm7_tests;
+#[cfg(test)]
+mod pour_tests;
