@@ -49,7 +49,7 @@ pub mod vision_pretrain;
 pub mod visuomotor_budget;
 
 #[cfg(test)]
-mod door_state_probe;
+mod state_probe;
 
 pub use budget::Budget;
 pub use error::ReproError;

@@ -1,12 +1,13 @@
-//! A diagnostic of the Fig. 2.7 door pipeline without vision: the same demonstrations,
-//! PD-feedback TVLGs, 2 MDGPS-PI2 initialisation iterations and 5 global-sampling (or 5
-//! more local) iterations, but the global policy is closedloop-rl's full-state MLP (robot
-//! state, hinge, IMU and handle pose: everything the camera would have to supply) and the
-//! seven arm torques are its only outputs (the gripper follows the demonstrations' schedule,
-//! as in the visuomotor run). It separates what the trajectory-centric machinery achieves
+//! A diagnostic of the Fig. 2.7 pipelines without vision: the same demonstrations,
+//! PD-feedback TVLGs, 2 MDGPS-PI2 initialisation iterations and 5 (door) or 20
+//! (pick-and-place) global-sampling or more local iterations, but the global policy is
+//! closedloop-rl's full-state MLP (robot state and the object's state and pose: everything
+//! the camera would have to supply) and the seven arm torques are its only outputs (the
+//! gripper follows the demonstrations' schedule, as in the visuomotor run). No curriculum
+//! and the door's learning rate for both. It separates what the trajectory-centric machinery achieves
 //! from what the 80×64 feature points lose, in seconds rather than the 20 minutes of the
 //! rendered run. Run with
-//! `cargo test -p closedloop-repro --lib door_state_probe -- --ignored --nocapture`.
+//! `cargo test -p closedloop-repro --lib state_probe -- --ignored --nocapture`.
 
 use closedloop_core::{BoxSpace, CoreError, Env, EnvSpec, EnvState, ResolvedCost, SeedSeq, Step};
 use closedloop_rl::global_policy::{MlpGlobalConfig, MlpGlobalPolicy};
@@ -69,9 +70,10 @@ fn arm_rows(c: &Tvlg, n: usize) -> Tvlg {
     )
 }
 
-/// Test and demonstrated-instance success after every iteration.
-fn run(global: bool) -> Vec<(f64, f64)> {
-    let scene = Scene::load("arm7_door_v1").expect("scene");
+/// Test and demonstrated-instance success after every iteration on `scene` (2 + `after`
+/// iterations).
+fn run(scene: &str, global: bool, after: usize) -> Vec<(f64, f64, f64)> {
+    let scene = Scene::load(scene).expect("scene");
     let (ds, _) = demos::record(&scene, 5, 20, 0).expect("demos");
     let mut base = MujocoEnv::new(&scene, &[]).expect("env");
     let du = 7;
@@ -112,7 +114,8 @@ fn run(global: bool) -> Vec<(f64, f64)> {
         ..TrainConfig::default()
     };
     let conds = ds.iter().map(|d| Condition::from_seed(d.seed)).collect();
-    let mut tr = Trainer::new(train, conds, 100, dx, &vec![0.0; du]).expect("trainer");
+    let horizon = spec.max_episode_steps;
+    let mut tr = Trainer::new(train, conds, horizon, dx, &vec![0.0; du]).expect("trainer");
     for ((l, d), v) in tr.locals.iter_mut().zip(&ds).zip(&var) {
         l.controller = arm_rows(&demos::tvlg(d, &mut base, dx, v).expect("tvlg"), du);
     }
@@ -126,37 +129,51 @@ fn run(global: bool) -> Vec<(f64, f64)> {
         .collect();
     let demo_conds: Vec<Condition> = ds.iter().map(|d| Condition::from_seed(d.seed)).collect();
     let mut out = Vec::new();
-    for k in 0..7 {
+    for k in 0..2 + after {
         if k == 2 && global {
             let c = pi.covariance() * 2.0;
             pi.set_covariance(c);
             tr.config.scheme = Scheme::GlobalSampling;
         }
-        tr.iterate(&mut envs, &cost, Some(&mut pi))
+        let stats = tr
+            .iterate(&mut envs, &cost, Some(&mut pi))
             .expect("iteration");
+        let sampled = stats.success_rate.iter().sum::<f64>() / stats.success_rate.len() as f64;
         let noisy = NoisyGlobal::new(&pi);
         let mut success = |c: &[Condition]| {
             let p: Vec<&dyn NoisyPolicy> = vec![&noisy; c.len()];
-            EvalSummary::of(&evaluate(&mut envs, &p, c, 100, &cost).expect("eval")).success_rate
+            EvalSummary::of(&evaluate(&mut envs, &p, c, horizon, &cost).expect("eval")).success_rate
         };
         let (t, d) = (success(&tests), success(&demo_conds));
         eprintln!(
-            "{} iteration {k}: test {:.0} %, demonstrated {:.0} %",
+            "{} {} iteration {k}: samples {:.0} %, test {:.0} %, demonstrated {:.0} %",
+            spec.name,
             if global { "global" } else { "local" },
+            100.0 * sampled,
             100.0 * t,
             100.0 * d
         );
-        out.push((t, d));
+        out.push((sampled, t, d));
     }
     out
 }
 
 #[test]
-#[ignore = "diagnostic, about a minute"]
+#[ignore = "diagnostic, about 25 s"]
 fn door_state_probe() {
     for global in [true, false] {
-        let r = run(global);
+        let r = run("arm7_door_v1", global, 5);
         // The initialisation imitates the demonstrations: at least 3 of the 5 instances.
-        assert!(r[1].1 >= 0.6, "{r:?}");
+        assert!(r[1].2 >= 0.6, "{r:?}");
+    }
+}
+
+#[test]
+#[ignore = "diagnostic, about a minute"]
+fn pickplace_state_probe() {
+    for global in [true, false] {
+        let r = run("arm7_pickplace_v1", global, 20);
+        // The demonstrations' controllers place the bottle in most of their noisy rollouts.
+        assert!(r[0].0 >= 0.5, "{r:?}");
     }
 }
