@@ -287,15 +287,15 @@ pub fn tvlg(
     }
     let joints: Vec<&str> = pd.iter().map(|p| p.3.as_str()).collect();
     let n = pd.len();
+    // Kd = M/(2 dt), Kp = M/(16 dt²) with M at each demonstrated pose: every mode of the
+    // sampled loop gets kd·dt/m = ½ and critical damping (ωn = 1/(4 dt)).
+    let (kd, kp) = (0.5 / dt, 1.0 / (16.0 * dt * dt));
     let mut gains = Vec::with_capacity(horizon);
     let mut offsets = Vec::with_capacity(horizon);
     for (x, u) in demo.states.iter().zip(&demo.actions) {
-        // M at the demonstrated pose; Kd = M/(2 dt), Kp = M/(16 dt²): every mode of the
-        // sampled loop gets kd·dt/m = ½ and critical damping (ωn = 1/(4 dt)).
         let at: Vec<(&str, f64)> = pd.iter().map(|p| (p.3.as_str(), x[p.1])).collect();
         env.place_joints(&at)?;
         let m = env.inertia_matrix(&joints)?;
-        let (kd, kp) = (0.5 / dt, 1.0 / (16.0 * dt * dt));
         let mut k = DMatrix::zeros(du, dx);
         let mut off = DVector::from_column_slice(u);
         for (a, &(i, _, _, _, gear)) in pd.iter().enumerate() {

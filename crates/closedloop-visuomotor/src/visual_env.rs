@@ -91,7 +91,6 @@ pub struct VisualEnv {
     first: Vec<f64>,
     timers: Arc<Timers>,
     schedule: ActionSchedule,
-    t: usize,
 }
 
 impl VisualEnv {
@@ -123,7 +122,6 @@ impl VisualEnv {
             first: vec![0.0; p],
             timers,
             schedule: ActionSchedule::default(),
-            t: 0,
         })
     }
 
@@ -140,8 +138,8 @@ impl VisualEnv {
             .collect()
     }
 
-    /// Actions that follow `schedule` instead of what the caller passes to `step` (counted
-    /// in steps since the last reset or state restore).
+    /// Actions that follow `schedule` instead of what the caller passes to `step`, at the
+    /// task env's step index (0 after a reset; restored with a state).
     pub fn set_schedule(&mut self, schedule: ActionSchedule) {
         self.schedule = schedule;
     }
@@ -193,7 +191,6 @@ impl Env for VisualEnv {
         let t = Instant::now();
         let obs = self.env.reset(seed)?;
         add(&self.timers.sim_ns, t);
-        self.t = 0;
         self.see().map_err(core)?;
         self.first = self.current.clone();
         Ok(self.full(obs))
@@ -204,10 +201,9 @@ impl Env for VisualEnv {
             self.env.step(action)?
         } else {
             let mut a = action.to_vec();
-            self.schedule.apply(self.t, &mut a);
+            self.schedule.apply(self.env.step_index(), &mut a);
             self.env.step(&a)?
         };
-        self.t += 1;
         add(&self.timers.sim_ns, t);
         self.see().map_err(core)?;
         step.obs = self.full(std::mem::take(&mut step.obs));
@@ -220,7 +216,6 @@ impl Env for VisualEnv {
     /// episode's first frame (conditions restore states at the start of an episode).
     fn set_state(&mut self, state: &EnvState) -> Result<(), CoreError> {
         self.env.set_state(state)?;
-        self.t = 0;
         self.see().map_err(core)?;
         self.first = self.current.clone();
         Ok(())
