@@ -1,6 +1,9 @@
 //! Parameter overrides ("effects"): named changes to an MJCF model's physical parameters,
 //! applied to one env instance's private copy of the model. Domain randomisation (SimOpt,
-//! thesis ch. 7) and sim-to-real gap diagnosis build on these.
+//! thesis ch. 7) and sim-to-real gap diagnosis build on these. Four appearance parameters
+//! (geom and material colours, light colour, camera placement) change only what a camera
+//! sees; the multi-view TCN data generator (closedloop-tcn) randomises nuisance factors
+//! with them.
 //!
 //! Text form, as on the command line: `<param>:<object>=<value>[,<value>...]`, e.g.
 //! `joint.damping:joint0=0.05`, `geom.friction:block=0.5,0.005,0.0001`,
@@ -51,11 +54,23 @@ pub enum Param {
     /// Body position in its parent's frame (x, y, z in m), e.g. where a cabinet stands.
     #[serde(rename = "body.pos")]
     BodyPos,
+    /// Geom colour (r, g, b, a in [0, 1]); shown where the geom has no material.
+    #[serde(rename = "geom.rgba")]
+    GeomRgba,
+    /// Material colour (r, g, b, a in [0, 1]), multiplying its texture.
+    #[serde(rename = "material.rgba")]
+    MaterialRgba,
+    /// Diffuse colour of a light (r, g, b ≥ 0).
+    #[serde(rename = "light.diffuse")]
+    LightDiffuse,
+    /// Camera position in its body's frame (x, y, z in m).
+    #[serde(rename = "camera.pos")]
+    CameraPos,
 }
 
 impl Param {
     /// Every parameter, in a fixed order.
-    pub const ALL: [Param; 10] = [
+    pub const ALL: [Param; 14] = [
         Param::JointDamping,
         Param::JointFrictionloss,
         Param::JointArmature,
@@ -66,6 +81,10 @@ impl Param {
         Param::GeomFriction,
         Param::GeomSolref,
         Param::BodyPos,
+        Param::GeomRgba,
+        Param::MaterialRgba,
+        Param::LightDiffuse,
+        Param::CameraPos,
     ];
 
     /// The text name (`joint.damping`).
@@ -81,6 +100,10 @@ impl Param {
             Param::GeomFriction => "geom.friction",
             Param::GeomSolref => "geom.solref",
             Param::BodyPos => "body.pos",
+            Param::GeomRgba => "geom.rgba",
+            Param::MaterialRgba => "material.rgba",
+            Param::LightDiffuse => "light.diffuse",
+            Param::CameraPos => "camera.pos",
         }
     }
 
@@ -93,7 +116,10 @@ impl Param {
             | Param::JointStiffness => ObjKind::Joint,
             Param::ActuatorGain | Param::ActuatorForceLimit => ObjKind::Actuator,
             Param::BodyMass | Param::BodyPos => ObjKind::Body,
-            Param::GeomFriction | Param::GeomSolref => ObjKind::Geom,
+            Param::GeomFriction | Param::GeomSolref | Param::GeomRgba => ObjKind::Geom,
+            Param::MaterialRgba => ObjKind::Material,
+            Param::LightDiffuse => ObjKind::Light,
+            Param::CameraPos => ObjKind::Camera,
         }
     }
 
@@ -101,7 +127,8 @@ impl Param {
         match self {
             Param::GeomFriction => 1..=3,
             Param::GeomSolref => 2..=2,
-            Param::BodyPos => 3..=3,
+            Param::BodyPos | Param::LightDiffuse | Param::CameraPos => 3..=3,
+            Param::GeomRgba | Param::MaterialRgba => 4..=4,
             _ => 1..=1,
         }
     }
@@ -195,7 +222,10 @@ impl Override {
             Param::GeomSolref if self.value[0] <= 0.0 => {
                 Err(invalid("solref timeconst must be positive".into()))
             }
-            Param::ActuatorGain | Param::BodyPos => Ok(()),
+            Param::ActuatorGain | Param::BodyPos | Param::CameraPos => Ok(()),
+            Param::GeomRgba | Param::MaterialRgba if self.value.iter().any(|v| *v > 1.0) => {
+                Err(invalid("colour components must lie in [0, 1]".into()))
+            }
             _ if !nonneg => Err(invalid("must be non-negative".into())),
             _ => Ok(()),
         }
@@ -236,6 +266,10 @@ impl Override {
             }
             Param::GeomSolref => model.geom_solref_mut()[id].copy_from_slice(v),
             Param::BodyPos => model.body_pos_mut()[id].copy_from_slice(v),
+            Param::GeomRgba => model.geom_rgba_mut()[id] = [0, 1, 2, 3].map(|i| v[i] as f32),
+            Param::MaterialRgba => model.mat_rgba_mut()[id] = [0, 1, 2, 3].map(|i| v[i] as f32),
+            Param::LightDiffuse => model.light_diffuse_mut()[id] = [0, 1, 2].map(|i| v[i] as f32),
+            Param::CameraPos => model.cam_pos_mut()[id].copy_from_slice(v),
         }
         Ok(())
     }
@@ -260,6 +294,10 @@ impl Override {
             Param::GeomFriction => model.geom_friction()[id].to_vec(),
             Param::GeomSolref => model.geom_solref()[id].to_vec(),
             Param::BodyPos => model.body_pos()[id].to_vec(),
+            Param::GeomRgba => model.geom_rgba()[id].map(f64::from).to_vec(),
+            Param::MaterialRgba => model.mat_rgba()[id].map(f64::from).to_vec(),
+            Param::LightDiffuse => model.light_diffuse()[id].map(f64::from).to_vec(),
+            Param::CameraPos => model.cam_pos()[id].to_vec(),
         })
     }
 }

@@ -34,6 +34,10 @@ pub enum ObjKind {
     Actuator,
     /// `<equality>` children
     Equality,
+    /// `<light>`
+    Light,
+    /// `<material>`
+    Material,
 }
 
 impl ObjKind {
@@ -47,6 +51,8 @@ impl ObjKind {
             ObjKind::Sensor => MjtObjBase::mjOBJ_SENSOR,
             ObjKind::Actuator => MjtObjBase::mjOBJ_ACTUATOR,
             ObjKind::Equality => MjtObjBase::mjOBJ_EQUALITY,
+            ObjKind::Light => MjtObjBase::mjOBJ_LIGHT,
+            ObjKind::Material => MjtObjBase::mjOBJ_MATERIAL,
         }
     }
 
@@ -61,6 +67,8 @@ impl ObjKind {
             ObjKind::Sensor => "sensor",
             ObjKind::Actuator => "actuator",
             ObjKind::Equality => "equality",
+            ObjKind::Light => "light",
+            ObjKind::Material => "material",
         }
     }
 
@@ -75,6 +83,8 @@ impl ObjKind {
             ObjKind::Sensor => f.nsensor,
             ObjKind::Actuator => f.nu,
             ObjKind::Equality => f.neq,
+            ObjKind::Light => f.nlight,
+            ObjKind::Material => f.nmat,
         }) as usize
     }
 }

@@ -293,4 +293,46 @@ mod tests {
                 .contains("top, side")
         );
     }
+
+    /// Appearance overrides change what a camera sees and nothing else: one camera renders
+    /// two models that differ in a wall's colour and a light's, and only the overridden
+    /// model's image turns red.
+    #[test]
+    fn appearance_overrides_recolour_the_image() {
+        let scene = Scene::load("pour_v1").expect("scene");
+        let ovs: Vec<crate::Override> = [
+            "geom.rgba:wall_left=1,0,0,1",
+            "light.diffuse:sun=0.9,0.9,0.9",
+        ]
+        .iter()
+        .map(|s| s.parse().expect("parses"))
+        .collect();
+        let mut plain = MujocoEnv::new(&scene, &[]).expect("env");
+        let mut red = MujocoEnv::new(&scene, &ovs).expect("env");
+        plain.reset(0).expect("reset");
+        red.reset(0).expect("reset");
+        assert_eq!(plain.get_state(), red.get_state(), "physics untouched");
+        let (w, h) = (64, 48);
+        let mut cam = OffscreenCamera::new(plain.model(), w, h, false).expect("EGL renderer");
+        let sel = CameraSel::by_name(plain.model(), "moving").expect("camera");
+        let count = |img: &CameraImage| {
+            img.rgb
+                .chunks(3)
+                .filter(|c| is_red([c[0], c[1], c[2]]))
+                .count()
+        };
+        let a = count(&cam.render(plain.data_mut(), sel).expect("render"));
+        let b = count(&cam.render(red.data_mut(), sel).expect("render"));
+        assert!(
+            a < w * h / 50 && b > w * h / 10,
+            "red pixels: plain {a}, overridden {b}"
+        );
+        assert!(
+            "geom.rgba:wall_left=2,0,0,1"
+                .parse::<crate::Override>()
+                .expect("parses")
+                .validate()
+                .is_err()
+        );
+    }
 }
