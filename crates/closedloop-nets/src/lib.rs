@@ -38,5 +38,5 @@ pub use mlp::{
     Activation, GaussianPolicy, GaussianPolicyConfig, Mlp, MlpConfig, ValueNet, ValueNetConfig,
 };
 pub use spatial_softmax::{SpatialSoftArgmax, SpatialSoftArgmaxConfig};
-pub use tcn::{Tcn, TcnConfig};
+pub use tcn::{OrderClassifier, OrderClassifierConfig, Tcn, TcnConfig};
 pub use visuomotor::{VisuomotorConfig, VisuomotorNet};

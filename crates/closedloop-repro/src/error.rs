@@ -18,6 +18,9 @@ pub enum ReproError {
     /// The visuomotor pipeline failed.
     #[error(transparent)]
     Visuomotor(#[from] closedloop_visuomotor::VisuomotorError),
+    /// The TCN pipeline failed.
+    #[error(transparent)]
+    Tcn(#[from] closedloop_tcn::TcnError),
     /// Writing the report failed.
     #[error(transparent)]
     Data(#[from] closedloop_data::DataError),

@@ -47,6 +47,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         "fig7.7-swing-peg",
         "Sec. 7.4.4 / Fig. 7.6 left, 7.7: SimOpt on swing-peg-in-hole against perturbed rope and robot, covariance heat maps",
     ),
+    (
+        "tcn-tables",
+        "Tables 5.1-5.3: multi-view TCN vs single-view TCN vs shuffle & learn vs baselines, pouring alignment and attribute classification",
+    ),
 ];
 
 /// Runs experiment `name`.
@@ -70,6 +74,7 @@ pub fn run_experiment(
         "fig7.4-drawer-dr" => drawer_dr::run(budget, seed, threads, progress),
         "fig7.4-drawer-simopt" => drawer_simopt::run(budget, seed, threads, progress),
         "fig7.7-swing-peg" => swing_peg::run(budget, seed, threads, progress),
+        "tcn-tables" => crate::tcn_tables::run(budget, seed, threads, progress),
         other => Err(ReproError::Usage(format!(
             "unknown experiment '{other}'; known: {}",
             EXPERIMENTS

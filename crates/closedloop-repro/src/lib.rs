@@ -16,10 +16,14 @@
 //!   loop with the handle's x hidden.
 //! - [`swing_peg`]: Sec. 7.4.4 / Fig. 7.7 — SimOpt on swing-peg-in-hole against a perturbed
 //!   rope and robot, with covariance heat maps.
+//! - [`tcn_tables`]: Tables 5.1–5.3 — multi-view vs single-view TCN vs shuffle & learn vs
+//!   baselines on rendered multi-view pouring.
+//! - [`tcn_run`]: TCN training runs and evaluation figures (shared with `closedloop train
+//!   tcn` / `eval tcn`).
 //! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
 //! - [`experiments`]: the registry by CLI name.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
-//! - [`plot`], [`heatmap`], [`bars`], [`frames`], [`report`], [`budget`]: learning-curve, heat-map,
+//! - [`plot`], [`heatmap`], [`bars`], [`frames`], [`scatter`], [`report`], [`budget`]: learning-curve, heat-map,
 //!   bar and camera-frame PNGs,
 //!   report folders, budgets.
 //!
@@ -44,7 +48,10 @@ pub mod reacher;
 pub mod reacher_eval;
 pub mod report;
 pub mod run;
+pub mod scatter;
 pub mod swing_peg;
+pub mod tcn_run;
+pub mod tcn_tables;
 pub mod vision_pretrain;
 pub mod visuomotor_budget;
 

@@ -171,7 +171,7 @@ impl LinePlot {
     }
 }
 
-fn bounds(v: &[f64], log: bool) -> (f64, f64) {
+pub(crate) fn bounds(v: &[f64], log: bool) -> (f64, f64) {
     let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if log {

@@ -6,6 +6,7 @@ use crate::bars::BarChart;
 use crate::frames::FrameGrid;
 use crate::heatmap::HeatMaps;
 use crate::plot::LinePlot;
+use crate::scatter::Scatter;
 use closedloop_data::atomic::write_file;
 use std::path::{Path, PathBuf};
 
@@ -20,6 +21,8 @@ pub enum Figure {
     Bars(BarChart),
     /// Camera frames.
     Frames(FrameGrid),
+    /// Grouped 2-D points.
+    Scatter(Scatter),
 }
 
 impl Figure {
@@ -30,6 +33,7 @@ impl Figure {
             Figure::Heat(h) => h.render(path),
             Figure::Bars(b) => b.render(path),
             Figure::Frames(f) => f.render(path),
+            Figure::Scatter(s) => s.render(path),
         }
     }
 }
@@ -49,6 +53,12 @@ impl From<BarChart> for Figure {
 impl From<FrameGrid> for Figure {
     fn from(f: FrameGrid) -> Self {
         Figure::Frames(f)
+    }
+}
+
+impl From<Scatter> for Figure {
+    fn from(s: Scatter) -> Self {
+        Figure::Scatter(s)
     }
 }
 

@@ -31,6 +31,8 @@ pub enum DatasetCmd {
         /// Dataset root.
         dir: PathBuf,
     },
+    /// Render multi-view pouring sequences for TCN training (train/val/test datasets).
+    Multiview(super::tcn::MultiviewArgs),
 }
 
 /// Arguments of `dataset record`.
@@ -75,6 +77,7 @@ pub enum RecordPolicy {
 pub fn run(g: Global, c: DatasetCmd) -> Result<()> {
     match c {
         DatasetCmd::Record(a) => record(g, a),
+        DatasetCmd::Multiview(a) => super::tcn::multiview(g, a),
         DatasetCmd::Info { dir, json } => {
             let ds = Dataset::open(&dir)?;
             let report = ValidationReport::of(&ds);

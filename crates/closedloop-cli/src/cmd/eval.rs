@@ -19,10 +19,14 @@ use std::path::PathBuf;
 
 /// Arguments of `eval`.
 #[derive(Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct EvalArgs {
+    /// What else to evaluate.
+    #[command(subcommand)]
+    pub what: Option<EvalCmd>,
     /// Checkpoint folder written by `train traj` (e.g. checkpoints/<run>/final).
     #[arg(long)]
-    pub checkpoint: PathBuf,
+    pub checkpoint: Option<PathBuf>,
     /// Random test instances for the global policy.
     #[arg(long, default_value_t = 300)]
     pub episodes: usize,
@@ -34,16 +38,29 @@ pub struct EvalArgs {
     pub json: Option<PathBuf>,
 }
 
+/// Evaluations with their own arguments.
+#[derive(clap::Subcommand, Debug)]
+pub enum EvalCmd {
+    /// A TCN checkpoint or baseline: alignment and attribute-classification errors (ch. 5).
+    Tcn(super::tcn::TcnEvalArgs),
+}
+
 /// Runs `eval` on a trajectory-RL or a policy-gradient checkpoint (told apart by the
-/// `kind` in its config.json).
-pub fn run(g: Global, a: EvalArgs) -> Result<()> {
-    let kind = closedloop_data::Checkpoint::load_config(&a.checkpoint)?
+/// `kind` in its config.json), or `eval tcn`.
+pub fn run(g: Global, mut a: EvalArgs) -> Result<()> {
+    if let Some(EvalCmd::Tcn(t)) = a.what.take() {
+        return super::tcn::eval(g, t);
+    }
+    let Some(checkpoint) = a.checkpoint.clone() else {
+        anyhow::bail!("give --checkpoint DIR (or a subcommand: eval tcn)");
+    };
+    let kind = closedloop_data::Checkpoint::load_config(&checkpoint)?
         .get("kind")
         .and_then(|k| k.as_str().map(String::from));
     if kind.as_deref() == Some("ppo") {
-        return eval_ppo(g, &a);
+        return eval_ppo(g, &a, &checkpoint);
     }
-    let loaded = load_final(&a.checkpoint)?;
+    let loaded = load_final(&checkpoint)?;
     let scene = Scene::load(&loaded.task)?;
     let mut envs = make_envs(&scene, a.threads.unwrap_or_else(rayon::current_num_threads))?;
     let spec = closedloop_core::Env::spec(&envs[0]).clone();
@@ -117,8 +134,8 @@ pub fn run(g: Global, a: EvalArgs) -> Result<()> {
 }
 
 /// Deterministic episodes of a PPO/TRPO policy on `--episodes` seeded resets.
-fn eval_ppo(g: Global, a: &EvalArgs) -> Result<()> {
-    let loaded = super::ppo_run::load(&a.checkpoint)?;
+fn eval_ppo(g: Global, a: &EvalArgs, checkpoint: &std::path::Path) -> Result<()> {
+    let loaded = super::ppo_run::load(checkpoint)?;
     let scene = Scene::load(&loaded.task)?;
     let mut envs = make_envs(&scene, a.threads.unwrap_or_else(rayon::current_num_threads))?;
     let eps = closedloop_rl::eval::evaluate(

@@ -18,6 +18,7 @@ pub mod render;
 pub mod scenes;
 pub mod simopt;
 pub mod simopt_io;
+pub mod tcn;
 pub mod train;
 pub mod train_pose;
 pub mod train_ppo;

@@ -28,6 +28,8 @@ pub enum TrainCmd {
     Trpo(super::train_ppo::PpoArgs),
     /// Pose pre-training of the visuomotor trunk on a LeRobot image dataset (Sec. 2.4.4).
     Pose(super::train_pose::PoseArgs),
+    /// A Time-Contrastive Network (ch. 5) on multi-view sequences, or a baseline objective.
+    Tcn(super::tcn::TcnTrainArgs),
 }
 
 /// Local optimiser names on the command line.
@@ -147,6 +149,7 @@ pub fn run(g: Global, cmd: TrainCmd) -> Result<()> {
         TrainCmd::Ppo(a) => super::train_ppo::run(g, a, "ppo"),
         TrainCmd::Trpo(a) => super::train_ppo::run(g, a, "trpo"),
         TrainCmd::Pose(a) => super::train_pose::run(g, a),
+        TrainCmd::Tcn(a) => super::tcn::train(g, a),
     }
 }
 

@@ -1,15 +1,18 @@
 //! Metric-learning losses of the TCN (thesis Sec. 5.3, 5.4.1): triplet with semi-hard
 //! negative mining (Schroff et al. 2015), npairs (Sohn 2016) and lifted structured
-//! embedding (Song et al. 2015). Each takes embeddings and integer labels (same label =
+//! embedding (Song et al. 2015), and the explicit-triplet margin loss of the single-view TCN.
+//! The batch losses take embeddings and integer labels (same label =
 //! positive pair); the label masks are built on the host, the distances and the loss on the
 //! device so that gradients reach the embeddings.
 
 mod lifted;
+mod margin;
 mod npairs;
 mod pairwise;
 mod triplet;
 
 pub use lifted::lifted_structured_loss;
+pub use margin::triplet_margin_loss;
 pub use npairs::npairs_loss;
 pub use pairwise::{LabelMasks, pairwise_squared_distances, same_label_mask};
 pub use triplet::triplet_semihard_loss;

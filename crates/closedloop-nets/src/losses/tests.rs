@@ -64,3 +64,28 @@ fn batches_without_pairs_are_errors() {
     assert!(lifted_structured_loss(e.clone(), &[1, 1, 1], 1.0).is_err());
     assert!(triplet_semihard_loss(e, &[0, 1], 0.2).is_err());
 }
+
+#[test]
+fn margin_loss_is_zero_when_negatives_are_far_and_counts_the_margin_otherwise() {
+    let device = Device::flex();
+    let t = |v: Vec<f32>| tensor(v, [2, 2], &device).expect("t");
+    let a = t(vec![0.0, 0.0, 1.0, 1.0]);
+    let far = values(
+        triplet_margin_loss(a.clone(), a.clone(), t(vec![3.0, 0.0, 1.0, -2.0]), 0.2).expect("l"),
+    )
+    .expect("v");
+    assert!(far[0].abs() < 1e-7, "{far:?}");
+    // Negatives equal to the anchors: every row costs exactly the margin.
+    let same =
+        values(triplet_margin_loss(a.clone(), a.clone(), a.clone(), 0.2).expect("l")).expect("v");
+    assert!((same[0] - 0.2).abs() < 1e-6, "{same:?}");
+    assert!(
+        triplet_margin_loss(
+            a.clone(),
+            a.clone(),
+            tensor(vec![0.0; 3], [1, 3], &device).expect("t"),
+            0.2
+        )
+        .is_err()
+    );
+}

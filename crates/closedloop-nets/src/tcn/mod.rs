@@ -7,11 +7,13 @@
 mod blocks;
 mod config;
 mod net;
+mod order;
 mod weights;
 
 pub use blocks::{BasicConv2d, InceptionA};
 pub use config::TcnConfig;
 pub use net::{InceptionTrunk, Tcn};
+pub use order::{OrderClassifier, OrderClassifierConfig};
 pub use weights::load_inception_v3;
 
 #[cfg(test)]

@@ -25,7 +25,7 @@ pub use drawer::{DRAWER_JOINTS, DrawerTask, OPEN_TARGET_M, SUCCESS_OPEN_M};
 pub use generic::GenericTask;
 pub use gripper_pusher::GripperPusherTask;
 pub use point_mass::PointMassTask;
-pub use pour::{POURING_DISTANCE_M, PourLabels, PourTask, pour_labels};
+pub use pour::{POURING_DISTANCE_M, PourActor, PourLabels, PourTask, ROBOT_PARK, pour_labels};
 pub use reacher::ReacherTask;
 pub use swing_peg::{SUCCESS_RADIUS_M, SWING_PEG_JOINTS, SwingPegTask};
 

@@ -17,6 +17,10 @@
 //! Scripted demonstrator (privileged): lift, carry the mouth over the recipient, tilt to
 //! −2 rad, hold while the beads run out, tilt back.
 
+mod actors;
+
+pub use actors::{PourActor, ROBOT_PARK};
+
 use super::{Data, Task};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup, lookup_mocap};

@@ -1,0 +1,44 @@
+//! `closedloop-tcn`: Time-Contrastive Networks (thesis ch. 5, Appendix A.2).
+//!
+//! - [`appearance`]: per-sequence nuisance factors (colours, lights, camera placement) with
+//!   held-out hue bands.
+//! - [`motion`]: scripted palm paths of the pouring analogue — pouring, moving the cup,
+//!   spilling, tipping — for either embodiment.
+//! - [`generate`]: multi-view sequences rendered from MuJoCo with Table 5.3's attribute
+//!   labels and the alignment key frames; [`store`] writes them as LeRobot datasets (one
+//!   per split) and [`dataset`] loads them, with the consistency checks; [`plan`] says
+//!   how many sequences of which kind each split holds.
+//!
+//! - [`sampling`]: the multi-view, single-view and shuffle & learn training tuples;
+//!   [`train`]: Adam on one objective with selection by validation loss and by validation
+//!   classification (Tables 5.1 / 5.2); [`model`]: the trained model, the untrained,
+//!   pixel and random baselines as embedders, and checkpoints.
+//! - [`metrics`]: the alignment error and the balanced 1-NN attribute classification
+//!   error of Sec. 5.4.1; [`evaluate`]: both for one embedder, with throughput and a 2-D
+//!   PCA projection.
+//!
+//! It does not define the networks or the metric losses (closedloop-nets).
+
+pub mod appearance;
+pub mod dataset;
+pub mod error;
+pub mod evaluate;
+pub mod generate;
+pub mod metrics;
+pub mod model;
+pub mod motion;
+pub mod plan;
+pub mod sampling;
+pub mod store;
+pub mod train;
+
+pub use error::TcnError;
+
+#[cfg(test)]
+mod dataset_tests;
+#[cfg(test)]
+mod generate_tests;
+#[cfg(test)]
+mod metrics_tests;
+#[cfg(test)]
+mod train_tests;

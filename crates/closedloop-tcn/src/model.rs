@@ -1,0 +1,192 @@
+//! The trained object and what evaluation embeds with: a TCN (closedloop-nets) plus, for
+//! shuffle & learn, its order classifier; the image → tensor conversion; embedding whole
+//! sequences in batches; and the checkpoint folder (`model.safetensors` with the TCN's
+//! tensors under `tcn.*`, `config.json` with kind `tcn`, the net config and the method).
+//! The baselines without training — an untrained trunk, raw pixels, random vectors — are
+//! [`Embedder`]s too, so every metric treats them alike.
+
+use crate::TcnError;
+use crate::dataset::SequenceSet;
+use crate::sampling::FrameRef;
+use burn::module::Module;
+use burn::tensor::{Device, Tensor};
+use closedloop_core::seed::rng_from_seed;
+use closedloop_data::Checkpoint;
+use closedloop_nets::convert::{tensor, values};
+use closedloop_nets::{NamedTensors, OrderClassifier, Tcn, TcnConfig, load_named, named_tensors};
+use rand::RngExt;
+use std::path::{Path, PathBuf};
+
+/// A TCN and, for shuffle & learn, its order head.
+#[derive(Module, Debug)]
+pub struct TcnModel {
+    /// The embedding network.
+    pub tcn: Tcn,
+    /// Shuffle & learn's classifier (None otherwise).
+    pub order: Option<OrderClassifier>,
+}
+
+/// `frames` as a `[n, 3, h, w]` tensor in [−1, 1].
+pub fn images(
+    set: &SequenceSet,
+    frames: &[FrameRef],
+    device: &Device,
+) -> Result<Tensor<4>, TcnError> {
+    let (h, w) = (set.height, set.width);
+    let mut flat = vec![0f32; frames.len() * 3 * h * w];
+    for (i, f) in frames.iter().enumerate() {
+        let rgb = &set.sequences[f.seq].views[f.view][f.t];
+        let out = &mut flat[i * 3 * h * w..(i + 1) * 3 * h * w];
+        for (p, px) in rgb.chunks_exact(3).enumerate() {
+            for c in 0..3 {
+                out[c * h * w + p] = f32::from(px[c]) / 127.5 - 1.0;
+            }
+        }
+    }
+    Ok(tensor(flat, [frames.len(), 3, h, w], device)?)
+}
+
+/// Something that maps a frame to a vector.
+pub enum Embedder {
+    /// A TCN (trained or not), on an inference device.
+    Net(Box<Tcn>, Device),
+    /// The image itself, box-downsampled to `side × side` RGB.
+    Pixels(usize),
+    /// An i.i.d. Gaussian vector of this size per frame (nearest neighbours are then
+    /// uniformly random frames: the thesis' "Random" baseline).
+    Random(usize, u64),
+}
+
+/// Embeddings of every frame: `out[seq][view][t]`.
+pub type SetEmbeddings = Vec<Vec<Vec<Vec<f32>>>>;
+
+impl Embedder {
+    /// Embeds every frame of every view of `set` (batches of 64).
+    pub fn embed_set(&self, set: &SequenceSet) -> Result<SetEmbeddings, TcnError> {
+        let mut out: SetEmbeddings = Vec::with_capacity(set.sequences.len());
+        for (s, seq) in set.sequences.iter().enumerate() {
+            let mut per_view = Vec::with_capacity(seq.views.len());
+            for view in 0..seq.views.len() {
+                let refs: Vec<FrameRef> = (0..seq.len())
+                    .map(|t| FrameRef { seq: s, view, t })
+                    .collect();
+                per_view.push(self.embed(set, &refs)?);
+            }
+            out.push(per_view);
+        }
+        Ok(out)
+    }
+
+    /// Embeds the given frames.
+    pub fn embed(&self, set: &SequenceSet, frames: &[FrameRef]) -> Result<Vec<Vec<f32>>, TcnError> {
+        match self {
+            Embedder::Net(net, device) => {
+                let mut out = Vec::with_capacity(frames.len());
+                for chunk in frames.chunks(64) {
+                    let e = net.forward(images(set, chunk, device)?)?;
+                    let [_, d] = e.dims();
+                    out.extend(values(e)?.chunks(d).map(<[f32]>::to_vec));
+                }
+                Ok(out)
+            }
+            Embedder::Pixels(side) => Ok(frames
+                .iter()
+                .map(|f| {
+                    pixels(
+                        &set.sequences[f.seq].views[f.view][f.t],
+                        set.width,
+                        set.height,
+                        *side,
+                    )
+                })
+                .collect()),
+            Embedder::Random(d, seed) => Ok(frames
+                .iter()
+                .map(|f| {
+                    let key = seed ^ ((f.seq as u64) << 40) ^ ((f.view as u64) << 32) ^ f.t as u64;
+                    let mut rng = rng_from_seed(key);
+                    (0..*d)
+                        .map(|_| closedloop_core::seed::standard_normal(&mut rng) as f32)
+                        .collect()
+                })
+                .collect()),
+        }
+    }
+}
+
+fn pixels(rgb: &[u8], width: usize, height: usize, side: usize) -> Vec<f32> {
+    let side = side.max(1);
+    let mut out = vec![0f32; side * side * 3];
+    let mut count = vec![0f32; side * side];
+    for y in 0..height {
+        for x in 0..width {
+            let cell = (y * side / height) * side + x * side / width;
+            count[cell] += 1.0;
+            for c in 0..3 {
+                out[cell * 3 + c] += f32::from(rgb[(y * width + x) * 3 + c]) / 255.0;
+            }
+        }
+    }
+    for (i, v) in out.iter_mut().enumerate() {
+        *v /= count[i / 3].max(1.0);
+    }
+    out
+}
+
+/// Draws a random number for the random baseline seed (kept here so callers need no rng).
+pub fn random_seed(seed: u64) -> u64 {
+    rng_from_seed(seed).random()
+}
+
+/// Writes a TCN checkpoint folder.
+pub fn save_tcn(
+    dir: &Path,
+    net: &Tcn,
+    net_config: &TcnConfig,
+    extra: serde_json::Value,
+    metrics: &serde_json::Value,
+) -> Result<PathBuf, TcnError> {
+    let tensors: NamedTensors = named_tensors(net)?
+        .into_iter()
+        .map(|(k, v)| (format!("tcn.{k}"), v))
+        .collect();
+    let config = serde_json::json!({
+        "kind": "tcn",
+        "net": net_config,
+        "training": extra,
+    });
+    Ok(Checkpoint::save(dir, &tensors, &config, metrics)?)
+}
+
+/// Loads a TCN checkpoint onto `device`; the stored net config rebuilds the architecture
+/// and every tensor must match it. `expect_embedding`, when given, must equal the stored
+/// embedding size.
+pub fn load_tcn(
+    dir: &Path,
+    device: &Device,
+    expect_embedding: Option<usize>,
+) -> Result<(Tcn, TcnConfig), TcnError> {
+    let ck = Checkpoint::load(dir)?;
+    if ck.config.get("kind").and_then(|k| k.as_str()) != Some("tcn") {
+        return Err(TcnError::Mismatch(format!(
+            "{}: not a TCN checkpoint (kind {:?})",
+            dir.display(),
+            ck.config.get("kind")
+        )));
+    }
+    let cfg: TcnConfig = serde_json::from_value(ck.config["net"].clone())?;
+    if let Some(d) = expect_embedding.filter(|d| *d != cfg.embedding) {
+        return Err(TcnError::Mismatch(format!(
+            "{}: the embedding has {} dimensions, {d} were expected",
+            dir.display(),
+            cfg.embedding
+        )));
+    }
+    let tensors: NamedTensors = ck
+        .tensors
+        .into_iter()
+        .filter_map(|(k, v)| k.strip_prefix("tcn.").map(|k| (k.to_string(), v)))
+        .collect();
+    let net = load_named(cfg.init(device)?, &tensors)?;
+    Ok((net, cfg))
+}

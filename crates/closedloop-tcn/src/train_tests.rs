@@ -1,0 +1,72 @@
+//! Learning test: a multi-view TCN fits a tiny rendered set (its triplet loss on the
+//! training sequences falls), and its checkpoint reloads to the same embeddings and refuses
+//! a caller that expects another embedding size.
+
+use crate::dataset::SequenceSet;
+use crate::generate::{RenderConfig, render_all};
+use crate::model::{Embedder, load_tcn, save_tcn};
+use crate::plan::{Composition, specs};
+use crate::train::{Method, TrainConfig, train};
+use closedloop_nets::{Backend, load_named};
+use closedloop_sim::Scene;
+
+#[test]
+fn a_multi_view_tcn_fits_a_tiny_set_and_round_trips_through_its_checkpoint() {
+    let scene = Scene::load("pour_v1").expect("scene");
+    let cfg = RenderConfig {
+        width: 96,
+        height: 96,
+        stride: 4,
+        ..RenderConfig::default()
+    };
+    let comp = Composition {
+        pour_human: 1,
+        pour_robot: 1,
+        other_human: 0,
+        other_robot: 0,
+    };
+    let seqs = render_all(&scene, &specs("train", comp, 1), &cfg, &|_, _| {}).expect("render");
+    let set = SequenceSet::from_rendered(seqs, &cfg).expect("set");
+    let config = TrainConfig {
+        method: Method::MvTriplet,
+        steps: 40,
+        batch: 8,
+        eval_every: 8,
+        val_batches: 4,
+        ..TrainConfig::default()
+    };
+    // Validating on the training set itself: this checks fitting, not generalisation.
+    let out = train(&set, &set, &config, Backend::Flex, &mut |_, _, _| {}).expect("train");
+    let (first, last) = (&out.curve[0], out.curve.last().expect("curve"));
+    eprintln!("{:?}", out.curve);
+    assert!(
+        last.val_loss < 0.8 * first.val_loss,
+        "{first:?} -> {last:?}"
+    );
+    let device = Backend::Flex.device().expect("device");
+    let net =
+        load_named(out.net_config.init(&device).expect("net"), &out.best_loss.1).expect("load");
+    let tmp = tempfile::tempdir().expect("tmp");
+    let dir = tmp.path().join("ck");
+    save_tcn(
+        &dir,
+        &net,
+        &out.net_config,
+        serde_json::json!({}),
+        &serde_json::json!({}),
+    )
+    .expect("save");
+    let (back, back_cfg) = load_tcn(&dir, &device, Some(32)).expect("load");
+    assert_eq!(back_cfg.embedding, 32);
+    let a = Embedder::Net(Box::new(net), device.clone())
+        .embed_set(&set)
+        .expect("embed");
+    let b = Embedder::Net(Box::new(back), device.clone())
+        .embed_set(&set)
+        .expect("embed");
+    assert_eq!(a, b);
+    let e = load_tcn(&dir, &device, Some(16))
+        .expect_err("size")
+        .to_string();
+    assert!(e.contains("32 dimensions, 16 were expected"), "{e}");
+}
