@@ -5,7 +5,9 @@ use closedloop_e2e::closedloop;
 use predicates::prelude::*;
 use predicates::str::contains;
 
-fn check(name: &str, methods: &[&str]) {
+/// Runs `name` at the tiny budget and checks its report; returns the report folder (and
+/// the temporary directory that holds it).
+fn check(name: &str, methods: &[&str]) -> (tempfile::TempDir, std::path::PathBuf) {
     let tmp = tempfile::tempdir().expect("tmp");
     let out = tmp.path().join(name);
     closedloop()
@@ -38,6 +40,7 @@ fn check(name: &str, methods: &[&str]) {
         let name = p.file_name().to_string_lossy().to_string();
         assert!(md.contains(&name), "report does not show {name}");
     }
+    (tmp, out)
 }
 
 #[test]
@@ -159,5 +162,41 @@ fn visuomotor_generalisation_runs_at_the_tiny_budget() {
         json["frame_cost"][1]["trunk_ms"]
             .as_f64()
             .is_some_and(|v| v > 0.0)
+    );
+}
+
+#[test]
+fn tcn_tables_run_at_the_tiny_budget_and_export_their_checkpoints() {
+    let (_tmp, out) = check(
+        "tcn-tables",
+        &[
+            "mv-triplet",
+            "mv-npairs",
+            "mv-lifted",
+            "sv-triplet",
+            "shuffle-learn",
+            "random",
+            "untrained TCN",
+        ],
+    );
+    for sel in ["best_loss", "best_classification"] {
+        assert!(
+            out.join(format!("checkpoints/mv-npairs/{sel}/model.safetensors"))
+                .exists()
+        );
+    }
+}
+
+#[test]
+fn tcn_reward_imitation_runs_at_the_tiny_budget() {
+    check(
+        "fig5.6-pouring",
+        &[
+            "mv-triplet",
+            "sv-triplet",
+            "shuffle-learn",
+            "untrained TCN",
+            "raw pixels (4×4)",
+        ],
     );
 }

@@ -48,17 +48,23 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         "Sec. 7.4.4 / Fig. 7.6 left, 7.7: SimOpt on swing-peg-in-hole against perturbed rope and robot, covariance heat maps",
     ),
     (
+        "fig5.6-pouring",
+        "Fig. 5.6: pouring from one third-person video, PILQR on TCN rewards (mv / sv TCN, shuffle & learn, untrained, pixels)",
+    ),
+    (
         "tcn-tables",
         "Tables 5.1-5.3: multi-view TCN vs single-view TCN vs shuffle & learn vs baselines, pouring alignment and attribute classification",
     ),
 ];
 
-/// Runs experiment `name`.
+/// Runs experiment `name`. `out` is the report folder; experiments that export trained
+/// models (tcn-tables: its selected TCN checkpoints) write them under `out/checkpoints/`.
 pub fn run_experiment(
     name: &str,
     budget: Budget,
     seed: u64,
     threads: usize,
+    out: &std::path::Path,
     progress: &dyn Fn(&str),
 ) -> Result<Report, ReproError> {
     match name {
@@ -74,7 +80,10 @@ pub fn run_experiment(
         "fig7.4-drawer-dr" => drawer_dr::run(budget, seed, threads, progress),
         "fig7.4-drawer-simopt" => drawer_simopt::run(budget, seed, threads, progress),
         "fig7.7-swing-peg" => swing_peg::run(budget, seed, threads, progress),
-        "tcn-tables" => crate::tcn_tables::run(budget, seed, threads, progress),
+        "fig5.6-pouring" => crate::tcn_imitation::run(budget, seed, threads, progress),
+        "tcn-tables" => {
+            crate::tcn_tables::run(budget, seed, threads, &out.join("checkpoints"), progress)
+        }
         other => Err(ReproError::Usage(format!(
             "unknown experiment '{other}'; known: {}",
             EXPERIMENTS

@@ -18,6 +18,8 @@
 //!   rope and robot, with covariance heat maps.
 //! - [`tcn_tables`]: Tables 5.1–5.3 — multi-view vs single-view TCN vs shuffle & learn vs
 //!   baselines on rendered multi-view pouring.
+//! - [`tcn_imitation`]: Fig. 5.6 — pouring from one video with PILQR on TCN rewards of
+//!   different embeddings.
 //! - [`tcn_run`]: TCN training runs and evaluation figures (shared with `closedloop train
 //!   tcn` / `eval tcn`).
 //! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
@@ -50,6 +52,7 @@ pub mod report;
 pub mod run;
 pub mod scatter;
 pub mod swing_peg;
+pub mod tcn_imitation;
 pub mod tcn_run;
 pub mod tcn_tables;
 pub mod vision_pretrain;

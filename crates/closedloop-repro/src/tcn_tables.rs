@@ -6,7 +6,9 @@
 //! validation classification error (Table 5.2) — and both are measured on the test split:
 //! alignment error and balanced 1-NN attribute classification error, with Table 5.3's
 //! per-attribute breakdown. The thesis' ImageNet-Inception baseline needs weights this
-//! machine cannot download; the untrained trunk stands in for it.
+//! machine cannot download; the untrained trunk stands in for it. The selected nets are
+//! written as checkpoints (`<checkpoints>/<method>/best_loss|best_classification`), which
+//! `eval tcn` and the TCN-reward imitation read.
 
 use crate::Budget;
 use crate::ReproError;
@@ -18,7 +20,7 @@ use closedloop_sim::Scene;
 use closedloop_tcn::dataset::SequenceSet;
 use closedloop_tcn::evaluate::{EvalReport, evaluate};
 use closedloop_tcn::generate::{RenderConfig, render_all};
-use closedloop_tcn::model::{Embedder, SetEmbeddings};
+use closedloop_tcn::model::{Embedder, SetEmbeddings, save_tcn};
 use closedloop_tcn::plan::{SplitPlan, specs};
 use closedloop_tcn::train::{Method, TrainConfig, TrainOutcome, train};
 use std::fmt::Write as _;
@@ -33,7 +35,7 @@ struct Row {
     step: Option<usize>,
 }
 
-fn settings(budget: Budget, seed: u64) -> (SplitPlan, RenderConfig, TrainConfig) {
+pub(crate) fn settings(budget: Budget, seed: u64) -> (SplitPlan, RenderConfig, TrainConfig) {
     let render = RenderConfig {
         width: 96,
         height: 96,
@@ -41,8 +43,8 @@ fn settings(budget: Budget, seed: u64) -> (SplitPlan, RenderConfig, TrainConfig)
         ..RenderConfig::default()
     };
     let train = TrainConfig {
-        steps: budget.pick(4, 200, 1500),
-        batch: budget.pick(4, 12, 16),
+        steps: budget.pick(4, 200, 1000),
+        batch: budget.pick(4, 12, 12),
         eval_every: budget.pick(2, 50, 100),
         val_batches: budget.pick(2, 4, 8),
         seed,
@@ -55,7 +57,7 @@ fn settings(budget: Budget, seed: u64) -> (SplitPlan, RenderConfig, TrainConfig)
     )
 }
 
-fn render_split(
+pub(crate) fn render_split(
     scene: &Scene,
     split: &str,
     plan: &SplitPlan,
@@ -78,10 +80,11 @@ fn render_split(
     Ok((SequenceSet::from_rendered(seqs, render)?, fps))
 }
 
-/// Trains every method, `threads` at a time (each run is single-threaded on the CPU).
-fn train_all(
+/// Trains `methods`, `threads` at a time (each run is single-threaded on the CPU).
+pub(crate) fn train_all(
     train_set: &SequenceSet,
     val_set: &SequenceSet,
+    methods: &[Method],
     base: &TrainConfig,
     threads: usize,
     progress: &dyn Fn(&str),
@@ -89,7 +92,7 @@ fn train_all(
     let next = AtomicUsize::new(0);
     let (tx, rx) = mpsc::channel::<String>();
     let results = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..threads.clamp(1, Method::ALL.len()))
+        let workers: Vec<_> = (0..threads.clamp(1, methods.len().max(1)))
             .map(|_| {
                 let tx = tx.clone();
                 let next = &next;
@@ -97,7 +100,7 @@ fn train_all(
                     let mut out = Vec::new();
                     loop {
                         let i = next.fetch_add(1, Ordering::Relaxed);
-                        let Some(&method) = Method::ALL.get(i) else {
+                        let Some(&method) = methods.get(i) else {
                             break;
                         };
                         let cfg = TrainConfig {
@@ -175,6 +178,7 @@ pub fn run(
     budget: Budget,
     seed: u64,
     threads: usize,
+    checkpoints: &std::path::Path,
     progress: &dyn Fn(&str),
 ) -> Result<Report, ReproError> {
     let started = Instant::now();
@@ -184,7 +188,7 @@ pub fn run(
     let (train_set, render_fps) = render_split(&scene, "train", &plan, &render, seed)?;
     let (val_set, _) = render_split(&scene, "val", &plan, &render, seed)?;
     let (test_set, _) = render_split(&scene, "test", &plan, &render, seed)?;
-    let trained = train_all(&train_set, &val_set, &base, threads, progress)?;
+    let trained = train_all(&train_set, &val_set, &Method::ALL, &base, threads, progress)?;
     progress("evaluating on the test split");
     let device = Backend::Flex
         .device()
@@ -219,20 +223,31 @@ pub fn run(
     }
     let mut summaries: Vec<TrainSummary> = Vec::new();
     for (method, out) in &trained {
-        for (rows, (step, tensors)) in [
-            (&mut by_loss, &out.best_loss),
-            (&mut by_class, &out.best_classification),
+        let train_cfg = TrainConfig {
+            method: *method,
+            ..base.clone()
+        };
+        for (rows, selection, (step, tensors)) in [
+            (&mut by_loss, "best_loss", &out.best_loss),
+            (
+                &mut by_class,
+                "best_classification",
+                &out.best_classification,
+            ),
         ] {
-            let cfg = TrainConfig {
-                method: *method,
-                ..base.clone()
-            }
-            .net_config(96, 96);
+            let cfg = train_cfg.net_config(96, 96);
             let net = load_named(
                 cfg.init(&device).map_err(closedloop_tcn::TcnError::from)?,
                 tensors,
             )
             .map_err(closedloop_tcn::TcnError::from)?;
+            save_tcn(
+                &checkpoints.join(method.label()).join(selection),
+                &net,
+                &cfg,
+                serde_json::to_value(&train_cfg)?,
+                &serde_json::json!({ "step": step, "selected_by": selection }),
+            )?;
             let (report, emb) = evaluate(
                 &test_set,
                 &Embedder::Net(Box::new(net), device.clone()),
@@ -362,6 +377,7 @@ pub fn run(
         "budget": budget, "seed": seed, "threads": threads,
         "plan": plan, "render": render, "train": base,
         "render_frames_per_s": render_fps,
+        "results": json_rows(&by_loss),
         "selected_by_loss": json_rows(&by_loss),
         "selected_by_classification": json_rows(&by_class),
         "training": summaries,

@@ -6,12 +6,15 @@
 //!   the same names datasets use for their features.
 //! - [`task`]: reset distributions, cost/reward terms and success predicates for the scenes
 //!   (`point_mass_v1`, `reacher_v1`, `gripper_pusher_v1`, `door_v1`, `drawer_v1`,
-//!   `swing_peg_v1`) and a generic task for any MJCF.
+//!   `swing_peg_v1`, `arm7_*`, `pour_v1` with its two embodiments) and a generic task for
+//!   any MJCF.
 //! - [`env`]: [`MujocoEnv`], the [`closedloop_core::Env`] over a scene and a task, with frame
 //!   skip, action clipping and full state get/set.
 //! - [`overrides`]: per-instance parameter overrides (joint damping/frictionloss/armature/
-//!   stiffness, actuator gain and force limit, body mass and position, geom friction/solref) — the hooks for domain
-//!   randomisation and sim-to-real gap diagnosis.
+//!   stiffness, actuator gain and force limit, body mass and position, geom friction/solref)
+//!   — the hooks for domain randomisation and sim-to-real gap diagnosis — and appearance
+//!   overrides (geom and material colour, light colour, camera position) for rendered
+//!   data with nuisance factors.
 //! - [`render`]: EGL offscreen RGB and depth from any named camera, plus the pinhole
 //!   projection that tests use to check image content.
 //! - [`parallel`]: rollouts over cores with rayon, one `MjData` per worker.

@@ -35,6 +35,9 @@ pub struct SequenceSpec {
     pub palette: Palette,
     /// Seed of the appearance, placement, path and camera path.
     pub seed: u64,
+    /// Start holding the source at the grasp pose (the pouring task's reset), no approach.
+    #[serde(default)]
+    pub held: bool,
 }
 
 /// Rendering settings shared by every sequence.
@@ -175,7 +178,7 @@ pub fn render_sequence(
     let dt = env.spec().dt_s;
     env.reset(spec.seed)?;
     let (source, recipient) = task.container_xy(env.data());
-    let path: Motion = motion::plan(spec.kind, source, recipient, horizon, &mut rng);
+    let path: Motion = motion::plan(spec.kind, spec.held, source, recipient, horizon, &mut rng);
     let camera_path = CameraPath::draw(&mut rng);
     let rig = lookup_mocap(env.model(), "cam_rig")?.1;
     let sels: Vec<CameraSel> = config
@@ -185,6 +188,10 @@ pub fn render_sequence(
         .collect::<Result<_, _>>()?;
     env.data_mut().mocap_pos_mut()[rig] = camera_path.at(0.0);
     task.start_free(env.data_mut(), spec.actor, path.pose(0));
+    if path.holding(0) {
+        task.set_hold(env.data_mut(), spec.actor, true);
+        env.data_mut().forward();
+    }
     let mut out = RenderedSequence {
         spec,
         appearance: overrides.iter().map(ToString::to_string).collect(),

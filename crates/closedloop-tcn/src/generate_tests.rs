@@ -14,6 +14,7 @@ fn spec(kind: SequenceKind, actor: PourActor, seed: u64) -> SequenceSpec {
         actor,
         palette: Palette::Train,
         seed,
+        held: false,
     }
 }
 

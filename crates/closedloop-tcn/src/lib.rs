@@ -16,6 +16,8 @@
 //! - [`metrics`]: the alignment error and the balanced 1-NN attribute classification
 //!   error of Sec. 5.4.1; [`evaluate`]: both for one embedder, with throughput and a 2-D
 //!   PCA projection.
+//! - [`reward`]: the TCN reward of Sec. 5.3.2 as a cost; [`tcn_env`]: the pouring robot
+//!   seen through a TCN; [`imitate`]: PILQR imitation of one video (Fig. 5.6).
 //!
 //! It does not define the networks or the metric losses (closedloop-nets).
 
@@ -24,12 +26,15 @@ pub mod dataset;
 pub mod error;
 pub mod evaluate;
 pub mod generate;
+pub mod imitate;
 pub mod metrics;
 pub mod model;
 pub mod motion;
 pub mod plan;
+pub mod reward;
 pub mod sampling;
 pub mod store;
+pub mod tcn_env;
 pub mod train;
 
 pub use error::TcnError;
@@ -38,6 +43,8 @@ pub use error::TcnError;
 mod dataset_tests;
 #[cfg(test)]
 mod generate_tests;
+#[cfg(test)]
+mod imitate_tests;
 #[cfg(test)]
 mod metrics_tests;
 #[cfg(test)]

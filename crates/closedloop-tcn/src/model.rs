@@ -14,7 +14,6 @@ use closedloop_core::seed::rng_from_seed;
 use closedloop_data::Checkpoint;
 use closedloop_nets::convert::{tensor, values};
 use closedloop_nets::{NamedTensors, OrderClassifier, Tcn, TcnConfig, load_named, named_tensors};
-use rand::RngExt;
 use std::path::{Path, PathBuf};
 
 /// A TCN and, for shuffle & learn, its order head.
@@ -26,16 +25,35 @@ pub struct TcnModel {
     pub order: Option<OrderClassifier>,
 }
 
-/// `frames` as a `[n, 3, h, w]` tensor in [−1, 1].
+/// `frames` of `set` as a `[n, 3, h, w]` tensor in [−1, 1].
 pub fn images(
     set: &SequenceSet,
     frames: &[FrameRef],
     device: &Device,
 ) -> Result<Tensor<4>, TcnError> {
-    let (h, w) = (set.height, set.width);
+    let rgb: Vec<&[u8]> = frames
+        .iter()
+        .map(|f| set.sequences[f.seq].views[f.view][f.t].as_slice())
+        .collect();
+    rgb_tensor(&rgb, set.height, set.width, device)
+}
+
+/// RGB frames (`h × w × 3` bytes each) as a `[n, 3, h, w]` tensor in [−1, 1].
+pub fn rgb_tensor(
+    frames: &[&[u8]],
+    h: usize,
+    w: usize,
+    device: &Device,
+) -> Result<Tensor<4>, TcnError> {
     let mut flat = vec![0f32; frames.len() * 3 * h * w];
-    for (i, f) in frames.iter().enumerate() {
-        let rgb = &set.sequences[f.seq].views[f.view][f.t];
+    for (i, rgb) in frames.iter().enumerate() {
+        if rgb.len() != 3 * h * w {
+            return Err(TcnError::Mismatch(format!(
+                "a frame of {} bytes where {w}x{h} RGB needs {}",
+                rgb.len(),
+                3 * h * w
+            )));
+        }
         let out = &mut flat[i * 3 * h * w..(i + 1) * 3 * h * w];
         for (p, px) in rgb.chunks_exact(3).enumerate() {
             for c in 0..3 {
@@ -77,13 +95,39 @@ impl Embedder {
         Ok(out)
     }
 
-    /// Embeds the given frames.
+    /// Embeds the given frames of `set`.
     pub fn embed(&self, set: &SequenceSet, frames: &[FrameRef]) -> Result<Vec<Vec<f32>>, TcnError> {
+        if let Embedder::Random(d, seed) = self {
+            return Ok(frames
+                .iter()
+                .map(|f| {
+                    random_vector(
+                        *d,
+                        *seed ^ ((f.seq as u64) << 40) ^ ((f.view as u64) << 32) ^ f.t as u64,
+                    )
+                })
+                .collect());
+        }
+        let rgb: Vec<&[u8]> = frames
+            .iter()
+            .map(|f| set.sequences[f.seq].views[f.view][f.t].as_slice())
+            .collect();
+        self.embed_rgb(&rgb, set.width, set.height)
+    }
+
+    /// Embeds RGB frames of `width × height` (a random embedder draws from each frame's
+    /// bytes, so equal frames get equal vectors).
+    pub fn embed_rgb(
+        &self,
+        frames: &[&[u8]],
+        width: usize,
+        height: usize,
+    ) -> Result<Vec<Vec<f32>>, TcnError> {
         match self {
             Embedder::Net(net, device) => {
                 let mut out = Vec::with_capacity(frames.len());
                 for chunk in frames.chunks(64) {
-                    let e = net.forward(images(set, chunk, device)?)?;
+                    let e = net.forward(rgb_tensor(chunk, height, width, device)?)?;
                     let [_, d] = e.dims();
                     out.extend(values(e)?.chunks(d).map(<[f32]>::to_vec));
                 }
@@ -91,27 +135,26 @@ impl Embedder {
             }
             Embedder::Pixels(side) => Ok(frames
                 .iter()
-                .map(|f| {
-                    pixels(
-                        &set.sequences[f.seq].views[f.view][f.t],
-                        set.width,
-                        set.height,
-                        *side,
-                    )
-                })
+                .map(|f| pixels(f, width, height, *side))
                 .collect()),
             Embedder::Random(d, seed) => Ok(frames
                 .iter()
                 .map(|f| {
-                    let key = seed ^ ((f.seq as u64) << 40) ^ ((f.view as u64) << 32) ^ f.t as u64;
-                    let mut rng = rng_from_seed(key);
-                    (0..*d)
-                        .map(|_| closedloop_core::seed::standard_normal(&mut rng) as f32)
-                        .collect()
+                    let h = f
+                        .iter()
+                        .fold(*seed, |h, &b| h.rotate_left(5) ^ u64::from(b));
+                    random_vector(*d, h)
                 })
                 .collect()),
         }
     }
+}
+
+fn random_vector(d: usize, key: u64) -> Vec<f32> {
+    let mut rng = rng_from_seed(key);
+    (0..d)
+        .map(|_| closedloop_core::seed::standard_normal(&mut rng) as f32)
+        .collect()
 }
 
 fn pixels(rgb: &[u8], width: usize, height: usize, side: usize) -> Vec<f32> {
@@ -131,11 +174,6 @@ fn pixels(rgb: &[u8], width: usize, height: usize, side: usize) -> Vec<f32> {
         *v /= count[i / 3].max(1.0);
     }
     out
-}
-
-/// Draws a random number for the random baseline seed (kept here so callers need no rng).
-pub fn random_seed(seed: u64) -> u64 {
-    rng_from_seed(seed).random()
 }
 
 /// Writes a TCN checkpoint folder.

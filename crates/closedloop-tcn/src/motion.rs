@@ -129,7 +129,9 @@ impl Builder {
         let scale = if total > room { room / total } else { 1.0 };
         let mut keys = vec![(0, self.start)];
         let (mut t, mut acc) = (0usize, 0.0);
-        let (mut grasp_at, mut release_at) = (horizon, horizon);
+        // A grasp after no segment is held from the start.
+        let mut grasp_at = if self.grasp_after == 0 { 0 } else { horizon };
+        let mut release_at = horizon;
         for (i, (d, pose)) in self.segments.iter().enumerate() {
             acc += d * scale;
             t = (acc.round() as usize).max(t + 1);
@@ -165,9 +167,11 @@ fn with(
 }
 
 /// Plans a sequence of `kind` for containers at `source_xy` / `recipient_xy` within
-/// `horizon` steps of 0.05 s.
+/// `horizon` steps of 0.05 s. `held`: the palm starts at the grasp pose holding the source
+/// (as the robot does at the pouring task's reset), with no approach.
 pub fn plan(
     kind: SequenceKind,
+    held: bool,
     source_xy: [f64; 2],
     recipient_xy: [f64; 2],
     horizon: usize,
@@ -177,11 +181,13 @@ pub fn plan(
     let home = [u(-0.24, -0.16), u(-0.33, -0.23), u(0.19, 0.25), 0.0];
     let grasp = PourTask::grasp_pose(source_xy);
     let pre = [grasp[0] - 0.05, grasp[1], grasp[2] + 0.04, 0.0];
-    let mut b = Builder::new(home);
-    b.to(u(8.0, 12.0), pre)
-        .to(u(3.0, 5.0), grasp)
-        .to(3.0, grasp)
-        .grasp();
+    let mut b = Builder::new(if held { grasp } else { home });
+    if !held {
+        b.to(u(8.0, 12.0), pre)
+            .to(u(3.0, 5.0), grasp)
+            .to(3.0, grasp)
+            .grasp();
+    }
     let lift = u(0.17, 0.22);
     match kind {
         SequenceKind::Pour | SequenceKind::Spill => {
@@ -255,7 +261,7 @@ mod tests {
         for (i, kind) in SequenceKind::ALL.into_iter().enumerate() {
             for seed in 0..20 {
                 let mut rng = rng_from_seed(seed * 10 + i as u64);
-                let m = plan(kind, [0.0, -0.1], [0.0, 0.1], 100, &mut rng);
+                let m = plan(kind, false, [0.0, -0.1], [0.0, 0.1], 100, &mut rng);
                 let last = m.keys.last().expect("keys").0;
                 assert!(last <= 97, "{kind:?}: ends at {last}");
                 assert!(m.keys.windows(2).all(|w| w[0].0 < w[1].0));
@@ -271,5 +277,17 @@ mod tests {
             }
         }
         assert_eq!(SequenceKind::parse("spill"), Some(SequenceKind::Spill));
+        let mut rng = rng_from_seed(7);
+        let held = plan(
+            SequenceKind::Pour,
+            true,
+            [0.0, -0.1],
+            [0.0, 0.1],
+            100,
+            &mut rng,
+        );
+        assert_eq!(held.grasp_at, 0);
+        assert!(held.holding(0) && held.release_at > 60);
+        assert_eq!(held.pose(0), PourTask::grasp_pose([0.0, -0.1]));
     }
 }

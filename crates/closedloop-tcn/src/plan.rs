@@ -110,6 +110,7 @@ pub fn specs(split: &str, composition: Composition, seed: u64) -> Vec<SequenceSp
             actor,
             palette,
             seed: SeedSeq::new(seeds).child(i),
+            held: false,
         });
     };
     for _ in 0..composition.pour_human {

@@ -42,7 +42,7 @@ pub fn run(g: Global, a: ExperimentArgs) -> Result<()> {
             eprintln!("[{:>6.1} s] {msg}", start.elapsed().as_secs_f64());
         }
     };
-    let report = run_experiment(&a.name, a.budget, g.seed, threads, &progress)?;
+    let report = run_experiment(&a.name, a.budget, g.seed, threads, &out, &progress)?;
     let files = report.write(&out)?;
     if !g.quiet {
         for f in files {

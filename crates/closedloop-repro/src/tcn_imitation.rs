@@ -1,0 +1,191 @@
+//! Fig. 5.6 (thesis Sec. 5.4.2): the robot learns to pour from one third-person video of
+//! the demonstrator's hand, by PILQR on the TCN reward, with rewards from different
+//! embeddings — multi-view TCN, single-view TCN, shuffle & learn (each trained here as in
+//! [`crate::tcn_tables`] and selected by validation loss), an untrained TCN and raw pixels
+//! (4×4 RGB, the "pixels" baseline) — compared by the beads the noise-free controller
+//! transfers after each iteration. The video is a held-out-palette pour filmed by the
+//! moving camera; the robot is filmed by the fixed camera in the scene's own colours.
+
+use crate::frames::{Frame, FrameGrid};
+use crate::plot::{LinePlot, Series};
+use crate::report::{Figure, Report};
+use crate::tcn_tables::{render_split, settings, train_all};
+use crate::{Budget, ReproError};
+use closedloop_nets::{Backend, load_named};
+use closedloop_sim::task::PourActor;
+use closedloop_sim::{OffscreenCamera, Scene};
+use closedloop_tcn::TcnError;
+use closedloop_tcn::appearance::Palette;
+use closedloop_tcn::generate::{RenderConfig, SequenceSpec, render_sequence};
+use closedloop_tcn::imitate::{ImitationConfig, ImitationOutcome, imitate};
+use closedloop_tcn::model::Embedder;
+use closedloop_tcn::motion::SequenceKind;
+use closedloop_tcn::train::{Method, TrainConfig};
+use std::fmt::Write as _;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Runs the reproduction.
+pub fn run(
+    budget: Budget,
+    seed: u64,
+    threads: usize,
+    progress: &dyn Fn(&str),
+) -> Result<Report, ReproError> {
+    let started = Instant::now();
+    let (plan, render, base) = settings(budget, seed);
+    let scene = Scene::load("pour_v1")?;
+    progress("rendering the TCN training sequences");
+    let (train_set, _) = render_split(&scene, "train", &plan, &render, seed)?;
+    let (val_set, _) = render_split(&scene, "val", &plan, &render, seed)?;
+    let methods = [Method::MvTriplet, Method::SvTriplet, Method::ShuffleLearn];
+    let trained = train_all(&train_set, &val_set, &methods, &base, threads, progress)?;
+    let device = Backend::Flex.device().map_err(TcnError::from)?;
+    let mut rewards: Vec<(String, Embedder)> = Vec::new();
+    for (method, out) in &trained {
+        let cfg = TrainConfig {
+            method: *method,
+            ..base.clone()
+        }
+        .net_config(96, 96);
+        let net = load_named(cfg.init(&device).map_err(TcnError::from)?, &out.best_loss.1)
+            .map_err(TcnError::from)?;
+        rewards.push((
+            method.label().into(),
+            Embedder::Net(Box::new(net), device.clone()),
+        ));
+    }
+    let cfg = base.net_config(96, 96);
+    let untrained = closedloop_nets::device::seeded(&device, seed, || cfg.init(&device))
+        .map_err(TcnError::from)?;
+    rewards.push((
+        "untrained TCN".into(),
+        Embedder::Net(Box::new(untrained), device.clone()),
+    ));
+    rewards.push(("raw pixels (4×4)".into(), Embedder::Pixels(4)));
+    progress("rendering the demonstration");
+    let demo_cfg = RenderConfig {
+        views: vec!["moving".into()],
+        width: 96,
+        height: 96,
+        stride: 1,
+    };
+    let mut cam = OffscreenCamera::new(&scene.model, 96, 96, false)?;
+    let demo_spec = SequenceSpec {
+        kind: SequenceKind::Pour,
+        actor: PourActor::Human,
+        palette: Palette::HeldOut,
+        seed: seed ^ 0xDE30,
+        held: true,
+    };
+    let demo = render_sequence(&scene, demo_spec, &demo_cfg, &mut cam)?;
+    let demo_beads = demo.labels.last().map_or(0, |l| l.in_recipient);
+    let frames: Vec<&[u8]> = demo.views[0].iter().map(Vec::as_slice).collect();
+    let config = ImitationConfig {
+        iterations: budget.pick(1, 5, 10),
+        samples: budget.pick(4, 8, 10),
+        seed,
+        ..ImitationConfig::default()
+    };
+    let mut results: Vec<(String, ImitationOutcome)> = Vec::new();
+    for (name, embedder) in rewards {
+        let target = embedder.embed_rgb(&frames, 96, 96)?;
+        let out = imitate(
+            &scene,
+            Arc::new(embedder),
+            target,
+            &config,
+            threads,
+            &mut |p| {
+                progress(&format!(
+                    "{name}: iteration {}, {} beads",
+                    p.iteration, p.beads
+                ));
+            },
+        )?;
+        results.push((name, out));
+    }
+    let frame = |rgb: &[u8]| Frame {
+        width: 96,
+        height: 96,
+        rgb: rgb.to_vec(),
+    };
+    let mut strip: Vec<Frame> = demo.views[0].iter().step_by(10).map(|f| frame(f)).collect();
+    let columns = strip.len();
+    if let Some((_, best)) = results
+        .iter()
+        .max_by_key(|(_, o)| o.curve.last().map_or(0, |p| p.beads))
+    {
+        strip.extend(best.final_frames.iter().map(|f| frame(f)));
+    }
+    let curve = LinePlot {
+        title: "Fig. 5.6 analogue: beads poured by the noise-free controller".into(),
+        x_label: "PILQR iteration".into(),
+        y_label: format!(
+            "beads in the recipient (of {})",
+            results.first().map_or(0, |r| r.1.beads_total)
+        ),
+        series: results
+            .iter()
+            .map(|(name, o)| Series {
+                name: name.clone(),
+                x: o.curve.iter().map(|p| p.iteration as f64).collect(),
+                mean: o.curve.iter().map(|p| p.beads as f64).collect(),
+                std: None,
+            })
+            .collect(),
+        log_x: false,
+    };
+    let mut md = format!(
+        "# Fig. 5.6 analogue: pouring from one video with the TCN reward (budget {budget:?})\n\n\
+         Command: `closedloop experiment fig5.6-pouring --budget {}` (seed {seed}, {threads} threads, {:.0} s).\n\n\
+         The demonstration (a held-out-palette hand pour seen by the moving camera) put {demo_beads} of 35 beads into the recipient. \
+         TCNs: {} steps of {} on {} training sequences, selected by validation loss. \
+         PILQR: {} iterations of {} rollouts from a controller holding the source still \
+         (exploration std {:?} on the x, y, z, roll servo targets).\n\n\
+         | reward | beads, initial | beads, final | best | iteration of best |\n|---|---|---|---|---|\n",
+        format!("{budget:?}").to_lowercase(),
+        started.elapsed().as_secs_f64(),
+        base.steps,
+        base.batch,
+        train_set.sequences.len(),
+        config.iterations,
+        config.samples,
+        config.init_std
+    );
+    for (name, o) in &results {
+        let best = o.curve.iter().max_by_key(|p| p.beads);
+        let _ = writeln!(
+            md,
+            "| {name} | {} | {} | {} | {} |",
+            o.curve.first().map_or(0, |p| p.beads),
+            o.curve.last().map_or(0, |p| p.beads),
+            best.map_or(0, |p| p.beads),
+            best.map_or(0, |p| p.iteration)
+        );
+    }
+    md.push_str("\n![beads per iteration](fig5_6.png)\n\nTop: the demonstration, every 10th frame; bottom: the final noise-free rollout of the reward with the most beads.\n\n![frames](frames.png)\n");
+    let json = serde_json::json!({
+        "budget": budget, "seed": seed, "demo_beads": demo_beads, "imitation": config,
+        "tcn_training": base,
+        "results": results.iter().map(|(n, o)| serde_json::json!({"method": n, "curve": o.curve, "wall_s": o.wall_s})).collect::<Vec<_>>(),
+        "wall_s": started.elapsed().as_secs_f64(),
+    });
+    let plots: Vec<(String, Figure)> = vec![
+        ("fig5_6.png".into(), curve.into()),
+        (
+            "frames.png".into(),
+            FrameGrid {
+                frames: strip,
+                columns,
+                scale: 2,
+            }
+            .into(),
+        ),
+    ];
+    Ok(Report {
+        markdown: md,
+        json,
+        plots,
+    })
+}
