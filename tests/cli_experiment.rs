@@ -200,3 +200,19 @@ fn tcn_reward_imitation_runs_at_the_tiny_budget() {
         ],
     );
 }
+
+#[test]
+fn pose_imitation_runs_at_the_tiny_budget() {
+    check(
+        "table5.4-pose",
+        &[
+            "Self",
+            "Human",
+            "TC+Self",
+            "TC+Human",
+            "TC+Human+Self",
+            "random poses",
+            "mean robot pose",
+        ],
+    );
+}

@@ -52,6 +52,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         "Fig. 5.6: pouring from one third-person video, PILQR on TCN rewards (mv / sv TCN, shuffle & learn, untrained, pixels)",
     ),
     (
+        "table5.4-pose",
+        "Table 5.4: pose imitation by self-regression (Self, Human, TC+Self, TC+Human, TC+Human+Self vs mean / random poses)",
+    ),
+    (
         "tcn-tables",
         "Tables 5.1-5.3: multi-view TCN vs single-view TCN vs shuffle & learn vs baselines, pouring alignment and attribute classification",
     ),
@@ -81,6 +85,7 @@ pub fn run_experiment(
         "fig7.4-drawer-simopt" => drawer_simopt::run(budget, seed, threads, progress),
         "fig7.7-swing-peg" => swing_peg::run(budget, seed, threads, progress),
         "fig5.6-pouring" => crate::tcn_imitation::run(budget, seed, threads, progress),
+        "table5.4-pose" => crate::tcn_pose::run(budget, seed, threads, progress),
         "tcn-tables" => {
             crate::tcn_tables::run(budget, seed, threads, &out.join("checkpoints"), progress)
         }

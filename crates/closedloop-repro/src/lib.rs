@@ -20,6 +20,7 @@
 //!   baselines on rendered multi-view pouring.
 //! - [`tcn_imitation`]: Fig. 5.6 — pouring from one video with PILQR on TCN rewards of
 //!   different embeddings.
+//! - [`tcn_pose`]: Table 5.4 — pose imitation by self-regression through the TCN.
 //! - [`tcn_run`]: TCN training runs and evaluation figures (shared with `closedloop train
 //!   tcn` / `eval tcn`).
 //! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
@@ -53,6 +54,7 @@ pub mod run;
 pub mod scatter;
 pub mod swing_peg;
 pub mod tcn_imitation;
+pub mod tcn_pose;
 pub mod tcn_run;
 pub mod tcn_tables;
 pub mod vision_pretrain;

@@ -36,6 +36,9 @@ pub struct Sequence {
     pub labels: Option<Vec<[u8; 5]>>,
     /// Alignment events, when known.
     pub key_frames: Option<KeyFrames>,
+    /// The acting embodiment's joints per frame (the robot's measured x, y, z, roll; the
+    /// hand's palm pose in the same coordinates), when recorded.
+    pub pose: Option<Vec<[f64; 4]>>,
 }
 
 impl Sequence {
@@ -70,6 +73,7 @@ impl Sequence {
             views: views.into_iter().map(|v| v.frames).collect(),
             labels: None,
             key_frames: None,
+            pose: None,
         })
     }
 
@@ -188,6 +192,15 @@ impl SequenceSet {
             if let Some(rec) = side.as_ref().and_then(|s| s.sequences.get(ep.index)) {
                 seq.spec = Some(rec.spec);
                 seq.key_frames = rec.key_frames;
+                let col = match rec.spec.actor {
+                    closedloop_sim::task::PourActor::Robot => "observation.state",
+                    closedloop_sim::task::PourActor::Human => "observation.palm",
+                };
+                seq.pose = ds.columns.get(col).and_then(|c| {
+                    rows.clone()
+                        .map(|r| c.float_row(r).map(|v| [v[0], v[1], v[2], v[3]]))
+                        .collect()
+                });
             }
             sequences.push(seq);
         }
@@ -234,6 +247,10 @@ impl SequenceSet {
                     })
                     .collect(),
             );
+            seq.pose = Some(match r.spec.actor {
+                closedloop_sim::task::PourActor::Robot => r.robot_q,
+                closedloop_sim::task::PourActor::Human => r.palm,
+            });
             seq.spec = Some(r.spec);
             seq.key_frames = r.key_frames;
             out.push(seq);

@@ -66,6 +66,18 @@ fn a_written_split_reads_back_and_rates_must_match_across_datasets() {
             assert_eq!(a.labels, b.labels);
             assert_eq!(a.key_frames, b.key_frames);
             assert_eq!(a.spec, b.spec);
+            let (pa, pb) = (
+                a.pose.as_ref().expect("pose"),
+                b.pose.as_ref().expect("pose"),
+            );
+            assert_eq!(pa.len(), pb.len());
+            assert!(
+                pa.iter()
+                    .flatten()
+                    .zip(pb.iter().flatten())
+                    .all(|(x, y)| (x - y).abs() < 1e-5),
+                "poses stored as float32"
+            );
         }
         roots.push(root);
     }

@@ -196,3 +196,92 @@ pub fn imitate(
         wall_s: started.elapsed().as_secs_f64(),
     })
 }
+
+/// The control experiment: the same PILQR run from the same initial controller on the
+/// pouring task's *privileged* cost (the source's mouth over the recipient, from the
+/// simulator state) instead of a video — whether the optimiser can find the pour at all in
+/// this budget, whatever the reward.
+pub fn privileged_control(
+    scene: &Scene,
+    config: &ImitationConfig,
+    threads: usize,
+    progress: &mut dyn FnMut(&ImitationPoint),
+) -> Result<ImitationOutcome, TcnError> {
+    use closedloop_sim::MujocoEnv;
+    use closedloop_sim::task::PourTask;
+    let started = Instant::now();
+    let mut envs: Vec<MujocoEnv> = (0..threads.max(1))
+        .map(|_| MujocoEnv::new(scene, &[]))
+        .collect::<Result<_, _>>()?;
+    let spec = envs[0].spec().clone();
+    let cost = ResolvedCost::resolve(envs[0].cost_spec(), &spec.observation.names)
+        .map_err(|e| TcnError::Config(e.to_string()))?;
+    let task = PourTask::new(envs[0].model())?;
+    let condition = Condition::from_seed(config.instance_seed);
+    let x0 = condition
+        .reset(&mut envs[0])
+        .map_err(|e| TcnError::Config(e.to_string()))?;
+    let beads_total = task.labels(envs[0].data()).in_source;
+    let traj = TrajConfig {
+        algo: Algo::Pilqr,
+        scheme: Scheme::Local,
+        samples: config.samples,
+        init_variance_per_action: Some(config.init_std.iter().map(|s| s * s).collect()),
+        seed: config.seed,
+        ..TrajConfig::default()
+    };
+    let mut trainer = Trainer::new(
+        traj,
+        vec![condition.clone()],
+        spec.max_episode_steps,
+        spec.observation.names.len(),
+        &x0[..4],
+    )
+    .map_err(|e| TcnError::Config(e.to_string()))?;
+    let mut curve = Vec::new();
+    for i in 0..=config.iterations {
+        let stats = if i == 0 {
+            None
+        } else {
+            Some(
+                trainer
+                    .iterate(&mut envs, &cost, None)
+                    .map_err(|e| TcnError::Config(format!("PILQR iteration {i}: {e}")))?,
+            )
+        };
+        let env = &mut envs[0];
+        let mut x = condition
+            .reset(env)
+            .map_err(|e| TcnError::Config(e.to_string()))?;
+        let mut reward = 0.0;
+        for t in 0..trainer.horizon {
+            let u: Vec<f64> = trainer.locals[0]
+                .controller
+                .mean_action(t, &x)
+                .iter()
+                .copied()
+                .collect();
+            let step = env.step(&u)?;
+            reward += step.reward;
+            x = step.obs;
+            if step.outcome.is_done() {
+                break;
+            }
+        }
+        let p = ImitationPoint {
+            iteration: i,
+            mean_cost: stats.as_ref().map(|s| s.mean_cost),
+            sample_success: stats.as_ref().and_then(|s| s.success_rate.first().copied()),
+            beads: task.labels(env.data()).in_recipient,
+            reward,
+        };
+        progress(&p);
+        curve.push(p);
+    }
+    Ok(ImitationOutcome {
+        curve,
+        beads_total,
+        final_frames: Vec::new(),
+        wall_s: started.elapsed().as_secs_f64(),
+    })
+}

@@ -83,3 +83,21 @@ fn the_env_carries_joints_features_and_the_step_target_and_imitation_runs() {
     assert!(out.curve.iter().all(|p| p.beads <= 35 && p.reward < 0.0));
     assert!(out.curve[1].mean_cost.is_some_and(f64::is_finite));
 }
+
+/// The control run of `docs/results/tcn.md`: PILQR on the privileged cost, the imitation
+/// experiment's full budget (about 3 min):
+/// `cargo test -p closedloop-tcn --lib privileged -- --ignored --nocapture`.
+#[test]
+#[ignore = "a 3-minute measurement, not a check"]
+fn privileged_cost_control() {
+    let scene = Scene::load("pour_v1").expect("scene");
+    let config = ImitationConfig::default();
+    let out = crate::imitate::privileged_control(&scene, &config, 2, &mut |p| {
+        eprintln!(
+            "iteration {}: {} beads, cost {:?}",
+            p.iteration, p.beads, p.mean_cost
+        );
+    })
+    .expect("control");
+    assert_eq!(out.curve.len(), config.iterations + 1);
+}

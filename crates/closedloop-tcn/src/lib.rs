@@ -17,7 +17,8 @@
 //!   error of Sec. 5.4.1; [`evaluate`]: both for one embedder, with throughput and a 2-D
 //!   PCA projection.
 //! - [`reward`]: the TCN reward of Sec. 5.3.2 as a cost; [`tcn_env`]: the pouring robot
-//!   seen through a TCN; [`imitate`]: PILQR imitation of one video (Fig. 5.6).
+//!   seen through a TCN; [`imitate`]: PILQR imitation of one video (Fig. 5.6);
+//!   [`pose_imitation`]: self-regression of the robot's joints through the TCN (Table 5.4).
 //!
 //! It does not define the networks or the metric losses (closedloop-nets).
 
@@ -31,6 +32,7 @@ pub mod metrics;
 pub mod model;
 pub mod motion;
 pub mod plan;
+pub mod pose_imitation;
 pub mod reward;
 pub mod sampling;
 pub mod store;
@@ -47,5 +49,7 @@ mod generate_tests;
 mod imitate_tests;
 #[cfg(test)]
 mod metrics_tests;
+#[cfg(test)]
+mod pose_tests;
 #[cfg(test)]
 mod train_tests;

@@ -26,15 +26,19 @@ pub enum SequenceKind {
     Spill,
     /// Grasp, tilt sideways and let go: the source falls over.
     Tip,
+    /// Random motions of the palm in free space, touching nothing (the pose-imitation data
+    /// of Sec. 5.3.3: the embodiment moves, the cups stay).
+    Wave,
 }
 
 impl SequenceKind {
     /// Every kind.
-    pub const ALL: [SequenceKind; 4] = [
+    pub const ALL: [SequenceKind; 5] = [
         SequenceKind::Pour,
         SequenceKind::Move,
         SequenceKind::Spill,
         SequenceKind::Tip,
+        SequenceKind::Wave,
     ];
 
     /// The name used in task strings (`pour`, `move`, ...).
@@ -44,6 +48,7 @@ impl SequenceKind {
             SequenceKind::Move => "move",
             SequenceKind::Spill => "spill",
             SequenceKind::Tip => "tip",
+            SequenceKind::Wave => "wave",
         }
     }
 
@@ -95,7 +100,7 @@ impl Motion {
 struct Builder {
     start: [f64; 4],
     segments: Vec<(f64, [f64; 4])>,
-    grasp_after: usize,
+    grasp_after: Option<usize>,
     release_after: usize,
 }
 
@@ -104,7 +109,7 @@ impl Builder {
         Self {
             start,
             segments: Vec::new(),
-            grasp_after: 0,
+            grasp_after: None,
             release_after: usize::MAX,
         }
     }
@@ -113,7 +118,7 @@ impl Builder {
         self
     }
     fn grasp(&mut self) -> &mut Self {
-        self.grasp_after = self.segments.len();
+        self.grasp_after = Some(self.segments.len());
         self
     }
     fn release(&mut self) -> &mut Self {
@@ -130,13 +135,17 @@ impl Builder {
         let mut keys = vec![(0, self.start)];
         let (mut t, mut acc) = (0usize, 0.0);
         // A grasp after no segment is held from the start.
-        let mut grasp_at = if self.grasp_after == 0 { 0 } else { horizon };
+        let mut grasp_at = if self.grasp_after == Some(0) {
+            0
+        } else {
+            horizon
+        };
         let mut release_at = horizon;
         for (i, (d, pose)) in self.segments.iter().enumerate() {
             acc += d * scale;
             t = (acc.round() as usize).max(t + 1);
             keys.push((t, *pose));
-            if i + 1 == self.grasp_after {
+            if Some(i + 1) == self.grasp_after {
                 grasp_at = t;
             }
             if i + 1 == self.release_after {
@@ -181,8 +190,18 @@ pub fn plan(
     let home = [u(-0.24, -0.16), u(-0.33, -0.23), u(0.19, 0.25), 0.0];
     let grasp = PourTask::grasp_pose(source_xy);
     let pre = [grasp[0] - 0.05, grasp[1], grasp[2] + 0.04, 0.0];
+    if kind == SequenceKind::Wave {
+        let mut b = Builder::new(home);
+        for _ in 0..6 {
+            let p = [u(-0.22, 0.15), u(-0.32, 0.22), u(0.1, 0.32), u(-1.5, 1.5)];
+            b.to(u(10.0, 20.0), p);
+        }
+        return b.build(horizon);
+    }
     let mut b = Builder::new(if held { grasp } else { home });
-    if !held {
+    if held {
+        b.grasp_after = Some(0);
+    } else {
         b.to(u(8.0, 12.0), pre)
             .to(u(3.0, 5.0), grasp)
             .to(3.0, grasp)
@@ -236,6 +255,7 @@ pub fn plan(
             .to(2.0, with(last, None, None, Some(grasp[2] + 0.005), None))
             .release();
         }
+        SequenceKind::Wave => unreachable!("planned above"),
         SequenceKind::Tip => {
             let up = with(grasp, None, None, Some(grasp[2] + u(0.02, 0.05)), None);
             let side = if u(0.0, 1.0) < 0.5 { 1.0 } else { -1.0 };
@@ -259,6 +279,18 @@ mod tests {
     #[test]
     fn paths_fit_the_horizon_and_hold_in_between() {
         for (i, kind) in SequenceKind::ALL.into_iter().enumerate() {
+            if kind == SequenceKind::Wave {
+                let m = plan(
+                    kind,
+                    false,
+                    [0.0, -0.1],
+                    [0.0, 0.1],
+                    100,
+                    &mut rng_from_seed(i as u64),
+                );
+                assert!((0..100).all(|t| !m.holding(t)), "a wave never grasps");
+                continue;
+            }
             for seed in 0..20 {
                 let mut rng = rng_from_seed(seed * 10 + i as u64);
                 let m = plan(kind, false, [0.0, -0.1], [0.0, 0.1], 100, &mut rng);
