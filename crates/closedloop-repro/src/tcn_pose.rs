@@ -180,7 +180,7 @@ pub fn run(
             e.position_cm, e.roll_deg, e.normalised
         );
     }
-    md.push_str("\nErrors are per frame of the fixed view (first columns) and of the moving view; the normalised error divides each joint's error by its standard deviation in the test poses (≈ 1.1 for the mean pose).\n");
+    md.push_str("\nErrors are per frame of the fixed view (first columns) and of the moving view; the normalised error divides each joint's error by its standard deviation in the test poses (a predictor that ignores the image scores about 0.8–1.0; see the mean-pose row).\n");
     let json = serde_json::json!({
         "budget": budget, "seed": seed, "train": config,
         "results": rows.iter().map(|(n, e)| serde_json::json!({"method": n, "errors": e})).collect::<Vec<_>>(),

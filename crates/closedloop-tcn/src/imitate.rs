@@ -197,12 +197,51 @@ pub fn imitate(
     })
 }
 
-/// The control experiment: the same PILQR run from the same initial controller on the
-/// pouring task's *privileged* cost (the source's mouth over the recipient, from the
-/// simulator state) instead of a video — whether the optimiser can find the pour at all in
-/// this budget, whatever the reward.
-pub fn privileged_control(
+/// The oracle reward of the control experiments: a perfect embedding would make the TCN
+/// reward a distance to the demonstrated *pose* at each step. As a cost on the robot's
+/// joints: per step t, a position term (scale 5 cm) and a roll term (scale 0.5 rad)
+/// towards the demonstrated palm pose of the frame after the step, active in [t, t+1).
+pub fn oracle_cost(palm: &[[f64; 4]]) -> closedloop_core::CostSpec {
+    use closedloop_core::{Component, CostTerm, LossTerm, Schedule, TermKind};
+    let joint = |j: usize| {
+        [
+            "qpos:robot_x",
+            "qpos:robot_y",
+            "qpos:robot_z",
+            "qpos:robot_roll",
+        ][j]
+    };
+    let mut terms = Vec::new();
+    for t in 0..palm.len() {
+        let p = palm[(t + 1).min(palm.len() - 1)];
+        for (name, dims, scale) in [("position", 0..3, 0.05), ("roll", 3..4, 0.5)] {
+            terms.push(CostTerm {
+                name: format!("{name}_{t}"),
+                kind: TermKind::State {
+                    loss: LossTerm::new(2.0 / (scale * scale), 0.0),
+                    z: dims
+                        .map(|j| Component::minus_const(joint(j), p[j]))
+                        .collect(),
+                },
+                weight: Schedule::Window {
+                    weight: 1.0,
+                    from: t,
+                    to: t + 1,
+                },
+            });
+        }
+    }
+    closedloop_core::CostSpec { terms }
+}
+
+/// A control experiment: the same PILQR run from the same initial controller on the plain
+/// pouring task with a state cost instead of a video — `None` for the task's privileged
+/// reference cost (the source's mouth over the recipient; it does not ask for the tilt),
+/// or [`oracle_cost`] of the demonstrated poses. It says whether the optimiser finds the
+/// pour in this budget when the reward is as good as it can be.
+pub fn state_cost_control(
     scene: &Scene,
+    cost: Option<closedloop_core::CostSpec>,
     config: &ImitationConfig,
     threads: usize,
     progress: &mut dyn FnMut(&ImitationPoint),
@@ -214,7 +253,8 @@ pub fn privileged_control(
         .map(|_| MujocoEnv::new(scene, &[]))
         .collect::<Result<_, _>>()?;
     let spec = envs[0].spec().clone();
-    let cost = ResolvedCost::resolve(envs[0].cost_spec(), &spec.observation.names)
+    let cost_spec = cost.unwrap_or_else(|| envs[0].cost_spec().clone());
+    let cost = ResolvedCost::resolve(&cost_spec, &spec.observation.names)
         .map_err(|e| TcnError::Config(e.to_string()))?;
     let task = PourTask::new(envs[0].model())?;
     let condition = Condition::from_seed(config.instance_seed);

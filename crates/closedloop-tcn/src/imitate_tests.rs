@@ -84,20 +84,50 @@ fn the_env_carries_joints_features_and_the_step_target_and_imitation_runs() {
     assert!(out.curve[1].mean_cost.is_some_and(f64::is_finite));
 }
 
-/// The control run of `docs/results/tcn.md`: PILQR on the privileged cost, the imitation
-/// experiment's full budget (about 3 min):
-/// `cargo test -p closedloop-tcn --lib privileged -- --ignored --nocapture`.
+/// The control runs of `docs/results/tcn.md`, at the imitation experiment's full budget
+/// (about 3 min each): PILQR on the task's privileged cost, and on the oracle cost of a
+/// held robot pour's poses.
+/// `cargo test -p closedloop-tcn --lib control -- --ignored --nocapture`.
 #[test]
-#[ignore = "a 3-minute measurement, not a check"]
-fn privileged_cost_control() {
+#[ignore = "a measurement of a few minutes, not a check"]
+fn state_cost_controls() {
     let scene = Scene::load("pour_v1").expect("scene");
     let config = ImitationConfig::default();
-    let out = crate::imitate::privileged_control(&scene, &config, 2, &mut |p| {
-        eprintln!(
-            "iteration {}: {} beads, cost {:?}",
-            p.iteration, p.beads, p.mean_cost
-        );
-    })
-    .expect("control");
-    assert_eq!(out.curve.len(), config.iterations + 1);
+    let render = RenderConfig {
+        width: 32,
+        height: 32,
+        views: vec!["fixed".into()],
+        stride: 1,
+    };
+    let mut cam = OffscreenCamera::new(&scene.model, 32, 32, false).expect("EGL");
+    let demo = render_sequence(
+        &scene,
+        SequenceSpec {
+            kind: SequenceKind::Pour,
+            actor: PourActor::Robot,
+            palette: crate::appearance::Palette::Train,
+            seed: config.instance_seed,
+            held: true,
+        },
+        &render,
+        &mut cam,
+    )
+    .expect("demo");
+    eprintln!(
+        "demonstration: {} beads",
+        demo.labels.last().expect("labels").in_recipient
+    );
+    for (name, cost) in [
+        ("privileged", None),
+        ("oracle", Some(crate::imitate::oracle_cost(&demo.palm))),
+    ] {
+        let out = crate::imitate::state_cost_control(&scene, cost, &config, 2, &mut |p| {
+            eprintln!(
+                "{name}: iteration {}: {} beads, cost {:?}",
+                p.iteration, p.beads, p.mean_cost
+            );
+        })
+        .expect("control");
+        assert_eq!(out.curve.len(), config.iterations + 1);
+    }
 }
