@@ -14,6 +14,15 @@ const FONT_PATHS: &[&str] = &[
     "/usr/share/fonts/TTF/DejaVuSans.ttf",
 ];
 
+/// The series colours of every report figure, in order (cycled).
+pub(crate) const PALETTE: [RGBColor; 5] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+];
+
 pub(crate) fn ensure_font() -> Result<(), ReproError> {
     static DONE: OnceLock<Result<(), String>> = OnceLock::new();
     DONE.get_or_init(|| {
@@ -101,13 +110,7 @@ impl LinePlot {
             .margin(14)
             .x_label_area_size(44)
             .y_label_area_size(70);
-        let colors = [
-            RGBColor(31, 119, 180),
-            RGBColor(214, 39, 40),
-            RGBColor(44, 160, 44),
-            RGBColor(148, 103, 189),
-            RGBColor(255, 127, 14),
-        ];
+        let colors = PALETTE;
         macro_rules! draw {
             ($chart:expr) => {{
                 let mut chart = $chart;

@@ -2,7 +2,7 @@
 //! Figs. A.8 / A.9, coloured by view or by embodiment).
 
 use crate::ReproError;
-use crate::plot::{bounds, ensure_font};
+use crate::plot::{PALETTE, bounds, ensure_font};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -46,14 +46,7 @@ impl Scatter {
             .label_style(("sans-serif", 14))
             .draw()
             .map_err(|e| pe(&e))?;
-        let colors = [
-            RGBColor(31, 119, 180),
-            RGBColor(214, 39, 40),
-            RGBColor(44, 160, 44),
-            RGBColor(148, 103, 189),
-            RGBColor(255, 127, 14),
-            RGBColor(140, 86, 75),
-        ];
+        let colors = PALETTE;
         for (i, (name, pts)) in self.groups.iter().enumerate() {
             let c = colors[i % colors.len()];
             chart

@@ -11,7 +11,8 @@ use crate::model::Embedder;
 use crate::reward::{TcnReward, cost_spec};
 use crate::tcn_env::TcnEnv;
 use closedloop_core::{Env, ResolvedCost};
-use closedloop_sim::Scene;
+use closedloop_sim::task::{PourLabels, PourTask};
+use closedloop_sim::{MujocoEnv, Scene};
 use closedloop_traj::{Algo, Condition, Scheme, TrainConfig as TrajConfig, Trainer};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -83,14 +84,39 @@ pub struct ImitationOutcome {
     pub wall_s: f64,
 }
 
-/// The noise-free rollout's beads, reward and every `frame_every`-th camera frame (none
-/// when 0).
-fn noise_free(
-    env: &mut TcnEnv,
+/// What the PILQR driver reads from an env besides the `Env` contract: the pouring
+/// attributes, and the camera frame where the env has one.
+trait Observed: Env + Send {
+    fn pour_labels(&self) -> Result<PourLabels, TcnError>;
+    fn camera_frame(&mut self) -> Result<Option<Vec<u8>>, TcnError>;
+}
+
+impl Observed for TcnEnv {
+    fn pour_labels(&self) -> Result<PourLabels, TcnError> {
+        Ok(self.labels())
+    }
+    fn camera_frame(&mut self) -> Result<Option<Vec<u8>>, TcnError> {
+        Ok(Some(self.frame()?.rgb))
+    }
+}
+
+impl Observed for MujocoEnv {
+    fn pour_labels(&self) -> Result<PourLabels, TcnError> {
+        Ok(PourTask::new(self.model())?.labels(self.data()))
+    }
+    fn camera_frame(&mut self) -> Result<Option<Vec<u8>>, TcnError> {
+        Ok(None)
+    }
+}
+
+/// The noise-free rollout's reward and every `frame_every`-th camera frame (none when 0
+/// or when the env has no camera).
+fn noise_free<E: Observed>(
+    env: &mut E,
     trainer: &Trainer,
     condition: &Condition,
     frame_every: usize,
-) -> Result<(usize, f64, Vec<Vec<u8>>), TcnError> {
+) -> Result<(f64, Vec<Vec<u8>>), TcnError> {
     let ctl = &trainer.locals[0].controller;
     let mut x = condition
         .reset(env)
@@ -99,7 +125,7 @@ fn noise_free(
     let mut frames = Vec::new();
     for t in 0..trainer.horizon {
         if frame_every > 0 && t % frame_every == 0 {
-            frames.push(env.frame()?.rgb);
+            frames.extend(env.camera_frame()?);
         }
         let u: Vec<f64> = ctl.mean_action(t, &x).iter().copied().collect();
         let step = env.step(&u)?;
@@ -109,7 +135,71 @@ fn noise_free(
             break;
         }
     }
-    Ok((env.labels().in_recipient, total, frames))
+    Ok((total, frames))
+}
+
+/// PILQR on one instance from the controller that holds the robot where the reset put it,
+/// with the noise-free rollout measured before training and after every iteration.
+fn run_pilqr<E: Observed>(
+    envs: &mut [E],
+    cost: &ResolvedCost,
+    config: &ImitationConfig,
+    started: Instant,
+    progress: &mut dyn FnMut(&ImitationPoint),
+) -> Result<ImitationOutcome, TcnError> {
+    let spec = envs[0].spec().clone();
+    let condition = Condition::from_seed(config.instance_seed);
+    let x0 = condition
+        .reset(&mut envs[0])
+        .map_err(|e| TcnError::Config(e.to_string()))?;
+    let beads_total = envs[0].pour_labels()?.in_source;
+    let traj = TrajConfig {
+        algo: Algo::Pilqr,
+        scheme: Scheme::Local,
+        samples: config.samples,
+        init_variance_per_action: Some(config.init_std.iter().map(|s| s * s).collect()),
+        seed: config.seed,
+        ..TrajConfig::default()
+    };
+    // The servo targets that hold the robot where the reset put it: its joint positions.
+    let mut trainer = Trainer::new(
+        traj,
+        vec![condition.clone()],
+        spec.max_episode_steps,
+        spec.observation.names.len(),
+        &x0[..4],
+    )
+    .map_err(|e| TcnError::Config(e.to_string()))?;
+    let mut curve = Vec::new();
+    let mut final_frames = Vec::new();
+    for i in 0..=config.iterations {
+        let stats = if i == 0 {
+            None
+        } else {
+            Some(
+                trainer
+                    .iterate(envs, cost, None)
+                    .map_err(|e| TcnError::Config(format!("PILQR iteration {i}: {e}")))?,
+            )
+        };
+        let (reward, frames) = noise_free(&mut envs[0], &trainer, &condition, 10)?;
+        final_frames = frames;
+        let p = ImitationPoint {
+            iteration: i,
+            mean_cost: stats.as_ref().map(|s| s.mean_cost),
+            sample_success: stats.as_ref().and_then(|s| s.success_rate.first().copied()),
+            beads: envs[0].pour_labels()?.in_recipient,
+            reward,
+        };
+        progress(&p);
+        curve.push(p);
+    }
+    Ok(ImitationOutcome {
+        curve,
+        beads_total,
+        final_frames,
+        wall_s: started.elapsed().as_secs_f64(),
+    })
 }
 
 /// Learns from `demo` (the demonstration's embedding per step) with `threads` envs.
@@ -139,62 +229,7 @@ pub fn imitate(
     let dim = target[0].len();
     let cost = ResolvedCost::resolve(&cost_spec(&config.reward, dim), &spec.observation.names)
         .map_err(|e| TcnError::Config(e.to_string()))?;
-    let condition = Condition::from_seed(config.instance_seed);
-    let x0 = condition
-        .reset(&mut envs[0])
-        .map_err(|e| TcnError::Config(e.to_string()))?;
-    let beads_total = envs[0].labels().in_source;
-    // The servo targets that hold the robot where the reset put it.
-    let hold: Vec<f64> = x0[..4].to_vec();
-    let traj = TrajConfig {
-        algo: Algo::Pilqr,
-        scheme: Scheme::Local,
-        samples: config.samples,
-        init_variance_per_action: Some(config.init_std.iter().map(|s| s * s).collect()),
-        seed: config.seed,
-        ..TrajConfig::default()
-    };
-    let mut trainer = Trainer::new(
-        traj,
-        vec![condition.clone()],
-        spec.max_episode_steps,
-        spec.observation.names.len(),
-        &hold,
-    )
-    .map_err(|e| TcnError::Config(e.to_string()))?;
-    let mut curve = Vec::new();
-    let (beads, reward, mut final_frames) = noise_free(&mut envs[0], &trainer, &condition, 10)?;
-    let first = ImitationPoint {
-        iteration: 0,
-        mean_cost: None,
-        sample_success: None,
-        beads,
-        reward,
-    };
-    progress(&first);
-    curve.push(first);
-    for i in 1..=config.iterations {
-        let stats = trainer
-            .iterate(&mut envs, &cost, None)
-            .map_err(|e| TcnError::Config(format!("PILQR iteration {i}: {e}")))?;
-        let (beads, reward, frames) = noise_free(&mut envs[0], &trainer, &condition, 10)?;
-        final_frames = frames;
-        let p = ImitationPoint {
-            iteration: i,
-            mean_cost: Some(stats.mean_cost),
-            sample_success: stats.success_rate.first().copied(),
-            beads,
-            reward,
-        };
-        progress(&p);
-        curve.push(p);
-    }
-    Ok(ImitationOutcome {
-        curve,
-        beads_total,
-        final_frames,
-        wall_s: started.elapsed().as_secs_f64(),
-    })
+    run_pilqr(&mut envs, &cost, config, started, progress)
 }
 
 /// The oracle reward of the control experiments: a perfect embedding would make the TCN
@@ -246,8 +281,6 @@ pub fn state_cost_control(
     threads: usize,
     progress: &mut dyn FnMut(&ImitationPoint),
 ) -> Result<ImitationOutcome, TcnError> {
-    use closedloop_sim::MujocoEnv;
-    use closedloop_sim::task::PourTask;
     let started = Instant::now();
     let mut envs: Vec<MujocoEnv> = (0..threads.max(1))
         .map(|_| MujocoEnv::new(scene, &[]))
@@ -256,72 +289,5 @@ pub fn state_cost_control(
     let cost_spec = cost.unwrap_or_else(|| envs[0].cost_spec().clone());
     let cost = ResolvedCost::resolve(&cost_spec, &spec.observation.names)
         .map_err(|e| TcnError::Config(e.to_string()))?;
-    let task = PourTask::new(envs[0].model())?;
-    let condition = Condition::from_seed(config.instance_seed);
-    let x0 = condition
-        .reset(&mut envs[0])
-        .map_err(|e| TcnError::Config(e.to_string()))?;
-    let beads_total = task.labels(envs[0].data()).in_source;
-    let traj = TrajConfig {
-        algo: Algo::Pilqr,
-        scheme: Scheme::Local,
-        samples: config.samples,
-        init_variance_per_action: Some(config.init_std.iter().map(|s| s * s).collect()),
-        seed: config.seed,
-        ..TrajConfig::default()
-    };
-    let mut trainer = Trainer::new(
-        traj,
-        vec![condition.clone()],
-        spec.max_episode_steps,
-        spec.observation.names.len(),
-        &x0[..4],
-    )
-    .map_err(|e| TcnError::Config(e.to_string()))?;
-    let mut curve = Vec::new();
-    for i in 0..=config.iterations {
-        let stats = if i == 0 {
-            None
-        } else {
-            Some(
-                trainer
-                    .iterate(&mut envs, &cost, None)
-                    .map_err(|e| TcnError::Config(format!("PILQR iteration {i}: {e}")))?,
-            )
-        };
-        let env = &mut envs[0];
-        let mut x = condition
-            .reset(env)
-            .map_err(|e| TcnError::Config(e.to_string()))?;
-        let mut reward = 0.0;
-        for t in 0..trainer.horizon {
-            let u: Vec<f64> = trainer.locals[0]
-                .controller
-                .mean_action(t, &x)
-                .iter()
-                .copied()
-                .collect();
-            let step = env.step(&u)?;
-            reward += step.reward;
-            x = step.obs;
-            if step.outcome.is_done() {
-                break;
-            }
-        }
-        let p = ImitationPoint {
-            iteration: i,
-            mean_cost: stats.as_ref().map(|s| s.mean_cost),
-            sample_success: stats.as_ref().and_then(|s| s.success_rate.first().copied()),
-            beads: task.labels(env.data()).in_recipient,
-            reward,
-        };
-        progress(&p);
-        curve.push(p);
-    }
-    Ok(ImitationOutcome {
-        curve,
-        beads_total,
-        final_frames: Vec::new(),
-        wall_s: started.elapsed().as_secs_f64(),
-    })
+    run_pilqr(&mut envs, &cost, config, started, progress)
 }
