@@ -97,6 +97,19 @@ fn unknown_experiments_and_budgets_are_clear_errors() {
         .failure()
         .stderr(contains("tiny, small or full"));
     closedloop()
+        .args(["experiment", "fig3.3-gripper", "--checkpoints", "/tmp"])
+        .assert()
+        .failure()
+        .stderr(contains("read only by fig5.6-pouring"));
+    let empty = tempfile::tempdir().expect("tmp");
+    closedloop()
+        .args(["experiment", "fig5.6-pouring", "--checkpoints"])
+        .arg(empty.path())
+        .args(["--out", "/tmp/never"])
+        .assert()
+        .failure()
+        .stderr(contains("no <method>/best_loss TCN checkpoint"));
+    closedloop()
         .args(["experiment", "list"])
         .assert()
         .success()
@@ -185,6 +198,32 @@ fn tcn_tables_run_at_the_tiny_budget_and_export_their_checkpoints() {
                 .exists()
         );
     }
+    // fig5.6-pouring takes those checkpoints instead of training its own.
+    let pour = out.join("pour");
+    closedloop()
+        .args([
+            "--quiet",
+            "experiment",
+            "fig5.6-pouring",
+            "--budget",
+            "tiny",
+        ])
+        .arg("--checkpoints")
+        .arg(out.join("checkpoints"))
+        .arg("--out")
+        .arg(&pour)
+        .assert()
+        .success();
+    let md = std::fs::read_to_string(pour.join("report.md")).expect("report.md");
+    assert!(md.contains("TCNs loaded from"), "{md}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(pour.join("results.json")).expect("json"))
+            .expect("valid json");
+    let rows = json["results"].as_array().expect("results");
+    for m in ["mv-npairs", "mv-lifted", "sv-triplet", "untrained TCN"] {
+        assert!(rows.iter().any(|r| r["method"] == m), "{m}");
+    }
+    assert_eq!(json["tcn_training"].as_array().map(Vec::len), Some(5));
 }
 
 #[test]

@@ -63,14 +63,22 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
 
 /// Runs experiment `name`. `out` is the report folder; experiments that export trained
 /// models (tcn-tables: its selected TCN checkpoints) write them under `out/checkpoints/`.
+/// `checkpoints` gives fig5.6-pouring trained TCNs to load instead of training its own;
+/// the other experiments refuse it.
 pub fn run_experiment(
     name: &str,
     budget: Budget,
     seed: u64,
     threads: usize,
     out: &std::path::Path,
+    checkpoints: Option<&std::path::Path>,
     progress: &dyn Fn(&str),
 ) -> Result<Report, ReproError> {
+    if checkpoints.is_some() && name != "fig5.6-pouring" {
+        return Err(ReproError::Usage(format!(
+            "--checkpoints is read only by fig5.6-pouring, not by '{name}'"
+        )));
+    }
     match name {
         "fig2.4-adaptation" => adaptation::run(budget, seed, threads, progress),
         "fig2.7-door" => generalisation::run("arm7_door_v1", budget, seed, threads, progress),
@@ -84,7 +92,7 @@ pub fn run_experiment(
         "fig7.4-drawer-dr" => drawer_dr::run(budget, seed, threads, progress),
         "fig7.4-drawer-simopt" => drawer_simopt::run(budget, seed, threads, progress),
         "fig7.7-swing-peg" => swing_peg::run(budget, seed, threads, progress),
-        "fig5.6-pouring" => crate::tcn_imitation::run(budget, seed, threads, progress),
+        "fig5.6-pouring" => crate::tcn_imitation::run(budget, seed, threads, checkpoints, progress),
         "table5.4-pose" => crate::tcn_pose::run(budget, seed, threads, progress),
         "tcn-tables" => {
             crate::tcn_tables::run(budget, seed, threads, &out.join("checkpoints"), progress)

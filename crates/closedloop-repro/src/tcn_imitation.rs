@@ -11,6 +11,7 @@ use crate::plot::{LinePlot, Series};
 use crate::report::{Figure, Report};
 use crate::tcn_tables::{render_split, settings, train_all};
 use crate::{Budget, ReproError};
+use closedloop_data::Checkpoint;
 use closedloop_nets::{Backend, load_named};
 use closedloop_sim::task::PourActor;
 use closedloop_sim::{OffscreenCamera, Scene};
@@ -18,21 +19,30 @@ use closedloop_tcn::TcnError;
 use closedloop_tcn::appearance::Palette;
 use closedloop_tcn::generate::{RenderConfig, SequenceSpec, render_sequence};
 use closedloop_tcn::imitate::{ImitationConfig, ImitationOutcome, imitate};
-use closedloop_tcn::model::Embedder;
+use closedloop_tcn::model::{Embedder, load_tcn};
 use closedloop_tcn::motion::SequenceKind;
 use closedloop_tcn::train::{Method, TrainConfig};
 use std::fmt::Write as _;
+use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Runs the reproduction.
-pub fn run(
+/// Where the learned rewards' TCNs come from: trained here, or loaded.
+struct LearnedRewards {
+    rewards: Vec<(String, Embedder)>,
+    /// One sentence for the report.
+    provenance: String,
+    /// Per checkpoint: method, training config and selection metadata (for results.json).
+    sources: serde_json::Value,
+}
+
+/// Trains the three TCNs as [`crate::tcn_tables`] does (selected by validation loss).
+fn train_rewards(
     budget: Budget,
     seed: u64,
     threads: usize,
     progress: &dyn Fn(&str),
-) -> Result<Report, ReproError> {
-    let started = Instant::now();
+) -> Result<LearnedRewards, ReproError> {
     let (plan, render, base) = settings(budget, seed);
     let scene = Scene::load("pour_v1")?;
     progress("rendering the TCN training sequences");
@@ -55,6 +65,97 @@ pub fn run(
             Embedder::Net(Box::new(net), device.clone()),
         ));
     }
+    Ok(LearnedRewards {
+        rewards,
+        provenance: format!(
+            "TCNs: {} steps of {} on {} training sequences, selected by validation loss.",
+            base.steps,
+            base.batch,
+            train_set.sequences.len()
+        ),
+        sources: serde_json::to_value(&base)?,
+    })
+}
+
+/// Loads `dir/<method>/best_loss` for every method that has one (the layout of
+/// `tcn-tables`' `checkpoints/` and of `closedloop train tcn --run <method>`).
+fn load_rewards(dir: &Path) -> Result<LearnedRewards, ReproError> {
+    let device = Backend::Flex.device().map_err(TcnError::from)?;
+    let mut rewards = Vec::new();
+    let mut sources = Vec::new();
+    let mut described = Vec::new();
+    for method in Method::ALL.iter().rev() {
+        let ck_dir = dir.join(method.label()).join("best_loss");
+        if !ck_dir.is_dir() {
+            continue;
+        }
+        let (net, cfg) = load_tcn(&ck_dir, &device, None)?;
+        if (cfg.height, cfg.width) != (96, 96) {
+            return Err(ReproError::Usage(format!(
+                "{}: the TCN takes {}x{} images; this experiment renders 96x96",
+                ck_dir.display(),
+                cfg.width,
+                cfg.height
+            )));
+        }
+        let meta = Checkpoint::load(&ck_dir).map_err(TcnError::from)?;
+        let training = meta.config.get("training").cloned().unwrap_or_default();
+        let step = meta
+            .metrics
+            .get("step")
+            .and_then(|s| s.as_u64())
+            .unwrap_or(0);
+        described.push(format!(
+            "{} ({} steps of {}, step {step} selected)",
+            method.label(),
+            training.get("steps").and_then(|s| s.as_u64()).unwrap_or(0),
+            training.get("batch").and_then(|s| s.as_u64()).unwrap_or(0),
+        ));
+        sources.push(serde_json::json!({
+            "method": method.label(), "checkpoint": ck_dir, "training": training,
+            "selection": meta.metrics,
+        }));
+        rewards.push((
+            method.label().into(),
+            Embedder::Net(Box::new(net), device.clone()),
+        ));
+    }
+    if rewards.is_empty() {
+        return Err(ReproError::Usage(format!(
+            "{}: no <method>/best_loss TCN checkpoint (methods: {})",
+            dir.display(),
+            Method::ALL.map(Method::label).join(", ")
+        )));
+    }
+    Ok(LearnedRewards {
+        rewards,
+        provenance: format!(
+            "TCNs loaded from `{}`, selected by validation loss: {}.",
+            dir.display(),
+            described.join(", ")
+        ),
+        sources: serde_json::Value::Array(sources),
+    })
+}
+
+/// Runs the reproduction; with `checkpoints`, the learned rewards' TCNs are loaded from it
+/// instead of trained (see [`load_rewards`]).
+pub fn run(
+    budget: Budget,
+    seed: u64,
+    threads: usize,
+    checkpoints: Option<&Path>,
+    progress: &dyn Fn(&str),
+) -> Result<Report, ReproError> {
+    let started = Instant::now();
+    let learned = match checkpoints {
+        Some(dir) => load_rewards(dir)?,
+        None => train_rewards(budget, seed, threads, progress)?,
+    };
+    let (_, _, base) = settings(budget, seed);
+    let scene = Scene::load("pour_v1")?;
+    let device = Backend::Flex.device().map_err(TcnError::from)?;
+    let mut rewards = learned.rewards;
     let cfg = base.net_config(96, 96);
     let untrained = closedloop_nets::device::seeded(&device, seed, || cfg.init(&device))
         .map_err(TcnError::from)?;
@@ -140,15 +241,13 @@ pub fn run(
         "# Fig. 5.6 analogue: pouring from one video with the TCN reward (budget {budget:?})\n\n\
          Command: `closedloop experiment fig5.6-pouring --budget {}` (seed {seed}, {threads} threads, {:.0} s).\n\n\
          The demonstration (a held-out-palette hand pour seen by the moving camera) put {demo_beads} of 35 beads into the recipient. \
-         TCNs: {} steps of {} on {} training sequences, selected by validation loss. \
+         {} \
          PILQR: {} iterations of {} rollouts from a controller holding the source still \
          (exploration std {:?} on the x, y, z, roll servo targets).\n\n\
          | reward | beads, initial | beads, final | best | iteration of best |\n|---|---|---|---|---|\n",
         format!("{budget:?}").to_lowercase(),
         started.elapsed().as_secs_f64(),
-        base.steps,
-        base.batch,
-        train_set.sequences.len(),
+        learned.provenance,
         config.iterations,
         config.samples,
         config.init_std
@@ -167,7 +266,7 @@ pub fn run(
     md.push_str("\n![beads per iteration](fig5_6.png)\n\nTop: the demonstration, every 10th frame; bottom: the final noise-free rollout of the reward with the most beads.\n\n![frames](frames.png)\n");
     let json = serde_json::json!({
         "budget": budget, "seed": seed, "demo_beads": demo_beads, "imitation": config,
-        "tcn_training": base,
+        "tcn_training": learned.sources,
         "results": results.iter().map(|(n, o)| serde_json::json!({"method": n, "curve": o.curve, "wall_s": o.wall_s})).collect::<Vec<_>>(),
         "wall_s": started.elapsed().as_secs_f64(),
     });

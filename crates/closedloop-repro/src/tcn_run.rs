@@ -9,7 +9,7 @@ use crate::frames::{Frame, FrameGrid};
 use crate::plot::{LinePlot, Series};
 use crate::scatter::Scatter;
 use closedloop_data::atomic::write_file;
-use closedloop_nets::{Backend, load_named};
+use closedloop_nets::{Backend, NamedTensors, Tcn, TcnConfig, load_named};
 use closedloop_sim::task::PourActor;
 use closedloop_tcn::TcnError;
 use closedloop_tcn::dataset::SequenceSet;
@@ -18,6 +18,29 @@ use closedloop_tcn::model::{SetEmbeddings, save_tcn};
 use closedloop_tcn::train::{EvalPoint, TrainConfig, TrainOutcome, train};
 use serde::Serialize;
 use std::path::Path;
+
+/// Rebuilds the net a selection (`best_loss` or `best_classification`) picked, `(step,
+/// tensors)`, on the CPU and writes it as the TCN checkpoint `dir` (config: the net and the training
+/// settings; metrics: the step and the selection); returns the net.
+pub(crate) fn save_selected(
+    dir: &Path,
+    net_config: &TcnConfig,
+    train_config: &TrainConfig,
+    selection: &str,
+    (step, tensors): &(usize, NamedTensors),
+) -> Result<Tcn, ReproError> {
+    let device = Backend::Flex.device().map_err(TcnError::from)?;
+    let net = load_named(net_config.init(&device).map_err(TcnError::from)?, tensors)
+        .map_err(TcnError::from)?;
+    save_tcn(
+        dir,
+        &net,
+        net_config,
+        serde_json::to_value(train_config)?,
+        &serde_json::json!({ "step": step, "selected_by": selection }),
+    )?;
+    Ok(net)
+}
 
 /// What a training run reports.
 #[derive(Debug, Clone, Serialize)]
@@ -46,24 +69,11 @@ pub fn train_run(
     progress: &mut dyn FnMut(usize, usize, &EvalPoint),
 ) -> Result<(TrainSummary, TrainOutcome), ReproError> {
     let out = train(train_set, val_set, config, backend, progress)?;
-    let device = Backend::Flex.device().map_err(TcnError::from)?;
-    let extra = serde_json::to_value(config)?;
-    for (name, (step, tensors)) in [
+    for (name, selected) in [
         ("best_loss", &out.best_loss),
         ("best_classification", &out.best_classification),
     ] {
-        let net = load_named(
-            out.net_config.init(&device).map_err(TcnError::from)?,
-            tensors,
-        )
-        .map_err(TcnError::from)?;
-        save_tcn(
-            &dir.join(name),
-            &net,
-            &out.net_config,
-            extra.clone(),
-            &serde_json::json!({ "step": step, "selected_by": name }),
-        )?;
+        save_selected(&dir.join(name), &out.net_config, config, name, selected)?;
     }
     let summary = TrainSummary {
         method: config.method.label().into(),

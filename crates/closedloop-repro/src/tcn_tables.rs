@@ -14,13 +14,13 @@ use crate::Budget;
 use crate::ReproError;
 use crate::plot::LinePlot;
 use crate::report::{Figure, Report};
-use crate::tcn_run::{TrainSummary, learning_curve, neighbour_strip, projections};
-use closedloop_nets::{Backend, load_named};
+use crate::tcn_run::{TrainSummary, learning_curve, neighbour_strip, projections, save_selected};
+use closedloop_nets::Backend;
 use closedloop_sim::Scene;
 use closedloop_tcn::dataset::SequenceSet;
 use closedloop_tcn::evaluate::{EvalReport, evaluate};
 use closedloop_tcn::generate::{RenderConfig, render_all};
-use closedloop_tcn::model::{Embedder, SetEmbeddings, save_tcn};
+use closedloop_tcn::model::{Embedder, SetEmbeddings};
 use closedloop_tcn::plan::{SplitPlan, specs};
 use closedloop_tcn::train::{Method, TrainConfig, TrainOutcome, train};
 use std::fmt::Write as _;
@@ -227,7 +227,7 @@ pub fn run(
             method: *method,
             ..base.clone()
         };
-        for (rows, selection, (step, tensors)) in [
+        for (rows, selection, selected) in [
             (&mut by_loss, "best_loss", &out.best_loss),
             (
                 &mut by_class,
@@ -235,18 +235,13 @@ pub fn run(
                 &out.best_classification,
             ),
         ] {
-            let cfg = train_cfg.net_config(96, 96);
-            let net = load_named(
-                cfg.init(&device).map_err(closedloop_tcn::TcnError::from)?,
-                tensors,
-            )
-            .map_err(closedloop_tcn::TcnError::from)?;
-            save_tcn(
+            let (step, tensors) = selected;
+            let net = save_selected(
                 &checkpoints.join(method.label()).join(selection),
-                &net,
-                &cfg,
-                serde_json::to_value(&train_cfg)?,
-                &serde_json::json!({ "step": step, "selected_by": selection }),
+                &train_cfg.net_config(96, 96),
+                &train_cfg,
+                selection,
+                selected,
             )?;
             let (report, emb) = evaluate(
                 &test_set,

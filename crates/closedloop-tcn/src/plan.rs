@@ -78,6 +78,35 @@ impl SplitPlan {
         }
     }
 
+    /// [`SplitPlan::full`] with five times the training video (180 sequences, 15 min); the
+    /// validation and test splits are the full plan's own (same seeds, same sequences), so
+    /// metrics on them compare directly.
+    pub fn large() -> Self {
+        let full = Self::full();
+        let t = full.train;
+        Self {
+            train: Composition {
+                pour_human: 5 * t.pour_human,
+                pour_robot: 5 * t.pour_robot,
+                other_human: 5 * t.other_human,
+                other_robot: 5 * t.other_robot,
+            },
+            ..full
+        }
+    }
+
+    /// A plan by name: `tiny`, `full` or `large`.
+    pub fn by_name(name: &str) -> Result<Self, TcnError> {
+        match name {
+            "tiny" => Ok(Self::tiny()),
+            "full" => Ok(Self::full()),
+            "large" => Ok(Self::large()),
+            other => Err(TcnError::Config(format!(
+                "unknown plan '{other}' (tiny, full or large)"
+            ))),
+        }
+    }
+
     /// The split names with their compositions.
     pub fn splits(&self) -> [(&'static str, Composition); 3] {
         [
@@ -152,4 +181,27 @@ pub fn generate(
         roots.push(write_split(&out.join(split), &seqs, config, overwrite)?);
     }
     Ok(roots)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn large_shares_full_held_out_splits_and_adds_training_video() {
+        let (full, large) = (SplitPlan::full(), SplitPlan::large());
+        assert_eq!(large.train.total(), 5 * full.train.total());
+        for split in ["val", "test"] {
+            let comp = |p: &SplitPlan| p.splits().into_iter().find(|s| s.0 == split).unwrap().1;
+            assert_eq!(specs(split, comp(&full), 7), specs(split, comp(&large), 7));
+        }
+        let (a, b) = (
+            specs("train", full.train, 7),
+            specs("train", large.train, 7),
+        );
+        assert!(b.iter().all(|s| s.palette == Palette::Train));
+        assert_ne!(a, b[..a.len()].to_vec());
+        assert!(SplitPlan::by_name("huge").is_err());
+        assert_eq!(SplitPlan::by_name("large").unwrap(), large);
+    }
 }

@@ -21,6 +21,10 @@ pub struct ExperimentArgs {
     /// Simulation threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Trained TCNs (`<DIR>/<method>/best_loss`, as `tcn-tables` exports them) for
+    /// fig5.6-pouring to load instead of training its own.
+    #[arg(long)]
+    pub checkpoints: Option<PathBuf>,
 }
 
 /// Runs `experiment`.
@@ -42,7 +46,15 @@ pub fn run(g: Global, a: ExperimentArgs) -> Result<()> {
             eprintln!("[{:>6.1} s] {msg}", start.elapsed().as_secs_f64());
         }
     };
-    let report = run_experiment(&a.name, a.budget, g.seed, threads, &out, &progress)?;
+    let report = run_experiment(
+        &a.name,
+        a.budget,
+        g.seed,
+        threads,
+        &out,
+        a.checkpoints.as_deref(),
+        &progress,
+    )?;
     let files = report.write(&out)?;
     if !g.quiet {
         for f in files {

@@ -26,7 +26,8 @@ pub struct MultiviewArgs {
     /// Output folder (gets train/, val/, test/).
     #[arg(long)]
     pub out: PathBuf,
-    /// How many sequences: tiny (8 + 4 + 4) or full (36 + 8 + 10).
+    /// How many sequences: tiny (8 + 4 + 4), full (36 + 8 + 10) or large (180 + 8 + 10:
+    /// full's validation and test splits with five times its training video).
     #[arg(long, default_value = "tiny")]
     pub budget: String,
     /// Image size WIDTHxHEIGHT of every view.
@@ -45,11 +46,7 @@ pub struct MultiviewArgs {
 
 /// Runs `dataset multiview`.
 pub fn multiview(g: Global, a: MultiviewArgs) -> Result<()> {
-    let plan = match a.budget.as_str() {
-        "tiny" => SplitPlan::tiny(),
-        "full" => SplitPlan::full(),
-        other => bail!("unknown --budget '{other}' (tiny or full)"),
-    };
+    let plan = SplitPlan::by_name(&a.budget)?;
     let scene = Scene::load(&a.scene)?;
     let config = RenderConfig {
         width: a.size.0,
