@@ -228,7 +228,7 @@ fn tcn_tables_run_at_the_tiny_budget_and_export_their_checkpoints() {
 
 #[test]
 fn tcn_reward_imitation_runs_at_the_tiny_budget() {
-    check(
+    let (_tmp, out) = check(
         "fig5.6-pouring",
         &[
             "mv-triplet",
@@ -238,6 +238,18 @@ fn tcn_reward_imitation_runs_at_the_tiny_budget() {
             "raw pixels (4×4)",
         ],
     );
+    let md = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    assert!(md.contains("pour-rank accuracy"));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("json"))
+            .expect("valid json");
+    let checks = json["reward_checks"].as_array().expect("reward checks");
+    assert_eq!(checks.len(), 5);
+    assert!(checks.iter().all(|c| {
+        c["check"]["pour_rank_accuracy"]
+            .as_f64()
+            .is_some_and(|a| (0.0..=1.0).contains(&a))
+    }));
 }
 
 #[test]

@@ -17,3 +17,17 @@ pub fn bar(len: u64, what: &str, quiet: bool) -> ProgressBar {
     pb.set_message(what.to_string());
     pb
 }
+
+/// One progress line: printed above `pb` on a terminal, and as a plain stderr line where
+/// the bar is hidden because stderr is not a terminal (so a background run's log shows how
+/// far it got); nothing with `--quiet`.
+pub fn log(pb: &ProgressBar, quiet: bool, line: &str) {
+    if quiet {
+        return;
+    }
+    if pb.is_hidden() {
+        eprintln!("{line}");
+    } else {
+        pb.println(line);
+    }
+}

@@ -21,6 +21,7 @@ use closedloop_tcn::generate::{RenderConfig, SequenceSpec, render_sequence};
 use closedloop_tcn::imitate::{ImitationConfig, ImitationOutcome, imitate};
 use closedloop_tcn::model::{Embedder, load_tcn};
 use closedloop_tcn::motion::SequenceKind;
+use closedloop_tcn::reward_check::{RewardCheck, Script, check_reward};
 use closedloop_tcn::train::{Method, TrainConfig};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -189,21 +190,26 @@ pub fn run(
         ..ImitationConfig::default()
     };
     let mut results: Vec<(String, ImitationOutcome)> = Vec::new();
+    let mut checks: Vec<(String, RewardCheck)> = Vec::new();
     for (name, embedder) in rewards {
         let target = embedder.embed_rgb(&frames, 96, 96)?;
-        let out = imitate(
+        let embedder = Arc::new(embedder);
+        progress(&format!("{name}: reward check"));
+        let check = check_reward(
             &scene,
-            Arc::new(embedder),
-            target,
+            Arc::clone(&embedder),
+            target.clone(),
             &config,
-            threads,
-            &mut |p| {
-                progress(&format!(
-                    "{name}: iteration {}, {} beads",
-                    p.iteration, p.beads
-                ));
-            },
+            budget.pick(1, 2, 3),
+            seed,
         )?;
+        checks.push((name.clone(), check));
+        let out = imitate(&scene, embedder, target, &config, threads, &mut |p| {
+            progress(&format!(
+                "{name}: iteration {}, {} beads",
+                p.iteration, p.beads
+            ));
+        })?;
         results.push((name, out));
     }
     let frame = |rgb: &[u8]| Frame {
@@ -263,11 +269,13 @@ pub fn run(
             best.map_or(0, |p| p.iteration)
         );
     }
+    md.push_str(&check_table(&checks));
     md.push_str("\n![beads per iteration](fig5_6.png)\n\nTop: the demonstration, every 10th frame; bottom: the final noise-free rollout of the reward with the most beads.\n\n![frames](frames.png)\n");
     let json = serde_json::json!({
         "budget": budget, "seed": seed, "demo_beads": demo_beads, "imitation": config,
         "tcn_training": learned.sources,
         "results": results.iter().map(|(n, o)| serde_json::json!({"method": n, "curve": o.curve, "wall_s": o.wall_s})).collect::<Vec<_>>(),
+        "reward_checks": checks.iter().map(|(n, c)| serde_json::json!({"method": n, "check": c})).collect::<Vec<_>>(),
         "wall_s": started.elapsed().as_secs_f64(),
     });
     let plots: Vec<(String, Figure)> = vec![
@@ -287,4 +295,55 @@ pub fn run(
         json,
         plots,
     })
+}
+
+/// The reward check as a Markdown section: mean total reward per script and the
+/// pour-rank accuracy, per reward.
+fn check_table(checks: &[(String, RewardCheck)]) -> String {
+    let mut md = String::from(
+        "\n**Reward check, before learning** (`closedloop_tcn::reward_check`). On the \
+         imitation's instance and camera, the robot plays scripted paths: pours, spills, tips, moves, and holding still. \
+         The table gives each script's mean total reward against the demonstration and the pour-rank accuracy. \
+         That accuracy is the share of (pour, non-pour) pairs in which the pour is rewarded higher: \
+         1 for a reward that prefers pouring, ½ for one blind to it.\n\n| reward |",
+    );
+    for s in Script::ALL {
+        let _ = write!(md, " {} |", s.label());
+    }
+    md.push_str(" pour-rank accuracy |\n|---|");
+    md.push_str(&"---|".repeat(Script::ALL.len() + 1));
+    md.push('\n');
+    for (name, c) in checks {
+        let _ = write!(md, "| {name} |");
+        for s in Script::ALL {
+            let _ = write!(md, " {} |", significant(c.mean_reward(s)));
+        }
+        let _ = writeln!(md, " {:.2} |", c.pour_rank_accuracy);
+    }
+    if let Some((_, c)) = checks.first() {
+        let beads: Vec<String> = Script::ALL
+            .iter()
+            .map(|s| {
+                let b: Vec<usize> = c
+                    .rollouts
+                    .iter()
+                    .filter(|r| r.script == *s)
+                    .map(|r| r.beads)
+                    .collect();
+                format!("{} {:?}", s.label(), b)
+            })
+            .collect();
+        let _ = writeln!(md, "\nBeads the scripts transferred: {}.", beads.join(", "));
+    }
+    md
+}
+
+/// `v` to four significant digits (TCN rewards of near-constant embeddings sit within
+/// 1e-3 of each other; pixel rewards are hundreds).
+fn significant(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.decimals$}")
 }

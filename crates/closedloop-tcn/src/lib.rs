@@ -18,6 +18,7 @@
 //!   PCA projection.
 //! - [`reward`]: the TCN reward of Sec. 5.3.2 as a cost; [`tcn_env`]: the pouring robot
 //!   seen through a TCN; [`imitate`]: PILQR imitation of one video (Fig. 5.6);
+//!   [`reward_check`]: whether a reward ranks a scripted robot pour above non-pours;
 //!   [`pose_imitation`]: self-regression of the robot's joints through the TCN (Table 5.4).
 //!
 //! It does not define the networks or the metric losses (closedloop-nets).
@@ -34,6 +35,7 @@ pub mod motion;
 pub mod plan;
 pub mod pose_imitation;
 pub mod reward;
+pub mod reward_check;
 pub mod sampling;
 pub mod store;
 pub mod tcn_env;
@@ -51,5 +53,7 @@ mod imitate_tests;
 mod metrics_tests;
 #[cfg(test)]
 mod pose_tests;
+#[cfg(test)]
+mod reward_check_tests;
 #[cfg(test)]
 mod train_tests;

@@ -104,6 +104,16 @@ impl TcnEnv {
         self.task.labels(self.env.data())
     }
 
+    /// Horizontal positions (m) of the source and the recipient now.
+    pub fn containers(&self) -> ([f64; 2], [f64; 2]) {
+        self.task.container_xy(self.env.data())
+    }
+
+    /// The embedding of the current camera frame.
+    pub fn embedding(&self) -> &[f32] {
+        &self.current
+    }
+
     /// The current camera frame.
     pub fn frame(&mut self) -> Result<closedloop_sim::CameraImage, TcnError> {
         let (w, h) = self.size;

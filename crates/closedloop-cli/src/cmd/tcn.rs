@@ -174,9 +174,20 @@ pub fn train(g: Global, a: TcnTrainArgs) -> Result<()> {
         &config,
         backend,
         run.path(),
-        &mut |s, _, p| {
+        &mut |s, total, p| {
             pb.set_position(s as u64);
             pb.set_message(format!("val {:.3}", p.val_loss));
+            let class = p.val_classification.map_or(String::new(), |c| {
+                format!(", val classification {:.1} %", 100.0 * c)
+            });
+            crate::progress::log(
+                &pb,
+                g.quiet,
+                &format!(
+                    "step {s}/{total}: train loss {:.4}, val loss {:.4}{class}",
+                    p.train_loss, p.val_loss
+                ),
+            );
         },
     )?;
     pb.finish_and_clear();
