@@ -24,6 +24,7 @@
 //! It does not define the networks or the metric losses (closedloop-nets).
 
 pub mod appearance;
+mod batches;
 pub mod dataset;
 pub mod error;
 pub mod evaluate;

@@ -64,6 +64,10 @@ pub fn rgb_tensor(
     Ok(tensor(flat, [frames.len(), 3, h, w], device)?)
 }
 
+/// Frames per forward pass when embedding: a whole 5 s view at 20 fps is one batch (which
+/// matters on an autodiff device, where batch norm uses the batch's statistics).
+pub const EMBED_BATCH: usize = 128;
+
 /// Something that maps a frame to a vector.
 pub enum Embedder {
     /// A TCN (trained or not), on an inference device.
@@ -79,7 +83,7 @@ pub enum Embedder {
 pub type SetEmbeddings = Vec<Vec<Vec<Vec<f32>>>>;
 
 impl Embedder {
-    /// Embeds every frame of every view of `set` (batches of 64).
+    /// Embeds every frame of every view of `set` (one batch per view, up to [`EMBED_BATCH`]).
     pub fn embed_set(&self, set: &SequenceSet) -> Result<SetEmbeddings, TcnError> {
         let mut out: SetEmbeddings = Vec::with_capacity(set.sequences.len());
         for (s, seq) in set.sequences.iter().enumerate() {
@@ -126,7 +130,7 @@ impl Embedder {
         match self {
             Embedder::Net(net, device) => {
                 let mut out = Vec::with_capacity(frames.len());
-                for chunk in frames.chunks(64) {
+                for chunk in frames.chunks(EMBED_BATCH) {
                     let e = net.forward(rgb_tensor(chunk, height, width, device)?)?;
                     let [_, d] = e.dims();
                     out.extend(values(e)?.chunks(d).map(<[f32]>::to_vec));

@@ -7,10 +7,11 @@
 //! caller's. It does not augment images.
 
 use crate::TcnError;
+use crate::batches::Batch;
 use crate::dataset::SequenceSet;
 use crate::metrics::classification_error;
 use crate::model::{Embedder, TcnModel, images};
-use crate::sampling::{self, FrameRef};
+use crate::sampling::FrameRef;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::activation::log_softmax;
@@ -113,6 +114,13 @@ pub struct TrainConfig {
     pub shuffle_span_s: (f64, f64),
     /// Shuffle & learn's fraction of negative tuples.
     pub negative_ratio: f64,
+    /// Sequences each batch is drawn from (the batch is split evenly between them). A
+    /// multi-view loss is computed per sequence and averaged, so negatives stay temporal
+    /// neighbours of one sequence; all frames share one forward pass, so batch norm's
+    /// training statistics span that many sequences' appearances. With 1 (one sequence
+    /// per batch) those statistics are one sequence's, unlike the running averages used at
+    /// inference.
+    pub batch_sequences: usize,
     /// Seed of the initialisation and the sampling.
     pub seed: u64,
 }
@@ -131,6 +139,7 @@ impl Default for TrainConfig {
             positive_s: 0.2,
             shuffle_span_s: (0.5, 2.0),
             negative_ratio: 0.75,
+            batch_sequences: 1,
             seed: 0,
         }
     }
@@ -166,12 +175,6 @@ pub struct TrainOutcome {
     pub wall_s: f64,
 }
 
-/// A batch of one objective, as frames and what the loss needs.
-enum Batch {
-    Pairs(sampling::PairBatch),
-    Tuples(sampling::TupleBatch),
-}
-
 impl TrainConfig {
     /// The architecture for images of `height × width`.
     pub fn net_config(&self, height: usize, width: usize) -> TcnConfig {
@@ -188,28 +191,6 @@ impl TrainConfig {
         self.sample(set, &mut rng).map(|_| ())
     }
 
-    fn sample(&self, set: &SequenceSet, rng: &mut impl rand::RngExt) -> Result<Batch, TcnError> {
-        let frames = |s: f64| (s * f64::from(set.fps)).round() as usize;
-        Ok(match self.method {
-            Method::MvTriplet | Method::MvNpairs | Method::MvLifted => {
-                Batch::Pairs(sampling::multi_view(set, self.batch, rng)?)
-            }
-            Method::SvTriplet => Batch::Tuples(sampling::single_view(
-                set,
-                self.batch,
-                frames(self.positive_s),
-                rng,
-            )?),
-            Method::ShuffleLearn => Batch::Tuples(sampling::shuffle_learn(
-                set,
-                self.batch,
-                (frames(self.shuffle_span_s.0), frames(self.shuffle_span_s.1)),
-                self.negative_ratio,
-                rng,
-            )?),
-        })
-    }
-
     fn loss(
         &self,
         model: &TcnModel,
@@ -218,22 +199,39 @@ impl TrainConfig {
         device: &Device,
     ) -> Result<(Tensor<1>, usize), TcnError> {
         match batch {
-            Batch::Pairs(b) => {
-                let n = b.anchors.len();
-                let all: Vec<FrameRef> = b.anchors.iter().chain(&b.positives).copied().collect();
+            Batch::Pairs(groups) => {
+                // One forward pass over every group's anchors then positives; one loss per
+                // group (its sequence's instants are each other's negatives), averaged.
+                let all: Vec<FrameRef> = groups
+                    .iter()
+                    .flat_map(|b| b.anchors.iter().chain(&b.positives))
+                    .copied()
+                    .collect();
                 let e = model.tcn.forward(images(set, &all, device)?)?;
-                let labels: Vec<i64> = b.labels.iter().chain(&b.labels).copied().collect();
-                let loss = match self.method {
-                    Method::MvNpairs => npairs_loss(
-                        e.clone().slice(0..n),
-                        e.slice(n..2 * n),
-                        &b.labels,
-                        NPAIRS_REG,
-                    )?,
-                    Method::MvLifted => lifted_structured_loss(e, &labels, LIFTED_MARGIN)?,
-                    _ => triplet_semihard_loss(e, &labels, TRIPLET_MARGIN)?,
-                };
-                Ok((loss, 2 * n))
+                let mut total: Option<Tensor<1>> = None;
+                let mut at = 0;
+                for b in groups {
+                    let n = b.anchors.len();
+                    let g = e.clone().slice(at..at + 2 * n);
+                    at += 2 * n;
+                    let labels: Vec<i64> = b.labels.iter().chain(&b.labels).copied().collect();
+                    let loss = match self.method {
+                        Method::MvNpairs => npairs_loss(
+                            g.clone().slice(0..n),
+                            g.slice(n..2 * n),
+                            &b.labels,
+                            NPAIRS_REG,
+                        )?,
+                        Method::MvLifted => lifted_structured_loss(g, &labels, LIFTED_MARGIN)?,
+                        _ => triplet_semihard_loss(g, &labels, TRIPLET_MARGIN)?,
+                    };
+                    total = Some(match total {
+                        Some(t) => t + loss,
+                        None => loss,
+                    });
+                }
+                let total = total.ok_or_else(|| TcnError::Config("an empty batch".into()))?;
+                Ok((total / groups.len() as f32, all.len()))
             }
             Batch::Tuples(b) => {
                 let n = b.rows.len();

@@ -115,6 +115,10 @@ pub struct TcnTrainArgs {
     /// Pairs / tuples per step.
     #[arg(long, default_value_t = 16)]
     pub batch: usize,
+    /// Sequences each batch is split between (multi-view losses per sequence; batch-norm
+    /// statistics across them).
+    #[arg(long, default_value_t = 1)]
+    pub batch_sequences: usize,
     /// Adam step size.
     #[arg(long, default_value_t = 1e-3)]
     pub lr: f64,
@@ -151,6 +155,7 @@ pub fn train(g: Global, a: TcnTrainArgs) -> Result<()> {
         method,
         steps: a.steps,
         batch: a.batch,
+        batch_sequences: a.batch_sequences,
         learning_rate: a.lr,
         eval_every: a.eval_every,
         width_multiplier: a.width_multiplier,
@@ -237,12 +242,23 @@ pub struct TcnEvalArgs {
     /// Write PCA plots and a nearest-neighbour strip into this folder.
     #[arg(long)]
     pub plots: Option<PathBuf>,
+    /// Diagnosis of the batch-norm train / eval gap: normalise with each (sequence, view)'s
+    /// own statistics, as training batches (one sequence each) do, instead of the running
+    /// averages that inference uses (transductive: not how a deployed TCN runs).
+    #[arg(long)]
+    pub batch_stats: bool,
 }
 
 /// Runs `eval tcn`.
 pub fn eval(g: Global, a: TcnEvalArgs) -> Result<()> {
     let set = SequenceSet::load(&a.data).context("loading the test data")?;
-    let device = Backend::Flex.device()?;
+    // On an autodiff device Burn's batch norm is in training mode: it normalises with the
+    // batch's own statistics, and every (sequence, view) is embedded as one batch.
+    let device = if a.batch_stats {
+        Backend::Flex.train_device()?
+    } else {
+        Backend::Flex.device()?
+    };
     let (embedder, what) = match (&a.checkpoint, a.baseline) {
         (Some(dir), _) => {
             let (net, _) = load_tcn(dir, &device, a.embedding)?;
