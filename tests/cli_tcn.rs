@@ -46,6 +46,8 @@ fn multiview_data_training_and_evaluation_run_and_refuse_bad_input() {
             "4",
             "--eval-every",
             "1",
+            "--batch-sequences",
+            "2",
         ])
         .args(["--run", "mv", "--checkpoints"])
         .arg(p("runs"))
@@ -76,6 +78,23 @@ fn multiview_data_training_and_evaluation_run_and_refuse_bad_input() {
     let e = report["alignment_error"].as_f64().expect("alignment");
     assert!((0.0..=1.0).contains(&e), "{e}");
     assert!(p("plots/pca_by_view.png").exists() && p("plots/neighbours.png").exists());
+    // The batch-norm diagnosis: each view normalised with its own statistics.
+    closedloop()
+        .args(["eval", "tcn", "--batch-stats", "--checkpoint"])
+        .arg(p("runs/mv/best_loss"))
+        .arg("--data")
+        .arg(p("data/test"))
+        .arg("--json")
+        .arg(p("eval_bs.json"))
+        .assert()
+        .success();
+    let bs: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(p("eval_bs.json")).expect("json")).expect("parse");
+    assert!(
+        bs["alignment_error"]
+            .as_f64()
+            .is_some_and(|e| (0.0..=1.0).contains(&e))
+    );
     closedloop()
         .args(["eval", "tcn", "--baseline", "random", "--data"])
         .arg(p("data/test"))

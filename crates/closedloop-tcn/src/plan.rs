@@ -192,7 +192,13 @@ mod tests {
         let (full, large) = (SplitPlan::full(), SplitPlan::large());
         assert_eq!(large.train.total(), 5 * full.train.total());
         for split in ["val", "test"] {
-            let comp = |p: &SplitPlan| p.splits().into_iter().find(|s| s.0 == split).unwrap().1;
+            let comp = |p: &SplitPlan| {
+                p.splits()
+                    .into_iter()
+                    .find(|s| s.0 == split)
+                    .expect("split")
+                    .1
+            };
             assert_eq!(specs(split, comp(&full), 7), specs(split, comp(&large), 7));
         }
         let (a, b) = (
@@ -202,6 +208,6 @@ mod tests {
         assert!(b.iter().all(|s| s.palette == Palette::Train));
         assert_ne!(a, b[..a.len()].to_vec());
         assert!(SplitPlan::by_name("huge").is_err());
-        assert_eq!(SplitPlan::by_name("large").unwrap(), large);
+        assert_eq!(SplitPlan::by_name("large").expect("large"), large);
     }
 }
