@@ -251,7 +251,8 @@ pub fn run(
          PILQR: {} iterations of {} rollouts from a controller holding the source still \
          (exploration std {:?} on the x, y, z, roll servo targets).\n\n\
          | reward | beads, initial | beads, final | best | iteration of best |\n|---|---|---|---|---|\n",
-        format!("{budget:?}").to_lowercase(),
+        format!("{budget:?}").to_lowercase()
+            + &checkpoints.map_or(String::new(), |d| format!(" --checkpoints {}", d.display())),
         started.elapsed().as_secs_f64(),
         learned.provenance,
         config.iterations,
