@@ -39,16 +39,16 @@ struct LearnedRewards {
 
 /// Trains the three TCNs as [`crate::tcn_tables`] does (selected by validation loss).
 fn train_rewards(
+    scene: &Scene,
     budget: Budget,
     seed: u64,
     threads: usize,
     progress: &dyn Fn(&str),
 ) -> Result<LearnedRewards, ReproError> {
     let (plan, render, base) = settings(budget, seed);
-    let scene = Scene::load("pour_v1")?;
     progress("rendering the TCN training sequences");
-    let (train_set, _) = render_split(&scene, "train", &plan, &render, seed)?;
-    let (val_set, _) = render_split(&scene, "val", &plan, &render, seed)?;
+    let (train_set, _) = render_split(scene, "train", &plan, &render, seed)?;
+    let (val_set, _) = render_split(scene, "val", &plan, &render, seed)?;
     let methods = [Method::MvTriplet, Method::SvTriplet, Method::ShuffleLearn];
     let trained = train_all(&train_set, &val_set, &methods, &base, threads, progress)?;
     let device = Backend::Flex.device().map_err(TcnError::from)?;
@@ -149,12 +149,12 @@ pub fn run(
     progress: &dyn Fn(&str),
 ) -> Result<Report, ReproError> {
     let started = Instant::now();
+    let scene = Scene::load("pour_v1")?;
     let learned = match checkpoints {
         Some(dir) => load_rewards(dir)?,
-        None => train_rewards(budget, seed, threads, progress)?,
+        None => train_rewards(&scene, budget, seed, threads, progress)?,
     };
     let (_, _, base) = settings(budget, seed);
-    let scene = Scene::load("pour_v1")?;
     let device = Backend::Flex.device().map_err(TcnError::from)?;
     let mut rewards = learned.rewards;
     let cfg = base.net_config(96, 96);
