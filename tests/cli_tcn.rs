@@ -95,6 +95,29 @@ fn multiview_data_training_and_evaluation_run_and_refuse_bad_input() {
             .as_f64()
             .is_some_and(|e| (0.0..=1.0).contains(&e))
     );
+    // Per-frame statistics (instance normalisation), and not both at once.
+    closedloop()
+        .args(["eval", "tcn", "--frame-stats", "--checkpoint"])
+        .arg(p("runs/mv/best_loss"))
+        .arg("--data")
+        .arg(p("data/test"))
+        .assert()
+        .success()
+        .stdout(contains("alignment error"));
+    closedloop()
+        .args([
+            "eval",
+            "tcn",
+            "--frame-stats",
+            "--batch-stats",
+            "--checkpoint",
+        ])
+        .arg(p("runs/mv/best_loss"))
+        .arg("--data")
+        .arg(p("data/test"))
+        .assert()
+        .failure()
+        .stderr(contains("cannot be used with"));
     closedloop()
         .args(["eval", "tcn", "--baseline", "random", "--data"])
         .arg(p("data/test"))

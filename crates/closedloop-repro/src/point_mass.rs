@@ -79,7 +79,7 @@ pub fn run(
                     runs.push(r.history.iter().map(|h| h.mean_cost).collect::<Vec<f64>>());
                 }
                 let tail = |r: &Vec<f64>| {
-                    let k = r.len().min(5).max(1);
+                    let k = r.len().clamp(1, 5);
                     r[r.len() - k..].iter().sum::<f64>() / k as f64
                 };
                 let finals: Vec<f64> = runs.iter().map(tail).collect();

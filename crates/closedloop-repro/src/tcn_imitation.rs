@@ -17,6 +17,7 @@ use closedloop_sim::task::PourActor;
 use closedloop_sim::{OffscreenCamera, Scene};
 use closedloop_tcn::TcnError;
 use closedloop_tcn::appearance::Palette;
+use closedloop_tcn::domain;
 use closedloop_tcn::generate::{RenderConfig, SequenceSpec, render_sequence};
 use closedloop_tcn::imitate::{ImitationConfig, ImitationOutcome, imitate};
 use closedloop_tcn::model::{Embedder, load_tcn};
@@ -192,7 +193,7 @@ pub fn run(
     let mut results: Vec<(String, ImitationOutcome)> = Vec::new();
     let mut checks: Vec<(String, RewardCheck)> = Vec::new();
     for (name, embedder) in rewards {
-        let target = embedder.embed_rgb(&frames, 96, 96)?;
+        let (target, embedder) = domain::reward_sides(embedder, &frames, &scene, &config)?;
         let embedder = Arc::new(embedder);
         progress(&format!("{name}: reward check"));
         let check = check_reward(
@@ -248,6 +249,7 @@ pub fn run(
          Command: `closedloop experiment fig5.6-pouring --budget {}` (seed {seed}, {threads} threads, {:.0} s).\n\n\
          The demonstration (a held-out-palette hand pour seen by the moving camera) put {demo_beads} of 35 beads into the recipient. \
          {} \
+         The TCN rewards' batch norm: `{}` (closedloop_tcn::domain). \
          PILQR: {} iterations of {} rollouts from a controller holding the source still \
          (exploration std {:?} on the x, y, z, roll servo targets).\n\n\
          | reward | beads, initial | beads, final | best | iteration of best |\n|---|---|---|---|---|\n",
@@ -255,6 +257,9 @@ pub fn run(
             + &checkpoints.map_or(String::new(), |d| format!(" --checkpoints {}", d.display())),
         started.elapsed().as_secs_f64(),
         learned.provenance,
+        serde_json::to_value(config.normalisation)?
+            .as_str()
+            .unwrap_or("?"),
         config.iterations,
         config.samples,
         config.init_std

@@ -7,6 +7,7 @@
 //! compares rewards by. It does not train a global policy.
 
 use crate::TcnError;
+use crate::domain::RewardNorm;
 use crate::model::Embedder;
 use crate::reward::{TcnReward, cost_spec};
 use crate::tcn_env::TcnEnv;
@@ -39,6 +40,10 @@ pub struct ImitationConfig {
     pub instance_seed: u64,
     /// Seed of the sampling.
     pub seed: u64,
+    /// How the reward's embeddings are normalised ([`crate::domain`]); the caller builds
+    /// the reward's two sides with [`crate::domain::reward_sides`] ([`imitate`] and the
+    /// reward check take them as given).
+    pub normalisation: RewardNorm,
 }
 
 impl Default for ImitationConfig {
@@ -52,6 +57,7 @@ impl Default for ImitationConfig {
             init_std: [0.04, 0.04, 0.03, 0.6],
             instance_seed: 1,
             seed: 0,
+            normalisation: RewardNorm::default(),
         }
     }
 }

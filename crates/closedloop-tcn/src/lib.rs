@@ -18,6 +18,7 @@
 //!   PCA projection.
 //! - [`reward`]: the TCN reward of Sec. 5.3.2 as a cost; [`tcn_env`]: the pouring robot
 //!   seen through a TCN; [`imitate`]: PILQR imitation of one video (Fig. 5.6);
+//!   [`domain`]: per-domain batch-norm statistics (demonstration video, robot camera);
 //!   [`reward_check`]: whether a reward ranks a scripted robot pour above non-pours;
 //!   [`pose_imitation`]: self-regression of the robot's joints through the TCN (Table 5.4).
 //!
@@ -26,6 +27,7 @@
 pub mod appearance;
 mod batches;
 pub mod dataset;
+pub mod domain;
 pub mod error;
 pub mod evaluate;
 pub mod generate;
@@ -46,6 +48,8 @@ pub use error::TcnError;
 
 #[cfg(test)]
 mod dataset_tests;
+#[cfg(test)]
+mod domain_tests;
 #[cfg(test)]
 mod generate_tests;
 #[cfg(test)]

@@ -70,7 +70,11 @@ pub const EMBED_BATCH: usize = 128;
 
 /// Something that maps a frame to a vector.
 pub enum Embedder {
-    /// A TCN (trained or not), on an inference device.
+    /// A TCN (trained or not), on an inference device: batch norm uses the running
+    /// averages of training. (On an autodiff device it uses each batch's statistics, a
+    /// batch being up to [`EMBED_BATCH`] frames: the per-video diagnosis of `eval tcn
+    /// --batch-stats`. A TCN `with_instance_norm` normalises each frame by its own
+    /// statistics on any device.)
     Net(Box<Tcn>, Device),
     /// The image itself, box-downsampled to `side × side` RGB.
     Pixels(usize),

@@ -245,8 +245,20 @@ pub struct TcnEvalArgs {
     /// Diagnosis of the batch-norm train / eval gap: normalise with each (sequence, view)'s
     /// own statistics, as training batches (one sequence each) do, instead of the running
     /// averages that inference uses (transductive: not how a deployed TCN runs).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "frame_stats")]
     pub batch_stats: bool,
+    /// Normalise every frame by its own statistics (batch norm over one image: instance
+    /// normalisation; causal, so usable as a reward at every step).
+    #[arg(long)]
+    pub frame_stats: bool,
+}
+
+fn net_embedder(
+    net: closedloop_nets::Tcn,
+    device: burn::tensor::Device,
+    per_frame: bool,
+) -> Embedder {
+    Embedder::Net(Box::new(net.with_instance_norm(per_frame)), device)
 }
 
 /// Runs `eval tcn`.
@@ -263,7 +275,7 @@ pub fn eval(g: Global, a: TcnEvalArgs) -> Result<()> {
         (Some(dir), _) => {
             let (net, _) = load_tcn(dir, &device, a.embedding)?;
             (
-                Embedder::Net(Box::new(net), device),
+                net_embedder(net, device, a.frame_stats),
                 dir.display().to_string(),
             )
         }
@@ -272,7 +284,7 @@ pub fn eval(g: Global, a: TcnEvalArgs) -> Result<()> {
         (None, Some(BaselineArg::Untrained)) => {
             let cfg = TrainConfig::default().net_config(set.height, set.width);
             let net = closedloop_nets::device::seeded(&device, g.seed, || cfg.init(&device))?;
-            (Embedder::Net(Box::new(net), device), "untrained".into())
+            (net_embedder(net, device, a.frame_stats), "untrained".into())
         }
         (None, None) => bail!("give --checkpoint DIR or --baseline random|untrained|pixels"),
     };

@@ -17,6 +17,10 @@ pub struct BasicConv2d {
     pub conv: Conv2d,
     /// Batch normalisation.
     pub bn: BatchNorm,
+    /// Normalise each image by its own per-channel statistics instead of the batch's
+    /// (see [`super::Tcn::with_instance_norm`]).
+    #[module(skip)]
+    pub(crate) instance_norm: bool,
 }
 
 impl BasicConv2d {
@@ -36,14 +40,35 @@ impl BasicConv2d {
                 .with_bias(false)
                 .init(device),
             bn: BatchNormConfig::new(out).with_epsilon(1e-3).init(device),
+            instance_norm: false,
         }
     }
 
     /// # Shapes
     /// - `x`: `[batch, in, h, w]` → `[batch, out, h', w']`
     pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
-        relu(self.bn.forward(self.conv.forward(x)))
+        let x = self.conv.forward(x);
+        if self.instance_norm {
+            relu(instance_norm(x, &self.bn))
+        } else {
+            relu(self.bn.forward(x))
+        }
     }
+}
+
+/// `bn`'s affine map on `x` normalised per (image, channel) over its pixels: what batch
+/// norm in training mode computes for a batch of one image, for every image of the
+/// batch at once and on any device.
+///
+/// # Shapes
+/// - `x`: `[batch, channels, h, w]` → same
+fn instance_norm(x: Tensor<4>, bn: &BatchNorm) -> Tensor<4> {
+    let [n, c, h, w] = x.dims();
+    let flat = x.reshape([n, c, h * w]);
+    let centred = flat.clone() - flat.mean_dim(2);
+    let var = centred.clone().powi_scalar(2).mean_dim(2);
+    let y = (centred / var.add_scalar(bn.epsilon).sqrt()).reshape([n, c, h, w]);
+    y * bn.gamma.val().reshape([1, c, 1, 1]) + bn.beta.val().reshape([1, c, 1, 1])
 }
 
 /// torchvision's `InceptionA(in_channels, pool_features)`, every width scaled by the

@@ -4,6 +4,7 @@
 //! embedding (optionally L2-normalised). A width multiplier shrinks every layer for CPU runs.
 //! Training (multi-view / single-view sampling) lives in closedloop-tcn.
 
+mod adapt;
 mod blocks;
 mod config;
 mod net;

@@ -4,6 +4,7 @@ use super::*;
 use crate::NetsError;
 use crate::checkpoint::named_tensors;
 use crate::convert::values;
+use burn::module::Module;
 use burn::tensor::{Device, Distribution, Tensor};
 
 fn tiny() -> TcnConfig {
@@ -138,4 +139,74 @@ fn torch_pth_state_dicts_load() {
         values(src.trunk.forward(x.clone())).expect("v"),
         values(trunk.forward(x)).expect("v")
     );
+}
+
+#[test]
+fn batch_norm_adaptation_fixes_the_statistics_of_its_images() {
+    let device = Device::flex();
+    let net = tiny().init(&device).expect("tcn");
+    // A "domain": images with an offset colour, far from the init's running statistics.
+    let x = Tensor::<4>::random([6, 3, 80, 80], Distribution::Uniform(0.2, 0.9), &device);
+    let adapted = net.adapt_batch_norm(x.clone()).expect("adapt");
+    // Batch statistics of the same batch (autodiff device, training mode) …
+    let ad = device.clone().autodiff();
+    let batch = values(
+        net.clone()
+            .to_device(&ad)
+            .train()
+            .forward(x.clone().to_device(&ad))
+            .expect("forward"),
+    )
+    .expect("v");
+    // … equal the adapted net's fixed statistics on a plain device, frame by frame.
+    let one = values(adapted.forward(x.clone().narrow(0, 0, 1)).expect("forward")).expect("v");
+    let all = values(adapted.forward(x.clone()).expect("forward")).expect("v");
+    let plain = values(net.forward(x).expect("forward")).expect("v");
+    let diff = |a: &[f32], b: &[f32]| {
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0f32, f32::max)
+    };
+    let scale = batch.iter().fold(0f32, |m, v| m.max(v.abs()));
+    assert!(diff(&batch, &all) < 1e-3 * scale, "{}", diff(&batch, &all));
+    assert!(
+        diff(&all[..32], &one) < 1e-4,
+        "a frame's embedding does not depend on its batch"
+    );
+    assert!(
+        diff(&plain, &all) > 1e-2,
+        "the running statistics did change"
+    );
+    assert!(!adapted.embedding.weight.val().device().is_autodiff());
+}
+
+#[test]
+fn instance_norm_is_batch_norm_over_one_image_for_every_image() {
+    let device = Device::flex();
+    let net = tiny().init(&device).expect("tcn");
+    let x = Tensor::<4>::random([3, 3, 80, 80], Distribution::Uniform(0.2, 0.9), &device);
+    let per_image = values(
+        net.clone()
+            .with_instance_norm(true)
+            .forward(x.clone())
+            .expect("forward"),
+    )
+    .expect("v");
+    let ad = device.clone().autodiff();
+    let train_mode = net.to_device(&ad).train();
+    for i in 0..3 {
+        let one = values(
+            train_mode
+                .forward(x.clone().narrow(0, i, 1).to_device(&ad))
+                .expect("forward"),
+        )
+        .expect("v");
+        let d = one
+            .iter()
+            .zip(&per_image[32 * i..32 * (i + 1)])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0f32, f32::max);
+        assert!(d < 1e-4, "image {i}: {d}");
+    }
 }
