@@ -101,6 +101,16 @@ fn unknown_experiments_and_budgets_are_clear_errors() {
         .assert()
         .failure()
         .stderr(contains("read only by fig5.6-pouring"));
+    closedloop()
+        .args(["experiment", "fig3.3-gripper", "--reward-norm", "frame"])
+        .assert()
+        .failure()
+        .stderr(contains("--reward-norm is read only by fig5.6-pouring"));
+    closedloop()
+        .args(["experiment", "fig5.6-pouring", "--reward-norm", "instance"])
+        .assert()
+        .failure()
+        .stderr(contains("expected running, domain or frame"));
     let empty = tempfile::tempdir().expect("tmp");
     closedloop()
         .args(["experiment", "fig5.6-pouring", "--checkpoints"])
@@ -210,12 +220,13 @@ fn tcn_tables_run_at_the_tiny_budget_and_export_their_checkpoints() {
         ])
         .arg("--checkpoints")
         .arg(out.join("checkpoints"))
-        .arg("--out")
+        .args(["--reward-norm", "domain", "--out"])
         .arg(&pour)
         .assert()
         .success();
     let md = std::fs::read_to_string(pour.join("report.md")).expect("report.md");
     assert!(md.contains("TCNs loaded from"), "{md}");
+    assert!(md.contains("--reward-norm domain") && md.contains("batch norm: `domain`"));
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(pour.join("results.json")).expect("json"))
             .expect("valid json");

@@ -1,5 +1,6 @@
 //! The reproductions by CLI name, and dispatch.
 
+use crate::tcn_imitation::PouringOptions;
 use crate::{
     Budget, Report, ReproError, adaptation, door, drawer_dr, drawer_simopt, generalisation,
     gripper, point_mass, reacher, swing_peg,
@@ -63,20 +64,20 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
 
 /// Runs experiment `name`. `out` is the report folder; experiments that export trained
 /// models (tcn-tables: its selected TCN checkpoints) write them under `out/checkpoints/`.
-/// `checkpoints` gives fig5.6-pouring trained TCNs to load instead of training its own;
-/// the other experiments refuse it.
+/// `pouring` holds fig5.6-pouring's options (trained TCNs to load instead of training
+/// its own, the reward's normalisation); the other experiments refuse them.
 pub fn run_experiment(
     name: &str,
     budget: Budget,
     seed: u64,
     threads: usize,
     out: &std::path::Path,
-    checkpoints: Option<&std::path::Path>,
+    pouring: &PouringOptions,
     progress: &dyn Fn(&str),
 ) -> Result<Report, ReproError> {
-    if checkpoints.is_some() && name != "fig5.6-pouring" {
+    if let Some(flag) = pouring.flag_given().filter(|_| name != "fig5.6-pouring") {
         return Err(ReproError::Usage(format!(
-            "--checkpoints is read only by fig5.6-pouring, not by '{name}'"
+            "{flag} is read only by fig5.6-pouring, not by '{name}'"
         )));
     }
     match name {
@@ -92,7 +93,7 @@ pub fn run_experiment(
         "fig7.4-drawer-dr" => drawer_dr::run(budget, seed, threads, progress),
         "fig7.4-drawer-simopt" => drawer_simopt::run(budget, seed, threads, progress),
         "fig7.7-swing-peg" => swing_peg::run(budget, seed, threads, progress),
-        "fig5.6-pouring" => crate::tcn_imitation::run(budget, seed, threads, checkpoints, progress),
+        "fig5.6-pouring" => crate::tcn_imitation::run(budget, seed, threads, pouring, progress),
         "table5.4-pose" => crate::tcn_pose::run(budget, seed, threads, progress),
         "tcn-tables" => {
             crate::tcn_tables::run(budget, seed, threads, &out.join("checkpoints"), progress)

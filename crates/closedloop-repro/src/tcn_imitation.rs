@@ -17,7 +17,7 @@ use closedloop_sim::task::PourActor;
 use closedloop_sim::{OffscreenCamera, Scene};
 use closedloop_tcn::TcnError;
 use closedloop_tcn::appearance::Palette;
-use closedloop_tcn::domain;
+use closedloop_tcn::domain::{self, RewardNorm};
 use closedloop_tcn::generate::{RenderConfig, SequenceSpec, render_sequence};
 use closedloop_tcn::imitate::{ImitationConfig, ImitationOutcome, imitate};
 use closedloop_tcn::model::{Embedder, load_tcn};
@@ -25,9 +25,43 @@ use closedloop_tcn::motion::SequenceKind;
 use closedloop_tcn::reward_check::{RewardCheck, Script, check_reward};
 use closedloop_tcn::train::{Method, TrainConfig};
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
+
+/// Options of the experiment beyond budget and seed.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PouringOptions {
+    /// Load the learned rewards' TCNs from `<dir>/<method>/best_loss` instead of training.
+    pub checkpoints: Option<PathBuf>,
+    /// The TCN rewards' normalisation (default: [`ImitationConfig`]'s).
+    pub reward_norm: Option<RewardNorm>,
+}
+
+impl PouringOptions {
+    /// The command-line flag of the first option given, if any.
+    pub fn flag_given(&self) -> Option<&'static str> {
+        if self.checkpoints.is_some() {
+            Some("--checkpoints")
+        } else if self.reward_norm.is_some() {
+            Some("--reward-norm")
+        } else {
+            None
+        }
+    }
+
+    /// The flags as they are typed (` --checkpoints DIR --reward-norm frame`).
+    fn command_line(&self) -> String {
+        let mut out = String::new();
+        if let Some(d) = &self.checkpoints {
+            let _ = write!(out, " --checkpoints {}", d.display());
+        }
+        if let Some(n) = self.reward_norm {
+            let _ = write!(out, " --reward-norm {}", n.label());
+        }
+        out
+    }
+}
 
 /// Where the learned rewards' TCNs come from: trained here, or loaded.
 struct LearnedRewards {
@@ -140,18 +174,18 @@ fn load_rewards(dir: &Path) -> Result<LearnedRewards, ReproError> {
     })
 }
 
-/// Runs the reproduction; with `checkpoints`, the learned rewards' TCNs are loaded from it
-/// instead of trained (see [`load_rewards`]).
+/// Runs the reproduction; with `options.checkpoints`, the learned rewards' TCNs are loaded
+/// from it instead of trained (see [`load_rewards`]).
 pub fn run(
     budget: Budget,
     seed: u64,
     threads: usize,
-    checkpoints: Option<&Path>,
+    options: &PouringOptions,
     progress: &dyn Fn(&str),
 ) -> Result<Report, ReproError> {
     let started = Instant::now();
     let scene = Scene::load("pour_v1")?;
-    let learned = match checkpoints {
+    let learned = match &options.checkpoints {
         Some(dir) => load_rewards(dir)?,
         None => train_rewards(&scene, budget, seed, threads, progress)?,
     };
@@ -189,6 +223,10 @@ pub fn run(
         samples: budget.pick(4, 8, 10),
         seed,
         ..ImitationConfig::default()
+    };
+    let config = ImitationConfig {
+        normalisation: options.reward_norm.unwrap_or(config.normalisation),
+        ..config
     };
     let mut results: Vec<(String, ImitationOutcome)> = Vec::new();
     let mut checks: Vec<(String, RewardCheck)> = Vec::new();
@@ -253,13 +291,10 @@ pub fn run(
          PILQR: {} iterations of {} rollouts from a controller holding the source still \
          (exploration std {:?} on the x, y, z, roll servo targets).\n\n\
          | reward | beads, initial | beads, final | best | iteration of best |\n|---|---|---|---|---|\n",
-        format!("{budget:?}").to_lowercase()
-            + &checkpoints.map_or(String::new(), |d| format!(" --checkpoints {}", d.display())),
+        format!("{budget:?}").to_lowercase() + &options.command_line(),
         started.elapsed().as_secs_f64(),
         learned.provenance,
-        serde_json::to_value(config.normalisation)?
-            .as_str()
-            .unwrap_or("?"),
+        config.normalisation.label(),
         config.iterations,
         config.samples,
         config.init_std

@@ -39,6 +39,15 @@ pub enum RewardNorm {
 }
 
 impl RewardNorm {
+    /// The name [`RewardNorm::parse`] reads.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Running => "running",
+            Self::Domain => "domain",
+            Self::Frame => "frame",
+        }
+    }
+
     /// Parses `running`, `domain` or `frame`.
     pub fn parse(name: &str) -> Result<Self, TcnError> {
         match name {

@@ -4,7 +4,9 @@
 use crate::Global;
 use anyhow::Result;
 use clap::Args;
+use closedloop_repro::tcn_imitation::PouringOptions;
 use closedloop_repro::{Budget, EXPERIMENTS, run_experiment};
+use closedloop_tcn::domain::RewardNorm;
 use std::path::PathBuf;
 
 /// Arguments of `experiment`.
@@ -25,6 +27,15 @@ pub struct ExperimentArgs {
     /// fig5.6-pouring to load instead of training its own.
     #[arg(long)]
     pub checkpoints: Option<PathBuf>,
+    /// How fig5.6-pouring's TCN rewards normalise frames: running (training's batch-norm
+    /// averages), domain (the video's and the robot camera's own statistics) or frame
+    /// (each frame's own; the default).
+    #[arg(long, value_parser = parse_norm)]
+    pub reward_norm: Option<RewardNorm>,
+}
+
+fn parse_norm(s: &str) -> Result<RewardNorm, String> {
+    RewardNorm::parse(s).map_err(|e| e.to_string())
 }
 
 /// Runs `experiment`.
@@ -52,7 +63,10 @@ pub fn run(g: Global, a: ExperimentArgs) -> Result<()> {
         g.seed,
         threads,
         &out,
-        a.checkpoints.as_deref(),
+        &PouringOptions {
+            checkpoints: a.checkpoints.clone(),
+            reward_norm: a.reward_norm,
+        },
         &progress,
     )?;
     let files = report.write(&out)?;
