@@ -1,0 +1,278 @@
+//! GAIL's discriminator (thesis Sec. 6.3, Eq. 6.2; Ho & Ermon 2016): D(s, a), the
+//! probability that a state-action pair is the expert's, trained by Adam on binary
+//! cross-entropy — expert pairs labelled 1, generator pairs 0 — over standardised
+//! [s, a] rows (statistics of the expert data, fixed at construction) with the annealed
+//! instance noise of Sec. 6.5. Each update reports the loss and both accuracies: an
+//! accuracy near 1 on both sides is the instability the thesis warns of (a flat reward).
+//! It does not compute the generator's reward ([`crate::reward`]) or step the policy.
+
+use crate::ImitationError;
+use crate::batch::{Pairs, split_tensors};
+use crate::noise::InstanceNoise;
+use burn::module::Module;
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::tensor::activation::softplus;
+use burn::tensor::{Device, Tensor};
+use closedloop_core::seed::{Rng, rng_from_seed};
+use closedloop_nets::convert::{tensor, values};
+use closedloop_nets::{Activation, Backend, Discriminator, DiscriminatorConfig, device::seeded};
+use closedloop_rl::ObsNormalizer;
+use rand::seq::SliceRandom;
+use serde::{Deserialize, Serialize};
+
+/// Settings of the discriminator's training.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DiscriminatorTraining {
+    /// Hidden widths.
+    pub hidden: Vec<usize>,
+    /// Adam step size.
+    pub learning_rate: f64,
+    /// Adam steps per update (each on `minibatch` expert and `minibatch` generator pairs).
+    pub steps: usize,
+    /// Pairs of each side per step.
+    pub minibatch: usize,
+    /// Instance noise on the standardised inputs.
+    pub noise: InstanceNoise,
+    /// Seed of the weights and of the minibatch / noise draws.
+    pub seed: u64,
+}
+
+impl Default for DiscriminatorTraining {
+    fn default() -> Self {
+        Self {
+            hidden: vec![64, 64],
+            learning_rate: 3e-4,
+            steps: 10,
+            minibatch: 256,
+            noise: InstanceNoise::default(),
+            seed: 0,
+        }
+    }
+}
+
+/// One update's measurements.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DiscriminatorStats {
+    /// Mean cross-entropy over the update's steps.
+    pub loss: f64,
+    /// Share of expert pairs with D > ½ after the update (without noise).
+    pub expert_accuracy: f64,
+    /// Share of generator pairs with D < ½ after the update (without noise).
+    pub generator_accuracy: f64,
+    /// The instance noise's standard deviation used.
+    pub noise_std: f64,
+}
+
+/// The discriminator with its optimiser and input statistics.
+pub struct GailDiscriminator {
+    config: DiscriminatorTraining,
+    net: Discriminator,
+    optim: ModuleOptimizer,
+    norm: ObsNormalizer,
+    obs_dim: usize,
+    action_dim: usize,
+    device: Device,
+    rng: Rng,
+}
+
+impl GailDiscriminator {
+    /// A fresh discriminator for `expert`'s pairs (whose statistics standardise every
+    /// input from now on).
+    pub fn new(
+        config: DiscriminatorTraining,
+        expert: &Pairs,
+        obs_dim: usize,
+        action_dim: usize,
+    ) -> Result<Self, ImitationError> {
+        expert.check("the expert pairs", obs_dim, action_dim)?;
+        if config.steps == 0
+            || config.minibatch == 0
+            || config.learning_rate.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+        {
+            return Err(ImitationError::Config(
+                "discriminator training needs steps, minibatch and learning_rate > 0".into(),
+            ));
+        }
+        let device = Backend::Flex.train_device()?;
+        let net = seeded(&device, config.seed, || {
+            DiscriminatorConfig::new(obs_dim, action_dim)
+                .with_hidden(config.hidden.clone())
+                .with_activation(Activation::Tanh)
+                .init(&device)
+        });
+        let mut norm = ObsNormalizer::new(obs_dim + action_dim);
+        norm.update(&expert.joined());
+        Ok(Self {
+            rng: rng_from_seed(config.seed ^ 0xD15C),
+            optim: AdamConfig::new().init(),
+            config,
+            net,
+            norm,
+            obs_dim,
+            action_dim,
+            device,
+        })
+    }
+
+    /// The discriminator's logits (log D − log(1 − D)) for `pairs`, without noise.
+    pub fn logits(&self, pairs: &Pairs) -> Result<Vec<f64>, ImitationError> {
+        pairs.check("the scored pairs", self.obs_dim, self.action_dim)?;
+        let inner = self.device.clone().inner();
+        let (s, a) = split_tensors(&pairs.standardised(&self.norm), self.obs_dim, &inner)?;
+        let out = values(self.net.valid().forward(s, a))?;
+        Ok(out.into_iter().map(f64::from).collect())
+    }
+
+    /// `config.steps` Adam steps on `expert` against `generator` at the noise level of
+    /// `iteration`; returns the mean loss and the accuracies afterwards.
+    pub fn update(
+        &mut self,
+        expert: &Pairs,
+        generator: &Pairs,
+        iteration: usize,
+    ) -> Result<DiscriminatorStats, ImitationError> {
+        expert.check("the expert pairs", self.obs_dim, self.action_dim)?;
+        generator.check("the generator pairs", self.obs_dim, self.action_dim)?;
+        let noise_std = self.config.noise.std(iteration);
+        let (ex, ge) = (
+            expert.standardised(&self.norm),
+            generator.standardised(&self.norm),
+        );
+        let mut total = 0.0;
+        for _ in 0..self.config.steps {
+            let mut rows = pick(&ex, self.config.minibatch, &mut self.rng);
+            let n_expert = rows.len();
+            rows.extend(pick(&ge, self.config.minibatch, &mut self.rng));
+            InstanceNoise::perturb(noise_std, &mut rows, &mut self.rng);
+            let labels: Vec<f32> = (0..rows.len())
+                .map(|i| if i < n_expert { 1.0 } else { 0.0 })
+                .collect();
+            let n = rows.len();
+            let (s, a) = split_tensors(&rows, self.obs_dim, &self.device)?;
+            let y = tensor(labels, [n], &self.device)?;
+            let loss = cross_entropy(self.net.forward(s, a), y);
+            let l = f64::from(values(loss.clone().detach())?[0]);
+            if !l.is_finite() {
+                return Err(ImitationError::NonFinite {
+                    what: "the discriminator's loss".into(),
+                });
+            }
+            total += l;
+            let grads = GradientsParams::from_grads(loss.backward(), &self.net);
+            self.net = self
+                .optim
+                .step(self.config.learning_rate, self.net.clone(), grads);
+        }
+        let share = |logits: Vec<f64>, expert_side: bool| {
+            logits.iter().filter(|l| (**l > 0.0) == expert_side).count() as f64
+                / logits.len() as f64
+        };
+        Ok(DiscriminatorStats {
+            loss: total / self.config.steps as f64,
+            expert_accuracy: share(self.logits(expert)?, true),
+            generator_accuracy: share(self.logits(generator)?, false),
+            noise_std,
+        })
+    }
+
+    /// The network (for checkpoints).
+    pub fn net(&self) -> &Discriminator {
+        &self.net
+    }
+
+    /// The input statistics.
+    pub fn normalizer(&self) -> &ObsNormalizer {
+        &self.norm
+    }
+}
+
+/// Mean binary cross-entropy of `logits` against 0/1 `labels`:
+/// softplus(z) − y·z (= −y log σ(z) − (1 − y) log(1 − σ(z)), stable for any z).
+///
+/// # Shapes
+/// - `logits`, `labels`: `[n]` → `[1]`
+pub(crate) fn cross_entropy(logits: Tensor<1>, labels: Tensor<1>) -> Tensor<1> {
+    (softplus(logits.clone(), 1.0) - logits * labels).mean()
+}
+
+/// Up to `n` rows of `rows` drawn without replacement (all of them when fewer).
+fn pick(rows: &[Vec<f64>], n: usize, rng: &mut Rng) -> Vec<Vec<f64>> {
+    let mut idx: Vec<usize> = (0..rows.len()).collect();
+    idx.shuffle(rng);
+    idx.truncate(n);
+    idx.into_iter().map(|i| rows[i].clone()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use closedloop_core::seed::standard_normal;
+
+    fn cloud(n: usize, centre: f64, seed: u64) -> Pairs {
+        let mut rng = rng_from_seed(seed);
+        let mut g = || centre + 0.3 * standard_normal(&mut rng);
+        Pairs {
+            obs: (0..n).map(|_| vec![g(), g()]).collect(),
+            actions: (0..n).map(|_| vec![g()]).collect(),
+        }
+    }
+
+    #[test]
+    fn it_separates_two_clouds_and_noise_keeps_it_unsure() {
+        let (expert, generator) = (cloud(400, 1.0, 1), cloud(400, -1.0, 2));
+        let cfg = DiscriminatorTraining {
+            steps: 60,
+            minibatch: 128,
+            learning_rate: 3e-3,
+            noise: InstanceNoise::NONE,
+            ..DiscriminatorTraining::default()
+        };
+        let mut d = GailDiscriminator::new(cfg.clone(), &expert, 2, 1).expect("new");
+        let s = d.update(&expert, &generator, 0).expect("update");
+        assert!(
+            s.expert_accuracy > 0.95 && s.generator_accuracy > 0.95,
+            "{s:?}"
+        );
+        // Heavy instance noise: the two clouds overlap, the logits stay near 0.
+        let noisy = DiscriminatorTraining {
+            noise: InstanceNoise {
+                initial_std: 20.0,
+                final_std: 20.0,
+                anneal_iterations: 0,
+            },
+            ..cfg
+        };
+        let mut d2 = GailDiscriminator::new(noisy, &expert, 2, 1).expect("new");
+        let s2 = d2.update(&expert, &generator, 0).expect("update");
+        let spread = |d: &GailDiscriminator| {
+            d.logits(&expert)
+                .expect("l")
+                .iter()
+                .map(|l| l.abs())
+                .sum::<f64>()
+                / 400.0
+        };
+        assert!(
+            spread(&d2) < 0.5 * spread(&d),
+            "{} vs {}",
+            spread(&d2),
+            spread(&d)
+        );
+        assert_eq!(s2.noise_std, 20.0);
+    }
+
+    #[test]
+    fn mismatched_pairs_are_refused() {
+        let expert = cloud(10, 0.0, 1);
+        assert!(GailDiscriminator::new(DiscriminatorTraining::default(), &expert, 3, 1).is_err());
+        let mut d =
+            GailDiscriminator::new(DiscriminatorTraining::default(), &expert, 2, 1).expect("new");
+        let short = Pairs {
+            obs: vec![vec![0.0, 0.0]],
+            actions: vec![],
+        };
+        let e = d.update(&expert, &short, 0).expect_err("short").to_string();
+        assert!(e.contains("generator pairs"), "{e}");
+    }
+}

@@ -1,0 +1,23 @@
+//! Errors of the imitation crate.
+
+use thiserror::Error;
+
+/// What can go wrong in imitation learning.
+#[derive(Debug, Error)]
+pub enum ImitationError {
+    /// A specification or setting that cannot be used (with the reason).
+    #[error("{0}")]
+    Config(String),
+    /// Inputs whose dimensions do not match.
+    #[error("dimension mismatch: {0}")]
+    Mismatch(String),
+    /// A loss that became NaN or infinite.
+    #[error("{what} is not finite")]
+    NonFinite {
+        /// Which quantity.
+        what: String,
+    },
+    /// From the networks.
+    #[error(transparent)]
+    Nets(#[from] closedloop_nets::NetsError),
+}

@@ -1,0 +1,232 @@
+//! The intention predictor p(i | s, a) of the intention GAN (thesis Sec. 6.4, Eq. 6.8):
+//! trained by Adam to maximise the log-likelihood of the intention each generator pair
+//! was sampled with, on the same standardised [s, a] rows as the discriminator. Its loss
+//! is Sec. 6.5's collapse diagnostic — high or rising when the policy does the same
+//! thing for every intention. Its log-probabilities enter the generator's reward
+//! ([`crate::reward`]). It does not sample intentions ([`crate::latent`]).
+
+use crate::ImitationError;
+use crate::batch::{Pairs, split_tensors};
+use crate::latent::LatentSpec;
+use burn::module::Module;
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::tensor::Device;
+use closedloop_core::seed::{Rng, rng_from_seed};
+use closedloop_nets::convert::{matrix, values};
+use closedloop_nets::{Backend, IntentionPredictor, IntentionPredictorConfig, device::seeded};
+use closedloop_rl::ObsNormalizer;
+use rand::seq::SliceRandom;
+use serde::{Deserialize, Serialize};
+
+/// Settings of the predictor's training.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PredictorTraining {
+    /// Hidden widths.
+    pub hidden: Vec<usize>,
+    /// Adam step size.
+    pub learning_rate: f64,
+    /// Adam steps per update.
+    pub steps: usize,
+    /// Pairs per step.
+    pub minibatch: usize,
+    /// Seed of the weights and minibatches.
+    pub seed: u64,
+}
+
+impl Default for PredictorTraining {
+    fn default() -> Self {
+        Self {
+            hidden: vec![64, 64],
+            learning_rate: 1e-3,
+            steps: 10,
+            minibatch: 256,
+            seed: 0,
+        }
+    }
+}
+
+/// The predictor with its optimiser.
+pub struct IntentionTrainer {
+    config: PredictorTraining,
+    latent: LatentSpec,
+    net: IntentionPredictor,
+    optim: ModuleOptimizer,
+    norm: ObsNormalizer,
+    obs_dim: usize,
+    action_dim: usize,
+    device: Device,
+    rng: Rng,
+}
+
+impl IntentionTrainer {
+    /// A fresh predictor of `latent` over pairs standardised by `norm` (the
+    /// discriminator's statistics).
+    pub fn new(
+        config: PredictorTraining,
+        latent: LatentSpec,
+        norm: ObsNormalizer,
+        obs_dim: usize,
+        action_dim: usize,
+    ) -> Result<Self, ImitationError> {
+        if norm.mean.len() != obs_dim + action_dim {
+            return Err(ImitationError::Mismatch(format!(
+                "input statistics of {} dimensions for {obs_dim} + {action_dim}",
+                norm.mean.len()
+            )));
+        }
+        if config.steps == 0
+            || config.minibatch == 0
+            || config.learning_rate.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+        {
+            return Err(ImitationError::Config(
+                "predictor training needs steps, minibatch and learning_rate > 0".into(),
+            ));
+        }
+        let device = Backend::Flex.train_device()?;
+        let net = seeded(&device, config.seed, || {
+            IntentionPredictorConfig::new(obs_dim, action_dim, latent.0)
+                .with_hidden(config.hidden.clone())
+                .init(&device)
+        });
+        Ok(Self {
+            rng: rng_from_seed(config.seed ^ 0x1A7E),
+            optim: AdamConfig::new().init(),
+            config,
+            latent,
+            net,
+            norm,
+            obs_dim,
+            action_dim,
+            device,
+        })
+    }
+
+    fn check(&self, pairs: &Pairs, intentions: &[Vec<f64>]) -> Result<(), ImitationError> {
+        pairs.check("the generator pairs", self.obs_dim, self.action_dim)?;
+        if intentions.len() != pairs.len()
+            || intentions.iter().any(|i| i.len() != self.latent.dim())
+        {
+            return Err(ImitationError::Mismatch(format!(
+                "{} intentions of width {} for {} pairs",
+                intentions.len(),
+                self.latent.dim(),
+                pairs.len()
+            )));
+        }
+        Ok(())
+    }
+
+    /// log p(i | s, a) for each pair and its intention.
+    pub fn log_probs(
+        &self,
+        pairs: &Pairs,
+        intentions: &[Vec<f64>],
+    ) -> Result<Vec<f64>, ImitationError> {
+        self.check(pairs, intentions)?;
+        let inner = self.device.clone().inner();
+        let (s, a) = split_tensors(&pairs.standardised(&self.norm), self.obs_dim, &inner)?;
+        let i = matrix(intentions, self.latent.dim(), &inner)?;
+        let lp = values(self.net.valid().log_prob(s, a, i))?;
+        Ok(lp.into_iter().map(f64::from).collect())
+    }
+
+    /// `config.steps` Adam steps on the negative log-likelihood; returns its mean over
+    /// all the pairs afterwards.
+    pub fn update(
+        &mut self,
+        pairs: &Pairs,
+        intentions: &[Vec<f64>],
+    ) -> Result<f64, ImitationError> {
+        self.check(pairs, intentions)?;
+        let rows = pairs.standardised(&self.norm);
+        let mut order: Vec<usize> = (0..rows.len()).collect();
+        for _ in 0..self.config.steps {
+            order.shuffle(&mut self.rng);
+            let pick = &order[..self.config.minibatch.min(order.len())];
+            let r: Vec<Vec<f64>> = pick.iter().map(|&k| rows[k].clone()).collect();
+            let it: Vec<Vec<f64>> = pick.iter().map(|&k| intentions[k].clone()).collect();
+            let (s, a) = split_tensors(&r, self.obs_dim, &self.device)?;
+            let i = matrix(&it, self.latent.dim(), &self.device)?;
+            let loss = self.net.log_prob(s, a, i).mean().neg();
+            if !values(loss.clone().detach())?[0].is_finite() {
+                return Err(ImitationError::NonFinite {
+                    what: "the intention predictor's loss".into(),
+                });
+            }
+            let grads = GradientsParams::from_grads(loss.backward(), &self.net);
+            self.net = self
+                .optim
+                .step(self.config.learning_rate, self.net.clone(), grads);
+        }
+        let lp = self.log_probs(pairs, intentions)?;
+        Ok(-lp.iter().sum::<f64>() / lp.len() as f64)
+    }
+
+    /// The network (for checkpoints).
+    pub fn net(&self) -> &IntentionPredictor {
+        &self.net
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::latent::one_hot;
+    use closedloop_core::seed::standard_normal;
+    use closedloop_nets::Latent;
+
+    /// Two intentions whose actions differ (a multi-modal generator) or do not (collapsed).
+    fn pairs(separated: bool) -> (Pairs, Vec<Vec<f64>>) {
+        let mut rng = rng_from_seed(3);
+        let (mut p, mut ints) = (Pairs::default(), Vec::new());
+        for n in 0..400 {
+            let k = n % 2;
+            let shift = if separated { 2.0 * k as f64 - 1.0 } else { 0.0 };
+            p.obs.push(vec![standard_normal(&mut rng)]);
+            p.actions
+                .push(vec![shift + 0.3 * standard_normal(&mut rng)]);
+            ints.push(one_hot(2, k));
+        }
+        (p, ints)
+    }
+
+    #[test]
+    fn the_loss_tells_a_multimodal_policy_from_a_collapsed_one() {
+        let mut loss = Vec::new();
+        for separated in [true, false] {
+            let (p, ints) = pairs(separated);
+            let mut norm = ObsNormalizer::new(2);
+            norm.update(&p.joined());
+            let cfg = PredictorTraining {
+                steps: 150,
+                minibatch: 128,
+                learning_rate: 3e-3,
+                ..PredictorTraining::default()
+            };
+            let mut t = IntentionTrainer::new(cfg, LatentSpec(Latent::Categorical(2)), norm, 1, 1)
+                .expect("new");
+            loss.push(t.update(&p, &ints).expect("update"));
+        }
+        // Separable: near 0 nats; collapsed: near ln 2 ≈ 0.69 (nothing to infer).
+        assert!(loss[0] < 0.15, "{loss:?}");
+        assert!(loss[1] > 0.6, "{loss:?}");
+    }
+
+    #[test]
+    fn intentions_of_the_wrong_width_are_refused() {
+        let (p, _) = pairs(true);
+        let t = IntentionTrainer::new(
+            PredictorTraining::default(),
+            LatentSpec(Latent::Categorical(3)),
+            ObsNormalizer::new(2),
+            1,
+            1,
+        )
+        .expect("new");
+        let e = t
+            .log_probs(&p, &vec![vec![1.0, 0.0]; 400])
+            .expect_err("width");
+        assert!(e.to_string().contains("width 3"), "{e}");
+    }
+}

@@ -1,0 +1,28 @@
+//! `closedloop-imitation`: multi-modal imitation learning with the intention GAN (thesis
+//! ch. 6) — the learning parts that sit between the networks (closedloop-nets) and the
+//! generator's policy optimiser (closedloop-rl's TRPO / PPO).
+//!
+//! - [`batch`]: state-action pairs and their standardised [s, a] rows.
+//! - [`latent`]: the latent intention i ~ p(i), categorical with k values or continuous
+//!   uniform in [−1, 1]^d, parsed from `categorical:K` / `continuous[:D]`.
+//! - [`noise`]: the instance noise on the discriminator's inputs and its annealing
+//!   (Sec. 6.5).
+//! - [`discriminator`]: GAIL's discriminator D(s, a) (Eq. 6.2) trained by Adam on expert
+//!   and generator pairs, with its accuracies (the collapse diagnostic of Sec. 6.5).
+//! - [`intention`]: the intention predictor p(i | s, a) trained on generator samples, with
+//!   its loss (the other diagnostic of Sec. 6.5).
+//! - [`reward`]: the generator's reward of Eq. 6.9, log D + λ_I log p(i | s, a), in either
+//!   sign convention of the discriminator term.
+//!
+//! It does not yet hold the experts, the demonstration datasets, the tasks or the training
+//! loop (issue 9's later steps), and it never opens a file.
+
+pub mod batch;
+pub mod discriminator;
+pub mod error;
+pub mod intention;
+pub mod latent;
+pub mod noise;
+pub mod reward;
+
+pub use error::ImitationError;
