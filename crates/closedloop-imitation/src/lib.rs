@@ -14,8 +14,11 @@
 //! - [`reward`]: the generator's reward of Eq. 6.9, log D + λ_I log p(i | s, a), in either
 //!   sign convention of the discriminator term.
 //!
-//! It does not yet hold the experts, the demonstration datasets, the tasks or the training
-//! loop (issue 9's later steps), and it never opens a file.
+//! - [`tasks`]: the reacher with k targets (skill j: reach target j).
+//!
+//! It does not yet hold the walker and gripper-pusher tasks, the experts, the
+//! demonstration datasets or the training loop (issue 9's later steps), and it never
+//! opens a file.
 
 pub mod batch;
 pub mod discriminator;
@@ -24,5 +27,6 @@ pub mod intention;
 pub mod latent;
 pub mod noise;
 pub mod reward;
+pub mod tasks;
 
 pub use error::ImitationError;

@@ -1,0 +1,188 @@
+//! The reacher with several targets (thesis Sec. 6.6, Fig. 6.2 left, Fig. 6.3): the 2-DoF
+//! planar arm of `reacher_v1`, with k targets drawn at every reset uniformly in the disc
+//! of radius 0.2 m (at least `min_separation` apart), all of them in the observation.
+//! Skill j is reaching target j; its reward is the scene's reacher cost on that target,
+//! −‖fingertip − target_j‖ − 10⁻³‖u‖², and its success a distance under 2 cm. Without a
+//! skill the reward is 0 (the generator's reward comes from the discriminator). The
+//! scene's own mocap target is moved to the skill's target (target 0 without a skill),
+//! for rendering only. It does not train anything.
+
+use crate::ImitationError;
+use closedloop_core::seed::rng_from_seed;
+use closedloop_core::{BoxSpace, CoreError, Env, EnvSpec, EnvState, Outcome, Step};
+use closedloop_sim::{MujocoEnv, Scene};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+
+/// The joints, their velocities and the fingertip of `reacher_v1`'s observation.
+const ARM: usize = 6;
+
+/// Settings of [`MultiReacher`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MultiReacherConfig {
+    /// Number of targets k.
+    pub targets: usize,
+    /// The skill whose reward the env gives (None: reward 0).
+    pub skill: Option<usize>,
+    /// Radius of the disc the targets are drawn in (m).
+    pub radius: f64,
+    /// Least distance between two targets (m).
+    pub min_separation: f64,
+    /// Weight of the torque penalty.
+    pub torque_weight: f64,
+    /// Success distance (m).
+    pub success_distance: f64,
+}
+
+impl Default for MultiReacherConfig {
+    fn default() -> Self {
+        Self {
+            targets: 2,
+            skill: None,
+            radius: 0.2,
+            min_separation: 0.1,
+            torque_weight: 1e-3,
+            success_distance: 0.02,
+        }
+    }
+}
+
+/// `reacher_v1` with k targets.
+pub struct MultiReacher {
+    env: MujocoEnv,
+    config: MultiReacherConfig,
+    spec: EnvSpec,
+    targets: Vec<[f64; 2]>,
+    obs: Vec<f64>,
+}
+
+impl MultiReacher {
+    /// The task on `scene` (a reacher_v1-compatible MJCF).
+    pub fn new(scene: &Scene, config: MultiReacherConfig) -> Result<Self, ImitationError> {
+        if config.targets == 0 {
+            return Err(ImitationError::Config(
+                "the reacher needs at least one target".into(),
+            ));
+        }
+        if let Some(j) = config.skill.filter(|j| *j >= config.targets) {
+            return Err(ImitationError::Config(format!(
+                "skill {j} of a reacher with {} targets",
+                config.targets
+            )));
+        }
+        let env = MujocoEnv::new(scene, &[]).map_err(|e| ImitationError::Config(e.to_string()))?;
+        let inner = env.spec().clone();
+        let mut names: Vec<String> = inner.observation.names[..ARM].to_vec();
+        for j in 0..config.targets {
+            names.push(format!("target{j}:x"));
+            names.push(format!("target{j}:y"));
+        }
+        let spec = EnvSpec {
+            name: format!("reacher_{}targets", config.targets),
+            observation: BoxSpace::unbounded(names),
+            ..inner
+        };
+        Ok(Self {
+            env,
+            targets: vec![[0.0; 2]; config.targets],
+            config,
+            spec,
+            obs: Vec::new(),
+        })
+    }
+
+    /// The current targets (m).
+    pub fn targets(&self) -> &[[f64; 2]] {
+        &self.targets
+    }
+
+    /// The fingertip's position (m) in an observation of this env.
+    pub fn fingertip(obs: &[f64]) -> [f64; 2] {
+        [obs[4], obs[5]]
+    }
+
+    fn draw_targets(&mut self, seed: u64) {
+        let mut rng = rng_from_seed(seed ^ 0x7A26_E7);
+        let r = self.config.radius;
+        let mut out: Vec<[f64; 2]> = Vec::with_capacity(self.config.targets);
+        let mut tries = 0;
+        while out.len() < self.config.targets {
+            let p = [rng.random_range(-r..r), rng.random_range(-r..r)];
+            tries += 1;
+            let inside = p[0].hypot(p[1]) < r;
+            // Far enough from the others (given up after many tries: crowded settings).
+            let apart = tries > 10_000
+                || out
+                    .iter()
+                    .all(|q| (p[0] - q[0]).hypot(p[1] - q[1]) >= self.config.min_separation);
+            if inside && apart {
+                out.push(p);
+            }
+        }
+        self.targets = out;
+        let shown = self.targets[self.config.skill.unwrap_or(0)];
+        let mocap = self.env.data_mut().mocap_pos_mut();
+        mocap[0][0] = shown[0];
+        mocap[0][1] = shown[1];
+    }
+
+    fn full(&self, inner: &[f64]) -> Vec<f64> {
+        let mut x = inner[..ARM].to_vec();
+        x.extend(self.targets.iter().flatten());
+        x
+    }
+
+    /// Distance (m) from the fingertip to target `j`.
+    pub fn distance(&self, j: usize) -> f64 {
+        let tip = Self::fingertip(&self.obs);
+        let t = self.targets[j];
+        (tip[0] - t[0]).hypot(tip[1] - t[1])
+    }
+}
+
+impl Env for MultiReacher {
+    fn spec(&self) -> &EnvSpec {
+        &self.spec
+    }
+    fn reset(&mut self, seed: u64) -> Result<Vec<f64>, CoreError> {
+        let inner = self.env.reset(seed)?;
+        self.draw_targets(seed);
+        self.obs = self.full(&inner);
+        Ok(self.obs.clone())
+    }
+    fn step(&mut self, action: &[f64]) -> Result<Step, CoreError> {
+        let mut step = self.env.step(action)?;
+        self.obs = self.full(&step.obs);
+        step.obs = self.obs.clone();
+        let (reward, success) = match self.config.skill {
+            Some(j) => {
+                let d = self.distance(j);
+                let u2: f64 = action.iter().map(|u| u.clamp(-1.0, 1.0).powi(2)).sum();
+                (
+                    -d - self.config.torque_weight * u2,
+                    d < self.config.success_distance,
+                )
+            }
+            None => (0.0, false),
+        };
+        step.reward = reward;
+        step.info.reward_terms = vec![("skill".into(), reward)];
+        step.info.success = success;
+        if step.outcome == Outcome::Terminated {
+            step.outcome = Outcome::Truncated;
+        }
+        Ok(step)
+    }
+    fn get_state(&self) -> EnvState {
+        self.env.get_state()
+    }
+    fn set_state(&mut self, state: &EnvState) -> Result<(), CoreError> {
+        self.env.set_state(state)?;
+        self.obs = self.full(&self.env.observe());
+        Ok(())
+    }
+    fn observe(&self) -> Vec<f64> {
+        self.obs.clone()
+    }
+}
