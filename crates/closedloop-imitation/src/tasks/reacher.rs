@@ -103,7 +103,7 @@ impl MultiReacher {
     }
 
     fn draw_targets(&mut self, seed: u64) {
-        let mut rng = rng_from_seed(seed ^ 0x7A26_E7);
+        let mut rng = rng_from_seed(seed ^ 0x007A_26E7);
         let r = self.config.radius;
         let mut out: Vec<[f64; 2]> = Vec::with_capacity(self.config.targets);
         let mut tries = 0;
