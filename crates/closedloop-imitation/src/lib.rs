@@ -5,6 +5,8 @@
 //! - [`batch`]: state-action pairs and their standardised [s, a] rows.
 //! - [`latent`]: the latent intention i ~ p(i), categorical with k values or continuous
 //!   uniform in [−1, 1]^d, parsed from `categorical:K` / `continuous[:D]`.
+//! - [`latent_env`]: the generator's env — a task with the episode's intention in its
+//!   observation, its (s, a, i) recorded and its reward from a shared slot.
 //! - [`noise`]: the instance noise on the discriminator's inputs and its annealing
 //!   (Sec. 6.5).
 //! - [`discriminator`]: GAIL's discriminator D(s, a) (Eq. 6.2) trained by Adam on expert
@@ -25,6 +27,7 @@ pub mod discriminator;
 pub mod error;
 pub mod intention;
 pub mod latent;
+pub mod latent_env;
 pub mod noise;
 pub mod reward;
 pub mod tasks;

@@ -51,3 +51,80 @@ fn targets_are_observed_separated_and_the_skill_reward_is_the_distance() {
     };
     assert!(MultiReacher::new(&scene, bad).is_err());
 }
+
+#[test]
+fn the_latent_env_carries_the_intention_records_and_takes_the_slot_reward() {
+    use crate::latent::LatentSpec;
+    use crate::latent_env::{LatentEnv, PairReward, Recorded};
+    use std::sync::{Arc, Mutex, RwLock};
+
+    /// r = the intention's index: which intention the reward saw.
+    struct WhichIntention;
+    impl PairReward for WhichIntention {
+        fn reward(&self, obs: &[f64], action: &[f64], i: &[f64]) -> f64 {
+            assert_eq!((obs.len(), action.len()), (6 + 4, 2));
+            i.iter().position(|v| *v == 1.0).map_or(-1.0, |k| k as f64)
+        }
+    }
+    let scene = Scene::load("reacher_v1").expect("scene");
+    let task = MultiReacher::new(&scene, MultiReacherConfig::default()).expect("env");
+    let slot = Arc::new(RwLock::new(None));
+    let record = Arc::new(Mutex::new(Recorded::default()));
+    let latent: LatentSpec = "categorical:3".parse().expect("latent");
+    let mut env = LatentEnv::new(task, latent, slot.clone(), record.clone());
+    assert_eq!(env.spec().observation.dim(), 10 + 3);
+    let obs = env.reset(1).expect("reset");
+    assert_eq!(&obs[10..], env.intention());
+    // Without a reward in the slot: the task's (0 without a skill).
+    assert_eq!(env.step(&[0.1, 0.0]).expect("step").reward, 0.0);
+    *slot.write().expect("slot") = Some(Arc::new(WhichIntention) as Arc<dyn PairReward>);
+    let k = env
+        .intention()
+        .iter()
+        .position(|v| *v == 1.0)
+        .expect("one-hot") as f64;
+    let step = env.step(&[0.0, 0.1]).expect("step");
+    assert_eq!(step.reward, k);
+    assert_eq!(step.obs.len(), 13);
+    env.fix_intention(Some(vec![0.0, 0.0, 1.0]));
+    env.reset(2).expect("reset");
+    assert_eq!(env.step(&[0.0, 0.0]).expect("step").reward, 2.0);
+    let rec = record.lock().expect("record");
+    assert_eq!((rec.pairs.len(), rec.intentions.len()), (3, 3));
+    assert_eq!(
+        rec.pairs.obs[0],
+        obs[..10].to_vec(),
+        "s is the state before the step"
+    );
+    assert_eq!(rec.intentions[2], vec![0.0, 0.0, 1.0]);
+    // Different reset seeds draw different intentions (over a few tries).
+    let draws: std::collections::BTreeSet<usize> = (0..20)
+        .map(|s| {
+            env.fix_intention(None);
+            env.reset(100 + s).expect("reset");
+            env.intention()
+                .iter()
+                .position(|v| *v == 1.0)
+                .expect("one-hot")
+        })
+        .collect();
+    assert_eq!(draws.len(), 3);
+    // PPO learns π(a | s, i) on it as on any env, from the slot's reward.
+    drop(rec);
+    let cfg = closedloop_rl::PpoConfig {
+        agents: 2,
+        steps_per_agent: 50,
+        epochs: 1,
+        ..closedloop_rl::PpoConfig::default()
+    };
+    let mut ppo = closedloop_rl::Ppo::new(cfg, 13, 2, closedloop_nets::Backend::Flex).expect("ppo");
+    let mut envs: Vec<_> = (0..2)
+        .map(|_| {
+            let task = MultiReacher::new(&scene, MultiReacherConfig::default()).expect("env");
+            LatentEnv::new(task, latent, slot.clone(), record.clone())
+        })
+        .collect();
+    let stats = ppo.iteration(&mut envs).expect("iteration");
+    assert!(stats.mean_return.is_finite());
+    assert_eq!(record.lock().expect("record").pairs.len(), 3 + 100);
+}
