@@ -176,6 +176,20 @@ impl GailDiscriminator {
         })
     }
 
+    /// A copy for scoring only (its own optimiser state, never updated).
+    pub fn frozen(&self) -> Self {
+        Self {
+            config: self.config.clone(),
+            net: self.net.clone(),
+            optim: AdamConfig::new().init(),
+            norm: self.norm.clone(),
+            obs_dim: self.obs_dim,
+            action_dim: self.action_dim,
+            device: self.device.clone(),
+            rng: rng_from_seed(0),
+        }
+    }
+
     /// The network (for checkpoints).
     pub fn net(&self) -> &Discriminator {
         &self.net

@@ -17,6 +17,9 @@ pub enum ImitationError {
         /// Which quantity.
         what: String,
     },
+    /// From the policy optimiser.
+    #[error(transparent)]
+    Rl(#[from] closedloop_rl::RlError),
     /// From the networks.
     #[error(transparent)]
     Nets(#[from] closedloop_nets::NetsError),

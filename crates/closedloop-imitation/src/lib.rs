@@ -16,20 +16,27 @@
 //! - [`reward`]: the generator's reward of Eq. 6.9, log D + λ_I log p(i | s, a), in either
 //!   sign convention of the discriminator term.
 //!
+//! - [`scorer`]: that reward as the envs read it, from a snapshot after each update.
+//! - [`gan`]: the loop — PPO generator, discriminator and predictor updates, new reward.
 //! - [`tasks`]: the reacher with k targets (skill j: reach target j).
 //!
 //! It does not yet hold the walker and gripper-pusher tasks, the experts, the
-//! demonstration datasets or the training loop (issue 9's later steps), and it never
-//! opens a file.
+//! demonstration datasets, the CLI or the reproductions (issue 9's later steps), and it
+//! never opens a file.
 
 pub mod batch;
 pub mod discriminator;
 pub mod error;
+pub mod gan;
 pub mod intention;
 pub mod latent;
 pub mod latent_env;
 pub mod noise;
 pub mod reward;
+pub mod scorer;
 pub mod tasks;
 
 pub use error::ImitationError;
+
+#[cfg(test)]
+mod gan_tests;

@@ -1,0 +1,172 @@
+//! The adversarial imitation loop (thesis Sec. 6.3–6.5): GAIL and the intention GAN. Each
+//! iteration the generator — PPO on the tasks wrapped in [`LatentEnv`], rewarded by the
+//! last update's [`GeneratorScorer`] — collects a batch; the recorded (s, a, i) update
+//! the discriminator against the expert pairs (with the annealed instance noise) and, for
+//! the intention GAN, the intention predictor; a new snapshot of both becomes the reward.
+//! The discriminator's accuracies and the predictor's loss — Sec. 6.5's collapse
+//! diagnostics — are reported every iteration. GAIL is the intention GAN with one
+//! intention and no intention cost. The thesis' generator optimiser is TRPO; this loop
+//! drives closedloop-rl's PPO (same `Env` interface), and does not write files.
+
+use crate::ImitationError;
+use crate::batch::Pairs;
+use crate::discriminator::{DiscriminatorStats, DiscriminatorTraining, GailDiscriminator};
+use crate::intention::{IntentionTrainer, PredictorTraining};
+use crate::latent::LatentSpec;
+use crate::latent_env::{LatentEnv, PairReward, Recorded, RewardSlot};
+use crate::reward::GeneratorReward;
+use crate::scorer::GeneratorScorer;
+use closedloop_core::Env;
+use closedloop_nets::{Backend, Latent};
+use closedloop_rl::{Ppo, PpoConfig};
+use serde::{Deserialize, Serialize};
+use std::sync::{Arc, Mutex, RwLock};
+
+/// Settings of one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct GanConfig {
+    /// Generator iterations.
+    pub iterations: usize,
+    /// The latent (`None`: GAIL — one intention, no predictor, no intention cost).
+    #[serde(with = "latent_text")]
+    pub latent: Option<LatentSpec>,
+    /// The discriminator's training.
+    pub discriminator: DiscriminatorTraining,
+    /// The predictor's training (intention GAN only).
+    pub predictor: PredictorTraining,
+    /// The generator's reward.
+    pub reward: GeneratorReward,
+    /// The generator's PPO (its `agents` is set to the number of tasks).
+    pub ppo: PpoConfig,
+}
+
+impl Default for GanConfig {
+    fn default() -> Self {
+        Self {
+            iterations: 100,
+            latent: None,
+            discriminator: DiscriminatorTraining::default(),
+            predictor: PredictorTraining::default(),
+            reward: GeneratorReward::default(),
+            ppo: PpoConfig::default(),
+        }
+    }
+}
+
+mod latent_text {
+    use crate::latent::LatentSpec;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &Option<LatentSpec>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(l) => s.serialize_some(&l.to_string()),
+            None => s.serialize_none(),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<LatentSpec>, D::Error> {
+        Option::<String>::deserialize(d)?
+            .map(|t| t.parse().map_err(serde::de::Error::custom))
+            .transpose()
+    }
+}
+
+/// One iteration's measurements.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GanIteration {
+    /// 0-based iteration.
+    pub iteration: usize,
+    /// Mean return of the generator's finished episodes under its reward.
+    pub generator_return: f64,
+    /// The discriminator's update.
+    pub discriminator: DiscriminatorStats,
+    /// The predictor's negative log-likelihood after its update (intention GAN only).
+    pub predictor_loss: Option<f64>,
+}
+
+/// Runs GAIL / the intention GAN on `tasks` (one per PPO agent) against `expert`'s pairs
+/// (the tasks' states and actions, without intentions); returns the generator and the
+/// per-iteration log.
+pub fn train_gan<E: Env + Send>(
+    tasks: Vec<E>,
+    expert: &Pairs,
+    config: &GanConfig,
+    progress: &mut dyn FnMut(&GanIteration),
+) -> Result<(Ppo, Vec<GanIteration>), ImitationError> {
+    let first = tasks
+        .first()
+        .ok_or_else(|| ImitationError::Config("no task to train the generator on".into()))?;
+    let (obs_dim, action_dim) = (first.spec().observation.dim(), first.spec().action.dim());
+    let latent = config.latent.unwrap_or(LatentSpec(Latent::Categorical(1)));
+    let mut discriminator =
+        GailDiscriminator::new(config.discriminator.clone(), expert, obs_dim, action_dim)?;
+    let mut predictor = match config.latent {
+        Some(l) => Some(IntentionTrainer::new(
+            config.predictor.clone(),
+            l,
+            discriminator.normalizer().clone(),
+            obs_dim,
+            action_dim,
+        )?),
+        None => None,
+    };
+    let reward = GeneratorReward {
+        lambda_intention: if config.latent.is_some() {
+            config.reward.lambda_intention
+        } else {
+            0.0
+        },
+        ..config.reward
+    };
+    let slot: RewardSlot = Arc::new(RwLock::new(None));
+    let record = Arc::new(Mutex::new(Recorded::default()));
+    let publish =
+        |d: &GailDiscriminator, p: Option<&IntentionTrainer>| -> Result<(), ImitationError> {
+            let scorer: Arc<dyn PairReward> = Arc::new(GeneratorScorer::snapshot(d, p, reward));
+            *slot
+                .write()
+                .map_err(|_| ImitationError::Config("the reward slot is poisoned".into()))? =
+                Some(scorer);
+            Ok(())
+        };
+    publish(&discriminator, predictor.as_ref())?;
+    let mut envs: Vec<LatentEnv<E>> = tasks
+        .into_iter()
+        .map(|t| LatentEnv::new(t, latent, Arc::clone(&slot), Arc::clone(&record)))
+        .collect();
+    let ppo_config = PpoConfig {
+        agents: envs.len(),
+        ..config.ppo.clone()
+    };
+    let mut ppo = Ppo::new(
+        ppo_config,
+        obs_dim + latent.dim(),
+        action_dim,
+        Backend::Flex,
+    )?;
+    let mut log = Vec::with_capacity(config.iterations);
+    for iteration in 0..config.iterations {
+        let stats = ppo.iteration(&mut envs)?;
+        let generated = std::mem::take(
+            &mut *record
+                .lock()
+                .map_err(|_| ImitationError::Config("the recorder is poisoned".into()))?,
+        );
+        let d = discriminator.update(expert, &generated.pairs, iteration)?;
+        let predictor_loss = match predictor.as_mut() {
+            Some(p) => Some(p.update(&generated.pairs, &generated.intentions)?),
+            None => None,
+        };
+        publish(&discriminator, predictor.as_ref())?;
+        let point = GanIteration {
+            iteration,
+            generator_return: stats.mean_return,
+            discriminator: d,
+            predictor_loss,
+        };
+        progress(&point);
+        log.push(point);
+    }
+    Ok((ppo, log))
+}

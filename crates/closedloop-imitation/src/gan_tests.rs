@@ -1,0 +1,115 @@
+//! The adversarial loop end to end on the reacher: GAIL moves the generator towards an
+//! expert whose behaviour is unmistakable (a constant torque), and the intention GAN's
+//! diagnostics are reported every iteration.
+
+use crate::batch::Pairs;
+use crate::gan::{GanConfig, train_gan};
+use crate::tasks::{MultiReacher, MultiReacherConfig};
+use closedloop_core::Env;
+use closedloop_rl::PpoConfig;
+use closedloop_sim::Scene;
+
+const EXPERT: [f64; 2] = [0.6, -0.6];
+
+fn tasks(scene: &Scene, n: usize) -> Vec<MultiReacher> {
+    (0..n)
+        .map(|_| MultiReacher::new(scene, MultiReacherConfig::default()).expect("task"))
+        .collect()
+}
+
+/// The expert's pairs: the constant torque from a few resets.
+fn expert(scene: &Scene) -> Pairs {
+    let mut env = tasks(scene, 1).pop().expect("task");
+    let mut p = Pairs::default();
+    for seed in 0..8 {
+        let mut x = env.reset(seed).expect("reset");
+        for _ in 0..50 {
+            p.obs.push(x.clone());
+            p.actions.push(EXPERT.to_vec());
+            x = env.step(&EXPERT).expect("step").obs;
+        }
+    }
+    p
+}
+
+fn ppo() -> PpoConfig {
+    PpoConfig {
+        steps_per_agent: 100,
+        epochs: 5,
+        learning_rate: 1e-3,
+        ..PpoConfig::default()
+    }
+}
+
+#[test]
+fn gail_moves_the_generator_towards_the_expert() {
+    let scene = Scene::load("reacher_v1").expect("scene");
+    let demo = expert(&scene);
+    let config = GanConfig {
+        iterations: 15,
+        ppo: ppo(),
+        ..GanConfig::default()
+    };
+    let (generator, log) = train_gan(tasks(&scene, 2), &demo, &config, &mut |_| {}).expect("train");
+    assert_eq!(log.len(), 15);
+    assert!(
+        log.iter().all(|p| p.predictor_loss.is_none()),
+        "GAIL has no predictor"
+    );
+    // The generator's mean action on the expert's first states of each episode (the
+    // constant torque later spins the arm to joint angles the generator never visits);
+    // the intention input is the one-hot 1.
+    let gap = |a: &[f64]| ((a[0] - EXPERT[0]).powi(2) + (a[1] - EXPERT[1]).powi(2)).sqrt();
+    let early: Vec<&Vec<f64>> = (0..8).flat_map(|e| &demo.obs[50 * e..50 * e + 5]).collect();
+    let mean_gap: f64 = early
+        .iter()
+        .map(|s| {
+            let x: Vec<f64> = s.iter().copied().chain([1.0]).collect();
+            gap(
+                &closedloop_rl::eval::act(&generator.model(), generator.normalizer(), &x)
+                    .expect("act"),
+            )
+        })
+        .sum::<f64>()
+        / early.len() as f64;
+    // An untrained policy acts ≈ 0: a gap of ≈ 0.85.
+    assert!(
+        mean_gap < 0.5,
+        "mean distance to the expert's action {mean_gap}"
+    );
+}
+
+#[test]
+fn the_intention_gan_reports_its_diagnostics() {
+    let scene = Scene::load("reacher_v1").expect("scene");
+    let config = GanConfig {
+        iterations: 2,
+        latent: Some("categorical:2".parse().expect("latent")),
+        ppo: PpoConfig {
+            steps_per_agent: 50,
+            epochs: 1,
+            ..PpoConfig::default()
+        },
+        ..GanConfig::default()
+    };
+    let (_, log) =
+        train_gan(tasks(&scene, 2), &expert(&scene), &config, &mut |_| {}).expect("train");
+    for p in &log {
+        let l = p.predictor_loss.expect("predictor loss");
+        assert!(l.is_finite() && l > 0.0, "{l}");
+        let d = p.discriminator;
+        assert!(
+            (0.0..=1.0).contains(&d.expert_accuracy) && (0.0..=1.0).contains(&d.generator_accuracy)
+        );
+    }
+    assert!(
+        log[1].discriminator.noise_std < log[0].discriminator.noise_std,
+        "noise anneals"
+    );
+    // A task of other dimensions than the expert's pairs: refused.
+    let wrong = Pairs {
+        obs: vec![vec![0.0; 3]],
+        actions: vec![vec![0.0; 2]],
+    };
+    assert!(train_gan(tasks(&scene, 1), &wrong, &config, &mut |_| {}).is_err());
+}
