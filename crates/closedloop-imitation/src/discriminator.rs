@@ -8,6 +8,7 @@
 
 use crate::ImitationError;
 use crate::batch::{Pairs, split_tensors};
+use crate::fitting::Fitting;
 use crate::noise::InstanceNoise;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
@@ -17,36 +18,27 @@ use closedloop_core::seed::{Rng, rng_from_seed};
 use closedloop_nets::convert::{tensor, values};
 use closedloop_nets::{Activation, Backend, Discriminator, DiscriminatorConfig, device::seeded};
 use closedloop_rl::ObsNormalizer;
-use rand::seq::SliceRandom;
 use serde::{Deserialize, Serialize};
 
 /// Settings of the discriminator's training.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct DiscriminatorTraining {
-    /// Hidden widths.
-    pub hidden: Vec<usize>,
-    /// Adam step size.
-    pub learning_rate: f64,
-    /// Adam steps per update (each on `minibatch` expert and `minibatch` generator pairs).
-    pub steps: usize,
-    /// Pairs of each side per step.
-    pub minibatch: usize,
+    /// Network size and Adam schedule (`minibatch` pairs of each side per step).
+    #[serde(flatten)]
+    pub fit: Fitting,
     /// Instance noise on the standardised inputs.
     pub noise: InstanceNoise,
-    /// Seed of the weights and of the minibatch / noise draws.
-    pub seed: u64,
 }
 
 impl Default for DiscriminatorTraining {
     fn default() -> Self {
         Self {
-            hidden: vec![64, 64],
-            learning_rate: 3e-4,
-            steps: 10,
-            minibatch: 256,
+            fit: Fitting {
+                learning_rate: 3e-4,
+                ..Fitting::default()
+            },
             noise: InstanceNoise::default(),
-            seed: 0,
         }
     }
 }
@@ -86,25 +78,18 @@ impl GailDiscriminator {
         action_dim: usize,
     ) -> Result<Self, ImitationError> {
         expert.check("the expert pairs", obs_dim, action_dim)?;
-        if config.steps == 0
-            || config.minibatch == 0
-            || config.learning_rate.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
-        {
-            return Err(ImitationError::Config(
-                "discriminator training needs steps, minibatch and learning_rate > 0".into(),
-            ));
-        }
+        config.fit.validate("discriminator")?;
         let device = Backend::Flex.train_device()?;
-        let net = seeded(&device, config.seed, || {
+        let net = seeded(&device, config.fit.seed, || {
             DiscriminatorConfig::new(obs_dim, action_dim)
-                .with_hidden(config.hidden.clone())
+                .with_hidden(config.fit.hidden.clone())
                 .with_activation(Activation::Tanh)
                 .init(&device)
         });
         let mut norm = ObsNormalizer::new(obs_dim + action_dim);
         norm.update(&expert.joined());
         Ok(Self {
-            rng: rng_from_seed(config.seed ^ 0xD15C),
+            rng: rng_from_seed(config.fit.seed ^ 0xD15C),
             optim: AdamConfig::new().init(),
             config,
             net,
@@ -117,14 +102,22 @@ impl GailDiscriminator {
 
     /// The discriminator's logits (log D − log(1 − D)) for `pairs`, without noise.
     pub fn logits(&self, pairs: &Pairs) -> Result<Vec<f64>, ImitationError> {
-        pairs.check("the scored pairs", self.obs_dim, self.action_dim)?;
-        let inner = self.device.clone().inner();
-        let (s, a) = split_tensors(&pairs.standardised(&self.norm), self.obs_dim, &inner)?;
-        let out = values(self.net.valid().forward(s, a))?;
-        Ok(out.into_iter().map(f64::from).collect())
+        self.scores().logits(pairs)
     }
 
-    /// `config.steps` Adam steps on `expert` against `generator` at the noise level of
+    /// A copy of the current discriminator for scoring only: the network in validation
+    /// mode on the plain device, with the input statistics.
+    pub fn scores(&self) -> DiscriminatorScores {
+        DiscriminatorScores {
+            net: self.net.valid(),
+            norm: self.norm.clone(),
+            obs_dim: self.obs_dim,
+            action_dim: self.action_dim,
+            device: self.device.clone().inner(),
+        }
+    }
+
+    /// `config.fit.steps` Adam steps on `expert` against `generator` at the noise level of
     /// `iteration`; returns the mean loss and the accuracies afterwards.
     pub fn update(
         &mut self,
@@ -140,10 +133,10 @@ impl GailDiscriminator {
             generator.standardised(&self.norm),
         );
         let mut total = 0.0;
-        for _ in 0..self.config.steps {
-            let mut rows = pick(&ex, self.config.minibatch, &mut self.rng);
+        for _ in 0..self.config.fit.steps {
+            let mut rows = pick(&ex, &self.config.fit, &mut self.rng);
             let n_expert = rows.len();
-            rows.extend(pick(&ge, self.config.minibatch, &mut self.rng));
+            rows.extend(pick(&ge, &self.config.fit, &mut self.rng));
             InstanceNoise::perturb(noise_std, &mut rows, &mut self.rng);
             let labels: Vec<f32> = (0..rows.len())
                 .map(|i| if i < n_expert { 1.0 } else { 0.0 })
@@ -162,32 +155,18 @@ impl GailDiscriminator {
             let grads = GradientsParams::from_grads(loss.backward(), &self.net);
             self.net = self
                 .optim
-                .step(self.config.learning_rate, self.net.clone(), grads);
+                .step(self.config.fit.learning_rate, self.net.clone(), grads);
         }
         let share = |logits: Vec<f64>, expert_side: bool| {
             logits.iter().filter(|l| (**l > 0.0) == expert_side).count() as f64
                 / logits.len() as f64
         };
         Ok(DiscriminatorStats {
-            loss: total / self.config.steps as f64,
+            loss: total / self.config.fit.steps as f64,
             expert_accuracy: share(self.logits(expert)?, true),
             generator_accuracy: share(self.logits(generator)?, false),
             noise_std,
         })
-    }
-
-    /// A copy for scoring only (its own optimiser state, never updated).
-    pub fn frozen(&self) -> Self {
-        Self {
-            config: self.config.clone(),
-            net: self.net.clone(),
-            optim: AdamConfig::new().init(),
-            norm: self.norm.clone(),
-            obs_dim: self.obs_dim,
-            action_dim: self.action_dim,
-            device: self.device.clone(),
-            rng: rng_from_seed(0),
-        }
     }
 
     /// The network (for checkpoints).
@@ -210,12 +189,32 @@ pub(crate) fn cross_entropy(logits: Tensor<1>, labels: Tensor<1>) -> Tensor<1> {
     (softplus(logits.clone(), 1.0) - logits * labels).mean()
 }
 
-/// Up to `n` rows of `rows` drawn without replacement (all of them when fewer).
-fn pick(rows: &[Vec<f64>], n: usize, rng: &mut Rng) -> Vec<Vec<f64>> {
-    let mut idx: Vec<usize> = (0..rows.len()).collect();
-    idx.shuffle(rng);
-    idx.truncate(n);
-    idx.into_iter().map(|i| rows[i].clone()).collect()
+/// A minibatch of `rows` (see [`Fitting::draw`]).
+fn pick(rows: &[Vec<f64>], fit: &Fitting, rng: &mut Rng) -> Vec<Vec<f64>> {
+    fit.draw(rows.len(), rng)
+        .into_iter()
+        .map(|i| rows[i].clone())
+        .collect()
+}
+
+/// A snapshot of the discriminator that scores pairs ([`GailDiscriminator::scores`]).
+#[derive(Debug, Clone)]
+pub struct DiscriminatorScores {
+    net: Discriminator,
+    norm: ObsNormalizer,
+    obs_dim: usize,
+    action_dim: usize,
+    device: Device,
+}
+
+impl DiscriminatorScores {
+    /// The logits (log D − log(1 − D)) for `pairs`.
+    pub fn logits(&self, pairs: &Pairs) -> Result<Vec<f64>, ImitationError> {
+        pairs.check("the scored pairs", self.obs_dim, self.action_dim)?;
+        let (s, a) = split_tensors(&pairs.standardised(&self.norm), self.obs_dim, &self.device)?;
+        let out = values(self.net.forward(s, a))?;
+        Ok(out.into_iter().map(f64::from).collect())
+    }
 }
 
 #[cfg(test)]
@@ -236,11 +235,13 @@ mod tests {
     fn it_separates_two_clouds_and_noise_keeps_it_unsure() {
         let (expert, generator) = (cloud(400, 1.0, 1), cloud(400, -1.0, 2));
         let cfg = DiscriminatorTraining {
-            steps: 60,
-            minibatch: 128,
-            learning_rate: 3e-3,
+            fit: Fitting {
+                steps: 60,
+                minibatch: 128,
+                learning_rate: 3e-3,
+                ..Fitting::default()
+            },
             noise: InstanceNoise::NONE,
-            ..DiscriminatorTraining::default()
         };
         let mut d = GailDiscriminator::new(cfg.clone(), &expert, 2, 1).expect("new");
         let s = d.update(&expert, &generator, 0).expect("update");

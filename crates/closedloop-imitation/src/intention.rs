@@ -7,6 +7,7 @@
 
 use crate::ImitationError;
 use crate::batch::{Pairs, split_tensors};
+use crate::fitting::Fitting;
 use crate::latent::LatentSpec;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
@@ -15,36 +16,9 @@ use closedloop_core::seed::{Rng, rng_from_seed};
 use closedloop_nets::convert::{matrix, values};
 use closedloop_nets::{Backend, IntentionPredictor, IntentionPredictorConfig, device::seeded};
 use closedloop_rl::ObsNormalizer;
-use rand::seq::SliceRandom;
-use serde::{Deserialize, Serialize};
 
 /// Settings of the predictor's training.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct PredictorTraining {
-    /// Hidden widths.
-    pub hidden: Vec<usize>,
-    /// Adam step size.
-    pub learning_rate: f64,
-    /// Adam steps per update.
-    pub steps: usize,
-    /// Pairs per step.
-    pub minibatch: usize,
-    /// Seed of the weights and minibatches.
-    pub seed: u64,
-}
-
-impl Default for PredictorTraining {
-    fn default() -> Self {
-        Self {
-            hidden: vec![64, 64],
-            learning_rate: 1e-3,
-            steps: 10,
-            minibatch: 256,
-            seed: 0,
-        }
-    }
-}
+pub type PredictorTraining = Fitting;
 
 /// The predictor with its optimiser.
 pub struct IntentionTrainer {
@@ -75,14 +49,7 @@ impl IntentionTrainer {
                 norm.mean.len()
             )));
         }
-        if config.steps == 0
-            || config.minibatch == 0
-            || config.learning_rate.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
-        {
-            return Err(ImitationError::Config(
-                "predictor training needs steps, minibatch and learning_rate > 0".into(),
-            ));
-        }
+        config.validate("predictor")?;
         let device = Backend::Flex.train_device()?;
         let net = seeded(&device, config.seed, || {
             IntentionPredictorConfig::new(obs_dim, action_dim, latent.0)
@@ -102,33 +69,26 @@ impl IntentionTrainer {
         })
     }
 
-    fn check(&self, pairs: &Pairs, intentions: &[Vec<f64>]) -> Result<(), ImitationError> {
-        pairs.check("the generator pairs", self.obs_dim, self.action_dim)?;
-        if intentions.len() != pairs.len()
-            || intentions.iter().any(|i| i.len() != self.latent.dim())
-        {
-            return Err(ImitationError::Mismatch(format!(
-                "{} intentions of width {} for {} pairs",
-                intentions.len(),
-                self.latent.dim(),
-                pairs.len()
-            )));
-        }
-        Ok(())
-    }
-
     /// log p(i | s, a) for each pair and its intention.
     pub fn log_probs(
         &self,
         pairs: &Pairs,
         intentions: &[Vec<f64>],
     ) -> Result<Vec<f64>, ImitationError> {
-        self.check(pairs, intentions)?;
-        let inner = self.device.clone().inner();
-        let (s, a) = split_tensors(&pairs.standardised(&self.norm), self.obs_dim, &inner)?;
-        let i = matrix(intentions, self.latent.dim(), &inner)?;
-        let lp = values(self.net.valid().log_prob(s, a, i))?;
-        Ok(lp.into_iter().map(f64::from).collect())
+        self.scores().log_probs(pairs, intentions)
+    }
+
+    /// A copy of the current predictor for scoring only: the network in validation mode
+    /// on the plain device, with the input statistics.
+    pub fn scores(&self) -> PredictorScores {
+        PredictorScores {
+            net: self.net.valid(),
+            latent: self.latent,
+            norm: self.norm.clone(),
+            obs_dim: self.obs_dim,
+            action_dim: self.action_dim,
+            device: self.device.clone().inner(),
+        }
     }
 
     /// `config.steps` Adam steps on the negative log-likelihood; returns its mean over
@@ -138,12 +98,16 @@ impl IntentionTrainer {
         pairs: &Pairs,
         intentions: &[Vec<f64>],
     ) -> Result<f64, ImitationError> {
-        self.check(pairs, intentions)?;
+        check(
+            pairs,
+            intentions,
+            self.obs_dim,
+            self.action_dim,
+            self.latent,
+        )?;
         let rows = pairs.standardised(&self.norm);
-        let mut order: Vec<usize> = (0..rows.len()).collect();
         for _ in 0..self.config.steps {
-            order.shuffle(&mut self.rng);
-            let pick = &order[..self.config.minibatch.min(order.len())];
+            let pick = self.config.draw(rows.len(), &mut self.rng);
             let r: Vec<Vec<f64>> = pick.iter().map(|&k| rows[k].clone()).collect();
             let it: Vec<Vec<f64>> = pick.iter().map(|&k| intentions[k].clone()).collect();
             let (s, a) = split_tensors(&r, self.obs_dim, &self.device)?;
@@ -163,24 +127,61 @@ impl IntentionTrainer {
         Ok(-lp.iter().sum::<f64>() / lp.len() as f64)
     }
 
-    /// A copy for scoring only (its own optimiser state, never updated).
-    pub fn frozen(&self) -> Self {
-        Self {
-            config: self.config.clone(),
-            latent: self.latent,
-            net: self.net.clone(),
-            optim: AdamConfig::new().init(),
-            norm: self.norm.clone(),
-            obs_dim: self.obs_dim,
-            action_dim: self.action_dim,
-            device: self.device.clone(),
-            rng: rng_from_seed(0),
-        }
-    }
-
     /// The network (for checkpoints).
     pub fn net(&self) -> &IntentionPredictor {
         &self.net
+    }
+}
+
+/// Checks that `intentions` match `pairs` one to one and have `latent`'s width.
+fn check(
+    pairs: &Pairs,
+    intentions: &[Vec<f64>],
+    obs_dim: usize,
+    action_dim: usize,
+    latent: LatentSpec,
+) -> Result<(), ImitationError> {
+    pairs.check("the generator pairs", obs_dim, action_dim)?;
+    if intentions.len() != pairs.len() || intentions.iter().any(|i| i.len() != latent.dim()) {
+        return Err(ImitationError::Mismatch(format!(
+            "{} intentions of width {} for {} pairs",
+            intentions.len(),
+            latent.dim(),
+            pairs.len()
+        )));
+    }
+    Ok(())
+}
+
+/// A snapshot of the predictor that scores pairs ([`IntentionTrainer::scores`]).
+#[derive(Debug, Clone)]
+pub struct PredictorScores {
+    net: IntentionPredictor,
+    latent: LatentSpec,
+    norm: ObsNormalizer,
+    obs_dim: usize,
+    action_dim: usize,
+    device: Device,
+}
+
+impl PredictorScores {
+    /// log p(i | s, a) for each pair and its intention.
+    pub fn log_probs(
+        &self,
+        pairs: &Pairs,
+        intentions: &[Vec<f64>],
+    ) -> Result<Vec<f64>, ImitationError> {
+        check(
+            pairs,
+            intentions,
+            self.obs_dim,
+            self.action_dim,
+            self.latent,
+        )?;
+        let (s, a) = split_tensors(&pairs.standardised(&self.norm), self.obs_dim, &self.device)?;
+        let i = matrix(intentions, self.latent.dim(), &self.device)?;
+        let lp = values(self.net.log_prob(s, a, i))?;
+        Ok(lp.into_iter().map(f64::from).collect())
     }
 }
 

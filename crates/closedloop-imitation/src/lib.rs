@@ -7,6 +7,7 @@
 //!   uniform in [−1, 1]^d, parsed from `categorical:K` / `continuous[:D]`.
 //! - [`latent_env`]: the generator's env — a task with the episode's intention in its
 //!   observation, its (s, a, i) recorded and its reward from a shared slot.
+//! - [`fitting`]: the network size and Adam schedule both judges are fitted with.
 //! - [`noise`]: the instance noise on the discriminator's inputs and its annealing
 //!   (Sec. 6.5).
 //! - [`discriminator`]: GAIL's discriminator D(s, a) (Eq. 6.2) trained by Adam on expert
@@ -27,6 +28,7 @@
 pub mod batch;
 pub mod discriminator;
 pub mod error;
+pub mod fitting;
 pub mod gan;
 pub mod intention;
 pub mod latent;

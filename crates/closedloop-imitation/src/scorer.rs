@@ -4,15 +4,15 @@
 //! [`crate::reward::GeneratorReward`]. It does not update anything.
 
 use crate::batch::Pairs;
-use crate::discriminator::GailDiscriminator;
-use crate::intention::IntentionTrainer;
+use crate::discriminator::{DiscriminatorScores, GailDiscriminator};
+use crate::intention::{IntentionTrainer, PredictorScores};
 use crate::latent_env::PairReward;
 use crate::reward::GeneratorReward;
 
 /// The reward of the last update.
 pub struct GeneratorScorer {
-    discriminator: GailDiscriminator,
-    predictor: Option<IntentionTrainer>,
+    discriminator: DiscriminatorScores,
+    predictor: Option<PredictorScores>,
     reward: GeneratorReward,
 }
 
@@ -24,8 +24,8 @@ impl GeneratorScorer {
         reward: GeneratorReward,
     ) -> Self {
         Self {
-            discriminator: discriminator.frozen(),
-            predictor: predictor.map(IntentionTrainer::frozen),
+            discriminator: discriminator.scores(),
+            predictor: predictor.map(IntentionTrainer::scores),
             reward,
         }
     }
