@@ -34,7 +34,7 @@ use std::time::Instant;
 pub struct PouringOptions {
     /// Load the learned rewards' TCNs from `<dir>/<method>/best_loss` instead of training.
     pub checkpoints: Option<PathBuf>,
-    /// The TCN rewards' normalisation (default: [`ImitationConfig`]'s).
+    /// The TCN rewards' normalisation (default: [`RewardNorm`]'s).
     pub reward_norm: Option<RewardNorm>,
 }
 
@@ -222,11 +222,8 @@ pub fn run(
         iterations: budget.pick(1, 5, 10),
         samples: budget.pick(4, 8, 10),
         seed,
+        normalisation: options.reward_norm.unwrap_or_default(),
         ..ImitationConfig::default()
-    };
-    let config = ImitationConfig {
-        normalisation: options.reward_norm.unwrap_or(config.normalisation),
-        ..config
     };
     let mut results: Vec<(String, ImitationOutcome)> = Vec::new();
     let mut checks: Vec<(String, RewardCheck)> = Vec::new();

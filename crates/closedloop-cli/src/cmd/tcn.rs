@@ -253,14 +253,6 @@ pub struct TcnEvalArgs {
     pub frame_stats: bool,
 }
 
-fn net_embedder(
-    net: closedloop_nets::Tcn,
-    device: burn::tensor::Device,
-    per_frame: bool,
-) -> Embedder {
-    Embedder::Net(Box::new(net.with_instance_norm(per_frame)), device)
-}
-
 /// Runs `eval tcn`.
 pub fn eval(g: Global, a: TcnEvalArgs) -> Result<()> {
     let set = SequenceSet::load(&a.data).context("loading the test data")?;
@@ -275,7 +267,7 @@ pub fn eval(g: Global, a: TcnEvalArgs) -> Result<()> {
         (Some(dir), _) => {
             let (net, _) = load_tcn(dir, &device, a.embedding)?;
             (
-                net_embedder(net, device, a.frame_stats),
+                Embedder::Net(Box::new(net), device),
                 dir.display().to_string(),
             )
         }
@@ -284,9 +276,14 @@ pub fn eval(g: Global, a: TcnEvalArgs) -> Result<()> {
         (None, Some(BaselineArg::Untrained)) => {
             let cfg = TrainConfig::default().net_config(set.height, set.width);
             let net = closedloop_nets::device::seeded(&device, g.seed, || cfg.init(&device))?;
-            (net_embedder(net, device, a.frame_stats), "untrained".into())
+            (Embedder::Net(Box::new(net), device), "untrained".into())
         }
         (None, None) => bail!("give --checkpoint DIR or --baseline random|untrained|pixels"),
+    };
+    let embedder = if a.frame_stats {
+        embedder.per_frame()
+    } else {
+        embedder
     };
     let (report, emb): (EvalReport, _) = evaluate(&set, &embedder, false)?;
     if report.alignment_error.is_none() && report.classification.is_none() {
