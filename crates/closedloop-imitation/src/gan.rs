@@ -5,8 +5,9 @@
 //! the intention GAN, the intention predictor; a new snapshot of both becomes the reward.
 //! The discriminator's accuracies and the predictor's loss — Sec. 6.5's collapse
 //! diagnostics — are reported every iteration. GAIL is the intention GAN with one
-//! intention and no intention cost. The thesis' generator optimiser is TRPO; this loop
-//! drives closedloop-rl's PPO (same `Env` interface), and does not write files.
+//! intention and no intention cost. The generator's optimiser is the thesis' TRPO or
+//! closedloop-rl's PPO (`generator`, PPO by default: faster per environment step here).
+//! The loop does not write files.
 
 use crate::ImitationError;
 use crate::batch::Pairs;
@@ -18,7 +19,7 @@ use crate::reward::GeneratorReward;
 use crate::scorer::GeneratorScorer;
 use closedloop_core::Env;
 use closedloop_nets::{Backend, Latent};
-use closedloop_rl::{Ppo, PpoConfig};
+use closedloop_rl::{OnPolicy, OnPolicyConfig};
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, Mutex, RwLock};
 
@@ -37,8 +38,9 @@ pub struct GanConfig {
     pub predictor: PredictorTraining,
     /// The generator's reward.
     pub reward: GeneratorReward,
-    /// The generator's PPO (its `agents` is set to the number of tasks).
-    pub ppo: PpoConfig,
+    /// The generator's optimiser and its settings (its `agents` is set to the number of
+    /// tasks).
+    pub generator: OnPolicyConfig,
 }
 
 impl Default for GanConfig {
@@ -49,7 +51,7 @@ impl Default for GanConfig {
             discriminator: DiscriminatorTraining::default(),
             predictor: PredictorTraining::default(),
             reward: GeneratorReward::default(),
-            ppo: PpoConfig::default(),
+            generator: OnPolicyConfig::default(),
         }
     }
 }
@@ -77,15 +79,19 @@ mod latent_text {
 pub struct GanIteration {
     /// 0-based iteration.
     pub iteration: usize,
+    /// Environment steps so far.
+    pub env_steps: usize,
     /// Mean return of the generator's finished episodes under its reward.
     pub generator_return: f64,
+    /// The generator step's mean KL.
+    pub generator_kl: f64,
     /// The discriminator's update.
     pub discriminator: DiscriminatorStats,
     /// The predictor's negative log-likelihood after its update (intention GAN only).
     pub predictor_loss: Option<f64>,
 }
 
-/// Runs GAIL / the intention GAN on `tasks` (one per PPO agent) against `expert`'s pairs
+/// Runs GAIL / the intention GAN on `tasks` (one per generator agent) against `expert`'s pairs
 /// (the tasks' states and actions, without intentions); returns the generator and the
 /// per-iteration log.
 pub fn train_gan<E: Env + Send>(
@@ -93,7 +99,7 @@ pub fn train_gan<E: Env + Send>(
     expert: &Pairs,
     config: &GanConfig,
     progress: &mut dyn FnMut(&GanIteration),
-) -> Result<(Ppo, Vec<GanIteration>), ImitationError> {
+) -> Result<(OnPolicy, Vec<GanIteration>), ImitationError> {
     let first = tasks
         .first()
         .ok_or_else(|| ImitationError::Config("no task to train the generator on".into()))?;
@@ -135,19 +141,15 @@ pub fn train_gan<E: Env + Send>(
         .into_iter()
         .map(|t| LatentEnv::new(t, latent, Arc::clone(&slot), Arc::clone(&record)))
         .collect();
-    let ppo_config = PpoConfig {
-        agents: envs.len(),
-        ..config.ppo.clone()
-    };
-    let mut ppo = Ppo::new(
-        ppo_config,
+    let mut generator = OnPolicy::new(
+        &config.generator.with_agents(envs.len()),
         obs_dim + latent.dim(),
         action_dim,
         Backend::Flex,
     )?;
     let mut log = Vec::with_capacity(config.iterations);
     for iteration in 0..config.iterations {
-        let stats = ppo.iteration(&mut envs)?;
+        let stats = generator.iteration(&mut envs)?;
         let generated = std::mem::take(
             &mut *record
                 .lock()
@@ -161,12 +163,14 @@ pub fn train_gan<E: Env + Send>(
         publish(&discriminator, predictor.as_ref())?;
         let point = GanIteration {
             iteration,
+            env_steps: stats.env_steps,
             generator_return: stats.mean_return,
+            generator_kl: stats.kl,
             discriminator: d,
             predictor_loss,
         };
         progress(&point);
         log.push(point);
     }
-    Ok((ppo, log))
+    Ok((generator, log))
 }

@@ -6,7 +6,7 @@ use crate::batch::Pairs;
 use crate::gan::{GanConfig, train_gan};
 use crate::tasks::{MultiReacher, MultiReacherConfig};
 use closedloop_core::Env;
-use closedloop_rl::PpoConfig;
+use closedloop_rl::{OnPolicyConfig, PpoConfig, TrpoConfig};
 use closedloop_sim::Scene;
 
 const EXPERT: [f64; 2] = [0.6, -0.6];
@@ -41,42 +41,56 @@ fn ppo() -> PpoConfig {
     }
 }
 
-#[test]
-fn gail_moves_the_generator_towards_the_expert() {
+/// GAIL with `generator` for `iterations`: the mean distance of the generator's mean action
+/// to the expert's on the expert's first states of each episode (the constant torque
+/// later spins the arm to joint angles the generator never visits; the intention input is
+/// the one-hot 1). An untrained policy acts ≈ 0: a gap of ≈ 0.85.
+fn gail_gap(generator: OnPolicyConfig, iterations: usize) -> f64 {
     let scene = Scene::load("reacher_v1").expect("scene");
     let demo = expert(&scene);
     let config = GanConfig {
-        iterations: 15,
-        ppo: ppo(),
+        iterations,
+        generator,
         ..GanConfig::default()
     };
     let (generator, log) = train_gan(tasks(&scene, 2), &demo, &config, &mut |_| {}).expect("train");
-    assert_eq!(log.len(), 15);
+    assert_eq!(log.len(), iterations);
     assert!(
         log.iter().all(|p| p.predictor_loss.is_none()),
         "GAIL has no predictor"
     );
-    // The generator's mean action on the expert's first states of each episode (the
-    // constant torque later spins the arm to joint angles the generator never visits);
-    // the intention input is the one-hot 1.
+    let policy = generator.policy();
     let gap = |a: &[f64]| ((a[0] - EXPERT[0]).powi(2) + (a[1] - EXPERT[1]).powi(2)).sqrt();
     let early: Vec<&Vec<f64>> = (0..8).flat_map(|e| &demo.obs[50 * e..50 * e + 5]).collect();
-    let mean_gap: f64 = early
+    early
         .iter()
         .map(|s| {
             let x: Vec<f64> = s.iter().copied().chain([1.0]).collect();
-            gap(
-                &closedloop_rl::eval::act(&generator.model(), generator.normalizer(), &x)
-                    .expect("act"),
-            )
+            let a = policy.act(&x).expect("act");
+            gap(&a)
         })
         .sum::<f64>()
-        / early.len() as f64;
-    // An untrained policy acts ≈ 0: a gap of ≈ 0.85.
-    assert!(
-        mean_gap < 0.5,
-        "mean distance to the expert's action {mean_gap}"
-    );
+        / early.len() as f64
+}
+
+#[test]
+fn gail_moves_a_ppo_generator_towards_the_expert() {
+    let gap = gail_gap(OnPolicyConfig::Ppo(ppo()), 15);
+    assert!(gap < 0.5, "mean distance to the expert's action {gap}");
+}
+
+#[test]
+fn gail_moves_a_trpo_generator_towards_the_expert() {
+    // TRPO always takes the full trust-region step, so it needs a larger batch than PPO
+    // (whose KL early stop shortens noisy updates): with 200 pairs per iteration its
+    // policy random-walks (measured: gap 1.6 after 15 iterations).
+    let trpo = TrpoConfig {
+        steps_per_agent: 400,
+        max_kl: 0.01,
+        ..TrpoConfig::default()
+    };
+    let gap = gail_gap(OnPolicyConfig::Trpo(trpo), 15);
+    assert!(gap < 0.5, "mean distance to the expert's action {gap}");
 }
 
 #[test]
@@ -85,11 +99,11 @@ fn the_intention_gan_reports_its_diagnostics() {
     let config = GanConfig {
         iterations: 2,
         latent: Some("categorical:2".parse().expect("latent")),
-        ppo: PpoConfig {
+        generator: OnPolicyConfig::Ppo(PpoConfig {
             steps_per_agent: 50,
             epochs: 1,
             ..PpoConfig::default()
-        },
+        }),
         ..GanConfig::default()
     };
     let (_, log) =

@@ -4,6 +4,7 @@
 //! - [`ppo`]: PPO with many parallel agents (thesis Sec. 7.3.3, Tables A.3–A.4 as presets);
 //! - [`trpo`]: TRPO (conjugate gradient + backtracking line search under a KL bound), the
 //!   GAIL generator's optimiser (Sec. 6.4);
+//! - [`engine`]: either engine behind one interface, and a trained policy;
 //! - [`rollout`]: batched on-policy collection shared by both;
 //! - [`gae`]: generalised advantage estimation with time-limit bootstrapping;
 //! - [`normalizer`]: running observation normalisation;
@@ -15,6 +16,7 @@
 //! Not here: tasks and scenes (closedloop-sim), files (closedloop-data).
 
 pub mod agent;
+pub mod engine;
 mod error;
 pub mod eval;
 pub mod gae;
@@ -29,6 +31,7 @@ mod test_envs;
 pub mod trpo;
 
 pub use agent::ActorCritic;
+pub use engine::{EngineStats, OnPolicy, OnPolicyConfig, Policy};
 pub use error::RlError;
 pub use normalizer::ObsNormalizer;
 pub use ppo::{IterationStats, Ppo, PpoConfig};

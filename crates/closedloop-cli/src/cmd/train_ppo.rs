@@ -12,7 +12,7 @@ use clap::Args;
 use closedloop_data::RunDir;
 use closedloop_repro::plot::{LinePlot, Series};
 use closedloop_rl::eval::evaluate;
-use closedloop_rl::{ActorCritic, ObsNormalizer, Ppo, PpoConfig, RlError, Trpo, TrpoConfig};
+use closedloop_rl::{OnPolicy, OnPolicyConfig, PpoConfig, RlError, TrpoConfig};
 use closedloop_sim::{MujocoEnv, Scene};
 use std::io::Write;
 use std::path::PathBuf;
@@ -81,91 +81,36 @@ pub struct PpoArgs {
     pub overwrite: bool,
 }
 
-/// The learner of either algorithm, behind one interface for the run loop.
-enum Learner {
-    Ppo(Box<Ppo>),
-    Trpo(Box<Trpo>),
-}
-
-/// One iteration's statistics as JSON, its mean return and KL.
-struct Summary {
-    json: serde_json::Value,
-    mean_return: f64,
-    kl: f64,
-}
-
-impl Learner {
-    fn new(algo: &str, g: Global, a: &PpoArgs, obs: usize, act: usize) -> Result<Self> {
-        let backend = closedloop_nets::Backend::Flex;
-        Ok(match algo {
-            "trpo" => {
-                if a.preset != "default"
-                    || a.epochs.is_some()
-                    || a.lr.is_some()
-                    || a.entropy.is_some()
-                    || a.target_kl.is_some()
-                {
-                    bail!(
-                        "--preset, --epochs, --lr, --entropy and --target-kl are PPO settings; TRPO takes --max-kl"
-                    );
-                }
-                let mut c = TrpoConfig {
-                    seed: g.seed,
-                    ..TrpoConfig::default()
-                };
-                c.agents = a.agents.unwrap_or(c.agents);
-                c.steps_per_agent = a.steps.unwrap_or(c.steps_per_agent);
-                c.max_kl = a.max_kl.unwrap_or(c.max_kl);
-                c.init_log_std = a.init_log_std.unwrap_or(c.init_log_std);
-                if let Some(h) = &a.hidden {
-                    c.hidden = h.clone();
-                }
-                c.validate()?;
-                Self::Trpo(Box::new(Trpo::new(c, obs, act, backend)?))
+/// The engine `algo` names with the settings the arguments give.
+fn engine_config(algo: &str, g: Global, a: &PpoArgs) -> Result<OnPolicyConfig> {
+    Ok(match algo {
+        "trpo" => {
+            if a.preset != "default"
+                || a.epochs.is_some()
+                || a.lr.is_some()
+                || a.entropy.is_some()
+                || a.target_kl.is_some()
+            {
+                bail!(
+                    "--preset, --epochs, --lr, --entropy and --target-kl are PPO settings; TRPO takes --max-kl"
+                );
             }
-            _ => Self::Ppo(Box::new(Ppo::new(config_of(g, a)?, obs, act, backend)?)),
-        })
-    }
-    fn agents(&self) -> usize {
-        match self {
-            Self::Ppo(p) => p.config().agents,
-            Self::Trpo(t) => t.config().agents,
+            let mut c = TrpoConfig {
+                seed: g.seed,
+                ..TrpoConfig::default()
+            };
+            c.agents = a.agents.unwrap_or(c.agents);
+            c.steps_per_agent = a.steps.unwrap_or(c.steps_per_agent);
+            c.max_kl = a.max_kl.unwrap_or(c.max_kl);
+            c.init_log_std = a.init_log_std.unwrap_or(c.init_log_std);
+            if let Some(h) = &a.hidden {
+                c.hidden = h.clone();
+            }
+            c.validate()?;
+            OnPolicyConfig::Trpo(c)
         }
-    }
-    fn iteration(&mut self, envs: &mut [MujocoEnv]) -> Result<Summary, RlError> {
-        Ok(match self {
-            Self::Ppo(p) => {
-                let s = p.iteration(envs)?;
-                Summary {
-                    mean_return: s.mean_return,
-                    kl: s.update.approx_kl,
-                    json: serde_json::to_value(&s).unwrap_or_default(),
-                }
-            }
-            Self::Trpo(t) => {
-                let s = t.iteration(envs)?;
-                Summary {
-                    mean_return: s.mean_return,
-                    kl: s.step.kl,
-                    json: serde_json::to_value(&s).unwrap_or_default(),
-                }
-            }
-        })
-    }
-    fn config_json(&self) -> serde_json::Value {
-        match self {
-            Self::Ppo(p) => serde_json::to_value(p.config()).unwrap_or_default(),
-            Self::Trpo(t) => serde_json::to_value(t.config()).unwrap_or_default(),
-        }
-    }
-    fn parts(
-        &self,
-    ) -> Result<(closedloop_nets::NamedTensors, &ObsNormalizer, ActorCritic), RlError> {
-        Ok(match self {
-            Self::Ppo(p) => (p.named_tensors()?, p.normalizer(), p.model()),
-            Self::Trpo(t) => (t.named_tensors()?, t.normalizer(), t.model()),
-        })
-    }
+        _ => OnPolicyConfig::Ppo(config_of(g, a)?),
+    })
 }
 
 fn config_of(g: Global, a: &PpoArgs) -> Result<PpoConfig> {
@@ -218,22 +163,31 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
     run.check_replaceable(a.overwrite)?;
     let probe = MujocoEnv::new(&scene, &[])?;
     let spec = closedloop_core::Env::spec(&probe).clone();
-    let mut learner = Learner::new(algo, g, &a, spec.observation.dim(), spec.action.dim())?;
-    let mut envs: Vec<MujocoEnv> = (0..learner.agents())
+    let config = engine_config(algo, g, &a)?;
+    let mut learner = OnPolicy::new(
+        &config,
+        spec.observation.dim(),
+        spec.action.dim(),
+        closedloop_nets::Backend::Flex,
+    )?;
+    let mut envs: Vec<MujocoEnv> = (0..config.agents())
         .map(|_| MujocoEnv::new(&scene, &[]))
         .collect::<Result<_, _>>()?;
     run.recreate()?;
     let mut metrics = std::fs::File::create(run.path().join("metrics.jsonl"))?;
-    let save = |l: &Learner, name: &str, m: &serde_json::Value| -> Result<PathBuf> {
-        let (tensors, norm, _) = l.parts()?;
+    let train_json = match &config {
+        OnPolicyConfig::Ppo(c) => serde_json::to_value(c)?,
+        OnPolicyConfig::Trpo(c) => serde_json::to_value(c)?,
+    };
+    let save = |l: &OnPolicy, name: &str, m: &serde_json::Value| -> Result<PathBuf> {
         ppo_run::save(
             &run.path().join(name),
             &scene.name,
             &spec,
             algo,
-            &l.config_json(),
-            tensors,
-            norm,
+            &train_json,
+            l.named_tensors()?,
+            l.normalizer(),
             m,
         )
     };
@@ -249,8 +203,8 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
             }
             Err(e) => return Err(e.into()),
         };
-        last = stats.json.clone();
-        writeln!(metrics, "{}", serde_json::to_string(&stats.json)?)?;
+        last = stats.detail.clone();
+        writeln!(metrics, "{}", serde_json::to_string(&stats.detail)?)?;
         if stats.mean_return.is_finite() {
             xs.push(i as f64);
             returns.push(stats.mean_return);
@@ -261,7 +215,7 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
             pb.suspend(|| {
                 eprintln!(
                     "iter {:>4}  steps {:>8}  return {:>10.3}  kl {:.4}",
-                    i, stats.json["env_steps"], stats.mean_return, stats.kl
+                    i, stats.env_steps, stats.mean_return, stats.kl
                 )
             });
         }
@@ -272,8 +226,14 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
     pb.finish_and_clear();
     let mut final_metrics = serde_json::json!({ "last_iteration": last });
     if a.eval_episodes > 0 {
-        let (_, norm, model) = learner.parts()?;
-        let eps = evaluate(&model, norm, &mut envs, a.eval_episodes, g.seed ^ 0xE7A1)?;
+        let policy = learner.policy();
+        let eps = evaluate(
+            &policy.model,
+            &policy.normalizer,
+            &mut envs,
+            a.eval_episodes,
+            g.seed ^ 0xE7A1,
+        )?;
         let summary = closedloop_rl::eval::EvalSummary::of(&eps);
         let (mean, success) = (summary.mean_return, summary.success_rate);
         final_metrics["eval_mean_return"] = mean.into();
