@@ -17,6 +17,9 @@ pub enum ImitationError {
         /// Which quantity.
         what: String,
     },
+    /// A dataset or checkpoint that cannot be read or written (with the reason).
+    #[error("{0}")]
+    Data(String),
     /// From the policy optimiser.
     #[error(transparent)]
     Rl(#[from] closedloop_rl::RlError),

@@ -14,7 +14,7 @@ use crate::batch::Pairs;
 use crate::discriminator::{DiscriminatorStats, DiscriminatorTraining, GailDiscriminator};
 use crate::intention::{IntentionTrainer, PredictorTraining};
 use crate::latent::LatentSpec;
-use crate::latent_env::{LatentEnv, PairReward, Recorded, RewardSlot};
+use crate::latent_env::{LatentEnv, PairReward, Recorded, Recorder, RewardSlot};
 use crate::reward::GeneratorReward;
 use crate::scorer::GeneratorScorer;
 use closedloop_core::Env;
@@ -91,8 +91,139 @@ pub struct GanIteration {
     pub predictor_loss: Option<f64>,
 }
 
-/// Runs GAIL / the intention GAN on `tasks` (one per generator agent) against `expert`'s pairs
-/// (the tasks' states and actions, without intentions); returns the generator and the
+/// A run in progress: the generator, both judges and the envs sharing the reward slot.
+pub struct GanRun<E: Env> {
+    expert: Pairs,
+    discriminator: GailDiscriminator,
+    predictor: Option<IntentionTrainer>,
+    reward: GeneratorReward,
+    slot: RewardSlot,
+    record: Recorder,
+    envs: Vec<LatentEnv<E>>,
+    generator: OnPolicy,
+    latent: LatentSpec,
+    iteration: usize,
+}
+
+impl<E: Env + Send> GanRun<E> {
+    /// A run on `tasks` (one per generator agent) against `expert`'s pairs (the tasks'
+    /// states and actions, without intentions).
+    pub fn new(tasks: Vec<E>, expert: &Pairs, config: &GanConfig) -> Result<Self, ImitationError> {
+        let first = tasks
+            .first()
+            .ok_or_else(|| ImitationError::Config("no task to train the generator on".into()))?;
+        let (obs_dim, action_dim) = (first.spec().observation.dim(), first.spec().action.dim());
+        let latent = config.latent.unwrap_or(LatentSpec(Latent::Categorical(1)));
+        let discriminator =
+            GailDiscriminator::new(config.discriminator.clone(), expert, obs_dim, action_dim)?;
+        let predictor = match config.latent {
+            Some(l) => Some(IntentionTrainer::new(
+                config.predictor.clone(),
+                l,
+                discriminator.normalizer().clone(),
+                obs_dim,
+                action_dim,
+            )?),
+            None => None,
+        };
+        let reward = GeneratorReward {
+            lambda_intention: if config.latent.is_some() {
+                config.reward.lambda_intention
+            } else {
+                0.0
+            },
+            ..config.reward
+        };
+        let slot: RewardSlot = Arc::new(RwLock::new(None));
+        let record: Recorder = Arc::new(Mutex::new(Recorded::default()));
+        let envs: Vec<LatentEnv<E>> = tasks
+            .into_iter()
+            .map(|t| LatentEnv::new(t, latent, Arc::clone(&slot), Arc::clone(&record)))
+            .collect();
+        let generator = OnPolicy::new(
+            &config.generator.with_agents(envs.len()),
+            obs_dim + latent.dim(),
+            action_dim,
+            Backend::Flex,
+        )?;
+        let run = Self {
+            expert: expert.clone(),
+            discriminator,
+            predictor,
+            reward,
+            slot,
+            record,
+            envs,
+            generator,
+            latent,
+            iteration: 0,
+        };
+        run.publish()?;
+        Ok(run)
+    }
+
+    /// Makes the judges' current state the envs' reward.
+    fn publish(&self) -> Result<(), ImitationError> {
+        let scorer: Arc<dyn PairReward> = Arc::new(GeneratorScorer::snapshot(
+            &self.discriminator,
+            self.predictor.as_ref(),
+            self.reward,
+        ));
+        *self
+            .slot
+            .write()
+            .map_err(|_| ImitationError::Config("the reward slot is poisoned".into()))? =
+            Some(scorer);
+        Ok(())
+    }
+
+    /// One iteration: the generator's batch and step, the judges' updates on its pairs,
+    /// the new reward.
+    pub fn iteration(&mut self) -> Result<GanIteration, ImitationError> {
+        let stats = self.generator.iteration(&mut self.envs)?;
+        let generated = std::mem::take(
+            &mut *self
+                .record
+                .lock()
+                .map_err(|_| ImitationError::Config("the recorder is poisoned".into()))?,
+        );
+        let d = self
+            .discriminator
+            .update(&self.expert, &generated.pairs, self.iteration)?;
+        let predictor_loss = match self.predictor.as_mut() {
+            Some(p) => Some(p.update(&generated.pairs, &generated.intentions)?),
+            None => None,
+        };
+        self.publish()?;
+        let point = GanIteration {
+            iteration: self.iteration,
+            env_steps: stats.env_steps,
+            generator_return: stats.mean_return,
+            generator_kl: stats.kl,
+            discriminator: d,
+            predictor_loss,
+        };
+        self.iteration += 1;
+        Ok(point)
+    }
+
+    /// The generator.
+    pub fn generator(&self) -> &OnPolicy {
+        &self.generator
+    }
+
+    /// The latent the generator is conditioned on (one category for GAIL).
+    pub fn latent(&self) -> LatentSpec {
+        self.latent
+    }
+
+    /// The generator, ending the run.
+    pub fn into_generator(self) -> OnPolicy {
+        self.generator
+    }
+}
+
+/// Runs `config.iterations` iterations of a [`GanRun`]; returns the generator and the
 /// per-iteration log.
 pub fn train_gan<E: Env + Send>(
     tasks: Vec<E>,
@@ -100,77 +231,12 @@ pub fn train_gan<E: Env + Send>(
     config: &GanConfig,
     progress: &mut dyn FnMut(&GanIteration),
 ) -> Result<(OnPolicy, Vec<GanIteration>), ImitationError> {
-    let first = tasks
-        .first()
-        .ok_or_else(|| ImitationError::Config("no task to train the generator on".into()))?;
-    let (obs_dim, action_dim) = (first.spec().observation.dim(), first.spec().action.dim());
-    let latent = config.latent.unwrap_or(LatentSpec(Latent::Categorical(1)));
-    let mut discriminator =
-        GailDiscriminator::new(config.discriminator.clone(), expert, obs_dim, action_dim)?;
-    let mut predictor = match config.latent {
-        Some(l) => Some(IntentionTrainer::new(
-            config.predictor.clone(),
-            l,
-            discriminator.normalizer().clone(),
-            obs_dim,
-            action_dim,
-        )?),
-        None => None,
-    };
-    let reward = GeneratorReward {
-        lambda_intention: if config.latent.is_some() {
-            config.reward.lambda_intention
-        } else {
-            0.0
-        },
-        ..config.reward
-    };
-    let slot: RewardSlot = Arc::new(RwLock::new(None));
-    let record = Arc::new(Mutex::new(Recorded::default()));
-    let publish =
-        |d: &GailDiscriminator, p: Option<&IntentionTrainer>| -> Result<(), ImitationError> {
-            let scorer: Arc<dyn PairReward> = Arc::new(GeneratorScorer::snapshot(d, p, reward));
-            *slot
-                .write()
-                .map_err(|_| ImitationError::Config("the reward slot is poisoned".into()))? =
-                Some(scorer);
-            Ok(())
-        };
-    publish(&discriminator, predictor.as_ref())?;
-    let mut envs: Vec<LatentEnv<E>> = tasks
-        .into_iter()
-        .map(|t| LatentEnv::new(t, latent, Arc::clone(&slot), Arc::clone(&record)))
-        .collect();
-    let mut generator = OnPolicy::new(
-        &config.generator.with_agents(envs.len()),
-        obs_dim + latent.dim(),
-        action_dim,
-        Backend::Flex,
-    )?;
+    let mut run = GanRun::new(tasks, expert, config)?;
     let mut log = Vec::with_capacity(config.iterations);
-    for iteration in 0..config.iterations {
-        let stats = generator.iteration(&mut envs)?;
-        let generated = std::mem::take(
-            &mut *record
-                .lock()
-                .map_err(|_| ImitationError::Config("the recorder is poisoned".into()))?,
-        );
-        let d = discriminator.update(expert, &generated.pairs, iteration)?;
-        let predictor_loss = match predictor.as_mut() {
-            Some(p) => Some(p.update(&generated.pairs, &generated.intentions)?),
-            None => None,
-        };
-        publish(&discriminator, predictor.as_ref())?;
-        let point = GanIteration {
-            iteration,
-            env_steps: stats.env_steps,
-            generator_return: stats.mean_return,
-            generator_kl: stats.kl,
-            discriminator: d,
-            predictor_loss,
-        };
+    for _ in 0..config.iterations {
+        let point = run.iteration()?;
         progress(&point);
         log.push(point);
     }
-    Ok((generator, log))
+    Ok((run.into_generator(), log))
 }

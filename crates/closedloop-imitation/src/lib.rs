@@ -26,13 +26,18 @@
 //! never opens a file.
 
 pub mod batch;
+pub mod demo_io;
+pub mod demos;
 pub mod discriminator;
 pub mod error;
+pub mod evaluate;
+pub mod expert;
 pub mod fitting;
 pub mod gan;
 pub mod intention;
 pub mod latent;
 pub mod latent_env;
+pub mod metrics;
 pub mod noise;
 pub mod reward;
 pub mod scorer;
@@ -40,5 +45,7 @@ pub mod tasks;
 
 pub use error::ImitationError;
 
+#[cfg(test)]
+mod demos_tests;
 #[cfg(test)]
 mod gan_tests;

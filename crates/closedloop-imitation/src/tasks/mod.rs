@@ -2,8 +2,10 @@
 //! training its expert) or none (for the generator, whose reward the discriminator gives).
 
 mod reacher;
+mod skills;
 
 pub use reacher::{MultiReacher, MultiReacherConfig};
+pub use skills::SkillTask;
 
 #[cfg(test)]
 mod tests;

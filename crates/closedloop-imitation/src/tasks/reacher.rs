@@ -7,6 +7,7 @@
 //! scene's own mocap target is moved to the skill's target (target 0 without a skill),
 //! for rendering only. It does not train anything.
 
+use super::SkillTask;
 use crate::ImitationError;
 use closedloop_core::seed::rng_from_seed;
 use closedloop_core::{BoxSpace, CoreError, Env, EnvSpec, EnvState, Outcome, Step};
@@ -133,6 +134,12 @@ impl MultiReacher {
         x
     }
 
+    /// Target `j`'s reward for a step that applied `action`.
+    fn skill_reward(&self, j: usize, action: &[f64]) -> f64 {
+        let u2: f64 = action.iter().map(|u| u.clamp(-1.0, 1.0).powi(2)).sum();
+        -self.distance(j) - self.config.torque_weight * u2
+    }
+
     /// Distance (m) from the fingertip to target `j`.
     pub fn distance(&self, j: usize) -> f64 {
         let tip = Self::fingertip(&self.obs);
@@ -156,14 +163,10 @@ impl Env for MultiReacher {
         self.obs = self.full(&step.obs);
         step.obs = self.obs.clone();
         let (reward, success) = match self.config.skill {
-            Some(j) => {
-                let d = self.distance(j);
-                let u2: f64 = action.iter().map(|u| u.clamp(-1.0, 1.0).powi(2)).sum();
-                (
-                    -d - self.config.torque_weight * u2,
-                    d < self.config.success_distance,
-                )
-            }
+            Some(j) => (
+                self.skill_reward(j, action),
+                self.distance(j) < self.config.success_distance,
+            ),
             None => (0.0, false),
         };
         step.reward = reward;
@@ -184,5 +187,28 @@ impl Env for MultiReacher {
     }
     fn observe(&self) -> Vec<f64> {
         self.obs.clone()
+    }
+}
+
+/// Skill j is target j; an episode achieved the target its fingertip ends within half the
+/// targets' least separation of (so at most one).
+impl SkillTask for MultiReacher {
+    fn skills(&self) -> usize {
+        self.config.targets
+    }
+    fn skill_rewards(&self, action: &[f64]) -> Vec<f64> {
+        (0..self.config.targets)
+            .map(|j| self.skill_reward(j, action))
+            .collect()
+    }
+    fn achieved(&self) -> Option<usize> {
+        (0..self.config.targets)
+            .map(|j| (j, self.distance(j)))
+            .filter(|(_, d)| *d < 0.5 * self.config.min_separation)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(j, _)| j)
+    }
+    fn point(&self) -> Vec<f64> {
+        Self::fingertip(&self.obs).to_vec()
     }
 }

@@ -1,0 +1,63 @@
+//! The experts of chapter 6 (thesis Sec. 6.6): one policy per skill, trained by PPO or
+//! TRPO on the task's own reward for that skill — the reacher's distance to target j, the
+//! walker's running speed — and then rolled out into demonstrations (`demos`). It trains
+//! nothing adversarial and writes no files.
+
+use crate::ImitationError;
+use closedloop_core::Env;
+use closedloop_nets::Backend;
+use closedloop_rl::{EngineStats, OnPolicy, OnPolicyConfig, Policy, PpoConfig};
+use serde::{Deserialize, Serialize};
+
+/// How an expert is trained.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ExpertTraining {
+    /// Iterations of the optimiser.
+    pub iterations: usize,
+    /// The optimiser and its settings (its `agents` is set to the number of tasks).
+    pub optimiser: OnPolicyConfig,
+}
+
+impl Default for ExpertTraining {
+    fn default() -> Self {
+        Self {
+            iterations: 200,
+            // γ = 0.9: a 50-step reach. With 0.99, 100 iterations reached 5 of 50 targets
+            // of the two-target reacher; with 0.9, 40 of 50 (150 iterations: 48 of 50;
+            // four targets, 250 iterations: 50 of 50).
+            optimiser: OnPolicyConfig::Ppo(PpoConfig {
+                steps_per_agent: 250,
+                learning_rate: 1e-3,
+                gamma: 0.9,
+                ..PpoConfig::default()
+            }),
+        }
+    }
+}
+
+/// Trains an expert on `tasks` (one per agent, each rewarding the skill); returns its
+/// policy and the per-iteration log.
+pub fn train_expert<E: Env + Send>(
+    mut tasks: Vec<E>,
+    config: &ExpertTraining,
+    progress: &mut dyn FnMut(&EngineStats),
+) -> Result<(Policy, Vec<EngineStats>), ImitationError> {
+    let first = tasks
+        .first()
+        .ok_or_else(|| ImitationError::Config("no task to train the expert on".into()))?;
+    let (obs_dim, action_dim) = (first.spec().observation.dim(), first.spec().action.dim());
+    let mut learner = OnPolicy::new(
+        &config.optimiser.with_agents(tasks.len()),
+        obs_dim,
+        action_dim,
+        Backend::Flex,
+    )?;
+    let mut log = Vec::with_capacity(config.iterations);
+    for _ in 0..config.iterations {
+        let s = learner.iteration(&mut tasks)?;
+        progress(&s);
+        log.push(s);
+    }
+    Ok((learner.policy(), log))
+}

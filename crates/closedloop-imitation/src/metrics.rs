@@ -1,0 +1,167 @@
+//! The computed measures of chapter 6's figures: which skill each intention achieves, how
+//! many skills some intention covers, the mutual information between the intention and
+//! the achieved skill (Sec. 6.4's objective, measured on rollouts), and each intention's
+//! return under each skill's reward normalised between a baseline (0) and that skill's
+//! expert (1), as Fig. 6.5 reports it. It does not roll anything out.
+
+use crate::evaluate::{IntentionRollouts, mean_returns};
+use serde::{Deserialize, Serialize};
+
+/// Which skills the intentions achieve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Coverage {
+    /// Number of skills.
+    pub skills: usize,
+    /// Per intention: the share of its episodes that achieved each skill, then the share
+    /// that achieved none (`skills + 1` entries).
+    pub achieved: Vec<Vec<f64>>,
+    /// Per intention: the skill at least half of its episodes achieved.
+    pub majority: Vec<Option<usize>>,
+    /// Skills that are some intention's majority skill.
+    pub covered: usize,
+    /// I(intention; achieved outcome) in nats, intentions equally likely, "none" an
+    /// outcome of its own.
+    pub mutual_information: f64,
+    /// The same divided by ln(skills) (1: each skill has its own intentions and is always
+    /// achieved by them; 0 for one skill).
+    pub normalised_mi: f64,
+}
+
+/// The coverage of `results` on a task of `skills` skills.
+pub fn coverage(results: &[IntentionRollouts], skills: usize) -> Coverage {
+    let achieved: Vec<Vec<f64>> = results
+        .iter()
+        .map(|r| {
+            let mut counts = vec![0.0; skills + 1];
+            for e in &r.rollouts {
+                counts[e.achieved.filter(|j| *j < skills).unwrap_or(skills)] += 1.0;
+            }
+            let n = r.rollouts.len().max(1) as f64;
+            counts.iter().map(|c| c / n).collect()
+        })
+        .collect();
+    let majority: Vec<Option<usize>> = achieved
+        .iter()
+        .map(|p| (0..skills).find(|&j| p[j] >= 0.5))
+        .collect();
+    let mut hit = vec![false; skills];
+    for j in majority.iter().flatten() {
+        hit[*j] = true;
+    }
+    let mi = mutual_information(&achieved);
+    Coverage {
+        skills,
+        covered: hit.iter().filter(|h| **h).count(),
+        normalised_mi: if skills > 1 {
+            mi / (skills as f64).ln()
+        } else {
+            0.0
+        },
+        mutual_information: mi,
+        achieved,
+        majority,
+    }
+}
+
+/// I(X; Y) in nats of X uniform over the rows and Y | X = x distributed as row x.
+pub fn mutual_information(conditional: &[Vec<f64>]) -> f64 {
+    let n = conditional.len();
+    if n == 0 {
+        return 0.0;
+    }
+    let width = conditional[0].len();
+    let marginal: Vec<f64> = (0..width)
+        .map(|y| conditional.iter().map(|r| r[y]).sum::<f64>() / n as f64)
+        .collect();
+    conditional
+        .iter()
+        .map(|row| {
+            row.iter()
+                .zip(&marginal)
+                .filter(|(p, _)| **p > 0.0)
+                .map(|(p, m)| p * (p / m).ln())
+                .sum::<f64>()
+        })
+        .sum::<f64>()
+        / n as f64
+}
+
+/// Per intention and skill: (R − baseline) / (expert − baseline) of the mean returns, where
+/// `expert[j]` is skill j's expert's mean return under its own reward and `baseline[j]` a
+/// reference policy's (e.g. holding still) under the same reward. NaN where the expert
+/// does not beat the baseline.
+pub fn normalised_returns(
+    results: &[IntentionRollouts],
+    expert: &[f64],
+    baseline: &[f64],
+) -> Vec<Vec<f64>> {
+    results
+        .iter()
+        .map(|r| {
+            mean_returns(&r.rollouts)
+                .iter()
+                .enumerate()
+                .map(|(j, v)| {
+                    let span = expert[j] - baseline[j];
+                    if span > 0.0 {
+                        (v - baseline[j]) / span
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::evaluate::Rollout;
+
+    fn results(outcomes: &[&[Option<usize>]]) -> Vec<IntentionRollouts> {
+        outcomes
+            .iter()
+            .enumerate()
+            .map(|(i, o)| IntentionRollouts {
+                intention: vec![i as f64],
+                rollouts: o
+                    .iter()
+                    .map(|a| Rollout {
+                        seed: 0,
+                        skill_returns: vec![-1.0, -3.0],
+                        achieved: *a,
+                        path: vec![vec![0.0, 0.0]],
+                    })
+                    .collect(),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn separate_intentions_cover_every_skill_and_carry_ln_k() {
+        let c = coverage(&results(&[&[Some(0), Some(0)], &[Some(1), Some(1)]]), 2);
+        assert_eq!(c.covered, 2);
+        assert_eq!(c.majority, vec![Some(0), Some(1)]);
+        assert!((c.mutual_information - 2f64.ln()).abs() < 1e-12);
+        assert!((c.normalised_mi - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn collapse_covers_one_skill_and_carries_nothing() {
+        let c = coverage(&results(&[&[Some(1), Some(1)], &[Some(1), None]]), 2);
+        assert_eq!(c.covered, 1);
+        assert_eq!(c.achieved[1], vec![0.0, 0.5, 0.5]);
+        // Outcomes differ only by chance misses: some, but little, information.
+        assert!(c.mutual_information > 0.0 && c.normalised_mi < 0.5);
+        let same = coverage(&results(&[&[Some(0)], &[Some(0)], &[Some(0)]]), 3);
+        assert_eq!((same.covered, same.mutual_information), (1, 0.0));
+    }
+
+    #[test]
+    fn returns_are_normalised_between_baseline_and_expert() {
+        let n = normalised_returns(&results(&[&[None]]), &[0.0, -3.0], &[-2.0, -3.0]);
+        assert!((n[0][0] - 0.5).abs() < 1e-12);
+        assert!(n[0][1].is_nan(), "an expert no better than the baseline");
+    }
+}
