@@ -39,6 +39,8 @@ enum Command {
     Train(cmd::train::TrainCmd),
     /// Reproduce a thesis experiment (`experiment list` names them).
     Experiment(cmd::experiment::ExperimentArgs),
+    /// Roll skill experts out into one shuffled, unlabelled demonstration dataset (ch. 6).
+    Demos(cmd::imitation::DemosArgs),
     /// Evaluate a trained checkpoint without exploration noise.
     Eval(cmd::eval::EvalArgs),
     /// SimOpt (thesis ch. 7): learn the simulation-parameter distribution from a held-out
@@ -87,6 +89,7 @@ fn main() {
         Command::Scenes(c) => cmd::scenes::run(g, c),
         Command::Train(c) => cmd::train::run(g, c),
         Command::Eval(a) => cmd::eval::run(g, a),
+        Command::Demos(a) => cmd::imitation::demos(g, a),
         Command::Experiment(a) => cmd::experiment::run(g, a),
         Command::Simopt(a) => cmd::simopt::run(g, a),
         Command::Randomize(a) => cmd::randomize::run(g, a),

@@ -19,19 +19,24 @@ pub struct ExpertTraining {
     pub optimiser: OnPolicyConfig,
 }
 
+/// PPO for chapter 6's 50-step reaching, for its experts and generators alike. γ = 0.9:
+/// with 0.99, 100 iterations of 8 × 250 steps reached 5 of 50 test targets of the
+/// two-target reacher; with 0.9, 40 of 50 (150 iterations: 48 of 50; four targets, 250
+/// iterations: 50 of 50).
+pub fn short_horizon_ppo() -> PpoConfig {
+    PpoConfig {
+        steps_per_agent: 250,
+        learning_rate: 1e-3,
+        gamma: 0.9,
+        ..PpoConfig::default()
+    }
+}
+
 impl Default for ExpertTraining {
     fn default() -> Self {
         Self {
             iterations: 200,
-            // γ = 0.9: a 50-step reach. With 0.99, 100 iterations reached 5 of 50 targets
-            // of the two-target reacher; with 0.9, 40 of 50 (150 iterations: 48 of 50;
-            // four targets, 250 iterations: 50 of 50).
-            optimiser: OnPolicyConfig::Ppo(PpoConfig {
-                steps_per_agent: 250,
-                learning_rate: 1e-3,
-                gamma: 0.9,
-                ..PpoConfig::default()
-            }),
+            optimiser: OnPolicyConfig::Ppo(short_horizon_ppo()),
         }
     }
 }

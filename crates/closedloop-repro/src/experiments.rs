@@ -53,6 +53,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         "Fig. 5.6: pouring from one third-person video, PILQR on TCN rewards (mv / sv TCN, shuffle & learn, untrained, pixels)",
     ),
     (
+        "fig6.3-reacher",
+        "Figs. 6.3-6.4: intention GAN vs no intention cost, categorical and continuous latents, reacher with 2 / 4 targets",
+    ),
+    (
         "table5.4-pose",
         "Table 5.4: pose imitation by self-regression (Self, Human, TC+Self, TC+Human, TC+Human+Self vs mean / random poses)",
     ),
@@ -94,6 +98,7 @@ pub fn run_experiment(
         "fig7.4-drawer-simopt" => drawer_simopt::run(budget, seed, threads, progress),
         "fig7.7-swing-peg" => swing_peg::run(budget, seed, threads, progress),
         "fig5.6-pouring" => crate::tcn_imitation::run(budget, seed, threads, pouring, progress),
+        "fig6.3-reacher" => crate::imitation_reacher::run(budget, seed, progress),
         "table5.4-pose" => crate::tcn_pose::run(budget, seed, threads, progress),
         "tcn-tables" => {
             crate::tcn_tables::run(budget, seed, threads, &out.join("checkpoints"), progress)

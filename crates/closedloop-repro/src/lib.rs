@@ -21,6 +21,8 @@
 //! - [`tcn_imitation`]: Fig. 5.6 — pouring from one video with PILQR on TCN rewards of
 //!   different embeddings.
 //! - [`tcn_pose`]: Table 5.4 — pose imitation by self-regression through the TCN.
+//! - [`imitation_reacher`]: Figs. 6.3–6.4 — the intention GAN with and without its
+//!   intention cost, categorical and continuous latents, reacher with 2 / 4 targets.
 //! - [`tcn_run`]: TCN training runs and evaluation figures (shared with `closedloop train
 //!   tcn` / `eval tcn`).
 //! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
@@ -45,6 +47,8 @@ pub mod frames;
 pub mod generalisation;
 pub mod gripper;
 pub mod heatmap;
+pub mod imitation_reacher;
+mod imitation_report;
 pub mod plot;
 pub mod point_mass;
 pub mod reacher;

@@ -43,16 +43,21 @@ pub struct EvalArgs {
 pub enum EvalCmd {
     /// A TCN checkpoint or baseline: alignment and attribute-classification errors (ch. 5).
     Tcn(super::tcn::TcnEvalArgs),
+    /// A GAIL / intention-GAN generator: per-intention rollouts, targets covered, mutual
+    /// information (ch. 6).
+    Imitation(super::imitation_gan::ImitationEvalArgs),
 }
 
 /// Runs `eval` on a trajectory-RL or a policy-gradient checkpoint (told apart by the
 /// `kind` in its config.json), or `eval tcn`.
 pub fn run(g: Global, mut a: EvalArgs) -> Result<()> {
-    if let Some(EvalCmd::Tcn(t)) = a.what.take() {
-        return super::tcn::eval(g, t);
+    match a.what.take() {
+        Some(EvalCmd::Tcn(t)) => return super::tcn::eval(g, t),
+        Some(EvalCmd::Imitation(i)) => return super::imitation_gan::eval(g, i),
+        None => {}
     }
     let Some(checkpoint) = a.checkpoint.clone() else {
-        anyhow::bail!("give --checkpoint DIR (or a subcommand: eval tcn)");
+        anyhow::bail!("give --checkpoint DIR (or a subcommand: eval tcn, eval imitation)");
     };
     let kind = closedloop_data::Checkpoint::load_config(&checkpoint)?
         .get("kind")

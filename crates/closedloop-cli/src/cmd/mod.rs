@@ -12,6 +12,8 @@ pub mod experiment;
 pub mod export;
 pub mod gap;
 pub mod gap_report;
+pub mod imitation;
+pub mod imitation_gan;
 pub mod ppo_run;
 pub mod randomize;
 pub mod render;

@@ -30,6 +30,12 @@ pub enum TrainCmd {
     Pose(super::train_pose::PoseArgs),
     /// A Time-Contrastive Network (ch. 5) on multi-view sequences, or a baseline objective.
     Tcn(super::tcn::TcnTrainArgs),
+    /// One PPO expert for one skill of a multi-skill task (ch. 6 demonstrations).
+    Expert(super::imitation::ExpertArgs),
+    /// GAIL (Ho & Ermon 2016; thesis Eq. 6.2-6.3) on a `demos` dataset.
+    Gail(super::imitation_gan::GanArgs),
+    /// The intention GAN (Eq. 6.8-6.9): GAIL with a latent intention and its cost.
+    IntentionGan(super::imitation_gan::GanArgs),
 }
 
 /// Local optimiser names on the command line.
@@ -150,6 +156,9 @@ pub fn run(g: Global, cmd: TrainCmd) -> Result<()> {
         TrainCmd::Trpo(a) => super::train_ppo::run(g, a, "trpo"),
         TrainCmd::Pose(a) => super::train_pose::run(g, a),
         TrainCmd::Tcn(a) => super::tcn::train(g, a),
+        TrainCmd::Expert(a) => super::imitation::expert(g, a),
+        TrainCmd::Gail(a) => super::imitation_gan::train(g, a, false),
+        TrainCmd::IntentionGan(a) => super::imitation_gan::train(g, a, true),
     }
 }
 

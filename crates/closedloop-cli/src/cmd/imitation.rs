@@ -1,0 +1,242 @@
+//! `closedloop train expert` and `closedloop demos` (thesis ch. 6): one PPO expert per
+//! skill of a multi-skill task, saved as a policy-gradient checkpoint, and the experts'
+//! rollouts pooled, shuffled and written as one unlabelled LeRobot demonstration dataset
+//! (the skill in a `demo.skill` column that only evaluation reads). The multi-skill tasks
+//! are named by `--task` and `--targets`; only the reacher exists so far.
+
+use super::ppo_run;
+use crate::Global;
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use closedloop_core::Env;
+use closedloop_data::RunDir;
+use closedloop_imitation::demo_io::write_demos;
+use closedloop_imitation::demos::Demonstrations;
+use closedloop_imitation::expert::{ExpertTraining, train_expert};
+use closedloop_imitation::tasks::{MultiReacher, MultiReacherConfig};
+use closedloop_imitation::ImitationError;
+use closedloop_rl::{OnPolicyConfig, Policy};
+use closedloop_sim::Scene;
+use std::path::PathBuf;
+
+/// The multi-skill task.
+#[derive(Args, Debug, Clone)]
+pub struct SkillTaskArgs {
+    /// Task: `reacher` (reacher_v1 with `--targets` targets; skill j reaches target j).
+    #[arg(long, default_value = "reacher")]
+    pub task: String,
+    /// Number of targets.
+    #[arg(long, default_value_t = 2)]
+    pub targets: usize,
+}
+
+impl SkillTaskArgs {
+    /// `n` copies of the task, rewarding `skill` (None: no reward).
+    pub fn build(&self, skill: Option<usize>, n: usize) -> Result<Vec<MultiReacher>> {
+        if self.task != "reacher" {
+            bail!(
+                "unknown imitation task '{}': only `reacher` (with --targets) exists so far",
+                self.task
+            );
+        }
+        let scene = Scene::load("reacher_v1")?;
+        (0..n)
+            .map(|_| {
+                MultiReacher::new(
+                    &scene,
+                    MultiReacherConfig {
+                        targets: self.targets,
+                        skill,
+                        ..MultiReacherConfig::default()
+                    },
+                )
+                .map_err(anyhow::Error::from)
+            })
+            .collect()
+    }
+
+    /// The task's name in checkpoints and datasets.
+    pub fn name(&self) -> String {
+        format!("{}{}", self.task, self.targets)
+    }
+}
+
+/// Arguments of `train expert`.
+#[derive(Args, Debug)]
+pub struct ExpertArgs {
+    #[command(flatten)]
+    pub task: SkillTaskArgs,
+    /// The skill (target index) the expert learns.
+    #[arg(long)]
+    pub skill: usize,
+    /// PPO iterations.
+    #[arg(long)]
+    pub iterations: Option<usize>,
+    /// Parallel agents.
+    #[arg(long, default_value_t = 8)]
+    pub agents: usize,
+    /// Steps per agent per iteration.
+    #[arg(long)]
+    pub steps: Option<usize>,
+    /// Run name (default: `expert-<task><targets>-<skill>`).
+    #[arg(long)]
+    pub run: Option<String>,
+    /// Root folder of run folders.
+    #[arg(long, default_value = "checkpoints")]
+    pub checkpoints: PathBuf,
+    /// Replace an existing run folder.
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+/// Runs `train expert`.
+pub fn expert(g: Global, a: ExpertArgs) -> Result<()> {
+    let tasks = a.task.build(Some(a.skill), a.agents)?;
+    let spec = tasks[0].spec().clone();
+    let run = RunDir::new(
+        &a.checkpoints,
+        &a.run
+            .clone()
+            .unwrap_or_else(|| format!("expert-{}-{}", a.task.name(), a.skill)),
+    )?;
+    run.check_replaceable(a.overwrite)?;
+    let mut training = ExpertTraining::default();
+    if let OnPolicyConfig::Ppo(c) = &mut training.optimiser {
+        c.seed = g.seed;
+        c.steps_per_agent = a.steps.unwrap_or(c.steps_per_agent);
+        c.validate()?;
+    }
+    training.iterations = a.iterations.unwrap_or(training.iterations);
+    let pb = crate::progress::bar(training.iterations as u64, "expert", g.quiet);
+    let (policy, log) = train_expert(tasks, &training, &mut |s| {
+        pb.set_message(format!("ret {:.2}", s.mean_return));
+        pb.inc(1);
+    })?;
+    pb.finish_and_clear();
+    run.recreate()?;
+    let mut env = a.task.build(None, 1)?.remove(0);
+    let summary = evaluate_expert(&mut env, &policy, a.skill, 20, g.seed ^ 0xE7A1)?;
+    let train = match &training.optimiser {
+        OnPolicyConfig::Ppo(c) => serde_json::to_value(c)?,
+        OnPolicyConfig::Trpo(c) => serde_json::to_value(c)?,
+    };
+    let metrics = serde_json::json!({
+        "skill": a.skill,
+        "iterations": log.len(),
+        "last_mean_return": log.last().map(|l| l.mean_return),
+        "eval_mean_return": summary.0,
+        "eval_reached": summary.1,
+    });
+    let dir = ppo_run::save(
+        &run.checkpoint("final"),
+        &a.task.name(),
+        &spec,
+        "ppo",
+        &train,
+        policy_tensors(&policy)?,
+        &policy.normalizer,
+        &metrics,
+    )?;
+    if !g.quiet {
+        println!(
+            "expert for target {}: mean return {:.3}, reaches its target in {:.0}% of 20 test resets",
+            a.skill,
+            summary.0,
+            100.0 * summary.1
+        );
+        println!("saved {}", dir.display());
+    }
+    Ok(())
+}
+
+fn policy_tensors(p: &Policy) -> Result<closedloop_nets::NamedTensors> {
+    Ok(closedloop_nets::named_tensors(&p.model)?)
+}
+
+/// The expert's mean return under its skill's reward, and the share of episodes that
+/// achieved the skill, on `episodes` resets from `seed`.
+pub fn evaluate_expert(
+    env: &mut MultiReacher,
+    policy: &Policy,
+    skill: usize,
+    episodes: usize,
+    seed: u64,
+) -> Result<(f64, f64)> {
+    let mut act = |x: &[f64]| -> Result<Vec<f64>, ImitationError> { Ok(policy.act(x)?) };
+    let r = closedloop_imitation::evaluate::roll_out(env, &mut act, episodes, seed)?;
+    let own = closedloop_imitation::evaluate::mean_returns(&r)[skill];
+    let reached = r.iter().filter(|e| e.achieved == Some(skill)).count() as f64 / r.len() as f64;
+    Ok((own, reached))
+}
+
+/// Arguments of `demos`.
+#[derive(Args, Debug)]
+pub struct DemosArgs {
+    #[command(flatten)]
+    pub task: SkillTaskArgs,
+    /// The experts' checkpoint folders, in skill order (`train expert` writes
+    /// checkpoints/expert-<task><targets>-<skill>/final).
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub experts: Vec<PathBuf>,
+    /// Episodes per expert.
+    #[arg(long, default_value_t = 20)]
+    pub episodes: usize,
+    /// Standard deviation of Gaussian noise on the experts' actions (0: their means).
+    #[arg(long, default_value_t = 0.0)]
+    pub noise: f64,
+    /// Dataset folder.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace an existing dataset.
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+/// Runs `demos`.
+pub fn demos(g: Global, a: DemosArgs) -> Result<()> {
+    let mut env = a.task.build(None, 1)?.remove(0);
+    let spec = env.spec().clone();
+    if a.experts.len() != a.task.targets {
+        bail!(
+            "{} expert(s) for a task of {} skills (give one per skill, in skill order)",
+            a.experts.len(),
+            a.task.targets
+        );
+    }
+    let mut demos = Demonstrations::default();
+    for (skill, dir) in a.experts.iter().enumerate() {
+        let loaded = ppo_run::load(dir)?;
+        let policy = Policy {
+            model: loaded.model,
+            normalizer: loaded.normalizer,
+        };
+        if policy.obs_dim() != spec.observation.dim() {
+            bail!(
+                "{}: the expert takes {} observations, {} has {}",
+                dir.display(),
+                policy.obs_dim(),
+                a.task.name(),
+                spec.observation.dim()
+            );
+        }
+        let mut act = |x: &[f64]| -> Result<Vec<f64>, ImitationError> { Ok(policy.act(x)?) };
+        let eps = demos
+            .record(&mut env, &mut act, skill, a.episodes, g.seed * 1000 + 100 * skill as u64, a.noise)
+            .with_context(|| format!("rolling out {}", dir.display()))?;
+        if !g.quiet {
+            let mean = eps.iter().map(|e| e.episode_return).sum::<f64>() / eps.len().max(1) as f64;
+            println!("skill {skill}: {} episodes, mean return {mean:.3}", eps.len());
+        }
+    }
+    let shuffled = demos.shuffled(g.seed ^ 0x5_4FF1E);
+    let root = write_demos(&a.out, &spec, &shuffled, a.overwrite)?;
+    if !g.quiet {
+        println!(
+            "wrote {} shuffled, unlabelled pairs of {} skills to {}",
+            shuffled.len(),
+            shuffled.skills(),
+            root.display()
+        );
+    }
+    Ok(())
+}

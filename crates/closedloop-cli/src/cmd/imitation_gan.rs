@@ -1,0 +1,259 @@
+//! `closedloop train gail|intention-gan` and `closedloop eval imitation` (thesis ch. 6).
+//! Training reads a `demos` dataset (its state and action widths checked against the
+//! task), runs the adversarial loop with a PPO or TRPO generator, logs Sec. 6.5's
+//! diagnostics to `metrics.jsonl` every iteration, and saves the generator as a
+//! policy-gradient checkpoint whose inputs are the task's observation and the intention,
+//! with `imitation.json` beside it (task, latent, settings). Evaluation rolls the
+//! generator out with each intention of its latent's grid and reports which target each
+//! reaches, the targets covered and the mutual information.
+
+use super::imitation::SkillTaskArgs;
+use super::ppo_run;
+use crate::Global;
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use closedloop_core::Env;
+use closedloop_data::RunDir;
+use closedloop_data::atomic::write_file;
+use closedloop_imitation::demo_io::read_demos;
+use closedloop_imitation::evaluate::per_intention;
+use closedloop_imitation::expert::short_horizon_ppo;
+use closedloop_imitation::gan::{GanConfig, GanRun};
+use closedloop_imitation::latent::LatentSpec;
+use closedloop_imitation::metrics::coverage;
+use closedloop_rl::{OnPolicyConfig, Policy, TrpoConfig};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The generator's optimiser on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum GeneratorArg {
+    /// PPO (γ 0.9, 8 × 250 steps per iteration).
+    Ppo,
+    /// TRPO (the thesis'; KL bound 0.01).
+    Trpo,
+}
+
+/// Arguments of `train gail` and `train intention-gan`.
+#[derive(Args, Debug)]
+pub struct GanArgs {
+    #[command(flatten)]
+    pub task: SkillTaskArgs,
+    /// Demonstration dataset written by `closedloop demos`.
+    #[arg(long)]
+    pub demos: PathBuf,
+    /// The latent intention: `categorical:K` or `continuous[:D]` (intention-gan only).
+    #[arg(long)]
+    pub latent: Option<String>,
+    /// Weight λ_I of the intention cost (intention-gan; 0: no intention cost).
+    #[arg(long, default_value_t = 1.0)]
+    pub lambda: f64,
+    /// Generator iterations.
+    #[arg(long, default_value_t = 300)]
+    pub iterations: usize,
+    /// The generator's optimiser.
+    #[arg(long, value_enum, default_value = "ppo")]
+    pub generator: GeneratorArg,
+    /// Parallel agents.
+    #[arg(long, default_value_t = 8)]
+    pub agents: usize,
+    /// Steps per agent per iteration (default 250).
+    #[arg(long)]
+    pub steps: Option<usize>,
+    /// Initial standard deviation of the discriminator's instance noise (annealed to 0
+    /// over half the iterations).
+    #[arg(long, default_value_t = 0.5)]
+    pub noise: f64,
+    /// Run name (default: `<gail|intention-gan>-<task><targets>`).
+    #[arg(long)]
+    pub run: Option<String>,
+    /// Root folder of run folders.
+    #[arg(long, default_value = "checkpoints")]
+    pub checkpoints: PathBuf,
+    /// Replace an existing run folder.
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+fn gan_config(g: Global, a: &GanArgs, latent: Option<LatentSpec>) -> Result<GanConfig> {
+    let steps = a.steps.unwrap_or(250);
+    let generator = match a.generator {
+        GeneratorArg::Ppo => OnPolicyConfig::Ppo(closedloop_rl::PpoConfig {
+            steps_per_agent: steps,
+            seed: g.seed,
+            ..short_horizon_ppo()
+        }),
+        GeneratorArg::Trpo => OnPolicyConfig::Trpo(TrpoConfig {
+            steps_per_agent: steps,
+            gamma: 0.9,
+            seed: g.seed,
+            ..TrpoConfig::default()
+        }),
+    };
+    generator.validate()?;
+    let mut c = GanConfig {
+        iterations: a.iterations,
+        latent,
+        generator,
+        ..GanConfig::default()
+    };
+    c.reward.lambda_intention = a.lambda;
+    c.discriminator.noise.initial_std = a.noise;
+    c.discriminator.noise.anneal_iterations = (a.iterations / 2).max(1);
+    c.discriminator.fit.seed = g.seed;
+    c.predictor.seed = g.seed ^ 1;
+    if !(a.lambda >= 0.0 && a.noise >= 0.0) {
+        bail!("--lambda and --noise must be non-negative");
+    }
+    Ok(c)
+}
+
+/// Runs `train gail` (`intention` false) or `train intention-gan`.
+pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
+    let latent = match (&a.latent, intention) {
+        (Some(l), true) => Some(l.parse::<LatentSpec>()?),
+        (None, true) => bail!("intention-gan needs --latent categorical:K or continuous[:D]"),
+        (Some(_), false) => bail!("gail has no latent; use `train intention-gan --latent ...`"),
+        (None, false) => None,
+    };
+    let config = gan_config(g, &a, latent)?;
+    let tasks = a.task.build(None, a.agents)?;
+    let spec = tasks[0].spec().clone();
+    let demos = read_demos(&a.demos, spec.observation.dim(), spec.action.dim())
+        .with_context(|| format!("demonstrations {} for {}", a.demos.display(), a.task.name()))?;
+    let algo = if intention { "intention-gan" } else { "gail" };
+    let run = RunDir::new(
+        &a.checkpoints,
+        &a.run.clone().unwrap_or_else(|| format!("{algo}-{}", a.task.name())),
+    )?;
+    run.check_replaceable(a.overwrite)?;
+    let mut gan = GanRun::new(tasks, &demos.pairs, &config)?;
+    run.recreate()?;
+    let mut metrics = std::fs::File::create(run.path().join("metrics.jsonl"))?;
+    let pb = crate::progress::bar(a.iterations as u64, "iterations", g.quiet);
+    for _ in 0..a.iterations {
+        let it = gan.iteration()?;
+        writeln!(metrics, "{}", serde_json::to_string(&it)?)?;
+        let d = it.discriminator;
+        pb.set_message(format!("D {:.2}/{:.2}", d.expert_accuracy, d.generator_accuracy));
+        pb.inc(1);
+        crate::progress::log(
+            &pb,
+            g.quiet,
+            &format!(
+                "iter {:>4}  return {:>8.3}  D acc expert {:.2} generator {:.2}  noise {:.3}{}",
+                it.iteration,
+                it.generator_return,
+                d.expert_accuracy,
+                d.generator_accuracy,
+                d.noise_std,
+                it.predictor_loss
+                    .map_or(String::new(), |l| format!("  predictor NLL {l:.3}"))
+            ),
+        );
+    }
+    pb.finish_and_clear();
+    let generator = gan.generator();
+    let train = match generator.config() {
+        OnPolicyConfig::Ppo(c) => serde_json::to_value(c)?,
+        OnPolicyConfig::Trpo(c) => serde_json::to_value(c)?,
+    };
+    let latent = gan.latent();
+    let mut gen_spec = spec.clone();
+    let mut names = spec.observation.names.clone();
+    names.extend((0..latent.dim()).map(|k| format!("intention:{k}")));
+    gen_spec.observation = closedloop_core::BoxSpace::unbounded(names);
+    let dir = ppo_run::save(
+        &run.checkpoint("final"),
+        &a.task.name(),
+        &gen_spec,
+        algo,
+        &train,
+        generator.named_tensors()?,
+        generator.normalizer(),
+        &serde_json::json!({ "iterations": a.iterations }),
+    )?;
+    let side = serde_json::json!({
+        "task": a.task.task,
+        "targets": a.task.targets,
+        "latent": latent.to_string(),
+        "gan": config,
+    });
+    write_file(&dir.join("imitation.json"), serde_json::to_string_pretty(&side)?.as_bytes())?;
+    if !g.quiet {
+        println!("saved {}", dir.display());
+    }
+    Ok(())
+}
+
+/// Arguments of `eval imitation`.
+#[derive(Args, Debug)]
+pub struct ImitationEvalArgs {
+    /// Generator checkpoint written by `train gail|intention-gan` (…/final).
+    #[arg(long)]
+    pub checkpoint: PathBuf,
+    /// Test resets per intention.
+    #[arg(long, default_value_t = 20)]
+    pub episodes: usize,
+    /// Also write the rollouts' measures as JSON here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+fn side_file(dir: &Path) -> Result<(SkillTaskArgs, LatentSpec)> {
+    let path = dir.join("imitation.json");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("{}: not a generator checkpoint", path.display()))?;
+    let v: serde_json::Value = serde_json::from_str(&text)?;
+    let task = SkillTaskArgs {
+        task: v["task"].as_str().context("imitation.json: task")?.to_string(),
+        targets: v["targets"].as_u64().context("imitation.json: targets")? as usize,
+    };
+    let latent = v["latent"]
+        .as_str()
+        .context("imitation.json: latent")?
+        .parse()?;
+    Ok((task, latent))
+}
+
+/// Runs `eval imitation`.
+pub fn eval(g: Global, a: ImitationEvalArgs) -> Result<()> {
+    let (task, latent) = side_file(&a.checkpoint)?;
+    let loaded = ppo_run::load(&a.checkpoint)?;
+    let policy = Policy {
+        model: loaded.model,
+        normalizer: loaded.normalizer,
+    };
+    let mut env = task.build(None, 1)?.remove(0);
+    let results = per_intention(&mut env, &policy, latent, a.episodes, g.seed ^ 0xE7A1)?;
+    let cov = coverage(&results, task.targets);
+    if !g.quiet {
+        println!(
+            "{} with a {latent} latent, {} test resets per intention:",
+            task.name(),
+            a.episodes
+        );
+        for (r, (p, m)) in results.iter().zip(cov.achieved.iter().zip(&cov.majority)) {
+            let shares: Vec<String> = p.iter().map(|v| format!("{:>4.0}%", 100.0 * v)).collect();
+            println!(
+                "  intention {:?}: reaches targets / none {}  majority {}",
+                r.intention,
+                shares.join(" "),
+                m.map_or("-".into(), |j| j.to_string())
+            );
+        }
+        println!(
+            "targets covered {} of {}, mutual information {:.3} nats ({:.2} of ln {})",
+            cov.covered,
+            task.targets,
+            cov.mutual_information,
+            cov.normalised_mi,
+            task.targets
+        );
+    }
+    if let Some(path) = &a.json {
+        let out = serde_json::json!({ "coverage": cov, "rollouts": results });
+        write_file(path, serde_json::to_string_pretty(&out)?.as_bytes())?;
+    }
+    Ok(())
+}

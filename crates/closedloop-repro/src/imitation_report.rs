@@ -1,0 +1,206 @@
+//! The write-up of Figs. 6.3–6.4 (`imitation_reacher`): the experts' quality, a table of
+//! the computed measures per target count and generator variant, the first test reset's
+//! fingertip paths per intention (Fig. 6.3), the best normalised return per intention over
+//! training (Fig. 6.4) and the collapse diagnostics of Sec. 6.5 (discriminator accuracy,
+//! intention-predictor loss) over iterations.
+
+use crate::imitation_reacher::{Protocol, TargetsResult, VariantResult};
+use crate::plot::{LinePlot, Series};
+use crate::report::{Figure, Report};
+use crate::scatter::Scatter;
+use crate::{Budget, ReproError};
+use serde_json::json;
+use std::fmt::Write;
+
+fn slug(v: &VariantResult) -> String {
+    v.variant
+        .name
+        .replace(", ", "_")
+        .replace(' ', "_")
+        .to_lowercase()
+}
+
+fn intention_label(i: &[f64]) -> String {
+    match i.iter().position(|v| *v == 1.0).filter(|_| i.len() > 1) {
+        Some(c) => format!("i = {c}"),
+        None => format!("i = {:+.1}", i[0]),
+    }
+}
+
+fn paths_plot(k: usize, v: &VariantResult) -> Scatter {
+    let mut groups = vec![(
+        "targets".to_string(),
+        v.targets
+            .iter()
+            .flat_map(|t| {
+                // A small cross, so the targets stand out from the paths.
+                [-0.004, 0.0, 0.004]
+                    .iter()
+                    .flat_map(move |d| [[t[0] + d, t[1]], [t[0], t[1] + d]])
+            })
+            .collect(),
+    )];
+    for (i, path) in v.intentions.iter().zip(&v.paths) {
+        groups.push((
+            intention_label(i),
+            path.iter().map(|p| [p[0], p[1]]).collect(),
+        ));
+    }
+    Scatter {
+        title: format!("{k} targets, {}: fingertip paths (test reset 0)", v.variant.name),
+        groups,
+    }
+}
+
+fn curve_plot(k: usize, v: &VariantResult) -> LinePlot {
+    let x: Vec<f64> = v.curve.iter().map(|c| c.iteration as f64).collect();
+    LinePlot {
+        title: format!("{k} targets, {}: per-intention return", v.variant.name),
+        x_label: "generator iteration".into(),
+        y_label: "best expert-normalised return".into(),
+        series: v
+            .intentions
+            .iter()
+            .enumerate()
+            .map(|(n, i)| Series {
+                name: intention_label(i),
+                x: x.clone(),
+                mean: v.curve.iter().map(|c| c.best_normalised[n]).collect(),
+                std: None,
+            })
+            .collect(),
+        log_x: false,
+    }
+}
+
+fn diagnostics_plot(k: usize, t: &TargetsResult) -> LinePlot {
+    let mut series = Vec::new();
+    for v in &t.variants {
+        let x: Vec<f64> = v.log.iter().map(|l| l.iteration as f64).collect();
+        series.push(Series {
+            name: format!("{}: D accuracy", v.variant.name),
+            x: x.clone(),
+            mean: v
+                .log
+                .iter()
+                .map(|l| 0.5 * (l.discriminator.expert_accuracy + l.discriminator.generator_accuracy))
+                .collect(),
+            std: None,
+        });
+        if v.variant.lambda_intention > 0.0 {
+            series.push(Series {
+                name: format!("{}: predictor NLL", v.variant.name),
+                x,
+                mean: v.log.iter().map(|l| l.predictor_loss.unwrap_or(f64::NAN)).collect(),
+                std: None,
+            });
+        }
+    }
+    LinePlot {
+        title: format!("{k} targets: Sec. 6.5 diagnostics"),
+        x_label: "generator iteration".into(),
+        y_label: "accuracy / nats".into(),
+        series,
+        log_x: false,
+    }
+}
+
+/// The report of `all`.
+pub(crate) fn report(
+    budget: Budget,
+    seed: u64,
+    p: &Protocol,
+    all: &[TargetsResult],
+    seconds: f64,
+) -> Result<Report, ReproError> {
+    let mut md = String::new();
+    let w = |e: std::fmt::Error| ReproError::Usage(e.to_string());
+    writeln!(md, "# Figs. 6.3–6.4: multi-modal imitation on the reacher\n").map_err(w)?;
+    writeln!(
+        md,
+        "Budget `{budget:?}`, seed {seed}: {} agents × {} steps per iteration, experts {} PPO \
+         iterations, {} demonstration episodes per target, {} generator iterations (PPO), \
+         {} test resets per intention. Wall time {:.0} s.\n",
+        p.agents, p.steps, p.expert_iterations, p.demo_episodes, p.gan_iterations,
+        p.test_episodes, seconds
+    )
+    .map_err(w)?;
+    let mut plots: Vec<(String, Figure)> = Vec::new();
+    for t in all {
+        let k = t.targets;
+        writeln!(md, "## {k} targets\n").map_err(w)?;
+        writeln!(md, "Demonstrations: {} shuffled, unlabelled pairs.\n", t.demo_pairs).map_err(w)?;
+        writeln!(md, "| expert | reaches its target | own return | training (s) |\n|---|---|---|---|")
+            .map_err(w)?;
+        for e in &t.experts {
+            writeln!(
+                md,
+                "| target {} | {:.0} % | {:.2} | {:.0} |",
+                e.skill,
+                100.0 * e.reached,
+                e.own_return,
+                e.training_seconds
+            )
+            .map_err(w)?;
+        }
+        writeln!(
+            md,
+            "\n| generator | targets covered | MI / ln k | majority target per intention | mean best normalised return | time (s) |\n|---|---|---|---|---|---|"
+        )
+        .map_err(w)?;
+        for v in &t.variants {
+            let majority: Vec<String> = v
+                .coverage
+                .majority
+                .iter()
+                .map(|m| m.map_or("–".into(), |j| j.to_string()))
+                .collect();
+            let best: Vec<f64> = v
+                .normalised
+                .iter()
+                .map(|row| row.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+                .collect();
+            writeln!(
+                md,
+                "| {} | {} of {k} | {:.2} | {} | {:.2} | {:.0} |",
+                v.variant.name,
+                v.coverage.covered,
+                v.coverage.normalised_mi,
+                majority.join(" "),
+                best.iter().sum::<f64>() / best.len().max(1) as f64,
+                v.seconds
+            )
+            .map_err(w)?;
+            let name = format!("fig6_3_reacher{k}_{}.png", slug(v));
+            writeln!(md).map_err(w)?;
+            plots.push((name.clone(), paths_plot(k, v).into()));
+            let curve = format!("fig6_4_reacher{k}_{}.png", slug(v));
+            plots.push((curve, curve_plot(k, v).into()));
+        }
+        writeln!(md).map_err(w)?;
+        for v in &t.variants {
+            writeln!(
+                md,
+                "![{}](fig6_3_reacher{k}_{}.png) ![curve](fig6_4_reacher{k}_{}.png)",
+                v.variant.name,
+                slug(v),
+                slug(v)
+            )
+            .map_err(w)?;
+        }
+        let diag = format!("diagnostics_reacher{k}.png");
+        writeln!(md, "\n![diagnostics]({diag})\n").map_err(w)?;
+        plots.push((diag, diagnostics_plot(k, t).into()));
+    }
+    Ok(Report {
+        markdown: md,
+        json: json!({
+            "experiment": "fig6.3-reacher",
+            "budget": budget,
+            "seed": seed,
+            "seconds": seconds,
+            "results": all,
+        }),
+        plots,
+    })
+}

@@ -1,0 +1,105 @@
+//! The chapter-6 pipeline from the command line on the two-target reacher, at a size
+//! that only checks the plumbing: `train expert` per target, `demos`, `train
+//! intention-gan` and `train gail`, `eval imitation`; and the bad inputs — demonstrations
+//! of another task, a latent that does not parse, a latent given to GAIL, an expert
+//! checkpoint handed to `eval imitation`.
+
+use closedloop_e2e::closedloop;
+use predicates::prelude::PredicateBooleanExt;
+use predicates::str::contains;
+use std::path::Path;
+
+fn expert(root: &Path, skill: &str) {
+    closedloop()
+        .args(["-q", "train", "expert", "--targets", "2", "--skill", skill])
+        .args(["--iterations", "2", "--agents", "2", "--steps", "50", "--checkpoints"])
+        .arg(root)
+        .assert()
+        .success();
+}
+
+fn gan(root: &Path, what: &str, extra: &[&str]) -> assert_cmd::assert::Assert {
+    closedloop()
+        .args(["-q", "train", what, "--demos"])
+        .arg(root.join("demos"))
+        .args(["--iterations", "2", "--agents", "2", "--steps", "50", "--checkpoints"])
+        .arg(root)
+        .args(extra)
+        .assert()
+}
+
+#[test]
+fn experts_demos_intention_gan_and_evaluation() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let root = dir.path();
+    expert(root, "0");
+    expert(root, "1");
+    let experts = format!(
+        "{},{}",
+        root.join("expert-reacher2-0/final").display(),
+        root.join("expert-reacher2-1/final").display()
+    );
+    closedloop()
+        .args(["-q", "demos", "--targets", "2", "--episodes", "2", "--experts", &experts])
+        .arg("--out")
+        .arg(root.join("demos"))
+        .assert()
+        .success();
+    let ds = closedloop_data::Dataset::open(&root.join("demos")).expect("dataset");
+    assert_eq!(ds.num_frames(), 200, "2 experts × 2 episodes × 50 steps");
+    let skills = ds.column("demo.skill").and_then(|c| c.ints()).expect("skills");
+    assert!(skills.contains(&0) && skills.contains(&1));
+    assert_ne!(&skills[..100], &[0; 100][..], "pairs are shuffled");
+
+    gan(root, "intention-gan", &["--latent", "categorical:2"]).success();
+    let run = root.join("intention-gan-reacher2");
+    let lines = std::fs::read_to_string(run.join("metrics.jsonl")).expect("metrics");
+    assert_eq!(lines.lines().count(), 2);
+    let first: serde_json::Value =
+        serde_json::from_str(lines.lines().next().expect("line")).expect("json");
+    assert!(first["discriminator"]["expert_accuracy"].is_number());
+    assert!(first["predictor_loss"].is_number());
+    let json = root.join("eval.json");
+    closedloop()
+        .args(["eval", "imitation", "--episodes", "2", "--checkpoint"])
+        .arg(run.join("final"))
+        .arg("--json")
+        .arg(&json)
+        .assert()
+        .success()
+        .stdout(contains("targets covered").and(contains("mutual information")));
+    let out: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).expect("json")).expect("parse");
+    assert_eq!(out["rollouts"].as_array().map(Vec::len), Some(2));
+
+    gan(root, "gail", &["--generator", "trpo"]).success();
+    assert!(root.join("gail-reacher2/final/imitation.json").exists());
+
+    // Bad input: each refused with its reason.
+    gan(root, "intention-gan", &["--latent", "categorical:0", "--run", "x"])
+        .failure()
+        .stderr(contains("categorical:0").and(contains("at least one value")));
+    gan(root, "intention-gan", &["--run", "x"])
+        .failure()
+        .stderr(contains("needs --latent"));
+    gan(root, "gail", &["--latent", "categorical:2", "--run", "x"])
+        .failure()
+        .stderr(contains("gail has no latent"));
+    gan(root, "intention-gan", &["--latent", "categorical:4", "--targets", "4", "--run", "x"])
+        .failure()
+        .stderr(contains("10 dimensions").and(contains("14")));
+    closedloop()
+        .args(["eval", "imitation", "--checkpoint"])
+        .arg(root.join("expert-reacher2-0/final"))
+        .assert()
+        .failure()
+        .stderr(contains("not a generator checkpoint"));
+    closedloop()
+        .args(["-q", "demos", "--targets", "2", "--experts"])
+        .arg(root.join("expert-reacher2-0/final"))
+        .arg("--out")
+        .arg(root.join("d2"))
+        .assert()
+        .failure()
+        .stderr(contains("1 expert(s) for a task of 2 skills"));
+}
