@@ -278,3 +278,25 @@ fn pose_imitation_runs_at_the_tiny_budget() {
         ],
     );
 }
+
+#[test]
+fn intention_gan_reacher_runs_at_the_tiny_budget() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let (md, json) = run_tiny("fig6.3-reacher", &tmp.path().join("f"));
+    let variants = json["results"][0]["variants"].as_array().expect("variants");
+    assert_eq!(variants.len(), 4);
+    for v in variants {
+        let name = v["variant"]["name"].as_str().expect("name");
+        assert!(md.contains(name), "{name} missing from the report");
+        let c = &v["coverage"];
+        assert!(c["covered"].as_u64().expect("covered") <= 2);
+        let mi = c["normalised_mi"].as_f64().expect("mi");
+        assert!((0.0..=1.0 + 1e-9).contains(&mi), "{mi}");
+        assert_eq!(
+            v["log"].as_array().map(Vec::len),
+            Some(2),
+            "one log line per iteration"
+        );
+    }
+    assert!(md.contains("env-steps/s"), "performance table");
+}

@@ -12,7 +12,15 @@ use std::path::Path;
 fn expert(root: &Path, skill: &str) {
     closedloop()
         .args(["-q", "train", "expert", "--targets", "2", "--skill", skill])
-        .args(["--iterations", "2", "--agents", "2", "--steps", "50", "--checkpoints"])
+        .args([
+            "--iterations",
+            "2",
+            "--agents",
+            "2",
+            "--steps",
+            "50",
+            "--checkpoints",
+        ])
         .arg(root)
         .assert()
         .success();
@@ -22,7 +30,15 @@ fn gan(root: &Path, what: &str, extra: &[&str]) -> assert_cmd::assert::Assert {
     closedloop()
         .args(["-q", "train", what, "--demos"])
         .arg(root.join("demos"))
-        .args(["--iterations", "2", "--agents", "2", "--steps", "50", "--checkpoints"])
+        .args([
+            "--iterations",
+            "2",
+            "--agents",
+            "2",
+            "--steps",
+            "50",
+            "--checkpoints",
+        ])
         .arg(root)
         .args(extra)
         .assert()
@@ -40,14 +56,26 @@ fn experts_demos_intention_gan_and_evaluation() {
         root.join("expert-reacher2-1/final").display()
     );
     closedloop()
-        .args(["-q", "demos", "--targets", "2", "--episodes", "2", "--experts", &experts])
+        .args([
+            "-q",
+            "demos",
+            "--targets",
+            "2",
+            "--episodes",
+            "2",
+            "--experts",
+            &experts,
+        ])
         .arg("--out")
         .arg(root.join("demos"))
         .assert()
         .success();
     let ds = closedloop_data::Dataset::open(&root.join("demos")).expect("dataset");
     assert_eq!(ds.num_frames(), 200, "2 experts × 2 episodes × 50 steps");
-    let skills = ds.column("demo.skill").and_then(|c| c.ints()).expect("skills");
+    let skills = ds
+        .column("demo.skill")
+        .and_then(|c| c.ints())
+        .expect("skills");
     assert!(skills.contains(&0) && skills.contains(&1));
     assert_ne!(&skills[..100], &[0; 100][..], "pairs are shuffled");
 
@@ -76,18 +104,26 @@ fn experts_demos_intention_gan_and_evaluation() {
     assert!(root.join("gail-reacher2/final/imitation.json").exists());
 
     // Bad input: each refused with its reason.
-    gan(root, "intention-gan", &["--latent", "categorical:0", "--run", "x"])
-        .failure()
-        .stderr(contains("categorical:0").and(contains("at least one value")));
+    gan(
+        root,
+        "intention-gan",
+        &["--latent", "categorical:0", "--run", "x"],
+    )
+    .failure()
+    .stderr(contains("categorical:0").and(contains("at least one value")));
     gan(root, "intention-gan", &["--run", "x"])
         .failure()
         .stderr(contains("needs --latent"));
     gan(root, "gail", &["--latent", "categorical:2", "--run", "x"])
         .failure()
         .stderr(contains("gail has no latent"));
-    gan(root, "intention-gan", &["--latent", "categorical:4", "--targets", "4", "--run", "x"])
-        .failure()
-        .stderr(contains("10 dimensions").and(contains("14")));
+    gan(
+        root,
+        "intention-gan",
+        &["--latent", "categorical:4", "--targets", "4", "--run", "x"],
+    )
+    .failure()
+    .stderr(contains("10 dimensions").and(contains("14")));
     closedloop()
         .args(["eval", "imitation", "--checkpoint"])
         .arg(root.join("expert-reacher2-0/final"))

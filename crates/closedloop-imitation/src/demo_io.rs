@@ -37,7 +37,10 @@ pub fn write_demos(
         .check("demonstrations", spec.observation.dim(), spec.action.dim())?;
     let fps = (1.0 / spec.dt_s).round().max(1.0) as u32;
     let mut features = BTreeMap::new();
-    features.insert(STATE.into(), Feature::vector(spec.observation.names.clone()));
+    features.insert(
+        STATE.into(),
+        Feature::vector(spec.observation.names.clone()),
+    );
     features.insert(ACTION.into(), Feature::vector(spec.action.names.clone()));
     for k in [SKILL, EPISODE, STEP] {
         features.insert(k.into(), Feature::scalar(Dtype::Int64));
@@ -51,7 +54,11 @@ pub fn write_demos(
     );
     for i in 0..demos.len() {
         let ints = |v: usize| [v as i64];
-        let (s, e, t) = (ints(demos.skill[i]), ints(demos.episode[i]), ints(demos.step[i]));
+        let (s, e, t) = (
+            ints(demos.skill[i]),
+            ints(demos.episode[i]),
+            ints(demos.step[i]),
+        );
         w.add_frame(
             &[
                 (STATE, FeatureValue::Floats(&demos.pairs.obs[i])),
@@ -68,7 +75,12 @@ pub fn write_demos(
     w.finish().map_err(data)
 }
 
-fn floats(ds: &Dataset, name: &str, width: usize, what: &str) -> Result<Vec<Vec<f64>>, ImitationError> {
+fn floats(
+    ds: &Dataset,
+    name: &str,
+    width: usize,
+    what: &str,
+) -> Result<Vec<Vec<f64>>, ImitationError> {
     match ds.column(name) {
         Some(Column::Float { width: w, values }) if *w == width => {
             Ok(values.chunks(width).map(<[f64]>::to_vec).collect())
@@ -87,7 +99,9 @@ fn floats(ds: &Dataset, name: &str, width: usize, what: &str) -> Result<Vec<Vec<
 fn ints(ds: &Dataset, name: &str) -> Result<Vec<usize>, ImitationError> {
     ds.column(name)
         .and_then(Column::ints)
-        .ok_or_else(|| ImitationError::Data(format!("{}: no int column {name}", ds.root.display())))?
+        .ok_or_else(|| {
+            ImitationError::Data(format!("{}: no int column {name}", ds.root.display()))
+        })?
         .iter()
         .map(|&v| {
             usize::try_from(v).map_err(|_| {

@@ -10,6 +10,9 @@ use closedloop_core::Env;
 use closedloop_core::seed::{rng_from_seed, standard_normal};
 use rand::seq::SliceRandom;
 
+/// A policy as the recorders call it: observation in, action out.
+pub type Actor<'a> = dyn FnMut(&[f64]) -> Result<Vec<f64>, ImitationError> + 'a;
+
 /// Pooled demonstrations with their (evaluation-only) provenance.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Demonstrations {
@@ -52,16 +55,18 @@ impl Demonstrations {
 
     /// Rolls `episodes` episodes of `act` (the expert of `skill`) out on `env` from reset
     /// seeds `first_seed, first_seed + 1, …`, adding Gaussian noise of standard deviation
-    /// `action_noise` to the executed action (0: the expert's mean); appends the pairs
-    /// (the executed actions) and returns each episode's summary.
+    /// `action_std` (per action dimension; empty: none) to the executed action — the
+    /// expert's own exploration noise makes the demonstrations samples of its stochastic
+    /// policy, as GAIL assumes; appends the pairs (the executed actions) and returns each
+    /// episode's summary.
     pub fn record<E: Env>(
         &mut self,
         env: &mut E,
-        act: &mut dyn FnMut(&[f64]) -> Result<Vec<f64>, ImitationError>,
+        act: &mut Actor<'_>,
         skill: usize,
         episodes: usize,
         first_seed: u64,
-        action_noise: f64,
+        action_std: &[f64],
     ) -> Result<Vec<DemoEpisode>, ImitationError> {
         let sim = |e: closedloop_core::CoreError| ImitationError::Config(e.to_string());
         let mut noise = rng_from_seed(first_seed ^ 0xD3_0A15E);
@@ -73,10 +78,8 @@ impl Demonstrations {
             let (mut ret, mut success) = (0.0, false);
             for t in 0.. {
                 let mut a = act(&obs)?;
-                if action_noise > 0.0 {
-                    for v in &mut a {
-                        *v += action_noise * standard_normal(&mut noise);
-                    }
+                for (v, s) in a.iter_mut().zip(action_std) {
+                    *v += s * standard_normal(&mut noise);
                 }
                 let step = env.step(&a).map_err(sim)?;
                 self.pairs.obs.push(std::mem::replace(&mut obs, step.obs));
@@ -106,7 +109,10 @@ impl Demonstrations {
         Self {
             pairs: Pairs {
                 obs: order.iter().map(|&i| self.pairs.obs[i].clone()).collect(),
-                actions: order.iter().map(|&i| self.pairs.actions[i].clone()).collect(),
+                actions: order
+                    .iter()
+                    .map(|&i| self.pairs.actions[i].clone())
+                    .collect(),
             },
             skill: order.iter().map(|&i| self.skill[i]).collect(),
             episode: order.iter().map(|&i| self.episode[i]).collect(),
@@ -116,10 +122,15 @@ impl Demonstrations {
 
     /// The pairs of one skill (for a per-skill GAIL baseline or a check).
     pub fn of_skill(&self, skill: usize) -> Pairs {
-        let keep: Vec<usize> = (0..self.len()).filter(|&i| self.skill[i] == skill).collect();
+        let keep: Vec<usize> = (0..self.len())
+            .filter(|&i| self.skill[i] == skill)
+            .collect();
         Pairs {
             obs: keep.iter().map(|&i| self.pairs.obs[i].clone()).collect(),
-            actions: keep.iter().map(|&i| self.pairs.actions[i].clone()).collect(),
+            actions: keep
+                .iter()
+                .map(|&i| self.pairs.actions[i].clone())
+                .collect(),
         }
     }
 

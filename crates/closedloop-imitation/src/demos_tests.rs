@@ -23,7 +23,9 @@ fn demos(env: &mut MultiReacher) -> Demonstrations {
     let mut d = Demonstrations::default();
     for (skill, u) in [(0, 0.5), (1, -0.5)] {
         let mut act = |_: &[f64]| -> Result<Vec<f64>, ImitationError> { Ok(vec![u, u]) };
-        let eps = d.record(env, &mut act, skill, 2, 10 * skill as u64, 0.1).expect("record");
+        let eps = d
+            .record(env, &mut act, skill, 2, 10 * skill as u64, &[0.1, 0.1])
+            .expect("record");
         assert_eq!(eps.len(), 2);
         assert!(eps.iter().all(|e| e.episode_return.is_finite()));
     }
@@ -50,7 +52,10 @@ fn demonstrations_shuffle_and_round_trip_through_lerobot() {
     let root = dir.path().join("demos");
     write_demos(&root, env.spec(), &s, false).expect("write");
     let back = read_demos(&root, 10, 2).expect("read");
-    assert_eq!((back.skill.clone(), back.episode.clone()), (s.skill.clone(), s.episode.clone()));
+    assert_eq!(
+        (back.skill.clone(), back.episode.clone()),
+        (s.skill.clone(), s.episode.clone())
+    );
     let err = |v: f64, w: f64| (v - w).abs() < 1e-6 * (1.0 + w.abs());
     assert!(
         back.pairs
@@ -62,11 +67,16 @@ fn demonstrations_shuffle_and_round_trip_through_lerobot() {
         "float32 storage"
     );
     // A task of other dimensions: both widths named.
-    let e = read_demos(&root, 14, 2).expect_err("4-target states").to_string();
+    let e = read_demos(&root, 14, 2)
+        .expect_err("4-target states")
+        .to_string();
     assert!(e.contains("10 dimensions") && e.contains("14"), "{e}");
     let e = read_demos(&root, 10, 3).expect_err("3 actions").to_string();
     assert!(e.contains("action"), "{e}");
-    assert!(write_demos(&root, env.spec(), &s, false).is_err(), "no silent overwrite");
+    assert!(
+        write_demos(&root, env.spec(), &s, false).is_err(),
+        "no silent overwrite"
+    );
 }
 
 #[test]
@@ -113,6 +123,8 @@ fn per_intention_rollouts_share_seeds_and_score_every_skill() {
     assert_eq!(skill0.achieved(), out[0].rollouts[0].achieved);
     // A generator of another input width is refused.
     let four: LatentSpec = "categorical:4".parse().expect("latent");
-    let e = per_intention(&mut env, &policy, four, 1, 0).expect_err("width").to_string();
+    let e = per_intention(&mut env, &policy, four, 1, 0)
+        .expect_err("width")
+        .to_string();
     assert!(e.contains("12 inputs") && e.contains("14"), "{e}");
 }

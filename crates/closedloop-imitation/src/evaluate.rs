@@ -5,6 +5,7 @@
 //! The metrics are in `metrics`. It does not train.
 
 use crate::ImitationError;
+use crate::demos::Actor;
 use crate::latent::LatentSpec;
 use crate::tasks::SkillTask;
 use closedloop_rl::Policy;
@@ -60,7 +61,7 @@ pub fn mean_returns(rollouts: &[Rollout]) -> Vec<f64> {
 /// `episodes` episodes of `act` on `env` from reset seeds `first_seed, first_seed + 1, …`.
 pub fn roll_out<E: SkillTask>(
     env: &mut E,
-    act: &mut dyn FnMut(&[f64]) -> Result<Vec<f64>, ImitationError>,
+    act: &mut Actor<'_>,
     episodes: usize,
     first_seed: u64,
 ) -> Result<Vec<Rollout>, ImitationError> {

@@ -89,6 +89,11 @@ pub struct GanIteration {
     pub discriminator: DiscriminatorStats,
     /// The predictor's negative log-likelihood after its update (intention GAN only).
     pub predictor_loss: Option<f64>,
+    /// Wall time of the generator's collection (reward scoring included) and step (s).
+    pub generator_seconds: f64,
+    /// Wall time of the discriminator's and the predictor's updates and the new reward
+    /// snapshot (s).
+    pub judges_seconds: f64,
 }
 
 /// A run in progress: the generator, both judges and the envs sharing the reward slot.
@@ -98,7 +103,9 @@ pub struct GanRun<E: Env> {
     predictor: Option<IntentionTrainer>,
     reward: GeneratorReward,
     slot: RewardSlot,
-    record: Recorder,
+    /// One recorder per env, drained in env order (so the judges' data, and with it the
+    /// run, do not depend on how the collector's threads interleave).
+    records: Vec<Recorder>,
     envs: Vec<LatentEnv<E>>,
     generator: OnPolicy,
     latent: LatentSpec,
@@ -135,10 +142,14 @@ impl<E: Env + Send> GanRun<E> {
             ..config.reward
         };
         let slot: RewardSlot = Arc::new(RwLock::new(None));
-        let record: Recorder = Arc::new(Mutex::new(Recorded::default()));
+        let records: Vec<Recorder> = tasks
+            .iter()
+            .map(|_| Arc::new(Mutex::new(Recorded::default())))
+            .collect();
         let envs: Vec<LatentEnv<E>> = tasks
             .into_iter()
-            .map(|t| LatentEnv::new(t, latent, Arc::clone(&slot), Arc::clone(&record)))
+            .zip(&records)
+            .map(|(t, r)| LatentEnv::new(t, latent, Arc::clone(&slot), Arc::clone(r)))
             .collect();
         let generator = OnPolicy::new(
             &config.generator.with_agents(envs.len()),
@@ -152,7 +163,7 @@ impl<E: Env + Send> GanRun<E> {
             predictor,
             reward,
             slot,
-            record,
+            records,
             envs,
             generator,
             latent,
@@ -180,13 +191,19 @@ impl<E: Env + Send> GanRun<E> {
     /// One iteration: the generator's batch and step, the judges' updates on its pairs,
     /// the new reward.
     pub fn iteration(&mut self) -> Result<GanIteration, ImitationError> {
+        let t0 = std::time::Instant::now();
         let stats = self.generator.iteration(&mut self.envs)?;
-        let generated = std::mem::take(
-            &mut *self
-                .record
+        let t1 = std::time::Instant::now();
+        let mut generated = Recorded::default();
+        for r in &self.records {
+            let mut r = r
                 .lock()
-                .map_err(|_| ImitationError::Config("the recorder is poisoned".into()))?,
-        );
+                .map_err(|_| ImitationError::Config("a recorder is poisoned".into()))?;
+            let part = std::mem::take(&mut *r);
+            generated.pairs.obs.extend(part.pairs.obs);
+            generated.pairs.actions.extend(part.pairs.actions);
+            generated.intentions.extend(part.intentions);
+        }
         let d = self
             .discriminator
             .update(&self.expert, &generated.pairs, self.iteration)?;
@@ -202,6 +219,8 @@ impl<E: Env + Send> GanRun<E> {
             generator_kl: stats.kl,
             discriminator: d,
             predictor_loss,
+            generator_seconds: (t1 - t0).as_secs_f64(),
+            judges_seconds: t1.elapsed().as_secs_f64(),
         };
         self.iteration += 1;
         Ok(point)

@@ -82,10 +82,10 @@ fn gail_moves_a_ppo_generator_towards_the_expert() {
 #[test]
 fn gail_moves_a_trpo_generator_towards_the_expert() {
     // TRPO always takes the full trust-region step, so it needs a larger batch than PPO
-    // (whose KL early stop shortens noisy updates): with 200 pairs per iteration its
-    // policy random-walks (measured: gap 1.6 after 15 iterations).
+    // (whose KL early stop shortens noisy updates). Measured gaps after 15 iterations:
+    // 1.6 with 2 × 100 steps per iteration, 0.68 with 2 × 400, under 0.5 with 2 × 1000.
     let trpo = TrpoConfig {
-        steps_per_agent: 400,
+        steps_per_agent: 1000,
         max_kl: 0.01,
         ..TrpoConfig::default()
     };

@@ -150,6 +150,15 @@ fn reacher_err(e: ImitationError) -> ReproError {
     ReproError::Usage(format!("imitation: {e}"))
 }
 
+/// The experts' results, their shuffled demonstrations, and the normalisation's two ends
+/// (each target's expert return and holding still's, under that target's reward).
+struct Experts {
+    results: Vec<ExpertResult>,
+    demos: Demonstrations,
+    expert_returns: Vec<f64>,
+    baseline: Vec<f64>,
+}
+
 /// Experts, demonstrations and the normalisation's two ends for `k` targets.
 fn experts(
     scene: &Scene,
@@ -157,7 +166,7 @@ fn experts(
     p: &Protocol,
     seed: u64,
     progress: &dyn Fn(&str),
-) -> Result<(Vec<ExpertResult>, Demonstrations, Vec<f64>, Vec<f64>), ImitationError> {
+) -> Result<Experts, ImitationError> {
     let mut test = reacher(scene, k, None)?;
     let mut demos = Demonstrations::default();
     let mut results = Vec::new();
@@ -177,9 +186,17 @@ fn experts(
         let own = mean_returns(&rolled)[j];
         let reached =
             rolled.iter().filter(|r| r.achieved == Some(j)).count() as f64 / rolled.len() as f64;
-        demos.record(&mut test, &mut act, j, p.demo_episodes, seed * 1000 + 100 * j as u64, 0.0)?;
+        let std = expert.std()?;
+        demos.record(
+            &mut test,
+            &mut act,
+            j,
+            p.demo_episodes,
+            seed * 1000 + 100 * j as u64,
+            &std,
+        )?;
         progress(&format!(
-            "{k} targets: expert {j} reaches {:.0}% (return {own:.2})",
+            "{k} targets: expert {j} reaches {:.0}% (return {own:.2}; demonstrations with its noise, std {std:.2?})",
             100.0 * reached
         ));
         expert_returns.push(own);
@@ -191,8 +208,18 @@ fn experts(
         });
     }
     let mut still = |_: &[f64]| -> Result<Vec<f64>, ImitationError> { Ok(vec![0.0, 0.0]) };
-    let baseline = mean_returns(&roll_out(&mut test, &mut still, p.test_episodes, TEST_SEED)?);
-    Ok((results, demos.shuffled(seed ^ 0x5_4FF1E), expert_returns, baseline))
+    let baseline = mean_returns(&roll_out(
+        &mut test,
+        &mut still,
+        p.test_episodes,
+        TEST_SEED,
+    )?);
+    Ok(Experts {
+        results,
+        demos: demos.shuffled(seed ^ 0x5_4FF1E),
+        expert_returns,
+        baseline,
+    })
 }
 
 fn best_normalised(results: &[IntentionRollouts], expert: &[f64], baseline: &[f64]) -> Vec<f64> {
@@ -261,7 +288,8 @@ fn generator(
         iteration: p.gan_iterations,
         best_normalised: best_normalised(&results, expert, baseline),
     });
-    test.reset(TEST_SEED).map_err(|e| ImitationError::Config(e.to_string()))?;
+    test.reset(TEST_SEED)
+        .map_err(|e| ImitationError::Config(e.to_string()))?;
     let targets = test.targets().to_vec();
     let cov = coverage(&results, k);
     progress(&format!(
@@ -274,10 +302,7 @@ fn generator(
         env_steps,
         normalised: normalised_returns(&results, expert, baseline),
         intentions: results.iter().map(|r| r.intention.clone()).collect(),
-        paths: results
-            .iter()
-            .map(|r| r.rollouts[0].path.clone())
-            .collect(),
+        paths: results.iter().map(|r| r.rollouts[0].path.clone()).collect(),
         coverage: cov,
         log,
         curve,
@@ -286,18 +311,35 @@ fn generator(
 }
 
 /// Runs the reproduction.
-pub fn run(budget: Budget, seed: u64, progress: &dyn Fn(&str)) -> Result<crate::Report, ReproError> {
+pub fn run(
+    budget: Budget,
+    seed: u64,
+    progress: &dyn Fn(&str),
+) -> Result<crate::Report, ReproError> {
     let p = Protocol::of(budget);
     let scene = Scene::load("reacher_v1")?;
     let t0 = std::time::Instant::now();
     let mut all = Vec::new();
     for &k in &p.targets {
-        let (experts, demos, expert_returns, baseline) =
-            experts(&scene, k, &p, seed, progress).map_err(reacher_err)?;
+        let Experts {
+            results: experts,
+            demos,
+            expert_returns,
+            baseline,
+        } = experts(&scene, k, &p, seed, progress).map_err(reacher_err)?;
         let variants = variants(k)
             .iter()
             .map(|v| {
-                generator(&scene, k, v, &demos, (&expert_returns, &baseline), &p, seed, progress)
+                generator(
+                    &scene,
+                    k,
+                    v,
+                    &demos,
+                    (&expert_returns, &baseline),
+                    &p,
+                    seed,
+                    progress,
+                )
             })
             .collect::<Result<Vec<_>, _>>()
             .map_err(reacher_err)?;

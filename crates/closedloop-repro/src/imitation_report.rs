@@ -28,18 +28,7 @@ fn intention_label(i: &[f64]) -> String {
 }
 
 fn paths_plot(k: usize, v: &VariantResult) -> Scatter {
-    let mut groups = vec![(
-        "targets".to_string(),
-        v.targets
-            .iter()
-            .flat_map(|t| {
-                // A small cross, so the targets stand out from the paths.
-                [-0.004, 0.0, 0.004]
-                    .iter()
-                    .flat_map(move |d| [[t[0] + d, t[1]], [t[0], t[1] + d]])
-            })
-            .collect(),
-    )];
+    let mut groups = vec![("targets".to_string(), v.targets.clone())];
     for (i, path) in v.intentions.iter().zip(&v.paths) {
         groups.push((
             intention_label(i),
@@ -47,8 +36,12 @@ fn paths_plot(k: usize, v: &VariantResult) -> Scatter {
         ));
     }
     Scatter {
-        title: format!("{k} targets, {}: fingertip paths (test reset 0)", v.variant.name),
+        title: format!(
+            "{k} targets, {}: fingertip paths (test reset 0)",
+            v.variant.name
+        ),
         groups,
+        axes: ["fingertip x (m)".into(), "fingertip y (m)".into()],
     }
 }
 
@@ -83,7 +76,9 @@ fn diagnostics_plot(k: usize, t: &TargetsResult) -> LinePlot {
             mean: v
                 .log
                 .iter()
-                .map(|l| 0.5 * (l.discriminator.expert_accuracy + l.discriminator.generator_accuracy))
+                .map(|l| {
+                    0.5 * (l.discriminator.expert_accuracy + l.discriminator.generator_accuracy)
+                })
                 .collect(),
             std: None,
         });
@@ -91,7 +86,11 @@ fn diagnostics_plot(k: usize, t: &TargetsResult) -> LinePlot {
             series.push(Series {
                 name: format!("{}: predictor NLL", v.variant.name),
                 x,
-                mean: v.log.iter().map(|l| l.predictor_loss.unwrap_or(f64::NAN)).collect(),
+                mean: v
+                    .log
+                    .iter()
+                    .map(|l| l.predictor_loss.unwrap_or(f64::NAN))
+                    .collect(),
                 std: None,
             });
         }
@@ -115,23 +114,40 @@ pub(crate) fn report(
 ) -> Result<Report, ReproError> {
     let mut md = String::new();
     let w = |e: std::fmt::Error| ReproError::Usage(e.to_string());
-    writeln!(md, "# Figs. 6.3–6.4: multi-modal imitation on the reacher\n").map_err(w)?;
+    writeln!(
+        md,
+        "# Figs. 6.3–6.4: multi-modal imitation on the reacher\n"
+    )
+    .map_err(w)?;
     writeln!(
         md,
         "Budget `{budget:?}`, seed {seed}: {} agents × {} steps per iteration, experts {} PPO \
          iterations, {} demonstration episodes per target, {} generator iterations (PPO), \
          {} test resets per intention. Wall time {:.0} s.\n",
-        p.agents, p.steps, p.expert_iterations, p.demo_episodes, p.gan_iterations,
-        p.test_episodes, seconds
+        p.agents,
+        p.steps,
+        p.expert_iterations,
+        p.demo_episodes,
+        p.gan_iterations,
+        p.test_episodes,
+        seconds
     )
     .map_err(w)?;
     let mut plots: Vec<(String, Figure)> = Vec::new();
     for t in all {
         let k = t.targets;
         writeln!(md, "## {k} targets\n").map_err(w)?;
-        writeln!(md, "Demonstrations: {} shuffled, unlabelled pairs.\n", t.demo_pairs).map_err(w)?;
-        writeln!(md, "| expert | reaches its target | own return | training (s) |\n|---|---|---|---|")
-            .map_err(w)?;
+        writeln!(
+            md,
+            "Demonstrations: {} shuffled, unlabelled pairs.\n",
+            t.demo_pairs
+        )
+        .map_err(w)?;
+        writeln!(
+            md,
+            "| expert | reaches its target | own return | training (s) |\n|---|---|---|---|"
+        )
+        .map_err(w)?;
         for e in &t.experts {
             writeln!(
                 md,
@@ -172,10 +188,27 @@ pub(crate) fn report(
             )
             .map_err(w)?;
             let name = format!("fig6_3_reacher{k}_{}.png", slug(v));
-            writeln!(md).map_err(w)?;
             plots.push((name.clone(), paths_plot(k, v).into()));
             let curve = format!("fig6_4_reacher{k}_{}.png", slug(v));
             plots.push((curve, curve_plot(k, v).into()));
+        }
+        writeln!(
+            md,
+            "\n| generator | env steps | generator env-steps/s (collection with the learned reward, and the policy step) | judge updates/s (discriminator + predictor + reward snapshot) |\n|---|---|---|---|"
+        )
+        .map_err(w)?;
+        for v in &t.variants {
+            let gen_s: f64 = v.log.iter().map(|l| l.generator_seconds).sum();
+            let judge_s: f64 = v.log.iter().map(|l| l.judges_seconds).sum();
+            writeln!(
+                md,
+                "| {} | {} | {:.0} | {:.1} |",
+                v.variant.name,
+                v.env_steps,
+                v.env_steps as f64 / gen_s.max(1e-9),
+                v.log.len() as f64 / judge_s.max(1e-9)
+            )
+            .map_err(w)?;
         }
         writeln!(md).map_err(w)?;
         for v in &t.variants {

@@ -11,8 +11,20 @@ use std::path::Path;
 pub struct Scatter {
     /// Caption.
     pub title: String,
-    /// (legend name, points).
+    /// (legend name, points); a group named `targets` is drawn as large black dots.
     pub groups: Vec<(String, Vec<[f64; 2]>)>,
+    /// Axis names (x, y).
+    pub axes: [String; 2],
+}
+
+/// Colour of group `i` of `n`: the palette, or a hue ramp when there are more groups
+/// than palette colours (so ordered groups, like intention values, stay apart).
+fn colour(i: usize, n: usize) -> RGBColor {
+    if n <= PALETTE.len() {
+        return PALETTE[i];
+    }
+    let (r, g, b) = HSLColor(0.8 * i as f64 / (n - 1) as f64, 0.75, 0.45).rgb();
+    RGBColor(r, g, b)
 }
 
 impl Scatter {
@@ -41,18 +53,25 @@ impl Scatter {
             .map_err(|e| pe(&e))?;
         chart
             .configure_mesh()
-            .x_desc("PC 1")
-            .y_desc("PC 2")
+            .x_desc(self.axes[0].as_str())
+            .y_desc(self.axes[1].as_str())
             .label_style(("sans-serif", 14))
             .draw()
             .map_err(|e| pe(&e))?;
-        let colors = PALETTE;
-        for (i, (name, pts)) in self.groups.iter().enumerate() {
-            let c = colors[i % colors.len()];
+        let marked = |name: &str| name == "targets";
+        let n = self.groups.iter().filter(|g| !marked(&g.0)).count();
+        let mut i = 0;
+        for (name, pts) in &self.groups {
+            let (c, size) = if marked(name) {
+                (BLACK, 5)
+            } else {
+                i += 1;
+                (colour(i - 1, n), 2)
+            };
             chart
                 .draw_series(
                     pts.iter()
-                        .map(|p| Circle::new((p[0], p[1]), 2, c.mix(0.6).filled())),
+                        .map(|p| Circle::new((p[0], p[1]), size, c.mix(0.6).filled())),
                 )
                 .map_err(|e| pe(&e))?
                 .label(name.as_str())

@@ -150,10 +150,12 @@ pub fn projections(set: &SequenceSet, emb: &SetEmbeddings, what: &str) -> [Scatt
         Scatter {
             title: format!("{what}: embeddings by view (PCA)"),
             groups: by_view,
+            axes: ["PC 1".into(), "PC 2".into()],
         },
         Scatter {
             title: format!("{what}: embeddings by embodiment (PCA)"),
             groups: by_actor,
+            axes: ["PC 1".into(), "PC 2".into()],
         },
     ]
 }

@@ -110,12 +110,9 @@ impl OnPolicy {
         backend: Backend,
     ) -> Result<Self, RlError> {
         Ok(match config {
-            OnPolicyConfig::Ppo(c) => Self::Ppo(Box::new(Ppo::new(
-                c.clone(),
-                obs_dim,
-                action_dim,
-                backend,
-            )?)),
+            OnPolicyConfig::Ppo(c) => {
+                Self::Ppo(Box::new(Ppo::new(c.clone(), obs_dim, action_dim, backend)?))
+            }
             OnPolicyConfig::Trpo(c) => Self::Trpo(Box::new(Trpo::new(
                 c.clone(),
                 obs_dim,
@@ -207,6 +204,12 @@ impl Policy {
     /// Its mean action at raw observation `obs`.
     pub fn act(&self, obs: &[f64]) -> Result<Vec<f64>, RlError> {
         crate::eval::act(&self.model, &self.normalizer, obs)
+    }
+
+    /// The standard deviation of its exploration noise per action dimension.
+    pub fn std(&self) -> Result<Vec<f64>, RlError> {
+        let v = closedloop_nets::convert::values(self.model.policy.log_std.val())?;
+        Ok(v.iter().map(|l| f64::from(*l).exp()).collect())
     }
 
     /// Its input width.

@@ -10,11 +10,11 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use closedloop_core::Env;
 use closedloop_data::RunDir;
+use closedloop_imitation::ImitationError;
 use closedloop_imitation::demo_io::write_demos;
 use closedloop_imitation::demos::Demonstrations;
 use closedloop_imitation::expert::{ExpertTraining, train_expert};
 use closedloop_imitation::tasks::{MultiReacher, MultiReacherConfig};
-use closedloop_imitation::ImitationError;
 use closedloop_rl::{OnPolicyConfig, Policy};
 use closedloop_sim::Scene;
 use std::path::PathBuf;
@@ -181,9 +181,11 @@ pub struct DemosArgs {
     /// Episodes per expert.
     #[arg(long, default_value_t = 20)]
     pub episodes: usize,
-    /// Standard deviation of Gaussian noise on the experts' actions (0: their means).
-    #[arg(long, default_value_t = 0.0)]
-    pub noise: f64,
+    /// Gaussian noise on the experts' actions, as a multiple of each expert's own
+    /// exploration standard deviation (1: samples of the stochastic expert, as GAIL
+    /// assumes; 0: its mean actions).
+    #[arg(long, default_value_t = 1.0)]
+    pub noise_scale: f64,
     /// Dataset folder.
     #[arg(long)]
     pub out: PathBuf,
@@ -203,6 +205,9 @@ pub fn demos(g: Global, a: DemosArgs) -> Result<()> {
             a.task.targets
         );
     }
+    if a.noise_scale.is_nan() || a.noise_scale < 0.0 {
+        bail!("--noise-scale must be non-negative");
+    }
     let mut demos = Demonstrations::default();
     for (skill, dir) in a.experts.iter().enumerate() {
         let loaded = ppo_run::load(dir)?;
@@ -220,12 +225,23 @@ pub fn demos(g: Global, a: DemosArgs) -> Result<()> {
             );
         }
         let mut act = |x: &[f64]| -> Result<Vec<f64>, ImitationError> { Ok(policy.act(x)?) };
+        let std: Vec<f64> = policy.std()?.iter().map(|s| s * a.noise_scale).collect();
         let eps = demos
-            .record(&mut env, &mut act, skill, a.episodes, g.seed * 1000 + 100 * skill as u64, a.noise)
+            .record(
+                &mut env,
+                &mut act,
+                skill,
+                a.episodes,
+                g.seed * 1000 + 100 * skill as u64,
+                &std,
+            )
             .with_context(|| format!("rolling out {}", dir.display()))?;
         if !g.quiet {
             let mean = eps.iter().map(|e| e.episode_return).sum::<f64>() / eps.len().max(1) as f64;
-            println!("skill {skill}: {} episodes, mean return {mean:.3}", eps.len());
+            println!(
+                "skill {skill}: {} episodes, mean return {mean:.3}",
+                eps.len()
+            );
         }
     }
     let shuffled = demos.shuffled(g.seed ^ 0x5_4FF1E);

@@ -102,7 +102,7 @@ fn gan_config(g: Global, a: &GanArgs, latent: Option<LatentSpec>) -> Result<GanC
     c.discriminator.noise.anneal_iterations = (a.iterations / 2).max(1);
     c.discriminator.fit.seed = g.seed;
     c.predictor.seed = g.seed ^ 1;
-    if !(a.lambda >= 0.0 && a.noise >= 0.0) {
+    if [a.lambda, a.noise].iter().any(|v| v.is_nan() || *v < 0.0) {
         bail!("--lambda and --noise must be non-negative");
     }
     Ok(c)
@@ -124,7 +124,9 @@ pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
     let algo = if intention { "intention-gan" } else { "gail" };
     let run = RunDir::new(
         &a.checkpoints,
-        &a.run.clone().unwrap_or_else(|| format!("{algo}-{}", a.task.name())),
+        &a.run
+            .clone()
+            .unwrap_or_else(|| format!("{algo}-{}", a.task.name())),
     )?;
     run.check_replaceable(a.overwrite)?;
     let mut gan = GanRun::new(tasks, &demos.pairs, &config)?;
@@ -135,7 +137,10 @@ pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
         let it = gan.iteration()?;
         writeln!(metrics, "{}", serde_json::to_string(&it)?)?;
         let d = it.discriminator;
-        pb.set_message(format!("D {:.2}/{:.2}", d.expert_accuracy, d.generator_accuracy));
+        pb.set_message(format!(
+            "D {:.2}/{:.2}",
+            d.expert_accuracy, d.generator_accuracy
+        ));
         pb.inc(1);
         crate::progress::log(
             &pb,
@@ -179,7 +184,10 @@ pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
         "latent": latent.to_string(),
         "gan": config,
     });
-    write_file(&dir.join("imitation.json"), serde_json::to_string_pretty(&side)?.as_bytes())?;
+    write_file(
+        &dir.join("imitation.json"),
+        serde_json::to_string_pretty(&side)?.as_bytes(),
+    )?;
     if !g.quiet {
         println!("saved {}", dir.display());
     }
@@ -206,7 +214,10 @@ fn side_file(dir: &Path) -> Result<(SkillTaskArgs, LatentSpec)> {
         .with_context(|| format!("{}: not a generator checkpoint", path.display()))?;
     let v: serde_json::Value = serde_json::from_str(&text)?;
     let task = SkillTaskArgs {
-        task: v["task"].as_str().context("imitation.json: task")?.to_string(),
+        task: v["task"]
+            .as_str()
+            .context("imitation.json: task")?
+            .to_string(),
         targets: v["targets"].as_u64().context("imitation.json: targets")? as usize,
     };
     let latent = v["latent"]
@@ -244,11 +255,7 @@ pub fn eval(g: Global, a: ImitationEvalArgs) -> Result<()> {
         }
         println!(
             "targets covered {} of {}, mutual information {:.3} nats ({:.2} of ln {})",
-            cov.covered,
-            task.targets,
-            cov.mutual_information,
-            cov.normalised_mi,
-            task.targets
+            cov.covered, task.targets, cov.mutual_information, cov.normalised_mi, task.targets
         );
     }
     if let Some(path) = &a.json {
