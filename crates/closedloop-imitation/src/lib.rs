@@ -18,12 +18,18 @@
 //!   sign convention of the discriminator term.
 //!
 //! - [`scorer`]: that reward as the envs read it, from a snapshot after each update.
-//! - [`gan`]: the loop — PPO generator, discriminator and predictor updates, new reward.
-//! - [`tasks`]: the reacher with k targets (skill j: reach target j).
+//! - [`gan`]: the loop — a PPO or TRPO generator, discriminator and predictor updates, a
+//!   new reward — stepped by [`gan::GanRun`].
+//! - [`tasks`]: the reacher with k targets (skill j: reach target j) and the
+//!   [`tasks::SkillTask`] interface evaluation needs.
+//! - [`expert`]: one PPO expert per skill on the task's own reward.
+//! - [`demos`]: the experts' rollouts pooled, shuffled and unlabelled (provenance kept for
+//!   evaluation only); [`demo_io`]: as a LeRobot dataset.
+//! - [`evaluate`]: per-intention rollouts scored under every skill's reward; [`metrics`]:
+//!   targets covered, mutual information, expert-normalised returns.
 //!
-//! It does not yet hold the walker and gripper-pusher tasks, the experts, the
-//! demonstration datasets, the CLI or the reproductions (issue 9's later steps), and it
-//! never opens a file.
+//! It does not yet hold the walker and gripper-pusher tasks (issue 9's later steps); only
+//! [`demo_io`] touches files.
 
 pub mod batch;
 pub mod demo_io;

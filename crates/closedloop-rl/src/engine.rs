@@ -59,13 +59,6 @@ impl OnPolicyConfig {
         }
     }
 
-    /// The seed of its nets, noise and minibatches.
-    pub fn seed(&self) -> u64 {
-        match self {
-            Self::Ppo(c) => c.seed,
-            Self::Trpo(c) => c.seed,
-        }
-    }
 
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), RlError> {
