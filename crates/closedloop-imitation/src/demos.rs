@@ -71,9 +71,10 @@ impl Demonstrations {
         let sim = |e: closedloop_core::CoreError| ImitationError::Config(e.to_string());
         let mut noise = rng_from_seed(first_seed ^ 0xD3_0A15E);
         let mut out = Vec::with_capacity(episodes);
+        let first_number = self.episode.iter().max().map_or(0, |m| m + 1);
         for e in 0..episodes {
             let seed = first_seed + e as u64;
-            let number = self.episode.iter().max().map_or(0, |m| m + 1);
+            let number = first_number + e;
             let mut obs = env.reset(seed).map_err(sim)?;
             let (mut ret, mut success) = (0.0, false);
             for t in 0.. {

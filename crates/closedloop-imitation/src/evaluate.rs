@@ -58,6 +58,20 @@ pub fn mean_returns(rollouts: &[Rollout]) -> Vec<f64> {
         .collect()
 }
 
+/// Of `rollouts` (of skill `skill`'s expert): the mean return under that skill's reward,
+/// and the share of episodes that achieved it.
+pub fn skill_score(rollouts: &[Rollout], skill: usize) -> (f64, f64) {
+    let own = mean_returns(rollouts)
+        .get(skill)
+        .copied()
+        .unwrap_or(f64::NAN);
+    let hit = rollouts
+        .iter()
+        .filter(|r| r.achieved == Some(skill))
+        .count();
+    (own, hit as f64 / rollouts.len().max(1) as f64)
+}
+
 /// `episodes` episodes of `act` on `env` from reset seeds `first_seed, first_seed + 1, …`.
 pub fn roll_out<E: SkillTask>(
     env: &mut E,

@@ -231,6 +231,12 @@ impl<E: Env + Send> GanRun<E> {
         &self.generator
     }
 
+    /// What the generator sees and does: the task's observation with the intention
+    /// appended (`intention:<j>`), and the task's actions.
+    pub fn generator_spec(&self) -> &closedloop_core::EnvSpec {
+        self.envs[0].spec()
+    }
+
     /// The latent the generator is conditioned on (one category for GAIL).
     pub fn latent(&self) -> LatentSpec {
         self.latent

@@ -16,7 +16,9 @@
 use crate::{Budget, ReproError};
 use closedloop_core::Env;
 use closedloop_imitation::demos::Demonstrations;
-use closedloop_imitation::evaluate::{IntentionRollouts, mean_returns, per_intention, roll_out};
+use closedloop_imitation::evaluate::{
+    IntentionRollouts, mean_returns, per_intention, roll_out, skill_score,
+};
 use closedloop_imitation::expert::{ExpertTraining, short_horizon_ppo, train_expert};
 use closedloop_imitation::gan::{GanConfig, GanIteration, GanRun};
 use closedloop_imitation::latent::LatentSpec;
@@ -183,9 +185,7 @@ fn experts(
         let (expert, _) = train_expert(tasks, &training, &mut |_| {})?;
         let mut act = |x: &[f64]| -> Result<Vec<f64>, ImitationError> { Ok(expert.act(x)?) };
         let rolled = roll_out(&mut test, &mut act, p.test_episodes, TEST_SEED)?;
-        let own = mean_returns(&rolled)[j];
-        let reached =
-            rolled.iter().filter(|r| r.achieved == Some(j)).count() as f64 / rolled.len() as f64;
+        let (own, reached) = skill_score(&rolled, j);
         let std = expert.std()?;
         demos.record(
             &mut test,

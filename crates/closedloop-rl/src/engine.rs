@@ -59,6 +59,15 @@ impl OnPolicyConfig {
         }
     }
 
+    /// The engine's own settings as JSON, without the `algo` tag (the shape checkpoints'
+    /// `train` field holds).
+    pub fn settings_json(&self) -> serde_json::Value {
+        match self {
+            Self::Ppo(c) => serde_json::to_value(c),
+            Self::Trpo(c) => serde_json::to_value(c),
+        }
+        .unwrap_or_default()
+    }
 
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), RlError> {

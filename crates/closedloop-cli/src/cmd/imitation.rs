@@ -116,10 +116,7 @@ pub fn expert(g: Global, a: ExpertArgs) -> Result<()> {
     run.recreate()?;
     let mut env = a.task.build(None, 1)?.remove(0);
     let summary = evaluate_expert(&mut env, &policy, a.skill, 20, g.seed ^ 0xE7A1)?;
-    let train = match &training.optimiser {
-        OnPolicyConfig::Ppo(c) => serde_json::to_value(c)?,
-        OnPolicyConfig::Trpo(c) => serde_json::to_value(c)?,
-    };
+    let train = training.optimiser.settings_json();
     let metrics = serde_json::json!({
         "skill": a.skill,
         "iterations": log.len(),
@@ -164,9 +161,7 @@ pub fn evaluate_expert(
 ) -> Result<(f64, f64)> {
     let mut act = |x: &[f64]| -> Result<Vec<f64>, ImitationError> { Ok(policy.act(x)?) };
     let r = closedloop_imitation::evaluate::roll_out(env, &mut act, episodes, seed)?;
-    let own = closedloop_imitation::evaluate::mean_returns(&r)[skill];
-    let reached = r.iter().filter(|e| e.achieved == Some(skill)).count() as f64 / r.len() as f64;
-    Ok((own, reached))
+    Ok(closedloop_imitation::evaluate::skill_score(&r, skill))
 }
 
 /// Arguments of `demos`.

@@ -159,19 +159,12 @@ pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
     }
     pb.finish_and_clear();
     let generator = gan.generator();
-    let train = match generator.config() {
-        OnPolicyConfig::Ppo(c) => serde_json::to_value(c)?,
-        OnPolicyConfig::Trpo(c) => serde_json::to_value(c)?,
-    };
+    let train = generator.config().settings_json();
     let latent = gan.latent();
-    let mut gen_spec = spec.clone();
-    let mut names = spec.observation.names.clone();
-    names.extend((0..latent.dim()).map(|k| format!("intention:{k}")));
-    gen_spec.observation = closedloop_core::BoxSpace::unbounded(names);
     let dir = ppo_run::save(
         &run.checkpoint("final"),
         &a.task.name(),
-        &gen_spec,
+        gan.generator_spec(),
         algo,
         &train,
         generator.named_tensors()?,

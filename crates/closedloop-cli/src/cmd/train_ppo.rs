@@ -175,10 +175,7 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
         .collect::<Result<_, _>>()?;
     run.recreate()?;
     let mut metrics = std::fs::File::create(run.path().join("metrics.jsonl"))?;
-    let train_json = match &config {
-        OnPolicyConfig::Ppo(c) => serde_json::to_value(c)?,
-        OnPolicyConfig::Trpo(c) => serde_json::to_value(c)?,
-    };
+    let train_json = config.settings_json();
     let save = |l: &OnPolicy, name: &str, m: &serde_json::Value| -> Result<PathBuf> {
         ppo_run::save(
             &run.path().join(name),
