@@ -1,8 +1,9 @@
 //! The chapter-6 pipeline from the command line on the two-target reacher, at a size
 //! that only checks the plumbing: `train expert` per target, `demos`, `train
 //! intention-gan` and `train gail`, `eval imitation`; and the bad inputs — demonstrations
-//! of another task, a latent that does not parse, a latent given to GAIL, an expert
-//! checkpoint handed to `eval imitation`.
+//! of another task, a latent that does not parse, a latent given to GAIL, a
+//! discriminator of other widths or of another kind, an expert checkpoint handed to `eval
+//! imitation`.
 
 use closedloop_e2e::closedloop;
 use predicates::prelude::PredicateBooleanExt;
@@ -102,6 +103,16 @@ fn experts_demos_intention_gan_and_evaluation() {
 
     gan(root, "gail", &["--generator", "trpo"]).success();
     assert!(root.join("gail-reacher2/final/imitation.json").exists());
+    // A later run starts from the saved discriminator.
+    let judge = root.join("gail-reacher2/discriminator");
+    let judge_arg = judge.to_str().expect("utf-8 path");
+    gan(
+        root,
+        "gail",
+        &["--discriminator", judge_arg, "--run", "warm"],
+    )
+    .success();
+    assert!(root.join("warm/discriminator/model.safetensors").exists());
 
     // Bad input: each refused with its reason.
     gan(
@@ -123,7 +134,28 @@ fn experts_demos_intention_gan_and_evaluation() {
         &["--latent", "categorical:4", "--targets", "4", "--run", "x"],
     )
     .failure()
-    .stderr(contains("10 dimensions").and(contains("14")));
+    .stderr(contains("14 dimensions").and(contains("22")));
+    // A discriminator of the 2-target task for the 4-target one (refused before the
+    // demonstrations are read); a generator checkpoint given as a discriminator.
+    gan(
+        root,
+        "gail",
+        &["--targets", "4", "--discriminator", judge_arg, "--run", "x"],
+    )
+    .failure()
+    .stderr(contains("judges 14-dimensional states").and(contains("the task has 22")));
+    gan(
+        root,
+        "gail",
+        &[
+            "--discriminator",
+            root.join("gail-reacher2/final").to_str().expect("utf-8"),
+            "--run",
+            "x",
+        ],
+    )
+    .failure()
+    .stderr(contains("not a discriminator checkpoint"));
     closedloop()
         .args(["eval", "imitation", "--checkpoint"])
         .arg(root.join("expert-reacher2-0/final"))

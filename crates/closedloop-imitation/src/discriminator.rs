@@ -78,16 +78,46 @@ impl GailDiscriminator {
         action_dim: usize,
     ) -> Result<Self, ImitationError> {
         expert.check("the expert pairs", obs_dim, action_dim)?;
-        config.fit.validate("discriminator")?;
         let device = Backend::Flex.train_device()?;
-        let net = seeded(&device, config.fit.seed, || {
-            DiscriminatorConfig::new(obs_dim, action_dim)
-                .with_hidden(config.fit.hidden.clone())
-                .with_activation(Activation::Tanh)
-                .init(&device)
-        });
+        let net = Self::fresh_net(&config.fit.hidden, obs_dim, action_dim, config.fit.seed)?;
         let mut norm = ObsNormalizer::new(obs_dim + action_dim);
         norm.update(&expert.joined());
+        Self::from_parts(config, net, norm, obs_dim, action_dim, device)
+    }
+
+    /// A freshly initialised network of `hidden` widths for `obs_dim` + `action_dim`
+    /// inputs, on the training device.
+    pub(crate) fn fresh_net(
+        hidden: &[usize],
+        obs_dim: usize,
+        action_dim: usize,
+        seed: u64,
+    ) -> Result<Discriminator, ImitationError> {
+        let device = Backend::Flex.train_device()?;
+        Ok(seeded(&device, seed, || {
+            DiscriminatorConfig::new(obs_dim, action_dim)
+                .with_hidden(hidden.to_vec())
+                .with_activation(Activation::Tanh)
+                .init(&device)
+        }))
+    }
+
+    /// A discriminator from its network and input statistics (a fresh Adam).
+    pub(crate) fn from_parts(
+        config: DiscriminatorTraining,
+        net: Discriminator,
+        norm: ObsNormalizer,
+        obs_dim: usize,
+        action_dim: usize,
+        device: Device,
+    ) -> Result<Self, ImitationError> {
+        config.fit.validate("discriminator")?;
+        if norm.mean.len() != obs_dim + action_dim {
+            return Err(ImitationError::Mismatch(format!(
+                "input statistics of {} dimensions for {obs_dim} + {action_dim}",
+                norm.mean.len()
+            )));
+        }
         Ok(Self {
             rng: rng_from_seed(config.fit.seed ^ 0xD15C),
             optim: AdamConfig::new().init(),
@@ -172,6 +202,16 @@ impl GailDiscriminator {
     /// The network (for checkpoints).
     pub fn net(&self) -> &Discriminator {
         &self.net
+    }
+
+    /// Its training settings.
+    pub fn config(&self) -> &DiscriminatorTraining {
+        &self.config
+    }
+
+    /// The state and action widths it judges.
+    pub fn dims(&self) -> (usize, usize) {
+        (self.obs_dim, self.action_dim)
     }
 
     /// The input statistics.

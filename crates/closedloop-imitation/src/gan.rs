@@ -116,13 +116,31 @@ impl<E: Env + Send> GanRun<E> {
     /// A run on `tasks` (one per generator agent) against `expert`'s pairs (the tasks'
     /// states and actions, without intentions).
     pub fn new(tasks: Vec<E>, expert: &Pairs, config: &GanConfig) -> Result<Self, ImitationError> {
-        let first = tasks
-            .first()
-            .ok_or_else(|| ImitationError::Config("no task to train the generator on".into()))?;
-        let (obs_dim, action_dim) = (first.spec().observation.dim(), first.spec().action.dim());
-        let latent = config.latent.unwrap_or(LatentSpec(Latent::Categorical(1)));
+        let (obs_dim, action_dim) = task_dims(&tasks)?;
         let discriminator =
             GailDiscriminator::new(config.discriminator.clone(), expert, obs_dim, action_dim)?;
+        Self::with_discriminator(tasks, expert, config, discriminator)
+    }
+
+    /// A run that starts from `discriminator` (e.g. one loaded by
+    /// [`crate::discriminator_io::load_discriminator`]) instead of a fresh one; its input
+    /// statistics are kept, and the predictor standardises with them too.
+    pub fn with_discriminator(
+        tasks: Vec<E>,
+        expert: &Pairs,
+        config: &GanConfig,
+        discriminator: GailDiscriminator,
+    ) -> Result<Self, ImitationError> {
+        let (obs_dim, action_dim) = task_dims(&tasks)?;
+        if discriminator.dims() != (obs_dim, action_dim) {
+            let (o, a) = discriminator.dims();
+            return Err(ImitationError::Mismatch(format!(
+                "the discriminator judges {o}-dimensional states and {a}-dimensional actions, \
+                 the task has {obs_dim} and {action_dim}"
+            )));
+        }
+        expert.check("the expert pairs", obs_dim, action_dim)?;
+        let latent = config.latent.unwrap_or(LatentSpec(Latent::Categorical(1)));
         let predictor = match config.latent {
             Some(l) => Some(IntentionTrainer::new(
                 config.predictor.clone(),
@@ -226,6 +244,11 @@ impl<E: Env + Send> GanRun<E> {
         Ok(point)
     }
 
+    /// The discriminator (for checkpoints).
+    pub fn discriminator(&self) -> &GailDiscriminator {
+        &self.discriminator
+    }
+
     /// The generator.
     pub fn generator(&self) -> &OnPolicy {
         &self.generator
@@ -246,6 +269,14 @@ impl<E: Env + Send> GanRun<E> {
     pub fn into_generator(self) -> OnPolicy {
         self.generator
     }
+}
+
+/// The state and action widths of the first of `tasks` (there must be one).
+fn task_dims<E: Env>(tasks: &[E]) -> Result<(usize, usize), ImitationError> {
+    let first = tasks
+        .first()
+        .ok_or_else(|| ImitationError::Config("no task to train the generator on".into()))?;
+    Ok((first.spec().observation.dim(), first.spec().action.dim()))
 }
 
 /// Runs `config.iterations` iterations of a [`GanRun`]; returns the generator and the

@@ -12,6 +12,8 @@
 //!   (Sec. 6.5).
 //! - [`discriminator`]: GAIL's discriminator D(s, a) (Eq. 6.2) trained by Adam on expert
 //!   and generator pairs, with its accuracies (the collapse diagnostic of Sec. 6.5).
+//! - [`discriminator_io`]: the discriminator as a checkpoint folder, loaded only for a
+//!   task of its own widths.
 //! - [`intention`]: the intention predictor p(i | s, a) trained on generator samples, with
 //!   its loss (the other diagnostic of Sec. 6.5).
 //! - [`reward`]: the generator's reward of Eq. 6.9, log D + λ_I log p(i | s, a), in either
@@ -29,12 +31,13 @@
 //!   targets covered, mutual information, expert-normalised returns.
 //!
 //! It does not yet hold the walker and gripper-pusher tasks (issue 9's later steps); only
-//! [`demo_io`] touches files.
+//! [`demo_io`] and [`discriminator_io`] touch files.
 
 pub mod batch;
 pub mod demo_io;
 pub mod demos;
 pub mod discriminator;
+pub mod discriminator_io;
 pub mod error;
 pub mod evaluate;
 pub mod expert;

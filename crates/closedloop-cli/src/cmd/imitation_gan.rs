@@ -3,7 +3,9 @@
 //! task), runs the adversarial loop with a PPO or TRPO generator, logs Sec. 6.5's
 //! diagnostics to `metrics.jsonl` every iteration, and saves the generator as a
 //! policy-gradient checkpoint whose inputs are the task's observation and the intention,
-//! with `imitation.json` beside it (task, latent, settings). Evaluation rolls the
+//! with `imitation.json` beside it (task, latent, settings), and the discriminator in the
+//! run's `discriminator` folder (which `--discriminator` starts a later run from).
+//! Evaluation rolls the
 //! generator out with each intention of its latent's grid and reports which target each
 //! reaches, the targets covered and the mutual information.
 
@@ -16,6 +18,7 @@ use closedloop_core::Env;
 use closedloop_data::RunDir;
 use closedloop_data::atomic::write_file;
 use closedloop_imitation::demo_io::read_demos;
+use closedloop_imitation::discriminator_io::{load_discriminator, save_discriminator};
 use closedloop_imitation::evaluate::per_intention;
 use closedloop_imitation::expert::short_horizon_ppo;
 use closedloop_imitation::gan::{GanConfig, GanRun};
@@ -64,6 +67,11 @@ pub struct GanArgs {
     /// over half the iterations).
     #[arg(long, default_value_t = 0.5)]
     pub noise: f64,
+    /// Start from this saved discriminator (a run's `discriminator` folder) instead of a
+    /// fresh one: its network and input statistics, with a fresh Adam; it must judge the
+    /// task's state and action widths.
+    #[arg(long)]
+    pub discriminator: Option<PathBuf>,
     /// Run name (default: `<gail|intention-gan>-<task><targets>`).
     #[arg(long)]
     pub run: Option<String>,
@@ -119,7 +127,13 @@ pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
     let config = gan_config(g, &a, latent)?;
     let tasks = a.task.build(None, a.agents)?;
     let spec = tasks[0].spec().clone();
-    let demos = read_demos(&a.demos, spec.observation.dim(), spec.action.dim())
+    let (obs_dim, action_dim) = (spec.observation.dim(), spec.action.dim());
+    let judge = a
+        .discriminator
+        .as_ref()
+        .map(|dir| load_discriminator(dir, config.discriminator.clone(), obs_dim, action_dim))
+        .transpose()?;
+    let demos = read_demos(&a.demos, obs_dim, action_dim)
         .with_context(|| format!("demonstrations {} for {}", a.demos.display(), a.task.name()))?;
     let algo = if intention { "intention-gan" } else { "gail" };
     let run = RunDir::new(
@@ -129,7 +143,10 @@ pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
             .unwrap_or_else(|| format!("{algo}-{}", a.task.name())),
     )?;
     run.check_replaceable(a.overwrite)?;
-    let mut gan = GanRun::new(tasks, &demos.pairs, &config)?;
+    let mut gan = match judge {
+        Some(d) => GanRun::with_discriminator(tasks, &demos.pairs, &config, d)?,
+        None => GanRun::new(tasks, &demos.pairs, &config)?,
+    };
     run.recreate()?;
     let mut metrics = std::fs::File::create(run.path().join("metrics.jsonl"))?;
     let pb = crate::progress::bar(a.iterations as u64, "iterations", g.quiet);
@@ -181,8 +198,13 @@ pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
         &dir.join("imitation.json"),
         serde_json::to_string_pretty(&side)?.as_bytes(),
     )?;
+    let judge = save_discriminator(&run.checkpoint("discriminator"), gan.discriminator())?;
     if !g.quiet {
-        println!("saved {}", dir.display());
+        println!(
+            "saved {} (discriminator {})",
+            dir.display(),
+            judge.display()
+        );
     }
     Ok(())
 }

@@ -1,6 +1,8 @@
 //! The reacher with several targets (thesis Sec. 6.6, Fig. 6.2 left, Fig. 6.3): the 2-DoF
 //! planar arm of `reacher_v1`, with k targets drawn at every reset uniformly in the disc
-//! of radius 0.2 m (at least `min_separation` apart), all of them in the observation.
+//! of radius 0.2 m (at least `min_separation` apart), all of them in the observation,
+//! followed by each target's offset from the fingertip (as Gym's reacher observes
+//! `fingertip − target`): 6 + 4k values.
 //! Skill j is reaching target j; its reward is the scene's reacher cost on that target,
 //! −‖fingertip − target_j‖ − 10⁻³‖u‖², and its success a distance under 2 cm. Without a
 //! skill the reward is 0 (the generator's reward comes from the discriminator). The
@@ -79,6 +81,10 @@ impl MultiReacher {
             names.push(format!("target{j}:x"));
             names.push(format!("target{j}:y"));
         }
+        for j in 0..config.targets {
+            names.push(format!("target{j}:dx"));
+            names.push(format!("target{j}:dy"));
+        }
         let spec = EnvSpec {
             name: format!("reacher_{}targets", config.targets),
             observation: BoxSpace::unbounded(names),
@@ -131,6 +137,12 @@ impl MultiReacher {
     fn full(&self, inner: &[f64]) -> Vec<f64> {
         let mut x = inner[..ARM].to_vec();
         x.extend(self.targets.iter().flatten());
+        let tip = [inner[4], inner[5]];
+        x.extend(
+            self.targets
+                .iter()
+                .flat_map(|t| [t[0] - tip[0], t[1] - tip[1]]),
+        );
         x
     }
 

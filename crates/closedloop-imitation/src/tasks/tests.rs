@@ -13,14 +13,20 @@ fn targets_are_observed_separated_and_the_skill_reward_is_the_distance() {
         ..MultiReacherConfig::default()
     };
     let mut env = MultiReacher::new(&scene, config.clone()).expect("env");
-    assert_eq!(env.spec().observation.dim(), 6 + 8);
+    assert_eq!(env.spec().observation.dim(), 6 + 8 + 8);
     assert_eq!(env.spec().observation.names[12], "target3:x");
+    assert_eq!(env.spec().observation.names[21], "target3:dy");
     let obs = env.reset(5).expect("reset");
     let t = env.targets().to_vec();
     assert_eq!(
-        &obs[6..],
+        &obs[6..14],
         t.iter().flatten().copied().collect::<Vec<_>>().as_slice()
     );
+    let tip = MultiReacher::fingertip(&obs);
+    for (j, p) in t.iter().enumerate() {
+        assert!((obs[14 + 2 * j] - (p[0] - tip[0])).abs() < 1e-12);
+        assert!((obs[15 + 2 * j] - (p[1] - tip[1])).abs() < 1e-12);
+    }
     for (a, p) in t.iter().enumerate() {
         assert!(p[0].hypot(p[1]) < 0.2);
         for q in &t[a + 1..] {
