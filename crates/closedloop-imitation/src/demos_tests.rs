@@ -51,7 +51,7 @@ fn demonstrations_shuffle_and_round_trip_through_lerobot() {
     let dir = tempfile::tempdir().expect("tmp");
     let root = dir.path().join("demos");
     write_demos(&root, env.spec(), &s, false).expect("write");
-    let back = read_demos(&root, 10, 2).expect("read");
+    let back = read_demos(&root, 14, 2).expect("read");
     assert_eq!(
         (back.skill.clone(), back.episode.clone()),
         (s.skill.clone(), s.episode.clone())
@@ -67,11 +67,11 @@ fn demonstrations_shuffle_and_round_trip_through_lerobot() {
         "float32 storage"
     );
     // A task of other dimensions: both widths named.
-    let e = read_demos(&root, 14, 2)
+    let e = read_demos(&root, 22, 2)
         .expect_err("4-target states")
         .to_string();
-    assert!(e.contains("10 dimensions") && e.contains("14"), "{e}");
-    let e = read_demos(&root, 10, 3).expect_err("3 actions").to_string();
+    assert!(e.contains("14 dimensions") && e.contains("22"), "{e}");
+    let e = read_demos(&root, 14, 3).expect_err("3 actions").to_string();
     assert!(e.contains("action"), "{e}");
     assert!(
         write_demos(&root, env.spec(), &s, false).is_err(),
@@ -86,8 +86,8 @@ fn per_intention_rollouts_share_seeds_and_score_every_skill() {
     let latent: LatentSpec = "categorical:2".parse().expect("latent");
     let device = Backend::Flex.device().expect("device");
     let policy = Policy {
-        model: ActorCritic::new(12, 2, &[8], Activation::Tanh, -0.5, &device),
-        normalizer: ObsNormalizer::new(12),
+        model: ActorCritic::new(16, 2, &[8], Activation::Tanh, -0.5, &device),
+        normalizer: ObsNormalizer::new(16),
     };
     let out = per_intention(&mut env, &policy, latent, 3, 100).expect("evaluate");
     assert_eq!(out.len(), 2);
@@ -126,5 +126,5 @@ fn per_intention_rollouts_share_seeds_and_score_every_skill() {
     let e = per_intention(&mut env, &policy, four, 1, 0)
         .expect_err("width")
         .to_string();
-    assert!(e.contains("12 inputs") && e.contains("14"), "{e}");
+    assert!(e.contains("16 inputs") && e.contains("18"), "{e}");
 }

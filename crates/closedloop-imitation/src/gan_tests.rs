@@ -11,9 +11,19 @@ use closedloop_sim::Scene;
 
 const EXPERT: [f64; 2] = [0.6, -0.6];
 
+/// The reacher observing joints, fingertip and target positions only: the settings below
+/// were measured on it. With the fingertip-to-target offsets observed too, the PPO
+/// generator's gap wanders instead of shrinking (0.79, 0.59, 0.70, 0.90, 1.05 after 5, 10,
+/// 15, 20, 25 iterations; 0.81, 0.54, 0.91 at 10, 15, 25 with 4 × the batch): with eight
+/// spinning-arm episodes the discriminator has more state features to tell them apart by
+/// than the actions.
 fn tasks(scene: &Scene, n: usize) -> Vec<MultiReacher> {
+    let config = MultiReacherConfig {
+        observe_offsets: false,
+        ..MultiReacherConfig::default()
+    };
     (0..n)
-        .map(|_| MultiReacher::new(scene, MultiReacherConfig::default()).expect("task"))
+        .map(|_| MultiReacher::new(scene, config.clone()).expect("task"))
         .collect()
 }
 

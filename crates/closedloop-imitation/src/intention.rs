@@ -3,7 +3,8 @@
 //! was sampled with, on the same standardised [s, a] rows as the discriminator. Its loss
 //! is Sec. 6.5's collapse diagnostic — high or rising when the policy does the same
 //! thing for every intention. Its log-probabilities enter the generator's reward
-//! ([`crate::reward`]). It does not sample intentions ([`crate::latent`]).
+//! ([`crate::reward`]). A documented variant conditions on the state only
+//! ([`PredictorInputs::State`]). It does not sample intentions ([`crate::latent`]).
 
 use crate::ImitationError;
 use crate::batch::{Pairs, split_tensors};
@@ -16,9 +17,47 @@ use closedloop_core::seed::{Rng, rng_from_seed};
 use closedloop_nets::convert::{matrix, values};
 use closedloop_nets::{Backend, IntentionPredictor, IntentionPredictorConfig, device::seeded};
 use closedloop_rl::ObsNormalizer;
+use serde::{Deserialize, Serialize};
+
+/// What the predictor conditions on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PredictorInputs {
+    /// p(i | s, a), the thesis' Eq. 6.8.
+    #[default]
+    StateAction,
+    /// p(i | s): the standardised actions are zeroed before the network, so intentions
+    /// can be told apart only by the states they visit, not by offsets in their actions.
+    State,
+}
 
 /// Settings of the predictor's training.
-pub type PredictorTraining = Fitting;
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PredictorTraining {
+    /// Network size and Adam schedule.
+    #[serde(flatten)]
+    pub fit: Fitting,
+    /// What it conditions on.
+    pub inputs: PredictorInputs,
+}
+
+/// `pairs` as standardised [s, a] rows, the action columns zeroed for a state-only
+/// predictor.
+fn rows(
+    pairs: &Pairs,
+    norm: &ObsNormalizer,
+    inputs: PredictorInputs,
+    obs_dim: usize,
+) -> Vec<Vec<f64>> {
+    let mut rows = pairs.standardised(norm);
+    if inputs == PredictorInputs::State {
+        for r in &mut rows {
+            r[obs_dim..].iter_mut().for_each(|v| *v = 0.0);
+        }
+    }
+    rows
+}
 
 /// The predictor with its optimiser.
 pub struct IntentionTrainer {
@@ -49,15 +88,15 @@ impl IntentionTrainer {
                 norm.mean.len()
             )));
         }
-        config.validate("predictor")?;
+        config.fit.validate("predictor")?;
         let device = Backend::Flex.train_device()?;
-        let net = seeded(&device, config.seed, || {
+        let net = seeded(&device, config.fit.seed, || {
             IntentionPredictorConfig::new(obs_dim, action_dim, latent.0)
-                .with_hidden(config.hidden.clone())
+                .with_hidden(config.fit.hidden.clone())
                 .init(&device)
         });
         Ok(Self {
-            rng: rng_from_seed(config.seed ^ 0x1A7E),
+            rng: rng_from_seed(config.fit.seed ^ 0x1A7E),
             optim: AdamConfig::new().init(),
             config,
             latent,
@@ -84,6 +123,7 @@ impl IntentionTrainer {
         PredictorScores {
             net: self.net.valid(),
             latent: self.latent,
+            inputs: self.config.inputs,
             norm: self.norm.clone(),
             obs_dim: self.obs_dim,
             action_dim: self.action_dim,
@@ -105,9 +145,9 @@ impl IntentionTrainer {
             self.action_dim,
             self.latent,
         )?;
-        let rows = pairs.standardised(&self.norm);
-        for _ in 0..self.config.steps {
-            let pick = self.config.draw(rows.len(), &mut self.rng);
+        let rows = rows(pairs, &self.norm, self.config.inputs, self.obs_dim);
+        for _ in 0..self.config.fit.steps {
+            let pick = self.config.fit.draw(rows.len(), &mut self.rng);
             let r: Vec<Vec<f64>> = pick.iter().map(|&k| rows[k].clone()).collect();
             let it: Vec<Vec<f64>> = pick.iter().map(|&k| intentions[k].clone()).collect();
             let (s, a) = split_tensors(&r, self.obs_dim, &self.device)?;
@@ -121,7 +161,7 @@ impl IntentionTrainer {
             let grads = GradientsParams::from_grads(loss.backward(), &self.net);
             self.net = self
                 .optim
-                .step(self.config.learning_rate, self.net.clone(), grads);
+                .step(self.config.fit.learning_rate, self.net.clone(), grads);
         }
         let lp = self.log_probs(pairs, intentions)?;
         Ok(-lp.iter().sum::<f64>() / lp.len() as f64)
@@ -158,6 +198,7 @@ fn check(
 pub struct PredictorScores {
     net: IntentionPredictor,
     latent: LatentSpec,
+    inputs: PredictorInputs,
     norm: ObsNormalizer,
     obs_dim: usize,
     action_dim: usize,
@@ -178,7 +219,8 @@ impl PredictorScores {
             self.action_dim,
             self.latent,
         )?;
-        let (s, a) = split_tensors(&pairs.standardised(&self.norm), self.obs_dim, &self.device)?;
+        let rows = rows(pairs, &self.norm, self.inputs, self.obs_dim);
+        let (s, a) = split_tensors(&rows, self.obs_dim, &self.device)?;
         let i = matrix(intentions, self.latent.dim(), &self.device)?;
         let lp = values(self.net.log_prob(s, a, i))?;
         Ok(lp.into_iter().map(f64::from).collect())
@@ -210,23 +252,32 @@ mod tests {
     #[test]
     fn the_loss_tells_a_multimodal_policy_from_a_collapsed_one() {
         let mut loss = Vec::new();
-        for separated in [true, false] {
+        for (separated, inputs) in [
+            (true, PredictorInputs::StateAction),
+            (false, PredictorInputs::StateAction),
+            (true, PredictorInputs::State),
+        ] {
             let (p, ints) = pairs(separated);
             let mut norm = ObsNormalizer::new(2);
             norm.update(&p.joined());
             let cfg = PredictorTraining {
-                steps: 150,
-                minibatch: 128,
-                learning_rate: 3e-3,
-                ..PredictorTraining::default()
+                fit: Fitting {
+                    steps: 150,
+                    minibatch: 128,
+                    learning_rate: 3e-3,
+                    ..Fitting::default()
+                },
+                inputs,
             };
             let mut t = IntentionTrainer::new(cfg, LatentSpec(Latent::Categorical(2)), norm, 1, 1)
                 .expect("new");
             loss.push(t.update(&p, &ints).expect("update"));
         }
-        // Separable: near 0 nats; collapsed: near ln 2 ≈ 0.69 (nothing to infer).
+        // Separable: near 0 nats; collapsed: near ln 2 ≈ 0.69 (nothing to infer); told
+        // apart only by their actions, which a state-only predictor does not see: ln 2.
         assert!(loss[0] < 0.15, "{loss:?}");
         assert!(loss[1] > 0.6, "{loss:?}");
+        assert!(loss[2] > 0.6, "{loss:?}");
     }
 
     #[test]

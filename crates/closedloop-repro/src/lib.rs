@@ -28,9 +28,9 @@
 //! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
 //! - [`experiments`]: the registry by CLI name.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
-//! - [`plot`], [`heatmap`], [`bars`], [`frames`], [`scatter`], [`report`], [`budget`]: learning-curve, heat-map,
-//!   bar and camera-frame PNGs,
-//!   report folders, budgets.
+//! - [`plot`], [`heatmap`], [`bars`], [`frames`], [`scatter`], [`visits`], [`report`],
+//!   [`budget`]: learning-curve, matrix heat-map, bar, camera-frame, scatter and
+//!   visitation heat-map PNGs, report folders, budgets.
 //!
 //! It holds no algorithm: every number comes from closedloop-traj, closedloop-rl and
 //! closedloop-sim2real on closedloop-sim.
@@ -62,6 +62,7 @@ pub mod tcn_pose;
 pub mod tcn_run;
 pub mod tcn_tables;
 pub mod vision_pretrain;
+pub mod visits;
 pub mod visuomotor_budget;
 
 #[cfg(test)]

@@ -22,6 +22,7 @@ use closedloop_imitation::discriminator_io::{load_discriminator, save_discrimina
 use closedloop_imitation::evaluate::per_intention;
 use closedloop_imitation::expert::short_horizon_ppo;
 use closedloop_imitation::gan::{GanConfig, GanRun};
+use closedloop_imitation::intention::PredictorInputs;
 use closedloop_imitation::latent::LatentSpec;
 use closedloop_imitation::metrics::coverage;
 use closedloop_rl::{OnPolicyConfig, Policy, TrpoConfig};
@@ -35,6 +36,15 @@ pub enum GeneratorArg {
     Ppo,
     /// TRPO (the thesis'; KL bound 0.01).
     Trpo,
+}
+
+/// The predictor's inputs on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum PredictorInputsArg {
+    /// p(i | s, a).
+    StateAction,
+    /// p(i | s).
+    State,
 }
 
 /// Arguments of `train gail` and `train intention-gan`.
@@ -67,6 +77,10 @@ pub struct GanArgs {
     /// over half the iterations).
     #[arg(long, default_value_t = 0.5)]
     pub noise: f64,
+    /// What the intention predictor conditions on: `state-action` (p(i | s, a), the
+    /// thesis') or `state` (p(i | s): intentions told apart only by the states they visit).
+    #[arg(long, value_enum, default_value = "state-action")]
+    pub predictor_inputs: PredictorInputsArg,
     /// Start from this saved discriminator (a run's `discriminator` folder) instead of a
     /// fresh one: its network and input statistics, with a fresh Adam; it must judge the
     /// task's state and action widths.
@@ -109,7 +123,11 @@ fn gan_config(g: Global, a: &GanArgs, latent: Option<LatentSpec>) -> Result<GanC
     c.discriminator.noise.initial_std = a.noise;
     c.discriminator.noise.anneal_iterations = (a.iterations / 2).max(1);
     c.discriminator.fit.seed = g.seed;
-    c.predictor.seed = g.seed ^ 1;
+    c.predictor.fit.seed = g.seed ^ 1;
+    c.predictor.inputs = match a.predictor_inputs {
+        PredictorInputsArg::StateAction => PredictorInputs::StateAction,
+        PredictorInputsArg::State => PredictorInputs::State,
+    };
     if [a.lambda, a.noise].iter().any(|v| v.is_nan() || *v < 0.0) {
         bail!("--lambda and --noise must be non-negative");
     }

@@ -68,7 +68,7 @@ fn the_latent_env_carries_the_intention_records_and_takes_the_slot_reward() {
     struct WhichIntention;
     impl PairReward for WhichIntention {
         fn reward(&self, obs: &[f64], action: &[f64], i: &[f64]) -> f64 {
-            assert_eq!((obs.len(), action.len()), (6 + 4, 2));
+            assert_eq!((obs.len(), action.len()), (6 + 8, 2));
             i.iter().position(|v| *v == 1.0).map_or(-1.0, |k| k as f64)
         }
     }
@@ -78,9 +78,9 @@ fn the_latent_env_carries_the_intention_records_and_takes_the_slot_reward() {
     let record = Arc::new(Mutex::new(Recorded::default()));
     let latent: LatentSpec = "categorical:3".parse().expect("latent");
     let mut env = LatentEnv::new(task, latent, slot.clone(), record.clone());
-    assert_eq!(env.spec().observation.dim(), 10 + 3);
+    assert_eq!(env.spec().observation.dim(), 14 + 3);
     let obs = env.reset(1).expect("reset");
-    assert_eq!(&obs[10..], env.intention());
+    assert_eq!(&obs[14..], env.intention());
     // Without a reward in the slot: the task's (0 without a skill).
     assert_eq!(env.step(&[0.1, 0.0]).expect("step").reward, 0.0);
     *slot.write().expect("slot") = Some(Arc::new(WhichIntention) as Arc<dyn PairReward>);
@@ -91,7 +91,7 @@ fn the_latent_env_carries_the_intention_records_and_takes_the_slot_reward() {
         .expect("one-hot") as f64;
     let step = env.step(&[0.0, 0.1]).expect("step");
     assert_eq!(step.reward, k);
-    assert_eq!(step.obs.len(), 13);
+    assert_eq!(step.obs.len(), 17);
     env.fix_intention(Some(vec![0.0, 0.0, 1.0]));
     env.reset(2).expect("reset");
     assert_eq!(env.step(&[0.0, 0.0]).expect("step").reward, 2.0);
@@ -99,7 +99,7 @@ fn the_latent_env_carries_the_intention_records_and_takes_the_slot_reward() {
     assert_eq!((rec.pairs.len(), rec.intentions.len()), (3, 3));
     assert_eq!(
         rec.pairs.obs[0],
-        obs[..10].to_vec(),
+        obs[..14].to_vec(),
         "s is the state before the step"
     );
     assert_eq!(rec.intentions[2], vec![0.0, 0.0, 1.0]);
