@@ -300,3 +300,26 @@ fn intention_gan_reacher_runs_at_the_tiny_budget() {
     }
     assert!(md.contains("env-steps/s"), "performance table");
 }
+
+#[test]
+fn one_target_two_intentions_runs_at_the_tiny_budget() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let out = tmp.path().join("f");
+    let (md, json) = run_tiny("fig6.4-one-target", &out);
+    let results = json["results"].as_array().expect("results");
+    assert_eq!(results.len(), 2, "with and without the intention cost");
+    for r in results {
+        let sep = r["separation"].as_f64().expect("separation");
+        assert!(sep.is_finite() && sep >= 0.0, "{sep}");
+        assert_eq!(r["reached"].as_array().map(Vec::len), Some(2));
+        let visits = r["visits"].as_array().expect("visits");
+        assert_eq!(visits.len(), 2, "one heat map per intention");
+        assert!(
+            visits
+                .iter()
+                .all(|v| !v.as_array().expect("points").is_empty())
+        );
+    }
+    assert!(md.contains("paths apart"));
+    assert!(out.join("fig6_4_heatmaps_with_intention_cost.png").exists());
+}

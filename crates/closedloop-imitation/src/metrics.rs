@@ -2,8 +2,10 @@
 //! many skills some intention covers, the mutual information between the intention and
 //! the achieved skill (Sec. 6.4's objective, measured on rollouts), and each intention's
 //! return under each skill's reward normalised between a baseline (0) and that skill's
-//! expert (1), as Fig. 6.5 reports it. It does not roll anything out.
+//! expert (1), as Fig. 6.5 reports it; how far apart two intentions' paths run. It does
+//! not roll anything out.
 
+use crate::ImitationError;
 use crate::evaluate::{IntentionRollouts, mean_returns};
 use serde::{Deserialize, Serialize};
 
@@ -114,6 +116,38 @@ pub fn normalised_returns(
         .collect()
 }
 
+/// How far apart two intentions' paths run: the mean distance between their points at
+/// equal steps of the same test resets (Fig. 6.4 right: one target reached in different
+/// ways). Refuses rollouts of different resets or lengths.
+pub fn path_separation(
+    a: &IntentionRollouts,
+    b: &IntentionRollouts,
+) -> Result<f64, ImitationError> {
+    let same = a.rollouts.len() == b.rollouts.len()
+        && a.rollouts
+            .iter()
+            .zip(&b.rollouts)
+            .all(|(x, y)| x.seed == y.seed && x.path.len() == y.path.len());
+    if !same || a.rollouts.is_empty() {
+        return Err(ImitationError::Mismatch(
+            "path separation needs rollouts of the same test resets and lengths".into(),
+        ));
+    }
+    let (mut total, mut n) = (0.0, 0usize);
+    for (x, y) in a.rollouts.iter().zip(&b.rollouts) {
+        for (p, q) in x.path.iter().zip(&y.path) {
+            total += p
+                .iter()
+                .zip(q)
+                .map(|(u, v)| (u - v).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            n += 1;
+        }
+    }
+    Ok(total / n.max(1) as f64)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -156,6 +190,17 @@ mod tests {
         assert!(c.mutual_information > 0.0 && c.normalised_mi < 0.5);
         let same = coverage(&results(&[&[Some(0)], &[Some(0)], &[Some(0)]]), 3);
         assert_eq!((same.covered, same.mutual_information), (1, 0.0));
+    }
+
+    #[test]
+    fn path_separation_is_the_mean_pointwise_distance() {
+        let mut r = results(&[&[None], &[None]]);
+        r[0].rollouts[0].path = vec![vec![0.0, 0.0], vec![1.0, 0.0]];
+        r[1].rollouts[0].path = vec![vec![0.0, 0.0], vec![1.0, 2.0]];
+        assert!((path_separation(&r[0], &r[1]).expect("same resets") - 1.0).abs() < 1e-12);
+        assert_eq!(path_separation(&r[0], &r[0]).expect("itself"), 0.0);
+        r[1].rollouts[0].seed = 9;
+        assert!(path_separation(&r[0], &r[1]).is_err(), "other resets");
     }
 
     #[test]

@@ -57,6 +57,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         "Figs. 6.3-6.4: intention GAN vs no intention cost, categorical and continuous latents, reacher with 2 / 4 targets",
     ),
     (
+        "fig6.4-one-target",
+        "Fig. 6.4 right: one target reached in two ways by two intentions, with / without the intention cost (heat maps, path separation)",
+    ),
+    (
         "table5.4-pose",
         "Table 5.4: pose imitation by self-regression (Self, Human, TC+Self, TC+Human, TC+Human+Self vs mean / random poses)",
     ),
@@ -99,6 +103,7 @@ pub fn run_experiment(
         "fig7.7-swing-peg" => swing_peg::run(budget, seed, threads, progress),
         "fig5.6-pouring" => crate::tcn_imitation::run(budget, seed, threads, pouring, progress),
         "fig6.3-reacher" => crate::imitation_reacher::run(budget, seed, progress),
+        "fig6.4-one-target" => crate::imitation_single::run(budget, seed, progress),
         "table5.4-pose" => crate::tcn_pose::run(budget, seed, threads, progress),
         "tcn-tables" => {
             crate::tcn_tables::run(budget, seed, threads, &out.join("checkpoints"), progress)

@@ -135,9 +135,13 @@ pub(crate) struct TargetsResult {
     pub variants: Vec<VariantResult>,
 }
 
-const TEST_SEED: u64 = 1_000_000;
+pub(crate) const TEST_SEED: u64 = 1_000_000;
 
-fn reacher(scene: &Scene, k: usize, skill: Option<usize>) -> Result<MultiReacher, ImitationError> {
+pub(crate) fn reacher(
+    scene: &Scene,
+    k: usize,
+    skill: Option<usize>,
+) -> Result<MultiReacher, ImitationError> {
     MultiReacher::new(
         scene,
         MultiReacherConfig {
@@ -148,21 +152,21 @@ fn reacher(scene: &Scene, k: usize, skill: Option<usize>) -> Result<MultiReacher
     )
 }
 
-fn reacher_err(e: ImitationError) -> ReproError {
+pub(crate) fn reacher_err(e: ImitationError) -> ReproError {
     ReproError::Usage(format!("imitation: {e}"))
 }
 
 /// The experts' results, their shuffled demonstrations, and the normalisation's two ends
 /// (each target's expert return and holding still's, under that target's reward).
-struct Experts {
-    results: Vec<ExpertResult>,
-    demos: Demonstrations,
-    expert_returns: Vec<f64>,
-    baseline: Vec<f64>,
+pub(crate) struct Experts {
+    pub results: Vec<ExpertResult>,
+    pub demos: Demonstrations,
+    pub expert_returns: Vec<f64>,
+    pub baseline: Vec<f64>,
 }
 
 /// Experts, demonstrations and the normalisation's two ends for `k` targets.
-fn experts(
+pub(crate) fn experts(
     scene: &Scene,
     k: usize,
     p: &Protocol,
@@ -231,7 +235,7 @@ fn best_normalised(results: &[IntentionRollouts], expert: &[f64], baseline: &[f6
 
 /// Trains and evaluates one generator variant.
 #[allow(clippy::too_many_arguments)]
-fn generator(
+pub(crate) fn generator(
     scene: &Scene,
     k: usize,
     variant: &Variant,
@@ -240,7 +244,7 @@ fn generator(
     p: &Protocol,
     seed: u64,
     progress: &dyn Fn(&str),
-) -> Result<VariantResult, ImitationError> {
+) -> Result<(VariantResult, Policy), ImitationError> {
     let (expert, baseline) = ends;
     let latent: LatentSpec = variant.latent.parse()?;
     let config = GanConfig {
@@ -296,7 +300,7 @@ fn generator(
         "{k} targets, {}: covers {} of {k}, MI {:.2} of ln {k}",
         variant.name, cov.covered, cov.normalised_mi
     ));
-    Ok(VariantResult {
+    let result = VariantResult {
         variant: variant.clone(),
         seconds: t0.elapsed().as_secs_f64(),
         env_steps,
@@ -307,7 +311,8 @@ fn generator(
         log,
         curve,
         targets,
-    })
+    };
+    Ok((result, policy))
 }
 
 /// Runs the reproduction.
@@ -340,6 +345,7 @@ pub fn run(
                     seed,
                     progress,
                 )
+                .map(|(result, _)| result)
             })
             .collect::<Result<Vec<_>, _>>()
             .map_err(reacher_err)?;

@@ -7,6 +7,7 @@ use crate::frames::FrameGrid;
 use crate::heatmap::HeatMaps;
 use crate::plot::LinePlot;
 use crate::scatter::Scatter;
+use crate::visits::VisitMaps;
 use closedloop_data::atomic::write_file;
 use std::path::{Path, PathBuf};
 
@@ -23,6 +24,8 @@ pub enum Figure {
     Frames(FrameGrid),
     /// Grouped 2-D points.
     Scatter(Scatter),
+    /// 2-D visitation histograms.
+    Visits(VisitMaps),
 }
 
 impl Figure {
@@ -34,6 +37,7 @@ impl Figure {
             Figure::Bars(b) => b.render(path),
             Figure::Frames(f) => f.render(path),
             Figure::Scatter(s) => s.render(path),
+            Figure::Visits(v) => v.render(path),
         }
     }
 }
@@ -59,6 +63,12 @@ impl From<FrameGrid> for Figure {
 impl From<Scatter> for Figure {
     fn from(s: Scatter) -> Self {
         Figure::Scatter(s)
+    }
+}
+
+impl From<VisitMaps> for Figure {
+    fn from(v: VisitMaps) -> Self {
+        Figure::Visits(v)
     }
 }
 

@@ -1,7 +1,8 @@
 //! Visitation heat maps as PNG: per panel, a 2-D histogram of points on shared metric
 //! axes — e.g. the fingertip positions a policy visits under each intention (thesis Fig.
-//! 6.4 right) — white where never visited to dark red at the panel's most visited bin,
-//! with marked points (targets) as black crosses. It does not smooth the histogram.
+//! 6.4 right) — white where never visited to dark red at the panel's most visited bin, on
+//! a square-root scale (so rarely visited bins still show), with marked points (targets)
+//! as black crosses. It does not smooth the histogram.
 
 use crate::ReproError;
 use crate::plot::ensure_font;
@@ -95,7 +96,7 @@ impl VisitMaps {
                 .draw_series(h.iter().enumerate().flat_map(|(r, row)| {
                     row.iter().enumerate().map(move |(c, v)| {
                         let (x, y) = (x0 + c as f64 * dx, y0 + r as f64 * dy);
-                        Rectangle::new([(x, y), (x + dx, y + dy)], warm(v / top).filled())
+                        Rectangle::new([(x, y), (x + dx, y + dy)], warm((v / top).sqrt()).filled())
                     })
                 }))
                 .map_err(|e| pe(&e))?;
