@@ -96,7 +96,11 @@ fn experts_demos_intention_gan_and_evaluation() {
         .arg(&json)
         .assert()
         .success()
-        .stdout(contains("targets covered").and(contains("mutual information")));
+        .stdout(
+            contains("targets covered")
+                .and(contains("per test reset"))
+                .and(contains("mutual information")),
+        );
     let out: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).expect("json")).expect("parse");
     assert_eq!(out["rollouts"].as_array().map(Vec::len), Some(2));

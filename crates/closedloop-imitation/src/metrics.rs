@@ -27,6 +27,14 @@ pub struct Coverage {
     /// The same divided by ln(skills) (1: each skill has its own intentions and is always
     /// achieved by them; 0 for one skill).
     pub normalised_mi: f64,
+    /// Per test reset, the share of the skills that some intention achieves on it, averaged
+    /// over the resets (the intentions' episodes share their resets): 1 when on every reset
+    /// the intentions split the skills between them — whichever intention takes which —
+    /// 1/k when they all achieve the same one, 0 when none achieves any. With targets drawn
+    /// at random per reset a policy may tie its intentions to a rule of its own (the nearer
+    /// target, the left one) instead of to the skill index; the index-based measures above
+    /// miss such a split, this one does not. Its maximum is min(intentions, skills) / skills.
+    pub per_reset: f64,
 }
 
 /// The coverage of `results` on a task of `skills` skills.
@@ -52,6 +60,7 @@ pub fn coverage(results: &[IntentionRollouts], skills: usize) -> Coverage {
     }
     let mi = mutual_information(&achieved);
     Coverage {
+        per_reset: per_reset_coverage(results, skills),
         skills,
         covered: hit.iter().filter(|h| **h).count(),
         normalised_mi: if skills > 1 {
@@ -63,6 +72,27 @@ pub fn coverage(results: &[IntentionRollouts], skills: usize) -> Coverage {
         achieved,
         majority,
     }
+}
+
+/// [`Coverage::per_reset`]: rollouts are matched across intentions by their position
+/// (they share resets, as [`crate::evaluate::per_intention`] rolls them out).
+fn per_reset_coverage(results: &[IntentionRollouts], skills: usize) -> f64 {
+    let resets = results.iter().map(|r| r.rollouts.len()).min().unwrap_or(0);
+    if resets == 0 || skills == 0 {
+        return 0.0;
+    }
+    let total: f64 = (0..resets)
+        .map(|e| {
+            let mut hit = vec![false; skills];
+            for r in results {
+                if let Some(j) = r.rollouts[e].achieved.filter(|j| *j < skills) {
+                    hit[j] = true;
+                }
+            }
+            hit.iter().filter(|h| **h).count() as f64 / skills as f64
+        })
+        .sum();
+    total / resets as f64
 }
 
 /// I(X; Y) in nats of X uniform over the rows and Y | X = x distributed as row x.
@@ -190,6 +220,21 @@ mod tests {
         assert!(c.mutual_information > 0.0 && c.normalised_mi < 0.5);
         let same = coverage(&results(&[&[Some(0)], &[Some(0)], &[Some(0)]]), 3);
         assert_eq!((same.covered, same.mutual_information), (1, 0.0));
+    }
+
+    #[test]
+    fn per_reset_coverage_sees_a_split_the_skill_index_does_not() {
+        // On each reset the two intentions take different targets, but which one swaps
+        // from reset to reset: both intentions' outcomes are 50/50 (one "majority" target,
+        // no information), yet a full split per reset.
+        let c = coverage(&results(&[&[Some(0), Some(1)], &[Some(1), Some(0)]]), 2);
+        assert_eq!((c.covered, c.mutual_information), (1, 0.0));
+        assert!((c.per_reset - 1.0).abs() < 1e-12);
+        // The same target on each reset: half of the targets.
+        let same = coverage(&results(&[&[Some(0), Some(1)], &[Some(0), Some(1)]]), 2);
+        assert!((same.per_reset - 0.5).abs() < 1e-12);
+        let none = coverage(&results(&[&[None], &[None]]), 2);
+        assert_eq!(none.per_reset, 0.0);
     }
 
     #[test]

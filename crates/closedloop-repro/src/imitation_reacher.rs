@@ -47,11 +47,13 @@ impl Protocol {
     pub(crate) fn of(budget: Budget) -> Self {
         Self {
             targets: budget.pick(vec![2], vec![2], vec![2, 4]),
-            agents: budget.pick(2, 8, 8),
+            agents: budget.pick(2, 8, 16),
             steps: budget.pick(50, 250, 250),
             expert_iterations: budget.pick(2, 150, 250),
-            demo_episodes: budget.pick(2, 10, 40),
-            gan_iterations: budget.pick(2, 100, 300),
+            demo_episodes: budget.pick(2, 10, 100),
+            // Full: 6 M generator steps, where a 2-target generator first reaches targets
+            // from 85 % of test resets (100 iterations, 200 k steps: none).
+            gan_iterations: budget.pick(2, 100, 1500),
             evaluations: budget.pick(1, 5, 10),
             test_episodes: budget.pick(2, 10, 20),
         }

@@ -161,7 +161,7 @@ pub(crate) fn report(
         }
         writeln!(
             md,
-            "\n| generator | targets covered | MI / ln k | majority target per intention | mean best normalised return | time (s) |\n|---|---|---|---|---|---|"
+            "\n| generator | targets covered | targets reached per test reset | MI / ln k | majority target per intention | mean best normalised return | time (s) |\n|---|---|---|---|---|---|---|"
         )
         .map_err(w)?;
         for v in &t.variants {
@@ -178,9 +178,10 @@ pub(crate) fn report(
                 .collect();
             writeln!(
                 md,
-                "| {} | {} of {k} | {:.2} | {} | {:.2} | {:.0} |",
+                "| {} | {} of {k} | {:.0} % | {:.2} | {} | {:.2} | {:.0} |",
                 v.variant.name,
                 v.coverage.covered,
+                100.0 * v.coverage.per_reset,
                 v.coverage.normalised_mi,
                 majority.join(" "),
                 best.iter().sum::<f64>() / best.len().max(1) as f64,

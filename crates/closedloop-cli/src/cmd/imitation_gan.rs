@@ -287,8 +287,13 @@ pub fn eval(g: Global, a: ImitationEvalArgs) -> Result<()> {
             );
         }
         println!(
-            "targets covered {} of {}, mutual information {:.3} nats ({:.2} of ln {})",
-            cov.covered, task.targets, cov.mutual_information, cov.normalised_mi, task.targets
+            "targets covered {} of {} (per test reset, the intentions together reach {:.0} % of the targets), mutual information {:.3} nats ({:.2} of ln {})",
+            cov.covered,
+            task.targets,
+            100.0 * cov.per_reset,
+            cov.mutual_information,
+            cov.normalised_mi,
+            task.targets
         );
     }
     if let Some(path) = &a.json {
