@@ -13,6 +13,7 @@
 //! Not here: the 1-target reacher heat maps of Fig. 6.4 (right), the walker (Fig. 6.5) and
 //! the gripper-pusher (Fig. 6.6).
 
+use crate::imitation_split::{SplitRule, split_rule};
 use crate::{Budget, ReproError};
 use closedloop_core::Env;
 use closedloop_imitation::demos::Demonstrations;
@@ -117,6 +118,8 @@ pub(crate) struct VariantResult {
     pub seconds: f64,
     pub env_steps: usize,
     pub coverage: Coverage,
+    /// How two intentions share the targets (two intentions only).
+    pub split: Option<SplitRule>,
     pub normalised: Vec<Vec<f64>>,
     pub intentions: Vec<Vec<f64>>,
     pub log: Vec<GanIteration>,
@@ -298,9 +301,13 @@ pub(crate) fn generator(
         .map_err(|e| ImitationError::Config(e.to_string()))?;
     let targets = test.targets().to_vec();
     let cov = coverage(&results, k);
+    let split = split_rule(&results);
     progress(&format!(
-        "{k} targets, {}: covers {} of {k}, MI {:.2} of ln {k}",
-        variant.name, cov.covered, cov.normalised_mi
+        "{k} targets, {}: covers {} of {k} ({:.0} % per reset), MI {:.2} of ln {k}",
+        variant.name,
+        cov.covered,
+        100.0 * cov.per_reset,
+        cov.normalised_mi
     ));
     let result = VariantResult {
         variant: variant.clone(),
@@ -310,6 +317,7 @@ pub(crate) fn generator(
         intentions: results.iter().map(|r| r.intention.clone()).collect(),
         paths: results.iter().map(|r| r.rollouts[0].path.clone()).collect(),
         coverage: cov,
+        split,
         log,
         curve,
         targets,

@@ -193,6 +193,23 @@ pub(crate) fn report(
             let curve = format!("fig6_4_reacher{k}_{}.png", slug(v));
             plots.push((curve, curve_plot(k, v).into()));
         }
+        for (v, r) in t
+            .variants
+            .iter()
+            .filter_map(|v| v.split.map(|r| (v, r)))
+            .filter(|(_, r)| r.split_resets > 0)
+        {
+            writeln!(
+                md,
+                "\n{}: the two intentions reach different targets on {} of {} test resets; on those, intention 0's target is the more counter-clockwise one {:.0} % of the time and the nearer one {:.0} %.",
+                v.variant.name,
+                r.split_resets,
+                r.resets,
+                100.0 * r.first_turns_ccw,
+                100.0 * r.first_nearer
+            )
+            .map_err(w)?;
+        }
         writeln!(
             md,
             "\n| generator | env steps | generator env-steps/s (collection with the learned reward, and the policy step) | judge updates/s (discriminator + predictor + reward snapshot) |\n|---|---|---|---|"

@@ -23,7 +23,8 @@
 //! - [`tcn_pose`]: Table 5.4 — pose imitation by self-regression through the TCN.
 //! - [`imitation_reacher`]: Figs. 6.3–6.4 — the intention GAN with and without its
 //!   intention cost, categorical and continuous latents, reacher with 2 / 4 targets;
-//!   [`imitation_single`]: Fig. 6.4 right, one target reached in two ways.
+//!   [`imitation_single`]: Fig. 6.4 right, one target reached in two ways;
+//!   [`imitation_split`]: the rule by which two intentions share random targets.
 //! - [`tcn_run`]: TCN training runs and evaluation figures (shared with `closedloop train
 //!   tcn` / `eval tcn`).
 //! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
@@ -51,6 +52,7 @@ pub mod heatmap;
 pub mod imitation_reacher;
 mod imitation_report;
 pub mod imitation_single;
+pub mod imitation_split;
 pub mod plot;
 pub mod point_mass;
 pub mod reacher;
