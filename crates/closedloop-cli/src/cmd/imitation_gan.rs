@@ -25,6 +25,7 @@ use closedloop_imitation::gan::{GanConfig, GanRun};
 use closedloop_imitation::intention::PredictorInputs;
 use closedloop_imitation::latent::LatentSpec;
 use closedloop_imitation::metrics::coverage;
+use closedloop_repro::imitation_split::split_rule;
 use closedloop_rl::{OnPolicyConfig, Policy, TrpoConfig};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -271,6 +272,7 @@ pub fn eval(g: Global, a: ImitationEvalArgs) -> Result<()> {
     let mut env = task.build(None, 1)?.remove(0);
     let results = per_intention(&mut env, &policy, latent, a.episodes, g.seed ^ 0xE7A1)?;
     let cov = coverage(&results, task.targets);
+    let split = split_rule(&results);
     if !g.quiet {
         println!(
             "{} with a {latent} latent, {} test resets per intention:",
@@ -295,9 +297,18 @@ pub fn eval(g: Global, a: ImitationEvalArgs) -> Result<()> {
             cov.normalised_mi,
             task.targets
         );
+        if let Some(r) = split.filter(|r| r.split_resets > 0) {
+            println!(
+                "the two intentions reach different targets on {} of {} resets; on those, intention 0's is the more counter-clockwise {:.0} % and the nearer {:.0} % of the time",
+                r.split_resets,
+                r.resets,
+                100.0 * r.first_turns_ccw,
+                100.0 * r.first_nearer
+            );
+        }
     }
     if let Some(path) = &a.json {
-        let out = serde_json::json!({ "coverage": cov, "rollouts": results });
+        let out = serde_json::json!({ "coverage": cov, "split": split, "rollouts": results });
         write_file(path, serde_json::to_string_pretty(&out)?.as_bytes())?;
     }
     Ok(())
