@@ -28,7 +28,8 @@
 //! - [`demos`]: the experts' rollouts pooled, shuffled and unlabelled (provenance kept for
 //!   evaluation only); [`demo_io`]: as a LeRobot dataset.
 //! - [`evaluate`]: per-intention rollouts scored under every skill's reward; [`metrics`]:
-//!   targets covered, mutual information, expert-normalised returns.
+//!   targets covered (by index and per test reset), mutual information, expert-normalised
+//!   returns, path separation.
 //!
 //! It does not yet hold the walker and gripper-pusher tasks (issue 9's later steps); only
 //! [`demo_io`] and [`discriminator_io`] touch files.

@@ -10,8 +10,8 @@
 //! and that target's expert (1). Per-intention evaluations during training give Fig.
 //! 6.4's curves. The report is written by `imitation_report`.
 //!
-//! Not here: the 1-target reacher heat maps of Fig. 6.4 (right), the walker (Fig. 6.5) and
-//! the gripper-pusher (Fig. 6.6).
+//! Not here: the 1-target reacher heat maps of Fig. 6.4 (right, `imitation_single`), the
+//! walker (Fig. 6.5) and the gripper-pusher (Fig. 6.6).
 
 use crate::imitation_split::{SplitRule, split_rule};
 use crate::{Budget, ReproError};
