@@ -5,9 +5,9 @@
 //! policy-gradient checkpoint whose inputs are the task's observation and the intention,
 //! with `imitation.json` beside it (task, latent, settings), and the discriminator in the
 //! run's `discriminator` folder (which `--discriminator` starts a later run from).
-//! Evaluation rolls the
-//! generator out with each intention of its latent's grid and reports which target each
-//! reaches, the targets covered and the mutual information.
+//! Evaluation rolls the generator out with each intention of its latent's grid and reports
+//! which target each reaches, the targets covered (by index and per test reset), the
+//! mutual information and, for two intentions, the rule by which they share the targets.
 
 use super::imitation::SkillTaskArgs;
 use super::ppo_run;
