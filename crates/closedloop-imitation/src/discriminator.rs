@@ -78,11 +78,10 @@ impl GailDiscriminator {
         action_dim: usize,
     ) -> Result<Self, ImitationError> {
         expert.check("the expert pairs", obs_dim, action_dim)?;
-        let device = Backend::Flex.train_device()?;
         let net = Self::fresh_net(&config.fit.hidden, obs_dim, action_dim, config.fit.seed)?;
         let mut norm = ObsNormalizer::new(obs_dim + action_dim);
         norm.update(&expert.joined());
-        Self::from_parts(config, net, norm, obs_dim, action_dim, device)
+        Self::from_parts(config, net, norm, obs_dim, action_dim)
     }
 
     /// A freshly initialised network of `hidden` widths for `obs_dim` + `action_dim`
@@ -102,14 +101,14 @@ impl GailDiscriminator {
         }))
     }
 
-    /// A discriminator from its network and input statistics (a fresh Adam).
+    /// A discriminator from its network (on the training device) and input statistics (a
+    /// fresh Adam).
     pub(crate) fn from_parts(
         config: DiscriminatorTraining,
         net: Discriminator,
         norm: ObsNormalizer,
         obs_dim: usize,
         action_dim: usize,
-        device: Device,
     ) -> Result<Self, ImitationError> {
         config.fit.validate("discriminator")?;
         if norm.mean.len() != obs_dim + action_dim {
@@ -126,7 +125,7 @@ impl GailDiscriminator {
             norm,
             obs_dim,
             action_dim,
-            device,
+            device: Backend::Flex.train_device()?,
         })
     }
 

@@ -10,7 +10,7 @@
 use crate::ImitationError;
 use crate::discriminator::{DiscriminatorTraining, GailDiscriminator};
 use closedloop_data::Checkpoint;
-use closedloop_nets::{Backend, load_named, named_tensors};
+use closedloop_nets::{load_named, named_tensors};
 use closedloop_rl::ObsNormalizer;
 use std::path::{Path, PathBuf};
 
@@ -99,8 +99,7 @@ pub fn load_discriminator(
     };
     let fresh = GailDiscriminator::fresh_net(&training.fit.hidden, o, a, training.fit.seed)?;
     let net = load_named(fresh, &c.tensors)?;
-    let device = Backend::Flex.train_device()?;
-    GailDiscriminator::from_parts(training, net, norm, o, a, device)
+    GailDiscriminator::from_parts(training, net, norm, o, a)
 }
 
 #[cfg(test)]

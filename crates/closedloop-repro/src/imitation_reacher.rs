@@ -23,7 +23,7 @@ use closedloop_imitation::evaluate::{
 use closedloop_imitation::expert::{ExpertTraining, short_horizon_ppo, train_expert};
 use closedloop_imitation::gan::{GanConfig, GanIteration, GanRun};
 use closedloop_imitation::latent::LatentSpec;
-use closedloop_imitation::metrics::{Coverage, coverage, normalised_returns};
+use closedloop_imitation::metrics::{Coverage, coverage, normalised_returns, path_separation};
 use closedloop_imitation::noise::InstanceNoise;
 use closedloop_imitation::reward::GeneratorReward;
 use closedloop_imitation::tasks::{MultiReacher, MultiReacherConfig};
@@ -120,6 +120,9 @@ pub(crate) struct VariantResult {
     pub coverage: Coverage,
     /// How two intentions share the targets (two intentions only).
     pub split: Option<SplitRule>,
+    /// Mean distance between the two intentions' fingertips at equal steps of the test
+    /// resets (m; two intentions only).
+    pub separation: Option<f64>,
     pub normalised: Vec<Vec<f64>>,
     pub intentions: Vec<Vec<f64>>,
     pub log: Vec<GanIteration>,
@@ -302,6 +305,10 @@ pub(crate) fn generator(
     let targets = test.targets().to_vec();
     let cov = coverage(&results, k);
     let split = split_rule(&results);
+    let separation = match results.as_slice() {
+        [a, b] => Some(path_separation(a, b)?),
+        _ => None,
+    };
     progress(&format!(
         "{k} targets, {}: covers {} of {k} ({:.0} % per reset), MI {:.2} of ln {k}",
         variant.name,
@@ -318,6 +325,7 @@ pub(crate) fn generator(
         paths: results.iter().map(|r| r.rollouts[0].path.clone()).collect(),
         coverage: cov,
         split,
+        separation,
         log,
         curve,
         targets,

@@ -17,8 +17,7 @@ use crate::{Budget, ReproError};
 use closedloop_core::seed::{rng_from_seed, standard_normal};
 use closedloop_imitation::ImitationError;
 use closedloop_imitation::demos::Demonstrations;
-use closedloop_imitation::evaluate::{per_intention, roll_out};
-use closedloop_imitation::metrics::path_separation;
+use closedloop_imitation::evaluate::roll_out;
 use closedloop_rl::Policy;
 use closedloop_sim::Scene;
 use serde::Serialize;
@@ -89,14 +88,12 @@ fn measure(
     scene: &Scene,
     result: VariantResult,
     policy: &Policy,
-    p: &Protocol,
     seed: u64,
 ) -> Result<SingleResult, ImitationError> {
-    let latent = result.variant.latent.parse()?;
-    let mut test = reacher(scene, 1, None)?;
-    let r = per_intention(&mut test, policy, latent, p.test_episodes, TEST_SEED)?;
     let reached = result.coverage.achieved.iter().map(|a| a[0]).collect();
-    let separation = path_separation(&r[0], &r[1])?;
+    let separation = result.separation.ok_or_else(|| {
+        ImitationError::Config("path separation needs exactly two intentions".into())
+    })?;
     let visits = result
         .intentions
         .iter()
@@ -144,7 +141,7 @@ pub fn run(budget: Budget, seed: u64, progress: &dyn Fn(&str)) -> Result<Report,
             progress,
         )
         .map_err(reacher_err)?;
-        let m = measure(&scene, result, &policy, &p, seed).map_err(reacher_err)?;
+        let m = measure(&scene, result, &policy, seed).map_err(reacher_err)?;
         progress(&format!(
             "1 target, {}: reached {:.0?} %, paths {:.1} cm apart",
             variant.name,
