@@ -323,3 +323,25 @@ fn one_target_two_intentions_runs_at_the_tiny_budget() {
     assert!(md.contains("paths apart"));
     assert!(out.join("fig6_4_heatmaps_with_intention_cost.png").exists());
 }
+
+#[test]
+fn walker_three_skills_runs_at_the_tiny_budget() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let out = tmp.path().join("f");
+    let (md, json) = run_tiny("fig6.5-walker", &out);
+    let r = &json["results"];
+    assert_eq!(r["experts"].as_array().map(Vec::len), Some(3));
+    let variants = r["variants"].as_array().expect("variants");
+    assert_eq!(variants.len(), 2, "with and without the intention cost");
+    for v in variants {
+        let rows = v["normalised"].as_array().expect("normalised");
+        assert_eq!(rows.len(), 3, "one row per intention");
+        assert!(
+            rows.iter()
+                .all(|row| row.as_array().map(Vec::len) == Some(3))
+        );
+    }
+    assert!(md.contains("run backward") && md.contains("Skills covered"));
+    // At this budget no expert beats a zero action, so only the diagnostics are drawn.
+    assert!(out.join("diagnostics_walker.png").exists());
+}

@@ -175,3 +175,107 @@ fn experts_demos_intention_gan_and_evaluation() {
         .failure()
         .stderr(contains("1 expert(s) for a task of 2 skills"));
 }
+
+/// The same pipeline on the Walker-2D: three experts (run forward, run backward, jump),
+/// their demonstrations, an intention GAN with three intentions and the log D reward,
+/// and its evaluation under each skill's reward; a fourth skill and a walker expert
+/// handed to the reacher are refused.
+#[test]
+fn walker_experts_demos_intention_gan_and_evaluation() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let root = dir.path();
+    let tiny = ["--iterations", "1", "--agents", "2", "--steps", "32"];
+    for skill in ["0", "1", "2"] {
+        closedloop()
+            .args([
+                "-q", "train", "expert", "--task", "walker", "--skill", skill,
+            ])
+            .args(tiny)
+            .arg("--checkpoints")
+            .arg(root)
+            .assert()
+            .success();
+    }
+    closedloop()
+        .args(["train", "expert", "--task", "walker", "--skill", "3"])
+        .args(tiny)
+        .arg("--checkpoints")
+        .arg(root)
+        .assert()
+        .failure()
+        .stderr(contains("skill 3 of the walker"));
+    let experts: Vec<String> = (0..3)
+        .map(|j| {
+            root.join(format!("expert-walker2d-{j}/final"))
+                .display()
+                .to_string()
+        })
+        .collect();
+    closedloop()
+        .args([
+            "-q",
+            "demos",
+            "--task",
+            "walker",
+            "--episodes",
+            "1",
+            "--experts",
+        ])
+        .arg(experts.join(","))
+        .arg("--out")
+        .arg(root.join("walker-demos"))
+        .assert()
+        .success();
+    let ds = closedloop_data::Dataset::open(&root.join("walker-demos")).expect("dataset");
+    let skills = ds
+        .column("demo.skill")
+        .and_then(|c| c.ints())
+        .expect("skills");
+    assert!((0..3).all(|j| skills.contains(&j)), "one episode per skill");
+    closedloop()
+        .args([
+            "-q",
+            "train",
+            "intention-gan",
+            "--task",
+            "walker",
+            "--demos",
+        ])
+        .arg(root.join("walker-demos"))
+        .args(["--latent", "categorical:3", "--reward-term", "log-d"])
+        .args(tiny)
+        .arg("--checkpoints")
+        .arg(root)
+        .assert()
+        .success();
+    let run = root.join("intention-gan-walker2d");
+    let side = std::fs::read_to_string(run.join("final/imitation.json")).expect("side file");
+    assert!(side.contains("\"log_d\""), "{side}");
+    closedloop()
+        .args(["eval", "imitation", "--episodes", "1", "--checkpoint"])
+        .arg(run.join("final"))
+        .assert()
+        .success()
+        .stdout(
+            contains("walker2d with a categorical:3 latent")
+                .and(contains("skills covered"))
+                .and(contains("mean return under each skill's reward")),
+        );
+    // A walker expert (17 observations) for the 1-target reacher (10).
+    closedloop()
+        .args([
+            "-q",
+            "demos",
+            "--targets",
+            "1",
+            "--episodes",
+            "1",
+            "--experts",
+        ])
+        .arg(&experts[0])
+        .arg("--out")
+        .arg(root.join("wrong"))
+        .assert()
+        .failure()
+        .stderr(contains("17 observations"));
+}

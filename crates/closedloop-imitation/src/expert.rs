@@ -32,6 +32,29 @@ pub fn short_horizon_ppo() -> PpoConfig {
     }
 }
 
+/// PPO for the walker's 1000-step locomotion, for its experts and generators: γ = 0.99
+/// (the reacher's 0.9 sees 10 steps, 0.08 s, ahead — too short to learn a gait), step
+/// size 3·10⁻⁴, 256 steps per agent and iteration.
+pub fn locomotion_ppo() -> PpoConfig {
+    PpoConfig {
+        steps_per_agent: 256,
+        learning_rate: 3e-4,
+        gamma: 0.99,
+        ..PpoConfig::default()
+    }
+}
+
+impl ExpertTraining {
+    /// The walker's experts: [`locomotion_ppo`] for 500 iterations (2 M steps with 16
+    /// agents).
+    pub fn locomotion() -> Self {
+        Self {
+            iterations: 500,
+            optimiser: OnPolicyConfig::Ppo(locomotion_ppo()),
+        }
+    }
+}
+
 impl Default for ExpertTraining {
     fn default() -> Self {
         Self {

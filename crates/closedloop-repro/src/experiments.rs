@@ -61,6 +61,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         "Fig. 6.4 right: one target reached in two ways by two intentions, with / without the intention cost (heat maps, path separation)",
     ),
     (
+        "fig6.5-walker",
+        "Fig. 6.5 top: Walker-2D run forward / run backward / jump from one unlabelled demonstration set, intention GAN vs no intention cost",
+    ),
+    (
         "table5.4-pose",
         "Table 5.4: pose imitation by self-regression (Self, Human, TC+Self, TC+Human, TC+Human+Self vs mean / random poses)",
     ),
@@ -104,6 +108,7 @@ pub fn run_experiment(
         "fig5.6-pouring" => crate::tcn_imitation::run(budget, seed, threads, pouring, progress),
         "fig6.3-reacher" => crate::imitation_reacher::run(budget, seed, progress),
         "fig6.4-one-target" => crate::imitation_single::run(budget, seed, progress),
+        "fig6.5-walker" => crate::imitation_walker::run(budget, seed, progress),
         "table5.4-pose" => crate::tcn_pose::run(budget, seed, threads, progress),
         "tcn-tables" => {
             crate::tcn_tables::run(budget, seed, threads, &out.join("checkpoints"), progress)

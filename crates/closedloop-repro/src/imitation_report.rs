@@ -4,7 +4,8 @@
 //! training (Fig. 6.4) and the collapse diagnostics of Sec. 6.5 (discriminator accuracy,
 //! intention-predictor loss) over iterations.
 
-use crate::imitation_reacher::{Protocol, TargetsResult, VariantResult};
+use crate::imitation_reacher::TargetsResult;
+use crate::imitation_runs::{Protocol, VariantResult};
 use crate::plot::{LinePlot, Series};
 use crate::report::{Figure, Report};
 use crate::scatter::Scatter;
@@ -12,7 +13,7 @@ use crate::{Budget, ReproError};
 use serde_json::json;
 use std::fmt::Write;
 
-fn slug(v: &VariantResult) -> String {
+pub(crate) fn slug(v: &VariantResult) -> String {
     v.variant
         .name
         .replace(", ", "_")
@@ -20,7 +21,7 @@ fn slug(v: &VariantResult) -> String {
         .to_lowercase()
 }
 
-fn intention_label(i: &[f64]) -> String {
+pub(crate) fn intention_label(i: &[f64]) -> String {
     match i.iter().position(|v| *v == 1.0).filter(|_| i.len() > 1) {
         Some(c) => format!("i = {c}"),
         None => format!("i = {:+.1}", i[0]),
@@ -45,10 +46,12 @@ fn paths_plot(k: usize, v: &VariantResult) -> Scatter {
     }
 }
 
-fn curve_plot(k: usize, v: &VariantResult) -> LinePlot {
+/// Each intention's best expert-normalised return over training (`task`: the title's
+/// prefix).
+pub(crate) fn curve_plot(task: &str, v: &VariantResult) -> LinePlot {
     let x: Vec<f64> = v.curve.iter().map(|c| c.iteration as f64).collect();
     LinePlot {
-        title: format!("{k} targets, {}: per-intention return", v.variant.name),
+        title: format!("{task}, {}: per-intention return", v.variant.name),
         x_label: "generator iteration".into(),
         y_label: "best expert-normalised return".into(),
         series: v
@@ -66,9 +69,10 @@ fn curve_plot(k: usize, v: &VariantResult) -> LinePlot {
     }
 }
 
-fn diagnostics_plot(k: usize, t: &TargetsResult) -> LinePlot {
+/// Sec. 6.5's collapse diagnostics of every variant over iterations.
+pub(crate) fn diagnostics_plot(task: &str, variants: &[VariantResult]) -> LinePlot {
     let mut series = Vec::new();
-    for v in &t.variants {
+    for v in variants {
         let x: Vec<f64> = v.log.iter().map(|l| l.iteration as f64).collect();
         series.push(Series {
             name: format!("{}: D accuracy", v.variant.name),
@@ -96,12 +100,33 @@ fn diagnostics_plot(k: usize, t: &TargetsResult) -> LinePlot {
         }
     }
     LinePlot {
-        title: format!("{k} targets: Sec. 6.5 diagnostics"),
+        title: format!("{task}: Sec. 6.5 diagnostics"),
         x_label: "generator iteration".into(),
         y_label: "accuracy / nats".into(),
         series,
         log_x: false,
     }
+}
+
+/// The generator's env-steps/s and the judges' updates/s of every variant, as a table.
+pub(crate) fn performance_table(md: &mut String, variants: &[VariantResult]) -> std::fmt::Result {
+    writeln!(
+        md,
+        "\n| generator | env steps | generator env-steps/s (collection with the learned reward, and the policy step) | judge updates/s (discriminator + predictor + reward snapshot) |\n|---|---|---|---|"
+    )?;
+    for v in variants {
+        let gen_s: f64 = v.log.iter().map(|l| l.generator_seconds).sum();
+        let judge_s: f64 = v.log.iter().map(|l| l.judges_seconds).sum();
+        writeln!(
+            md,
+            "| {} | {} | {:.0} | {:.1} |",
+            v.variant.name,
+            v.env_steps,
+            v.env_steps as f64 / gen_s.max(1e-9),
+            v.log.len() as f64 / judge_s.max(1e-9)
+        )?;
+    }
+    Ok(())
 }
 
 /// The report of `all`.
@@ -191,7 +216,7 @@ pub(crate) fn report(
             let name = format!("fig6_3_reacher{k}_{}.png", slug(v));
             plots.push((name.clone(), paths_plot(k, v).into()));
             let curve = format!("fig6_4_reacher{k}_{}.png", slug(v));
-            plots.push((curve, curve_plot(k, v).into()));
+            plots.push((curve, curve_plot(&format!("{k} targets"), v).into()));
         }
         for (v, r) in t
             .variants
@@ -210,24 +235,7 @@ pub(crate) fn report(
             )
             .map_err(w)?;
         }
-        writeln!(
-            md,
-            "\n| generator | env steps | generator env-steps/s (collection with the learned reward, and the policy step) | judge updates/s (discriminator + predictor + reward snapshot) |\n|---|---|---|---|"
-        )
-        .map_err(w)?;
-        for v in &t.variants {
-            let gen_s: f64 = v.log.iter().map(|l| l.generator_seconds).sum();
-            let judge_s: f64 = v.log.iter().map(|l| l.judges_seconds).sum();
-            writeln!(
-                md,
-                "| {} | {} | {:.0} | {:.1} |",
-                v.variant.name,
-                v.env_steps,
-                v.env_steps as f64 / gen_s.max(1e-9),
-                v.log.len() as f64 / judge_s.max(1e-9)
-            )
-            .map_err(w)?;
-        }
+        performance_table(&mut md, &t.variants).map_err(w)?;
         writeln!(md).map_err(w)?;
         for v in &t.variants {
             writeln!(
@@ -241,7 +249,10 @@ pub(crate) fn report(
         }
         let diag = format!("diagnostics_reacher{k}.png");
         writeln!(md, "\n![diagnostics]({diag})\n").map_err(w)?;
-        plots.push((diag, diagnostics_plot(k, t).into()));
+        plots.push((
+            diag,
+            diagnostics_plot(&format!("{k} targets"), &t.variants).into(),
+        ));
     }
     Ok(Report {
         markdown: md,

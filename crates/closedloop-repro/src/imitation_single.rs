@@ -8,9 +8,8 @@
 //! visits over stochastic rollouts from the first test reset. Training is
 //! `imitation_reacher`'s (same budgets).
 
-use crate::imitation_reacher::{
-    Experts, Protocol, TEST_SEED, Variant, VariantResult, experts, generator, reacher, reacher_err,
-};
+use crate::imitation_reacher::{experts, generator, reacher, reacher_err};
+use crate::imitation_runs::{Experts, Protocol, TEST_SEED, Variant, VariantResult};
 use crate::report::Report;
 use crate::visits::VisitMaps;
 use crate::{Budget, ReproError};
@@ -165,7 +164,7 @@ fn report(
     budget: Budget,
     seed: u64,
     p: &Protocol,
-    expert: &[crate::imitation_reacher::ExpertResult],
+    expert: &[crate::imitation_runs::ExpertResult],
     demo_pairs: usize,
     all: &[SingleResult],
     seconds: f64,

@@ -25,6 +25,8 @@
 //!   intention cost, categorical and continuous latents, reacher with 2 / 4 targets;
 //!   [`imitation_single`]: Fig. 6.4 right, one target reached in two ways;
 //!   [`imitation_split`]: the rule by which two intentions share random targets.
+//! - [`imitation_walker`]: Fig. 6.5 — the Walker-2D's three skills, with and without the
+//!   intention cost.
 //! - [`tcn_run`]: TCN training runs and evaluation figures (shared with `closedloop train
 //!   tcn` / `eval tcn`).
 //! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
@@ -51,8 +53,10 @@ pub mod gripper;
 pub mod heatmap;
 pub mod imitation_reacher;
 mod imitation_report;
+mod imitation_runs;
 pub mod imitation_single;
 pub mod imitation_split;
+pub mod imitation_walker;
 pub mod plot;
 pub mod point_mass;
 pub mod reacher;

@@ -2,7 +2,8 @@
 //! skill of a multi-skill task, saved as a policy-gradient checkpoint, and the experts'
 //! rollouts pooled, shuffled and written as one unlabelled LeRobot demonstration dataset
 //! (the skill in a `demo.skill` column that only evaluation reads). The multi-skill tasks
-//! are named by `--task` and `--targets`; only the reacher exists so far.
+//! are named by `--task`: `reacher` (with `--targets`; skill j reaches target j) and
+//! `walker` (Walker-2D; skills 0 run forward, 1 run backward, 2 jump).
 
 use super::ppo_run;
 use crate::Global;
@@ -13,51 +14,105 @@ use closedloop_data::RunDir;
 use closedloop_imitation::ImitationError;
 use closedloop_imitation::demo_io::write_demos;
 use closedloop_imitation::demos::Demonstrations;
-use closedloop_imitation::expert::{ExpertTraining, train_expert};
-use closedloop_imitation::tasks::{MultiReacher, MultiReacherConfig};
-use closedloop_rl::{OnPolicyConfig, Policy};
+use closedloop_imitation::expert::{
+    ExpertTraining, locomotion_ppo, short_horizon_ppo, train_expert,
+};
+use closedloop_imitation::tasks::{
+    ImitationTask, MultiReacher, MultiReacherConfig, SkillTask, WALKER_SKILLS, Walker, WalkerConfig,
+};
+use closedloop_rl::{OnPolicyConfig, Policy, PpoConfig};
 use closedloop_sim::Scene;
 use std::path::PathBuf;
 
 /// The multi-skill task.
 #[derive(Args, Debug, Clone)]
 pub struct SkillTaskArgs {
-    /// Task: `reacher` (reacher_v1 with `--targets` targets; skill j reaches target j).
+    /// Task: `reacher` (reacher_v1 with `--targets` targets; skill j reaches target j) or
+    /// `walker` (walker2d_v1; skills 0 run forward, 1 run backward, 2 jump).
     #[arg(long, default_value = "reacher")]
     pub task: String,
-    /// Number of targets.
+    /// Number of targets (reacher only).
     #[arg(long, default_value_t = 2)]
     pub targets: usize,
 }
 
 impl SkillTaskArgs {
     /// `n` copies of the task, rewarding `skill` (None: no reward).
-    pub fn build(&self, skill: Option<usize>, n: usize) -> Result<Vec<MultiReacher>> {
-        if self.task != "reacher" {
-            bail!(
-                "unknown imitation task '{}': only `reacher` (with --targets) exists so far",
-                self.task
-            );
+    pub fn build(&self, skill: Option<usize>, n: usize) -> Result<Vec<ImitationTask>> {
+        match self.task.as_str() {
+            "reacher" => {
+                let scene = Scene::load("reacher_v1")?;
+                let config = MultiReacherConfig {
+                    targets: self.targets,
+                    skill,
+                    ..MultiReacherConfig::default()
+                };
+                (0..n)
+                    .map(|_| {
+                        Ok(ImitationTask::Reacher(MultiReacher::new(
+                            &scene,
+                            config.clone(),
+                        )?))
+                    })
+                    .collect()
+            }
+            "walker" => {
+                let scene = Scene::load("walker2d_v1")?;
+                let config = WalkerConfig {
+                    skill,
+                    ..WalkerConfig::default()
+                };
+                (0..n)
+                    .map(|_| Ok(ImitationTask::Walker(Walker::new(&scene, config.clone())?)))
+                    .collect()
+            }
+            other => {
+                bail!("unknown imitation task '{other}': `reacher` (with --targets) or `walker`")
+            }
         }
-        let scene = Scene::load("reacher_v1")?;
-        (0..n)
-            .map(|_| {
-                MultiReacher::new(
-                    &scene,
-                    MultiReacherConfig {
-                        targets: self.targets,
-                        skill,
-                        ..MultiReacherConfig::default()
-                    },
-                )
-                .map_err(anyhow::Error::from)
-            })
-            .collect()
     }
 
     /// The task's name in checkpoints and datasets.
     pub fn name(&self) -> String {
-        format!("{}{}", self.task, self.targets)
+        match self.task.as_str() {
+            "walker" => "walker2d".into(),
+            _ => format!("{}{}", self.task, self.targets),
+        }
+    }
+
+    /// Number of skills.
+    pub fn skills(&self) -> usize {
+        match self.task.as_str() {
+            "walker" => WALKER_SKILLS.len(),
+            _ => self.targets,
+        }
+    }
+
+    /// The PPO settings of the task's experts and generators (the reacher's short
+    /// horizon, the walker's locomotion).
+    pub fn ppo(&self) -> PpoConfig {
+        match self.task.as_str() {
+            "walker" => locomotion_ppo(),
+            _ => short_horizon_ppo(),
+        }
+    }
+
+    /// How the task's experts are trained by default.
+    pub fn expert_training(&self) -> ExpertTraining {
+        match self.task.as_str() {
+            "walker" => ExpertTraining::locomotion(),
+            _ => ExpertTraining::default(),
+        }
+    }
+
+    /// What skill `j` is, for messages.
+    pub fn skill_name(&self, j: usize) -> String {
+        match self.task.as_str() {
+            "walker" => WALKER_SKILLS
+                .get(j)
+                .map_or(format!("skill {j}"), |s| s.to_string()),
+            _ => format!("target {j}"),
+        }
     }
 }
 
@@ -66,7 +121,8 @@ impl SkillTaskArgs {
 pub struct ExpertArgs {
     #[command(flatten)]
     pub task: SkillTaskArgs,
-    /// The skill (target index) the expert learns.
+    /// The skill the expert learns (reacher: the target's index; walker: 0 run forward,
+    /// 1 run backward, 2 jump).
     #[arg(long)]
     pub skill: usize,
     /// PPO iterations.
@@ -100,7 +156,7 @@ pub fn expert(g: Global, a: ExpertArgs) -> Result<()> {
             .unwrap_or_else(|| format!("expert-{}-{}", a.task.name(), a.skill)),
     )?;
     run.check_replaceable(a.overwrite)?;
-    let mut training = ExpertTraining::default();
+    let mut training = a.task.expert_training();
     if let OnPolicyConfig::Ppo(c) = &mut training.optimiser {
         c.seed = g.seed;
         c.steps_per_agent = a.steps.unwrap_or(c.steps_per_agent);
@@ -136,8 +192,8 @@ pub fn expert(g: Global, a: ExpertArgs) -> Result<()> {
     )?;
     if !g.quiet {
         println!(
-            "expert for target {}: mean return {:.3}, reaches its target in {:.0}% of 20 test resets",
-            a.skill,
+            "expert for {}: mean return {:.3}, achieves it in {:.0}% of 20 test resets",
+            a.task.skill_name(a.skill),
             summary.0,
             100.0 * summary.1
         );
@@ -153,7 +209,7 @@ fn policy_tensors(p: &Policy) -> Result<closedloop_nets::NamedTensors> {
 /// The expert's mean return under its skill's reward, and the share of episodes that
 /// achieved the skill, on `episodes` resets from `seed`.
 pub fn evaluate_expert(
-    env: &mut MultiReacher,
+    env: &mut ImitationTask,
     policy: &Policy,
     skill: usize,
     episodes: usize,
@@ -193,11 +249,11 @@ pub struct DemosArgs {
 pub fn demos(g: Global, a: DemosArgs) -> Result<()> {
     let mut env = a.task.build(None, 1)?.remove(0);
     let spec = env.spec().clone();
-    if a.experts.len() != a.task.targets {
+    if a.experts.len() != env.skills() {
         bail!(
             "{} expert(s) for a task of {} skills (give one per skill, in skill order)",
             a.experts.len(),
-            a.task.targets
+            env.skills()
         );
     }
     if a.noise_scale.is_nan() || a.noise_scale < 0.0 {

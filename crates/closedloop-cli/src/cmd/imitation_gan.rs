@@ -20,11 +20,11 @@ use closedloop_data::atomic::write_file;
 use closedloop_imitation::demo_io::read_demos;
 use closedloop_imitation::discriminator_io::{load_discriminator, save_discriminator};
 use closedloop_imitation::evaluate::per_intention;
-use closedloop_imitation::expert::short_horizon_ppo;
 use closedloop_imitation::gan::{GanConfig, GanRun};
 use closedloop_imitation::intention::PredictorInputs;
 use closedloop_imitation::latent::LatentSpec;
 use closedloop_imitation::metrics::coverage;
+use closedloop_imitation::reward::DiscriminatorTerm;
 use closedloop_repro::imitation_split::split_rule;
 use closedloop_rl::{OnPolicyConfig, Policy, TrpoConfig};
 use std::io::Write;
@@ -37,6 +37,16 @@ pub enum GeneratorArg {
     Ppo,
     /// TRPO (the thesis'; KL bound 0.01).
     Trpo,
+}
+
+/// The discriminator term of the generator's reward on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum TermArg {
+    /// −log(1 − D) ≥ 0: a bonus every step, which favours surviving (the default).
+    NegLogOneMinusD,
+    /// log D ≤ 0: a penalty every step, so a generator that can end its episode (a walker
+    /// that falls) gains by doing so.
+    LogD,
 }
 
 /// The predictor's inputs on the command line.
@@ -71,7 +81,7 @@ pub struct GanArgs {
     /// Parallel agents.
     #[arg(long, default_value_t = 8)]
     pub agents: usize,
-    /// Steps per agent per iteration (default 250).
+    /// Steps per agent per iteration (default: reacher 250, walker 256).
     #[arg(long)]
     pub steps: Option<usize>,
     /// Initial standard deviation of the discriminator's instance noise (annealed to 0
@@ -82,6 +92,9 @@ pub struct GanArgs {
     /// thesis') or `state` (p(i | s): intentions told apart only by the states they visit).
     #[arg(long, value_enum, default_value = "state-action")]
     pub predictor_inputs: PredictorInputsArg,
+    /// The discriminator term of the generator's reward.
+    #[arg(long, value_enum, default_value = "neg-log-one-minus-d")]
+    pub reward_term: TermArg,
     /// Start from this saved discriminator (a run's `discriminator` folder) instead of a
     /// fresh one: its network and input statistics, with a fresh Adam; it must judge the
     /// task's state and action widths.
@@ -99,16 +112,16 @@ pub struct GanArgs {
 }
 
 fn gan_config(g: Global, a: &GanArgs, latent: Option<LatentSpec>) -> Result<GanConfig> {
-    let steps = a.steps.unwrap_or(250);
+    let steps = a.steps.unwrap_or(a.task.ppo().steps_per_agent);
     let generator = match a.generator {
         GeneratorArg::Ppo => OnPolicyConfig::Ppo(closedloop_rl::PpoConfig {
             steps_per_agent: steps,
             seed: g.seed,
-            ..short_horizon_ppo()
+            ..a.task.ppo()
         }),
         GeneratorArg::Trpo => OnPolicyConfig::Trpo(TrpoConfig {
             steps_per_agent: steps,
-            gamma: 0.9,
+            gamma: a.task.ppo().gamma,
             seed: g.seed,
             ..TrpoConfig::default()
         }),
@@ -121,6 +134,10 @@ fn gan_config(g: Global, a: &GanArgs, latent: Option<LatentSpec>) -> Result<GanC
         ..GanConfig::default()
     };
     c.reward.lambda_intention = a.lambda;
+    c.reward.term = match a.reward_term {
+        TermArg::NegLogOneMinusD => DiscriminatorTerm::NegLogOneMinusD,
+        TermArg::LogD => DiscriminatorTerm::LogD,
+    };
     c.discriminator.noise.initial_std = a.noise;
     c.discriminator.noise.anneal_iterations = (a.iterations / 2).max(1);
     c.discriminator.fit.seed = g.seed;
@@ -271,9 +288,15 @@ pub fn eval(g: Global, a: ImitationEvalArgs) -> Result<()> {
     };
     let mut env = task.build(None, 1)?.remove(0);
     let results = per_intention(&mut env, &policy, latent, a.episodes, g.seed ^ 0xE7A1)?;
-    let cov = coverage(&results, task.targets);
-    let split = split_rule(&results);
+    let cov = coverage(&results, task.skills());
+    // The split rule reads reacher geometry (paths about the arm's base).
+    let split = split_rule(&results).filter(|_| task.task == "reacher");
     if !g.quiet {
+        let unit = if task.task == "reacher" {
+            "targets"
+        } else {
+            "skills"
+        };
         println!(
             "{} with a {latent} latent, {} test resets per intention:",
             task.name(),
@@ -281,21 +304,23 @@ pub fn eval(g: Global, a: ImitationEvalArgs) -> Result<()> {
         );
         for (r, (p, m)) in results.iter().zip(cov.achieved.iter().zip(&cov.majority)) {
             let shares: Vec<String> = p.iter().map(|v| format!("{:>4.0}%", 100.0 * v)).collect();
+            let returns: Vec<String> = r.mean_returns().iter().map(|v| format!("{v:.1}")).collect();
             println!(
-                "  intention {:?}: reaches targets / none {}  majority {}",
+                "  intention {:?}: achieves skills / none {}  majority {}  mean return under each skill's reward {}",
                 r.intention,
                 shares.join(" "),
-                m.map_or("-".into(), |j| j.to_string())
+                m.map_or("-".into(), |j| j.to_string()),
+                returns.join(" / ")
             );
         }
         println!(
-            "targets covered {} of {} (per test reset, the intentions together reach {:.0} % of the targets), mutual information {:.3} nats ({:.2} of ln {})",
+            "{unit} covered {} of {} (per test reset, the intentions together achieve {:.0} % of the {unit}), mutual information {:.3} nats ({:.2} of ln {})",
             cov.covered,
-            task.targets,
+            task.skills(),
             100.0 * cov.per_reset,
             cov.mutual_information,
             cov.normalised_mi,
-            task.targets
+            task.skills()
         );
         if let Some(r) = split.filter(|r| r.split_resets > 0) {
             println!(

@@ -16,6 +16,7 @@ mod pour;
 mod reach;
 mod reacher;
 mod swing_peg;
+mod walker2d;
 
 pub use arm7::{ARM7_HOME, ARM7_JOINTS, robot_state_names};
 pub use arm7_door::{Arm7DoorTask, DOOR_SUCCESS_RAD};
@@ -28,6 +29,10 @@ pub use point_mass::PointMassTask;
 pub use pour::{POURING_DISTANCE_M, PourActor, PourLabels, PourTask, ROBOT_PARK, pour_labels};
 pub use reacher::ReacherTask;
 pub use swing_peg::{SUCCESS_RADIUS_M, SWING_PEG_JOINTS, SwingPegTask};
+pub use walker2d::{
+    WALKER_HEALTHY_HEIGHT_M, WALKER_HEALTHY_PITCH_RAD, WALKER_JOINTS, WALKER_TORSO_REST_M,
+    Walker2dTask, walker_torso,
+};
 
 use crate::SimError;
 use closedloop_core::seed::Rng;
@@ -99,6 +104,8 @@ pub enum TaskKind {
     Arm7PickPlace,
     /// `pour_v1`
     Pour,
+    /// `walker2d_v1`
+    Walker2d,
     /// Any other MJCF: all joints observed, zero reward, zero scripted action.
     Generic,
 }
@@ -116,6 +123,7 @@ impl TaskKind {
             "arm7_door_v1" => TaskKind::Arm7Door,
             "arm7_pickplace_v1" => TaskKind::Arm7PickPlace,
             "pour_v1" => TaskKind::Pour,
+            "walker2d_v1" => TaskKind::Walker2d,
             _ => TaskKind::Generic,
         }
     }
@@ -132,6 +140,7 @@ impl TaskKind {
             TaskKind::Arm7Door => Box::new(Arm7DoorTask::new(model)?),
             TaskKind::Arm7PickPlace => Box::new(Arm7PickPlaceTask::new(model)?),
             TaskKind::Pour => Box::new(PourTask::new(model)?),
+            TaskKind::Walker2d => Box::new(Walker2dTask::new(model)?),
             TaskKind::Generic => Box::new(GenericTask::new(scene_name, model)),
         })
     }
