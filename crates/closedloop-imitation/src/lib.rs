@@ -22,8 +22,9 @@
 //! - [`scorer`]: that reward as the envs read it, from a snapshot after each update.
 //! - [`gan`]: the loop — a PPO or TRPO generator, discriminator and predictor updates, a
 //!   new reward — stepped by [`gan::GanRun`].
-//! - [`tasks`]: the reacher with k targets (skill j: reach target j) and the
-//!   [`tasks::SkillTask`] interface evaluation needs.
+//! - [`tasks`]: the reacher with k targets (skill j: reach target j), the Walker-2D (run
+//!   forward, run backward, jump), the [`tasks::SkillTask`] interface evaluation needs and
+//!   [`tasks::ImitationTask`], either of them chosen at run time.
 //! - [`expert`]: one PPO expert per skill on the task's own reward.
 //! - [`demos`]: the experts' rollouts pooled, shuffled and unlabelled (provenance kept for
 //!   evaluation only); [`demo_io`]: as a LeRobot dataset.
@@ -31,7 +32,7 @@
 //!   targets covered (by index and per test reset), mutual information, expert-normalised
 //!   returns, path separation.
 //!
-//! It does not yet hold the walker and gripper-pusher tasks (issue 9's later steps); only
+//! It does not yet hold the gripper-pusher task (issue 9's next step); only
 //! [`demo_io`] and [`discriminator_io`] touch files.
 
 pub mod batch;
