@@ -8,7 +8,7 @@
 use super::ppo_run;
 use crate::Global;
 use anyhow::{Context, Result, bail};
-use clap::Args;
+use clap::{Args, ValueEnum};
 use closedloop_core::Env;
 use closedloop_data::RunDir;
 use closedloop_imitation::ImitationError;
@@ -24,13 +24,31 @@ use closedloop_rl::{OnPolicyConfig, Policy, PpoConfig};
 use closedloop_sim::Scene;
 use std::path::PathBuf;
 
+/// The multi-skill tasks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TaskArg {
+    /// reacher_v1 with `--targets` targets; skill j reaches target j.
+    Reacher,
+    /// walker2d_v1; skills 0 run forward, 1 run backward, 2 jump.
+    Walker,
+}
+
+impl TaskArg {
+    /// The name on the command line and in `imitation.json`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TaskArg::Reacher => "reacher",
+            TaskArg::Walker => "walker",
+        }
+    }
+}
+
 /// The multi-skill task.
 #[derive(Args, Debug, Clone)]
 pub struct SkillTaskArgs {
-    /// Task: `reacher` (reacher_v1 with `--targets` targets; skill j reaches target j) or
-    /// `walker` (walker2d_v1; skills 0 run forward, 1 run backward, 2 jump).
-    #[arg(long, default_value = "reacher")]
-    pub task: String,
+    /// Task: `reacher` (with `--targets`) or `walker`.
+    #[arg(long, value_enum, default_value = "reacher")]
+    pub task: TaskArg,
     /// Number of targets (reacher only).
     #[arg(long, default_value_t = 2)]
     pub targets: usize,
@@ -39,8 +57,8 @@ pub struct SkillTaskArgs {
 impl SkillTaskArgs {
     /// `n` copies of the task, rewarding `skill` (None: no reward).
     pub fn build(&self, skill: Option<usize>, n: usize) -> Result<Vec<ImitationTask>> {
-        match self.task.as_str() {
-            "reacher" => {
+        match self.task {
+            TaskArg::Reacher => {
                 let scene = Scene::load("reacher_v1")?;
                 let config = MultiReacherConfig {
                     targets: self.targets,
@@ -56,7 +74,7 @@ impl SkillTaskArgs {
                     })
                     .collect()
             }
-            "walker" => {
+            TaskArg::Walker => {
                 let scene = Scene::load("walker2d_v1")?;
                 let config = WalkerConfig {
                     skill,
@@ -66,52 +84,49 @@ impl SkillTaskArgs {
                     .map(|_| Ok(ImitationTask::Walker(Walker::new(&scene, config.clone())?)))
                     .collect()
             }
-            other => {
-                bail!("unknown imitation task '{other}': `reacher` (with --targets) or `walker`")
-            }
         }
     }
 
     /// The task's name in checkpoints and datasets.
     pub fn name(&self) -> String {
-        match self.task.as_str() {
-            "walker" => "walker2d".into(),
-            _ => format!("{}{}", self.task, self.targets),
+        match self.task {
+            TaskArg::Walker => "walker2d".into(),
+            TaskArg::Reacher => format!("reacher{}", self.targets),
         }
     }
 
     /// Number of skills.
     pub fn skills(&self) -> usize {
-        match self.task.as_str() {
-            "walker" => WALKER_SKILLS.len(),
-            _ => self.targets,
+        match self.task {
+            TaskArg::Walker => WALKER_SKILLS.len(),
+            TaskArg::Reacher => self.targets,
         }
     }
 
     /// The PPO settings of the task's experts and generators (the reacher's short
     /// horizon, the walker's locomotion).
     pub fn ppo(&self) -> PpoConfig {
-        match self.task.as_str() {
-            "walker" => locomotion_ppo(),
-            _ => short_horizon_ppo(),
+        match self.task {
+            TaskArg::Walker => locomotion_ppo(),
+            TaskArg::Reacher => short_horizon_ppo(),
         }
     }
 
     /// How the task's experts are trained by default.
     pub fn expert_training(&self) -> ExpertTraining {
-        match self.task.as_str() {
-            "walker" => ExpertTraining::locomotion(),
-            _ => ExpertTraining::default(),
+        match self.task {
+            TaskArg::Walker => ExpertTraining::locomotion(),
+            TaskArg::Reacher => ExpertTraining::default(),
         }
     }
 
     /// What skill `j` is, for messages.
     pub fn skill_name(&self, j: usize) -> String {
-        match self.task.as_str() {
-            "walker" => WALKER_SKILLS
+        match self.task {
+            TaskArg::Walker => WALKER_SKILLS
                 .get(j)
                 .map_or(format!("skill {j}"), |s| s.to_string()),
-            _ => format!("target {j}"),
+            TaskArg::Reacher => format!("target {j}"),
         }
     }
 }

@@ -9,7 +9,7 @@
 //! which target each reaches, the targets covered (by index and per test reset), the
 //! mutual information and, for two intentions, the rule by which they share the targets.
 
-use super::imitation::SkillTaskArgs;
+use super::imitation::{SkillTaskArgs, TaskArg};
 use super::ppo_run;
 use crate::Global;
 use anyhow::{Context, Result, bail};
@@ -225,7 +225,7 @@ pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
         &serde_json::json!({ "iterations": a.iterations }),
     )?;
     let side = serde_json::json!({
-        "task": a.task.task,
+        "task": a.task.task.as_str(),
         "targets": a.task.targets,
         "latent": latent.to_string(),
         "gan": config,
@@ -265,10 +265,11 @@ fn side_file(dir: &Path) -> Result<(SkillTaskArgs, LatentSpec)> {
         .with_context(|| format!("{}: not a generator checkpoint", path.display()))?;
     let v: serde_json::Value = serde_json::from_str(&text)?;
     let task = SkillTaskArgs {
-        task: v["task"]
-            .as_str()
-            .context("imitation.json: task")?
-            .to_string(),
+        task: {
+            let name = v["task"].as_str().context("imitation.json: task")?;
+            TaskArg::from_str(name, false)
+                .map_err(|e| anyhow::anyhow!("imitation.json: task '{name}': {e}"))?
+        },
         targets: v["targets"].as_u64().context("imitation.json: targets")? as usize,
     };
     let latent = v["latent"]
@@ -290,9 +291,9 @@ pub fn eval(g: Global, a: ImitationEvalArgs) -> Result<()> {
     let results = per_intention(&mut env, &policy, latent, a.episodes, g.seed ^ 0xE7A1)?;
     let cov = coverage(&results, task.skills());
     // The split rule reads reacher geometry (paths about the arm's base).
-    let split = split_rule(&results).filter(|_| task.task == "reacher");
+    let split = split_rule(&results).filter(|_| task.task == TaskArg::Reacher);
     if !g.quiet {
-        let unit = if task.task == "reacher" {
+        let unit = if task.task == TaskArg::Reacher {
             "targets"
         } else {
             "skills"
