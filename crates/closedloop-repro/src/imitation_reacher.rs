@@ -89,10 +89,6 @@ pub(crate) fn reacher(
     )
 }
 
-pub(crate) fn reacher_err(e: ImitationError) -> ReproError {
-    imitation_err(e)
-}
-
 /// Experts, demonstrations and the normalisation's two ends for `k` targets.
 pub(crate) fn experts(
     scene: &Scene,
@@ -146,7 +142,7 @@ pub fn run(
             demos,
             expert_returns,
             baseline,
-        } = experts(&scene, k, &p, seed, progress).map_err(reacher_err)?;
+        } = experts(&scene, k, &p, seed, progress).map_err(imitation_err)?;
         let variants = variants(k)
             .iter()
             .map(|v| {
@@ -163,7 +159,7 @@ pub fn run(
                 .map(|(result, _)| result)
             })
             .collect::<Result<Vec<_>, _>>()
-            .map_err(reacher_err)?;
+            .map_err(imitation_err)?;
         all.push(TargetsResult {
             targets: k,
             experts,

@@ -245,7 +245,9 @@ pub(crate) fn train_variant<E: SkillTask + Send>(
     let env_steps = log.last().map_or(0, |l| l.env_steps);
     let policy = run.generator().policy();
     let results = per_intention(&mut test, &policy, latent, p.test_episodes, TEST_SEED)?;
-    curve.push(checkpoint(p.gan_iterations, &results, ends));
+    let last = checkpoint(p.gan_iterations, &results, ends);
+    let normalised = last.normalised.clone();
+    curve.push(last);
     let cov = coverage(&results, skills);
     let separation = match results.as_slice() {
         [a, b] => Some(path_separation(a, b)?),
@@ -262,7 +264,7 @@ pub(crate) fn train_variant<E: SkillTask + Send>(
         variant: variant.clone(),
         seconds: t0.elapsed().as_secs_f64(),
         env_steps,
-        normalised: normalised_returns(&results, ends.0, ends.1),
+        normalised,
         intentions: results.iter().map(|r| r.intention.clone()).collect(),
         paths: results.iter().map(|r| r.rollouts[0].path.clone()).collect(),
         coverage: cov,

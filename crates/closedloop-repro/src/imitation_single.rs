@@ -8,8 +8,8 @@
 //! visits over stochastic rollouts from the first test reset. Training is
 //! `imitation_reacher`'s (same budgets).
 
-use crate::imitation_reacher::{experts, generator, reacher, reacher_err};
-use crate::imitation_runs::{Experts, Protocol, TEST_SEED, Variant, VariantResult};
+use crate::imitation_reacher::{experts, generator, reacher};
+use crate::imitation_runs::{Experts, Protocol, TEST_SEED, Variant, VariantResult, imitation_err};
 use crate::report::Report;
 use crate::visits::VisitMaps;
 use crate::{Budget, ReproError};
@@ -117,7 +117,7 @@ pub fn run(budget: Budget, seed: u64, progress: &dyn Fn(&str)) -> Result<Report,
         demos,
         expert_returns,
         baseline,
-    } = experts(&scene, 1, &p, seed, progress).map_err(reacher_err)?;
+    } = experts(&scene, 1, &p, seed, progress).map_err(imitation_err)?;
     let demos = subsample(&demos, DEMO_FRACTION);
     let mut out = Vec::new();
     for lambda in [1.0, 0.0] {
@@ -139,8 +139,8 @@ pub fn run(budget: Budget, seed: u64, progress: &dyn Fn(&str)) -> Result<Report,
             seed,
             progress,
         )
-        .map_err(reacher_err)?;
-        let m = measure(&scene, result, &policy, seed).map_err(reacher_err)?;
+        .map_err(imitation_err)?;
+        let m = measure(&scene, result, &policy, seed).map_err(imitation_err)?;
         progress(&format!(
             "1 target, {}: reached {:.0?} %, paths {:.1} cm apart",
             variant.name,

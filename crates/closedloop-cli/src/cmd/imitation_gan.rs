@@ -112,16 +112,17 @@ pub struct GanArgs {
 }
 
 fn gan_config(g: Global, a: &GanArgs, latent: Option<LatentSpec>) -> Result<GanConfig> {
-    let steps = a.steps.unwrap_or(a.task.ppo().steps_per_agent);
+    let base = a.task.ppo();
+    let steps = a.steps.unwrap_or(base.steps_per_agent);
     let generator = match a.generator {
         GeneratorArg::Ppo => OnPolicyConfig::Ppo(closedloop_rl::PpoConfig {
             steps_per_agent: steps,
             seed: g.seed,
-            ..a.task.ppo()
+            ..base
         }),
         GeneratorArg::Trpo => OnPolicyConfig::Trpo(TrpoConfig {
             steps_per_agent: steps,
-            gamma: a.task.ppo().gamma,
+            gamma: base.gamma,
             seed: g.seed,
             ..TrpoConfig::default()
         }),
