@@ -345,3 +345,31 @@ fn walker_three_skills_runs_at_the_tiny_budget() {
     // At this budget no expert beats a zero action, so only the diagnostics are drawn.
     assert!(out.join("diagnostics_walker.png").exists());
 }
+
+#[test]
+fn gripper_grasp_switch_push_runs_at_the_tiny_budget() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let out = tmp.path().join("f");
+    let (md, json) = run_tiny("fig6.6-gripper", &out);
+    let r = &json["results"];
+    assert_eq!(r["experts"].as_array().map(Vec::len), Some(2));
+    for key in ["switched", "success", "final_distance"] {
+        assert!(r["experts_switched"][key].is_number(), "{key}");
+    }
+    let variants = r["variants"].as_array().expect("variants");
+    assert_eq!(variants.len(), 2, "with and without the intention cost");
+    for v in variants {
+        let rows = v["sub_tasks"].as_array().expect("sub-task table");
+        assert_eq!(rows.len(), 2, "one row per intention");
+        assert_ne!(v["grasp_intention"], v["push_intention"]);
+        assert!(v["kept"]["success"].is_number());
+    }
+    assert!(md.contains("grasp expert → push expert") && md.contains("Grasping option"));
+    for png in [
+        "fig6_6_gripper_categorical_with_intention_cost_timelapse.png",
+        "fig6_6_gripper_categorical_without_intention_cost_paths.png",
+        "diagnostics_gripper.png",
+    ] {
+        assert!(out.join(png).exists(), "{png}");
+    }
+}

@@ -279,3 +279,69 @@ fn walker_experts_demos_intention_gan_and_evaluation() {
         .failure()
         .stderr(contains("17 observations"));
 }
+
+#[test]
+fn gripper_experts_from_their_own_starts_demos_and_intention_gan() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let root = dir.path();
+    let tiny = ["--iterations", "1", "--agents", "2", "--steps", "32"];
+    for skill in ["0", "1"] {
+        closedloop()
+            .args(["train", "expert", "--task", "gripper", "--skill", skill])
+            .args(tiny)
+            .arg("--checkpoints")
+            .arg(root)
+            .assert()
+            .success()
+            .stdout(contains("achieves it in"));
+    }
+    let experts: Vec<String> = (0..2)
+        .map(|j| {
+            root.join(format!("expert-gripper_pusher-{j}/final"))
+                .display()
+                .to_string()
+        })
+        .collect();
+    closedloop()
+        .args([
+            "-q",
+            "demos",
+            "--task",
+            "gripper",
+            "--episodes",
+            "1",
+            "--experts",
+        ])
+        .arg(experts.join(","))
+        .arg("--out")
+        .arg(root.join("gripper-demos"))
+        .assert()
+        .success();
+    let ds = closedloop_data::Dataset::open(&root.join("gripper-demos")).expect("dataset");
+    assert_eq!(ds.num_frames(), 200, "one 100-step episode per skill");
+    closedloop()
+        .args([
+            "-q",
+            "train",
+            "intention-gan",
+            "--task",
+            "gripper",
+            "--latent",
+            "categorical:2",
+            "--demos",
+        ])
+        .arg(root.join("gripper-demos"))
+        .args(tiny)
+        .arg("--checkpoints")
+        .arg(root)
+        .assert()
+        .success();
+    closedloop()
+        .args(["eval", "imitation", "--episodes", "1", "--checkpoint"])
+        .arg(root.join("intention-gan-gripper_pusher/final"))
+        .assert()
+        .success()
+        .stdout(
+            contains("gripper_pusher with a categorical:2 latent").and(contains("skills covered")),
+        );
+}

@@ -44,7 +44,27 @@ pub fn locomotion_ppo() -> PpoConfig {
     }
 }
 
+/// PPO for the gripper-pusher's 100-step grasping and pushing, for its experts and
+/// generators: γ = 0.95 (20 steps, 1 s, ahead: an approach round the block takes about
+/// that), step size 10⁻³, 250 steps per agent and iteration.
+pub fn manipulation_ppo() -> PpoConfig {
+    PpoConfig {
+        steps_per_agent: 250,
+        learning_rate: 1e-3,
+        gamma: 0.95,
+        ..PpoConfig::default()
+    }
+}
+
 impl ExpertTraining {
+    /// The gripper-pusher's experts: [`manipulation_ppo`] for 300 iterations.
+    pub fn manipulation() -> Self {
+        Self {
+            iterations: 300,
+            optimiser: OnPolicyConfig::Ppo(manipulation_ppo()),
+        }
+    }
+
     /// The walker's experts: [`locomotion_ppo`] for 500 iterations (2 M steps with 16
     /// agents).
     pub fn locomotion() -> Self {

@@ -23,17 +23,20 @@
 //! - [`gan`]: the loop — a PPO or TRPO generator, discriminator and predictor updates, a
 //!   new reward — stepped by [`gan::GanRun`].
 //! - [`tasks`]: the reacher with k targets (skill j: reach target j), the Walker-2D (run
-//!   forward, run backward, jump), the [`tasks::SkillTask`] interface evaluation needs and
-//!   [`tasks::ImitationTask`], either of them chosen at run time.
+//!   forward, run backward, jump), the gripper-pusher (grasp, push when grasped, each
+//!   from its own start), the [`tasks::SkillTask`] interface evaluation needs and
+//!   [`tasks::ImitationTask`], any of them chosen at run time.
 //! - [`expert`]: one PPO expert per skill on the task's own reward.
 //! - [`demos`]: the experts' rollouts pooled, shuffled and unlabelled (provenance kept for
 //!   evaluation only); [`demo_io`]: as a LeRobot dataset.
 //! - [`evaluate`]: per-intention rollouts scored under every skill's reward; [`metrics`]:
 //!   targets covered (by index and per test reset), mutual information, expert-normalised
 //!   returns, path separation.
+//! - [`switching`]: Fig. 6.6's test — grasp with one policy, switch to another once the
+//!   block is held, and see whether it reaches the goal.
 //!
-//! It does not yet hold the gripper-pusher task (issue 9's next step); only
-//! [`demo_io`] and [`discriminator_io`] touch files.
+//! It does not hold the humanoid (the issue's stretch goal); only [`demo_io`] and
+//! [`discriminator_io`] touch files.
 
 pub mod batch;
 pub mod demo_io;
@@ -52,6 +55,7 @@ pub mod metrics;
 pub mod noise;
 pub mod reward;
 pub mod scorer;
+pub mod switching;
 pub mod tasks;
 
 pub use error::ImitationError;

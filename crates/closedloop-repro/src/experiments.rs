@@ -65,6 +65,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         "Fig. 6.5 top: Walker-2D run forward / run backward / jump from one unlabelled demonstration set, intention GAN vs no intention cost",
     ),
     (
+        "fig6.6-gripper",
+        "Fig. 6.6: gripper-pusher grasp and push-when-grasped options from one unlabelled demonstration set; grasp, switch the intention, push",
+    ),
+    (
         "table5.4-pose",
         "Table 5.4: pose imitation by self-regression (Self, Human, TC+Self, TC+Human, TC+Human+Self vs mean / random poses)",
     ),
@@ -109,6 +113,7 @@ pub fn run_experiment(
         "fig6.3-reacher" => crate::imitation_reacher::run(budget, seed, progress),
         "fig6.4-one-target" => crate::imitation_single::run(budget, seed, progress),
         "fig6.5-walker" => crate::imitation_walker::run(budget, seed, progress),
+        "fig6.6-gripper" => crate::imitation_gripper::run(budget, seed, progress),
         "table5.4-pose" => crate::tcn_pose::run(budget, seed, threads, progress),
         "tcn-tables" => {
             crate::tcn_tables::run(budget, seed, threads, &out.join("checkpoints"), progress)

@@ -142,6 +142,7 @@ pub fn run(
             demos,
             expert_returns,
             baseline,
+            ..
         } = experts(&scene, k, &p, seed, progress).map_err(imitation_err)?;
         let variants = variants(k)
             .iter()

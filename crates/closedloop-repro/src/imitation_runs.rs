@@ -109,12 +109,16 @@ pub(crate) type Make<'a, E> = &'a dyn Fn(Option<usize>) -> Result<E, ImitationEr
 /// The experts' results, their shuffled demonstrations, and the normalisation's two ends.
 pub(crate) struct Experts {
     pub results: Vec<ExpertResult>,
+    /// The trained experts, in skill order.
+    pub policies: Vec<Policy>,
     pub demos: Demonstrations,
     pub expert_returns: Vec<f64>,
     pub baseline: Vec<f64>,
 }
 
-/// One expert per skill of `make`'s task, labelled `label` in progress lines.
+/// One expert per skill of `make`'s task, labelled `label` in progress lines. Each
+/// skill's expert is tested, recorded and given its zero-action baseline on `make(Some(j))`
+/// (the gripper-pusher's skills start from different states).
 pub(crate) fn experts<E: SkillTask + Send>(
     make: Make<'_, E>,
     label: &str,
@@ -122,12 +126,12 @@ pub(crate) fn experts<E: SkillTask + Send>(
     seed: u64,
     progress: &dyn Fn(&str),
 ) -> Result<Experts, ImitationError> {
-    let mut test = make(None)?;
-    let skills = test.skills();
+    let skills = make(None)?.skills();
     let mut demos = Demonstrations::default();
-    let mut results = Vec::new();
-    let mut expert_returns = Vec::new();
+    let (mut results, mut policies) = (Vec::new(), Vec::new());
+    let (mut expert_returns, mut baseline) = (Vec::new(), Vec::new());
     for j in 0..skills {
+        let mut test = make(Some(j))?;
         let t0 = std::time::Instant::now();
         let tasks = (0..p.agents)
             .map(|_| make(Some(j)))
@@ -160,17 +164,15 @@ pub(crate) fn experts<E: SkillTask + Send>(
             own_return: own,
             reached,
         });
+        let zero = vec![0.0; test.spec().action.dim()];
+        let mut still = |_: &[f64]| -> Result<Vec<f64>, ImitationError> { Ok(zero.clone()) };
+        let still = roll_out(&mut test, &mut still, p.test_episodes, TEST_SEED)?;
+        baseline.push(mean_returns(&still)[j]);
+        policies.push(expert);
     }
-    let zero = vec![0.0; test.spec().action.dim()];
-    let mut still = |_: &[f64]| -> Result<Vec<f64>, ImitationError> { Ok(zero.clone()) };
-    let baseline = mean_returns(&roll_out(
-        &mut test,
-        &mut still,
-        p.test_episodes,
-        TEST_SEED,
-    )?);
     Ok(Experts {
         results,
+        policies,
         demos: demos.shuffled(seed ^ 0x5_4FF1E),
         expert_returns,
         baseline,

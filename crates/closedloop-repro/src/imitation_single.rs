@@ -117,6 +117,7 @@ pub fn run(budget: Budget, seed: u64, progress: &dyn Fn(&str)) -> Result<Report,
         demos,
         expert_returns,
         baseline,
+        ..
     } = experts(&scene, 1, &p, seed, progress).map_err(imitation_err)?;
     let demos = subsample(&demos, DEMO_FRACTION);
     let mut out = Vec::new();

@@ -77,6 +77,7 @@ pub fn run(budget: Budget, seed: u64, progress: &dyn Fn(&str)) -> Result<Report,
         demos,
         expert_returns,
         baseline,
+        ..
     } = experts(make, "walker", &p, seed, progress).map_err(imitation_err)?;
     let mut variants = Vec::new();
     for lambda in [1.0, 0.0] {

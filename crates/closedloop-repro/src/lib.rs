@@ -27,6 +27,8 @@
 //!   [`imitation_split`]: the rule by which two intentions share random targets.
 //! - [`imitation_walker`]: Fig. 6.5 — the Walker-2D's three skills, with and without the
 //!   intention cost.
+//! - [`imitation_gripper`]: Fig. 6.6 — the gripper-pusher's grasping and pushing options,
+//!   the intention switched once the block is held.
 //! - [`tcn_run`]: TCN training runs and evaluation figures (shared with `closedloop train
 //!   tcn` / `eval tcn`).
 //! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
@@ -51,6 +53,8 @@ pub mod frames;
 pub mod generalisation;
 pub mod gripper;
 pub mod heatmap;
+pub mod imitation_gripper;
+mod imitation_gripper_report;
 pub mod imitation_reacher;
 mod imitation_report;
 mod imitation_runs;

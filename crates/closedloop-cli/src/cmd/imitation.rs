@@ -2,8 +2,9 @@
 //! skill of a multi-skill task, saved as a policy-gradient checkpoint, and the experts'
 //! rollouts pooled, shuffled and written as one unlabelled LeRobot demonstration dataset
 //! (the skill in a `demo.skill` column that only evaluation reads). The multi-skill tasks
-//! are named by `--task`: `reacher` (with `--targets`; skill j reaches target j) and
-//! `walker` (Walker-2D; skills 0 run forward, 1 run backward, 2 jump).
+//! are named by `--task`: `reacher` (with `--targets`; skill j reaches target j),
+//! `walker` (Walker-2D; skills 0 run forward, 1 run backward, 2 jump) and `gripper`
+//! (gripper-pusher; skills 0 grasp, 1 push when grasped, each from its own start).
 
 use super::ppo_run;
 use crate::Global;
@@ -15,10 +16,11 @@ use closedloop_imitation::ImitationError;
 use closedloop_imitation::demo_io::write_demos;
 use closedloop_imitation::demos::Demonstrations;
 use closedloop_imitation::expert::{
-    ExpertTraining, locomotion_ppo, short_horizon_ppo, train_expert,
+    ExpertTraining, locomotion_ppo, manipulation_ppo, short_horizon_ppo, train_expert,
 };
 use closedloop_imitation::tasks::{
-    ImitationTask, MultiReacher, MultiReacherConfig, SkillTask, WALKER_SKILLS, Walker, WalkerConfig,
+    GRASP_PUSH_SKILLS, GraspPush, GraspPushConfig, ImitationTask, MultiReacher, MultiReacherConfig,
+    SkillTask, WALKER_SKILLS, Walker, WalkerConfig,
 };
 use closedloop_rl::{OnPolicyConfig, Policy, PpoConfig};
 use closedloop_sim::Scene;
@@ -31,6 +33,8 @@ pub enum TaskArg {
     Reacher,
     /// walker2d_v1; skills 0 run forward, 1 run backward, 2 jump.
     Walker,
+    /// gripper_pusher_v1; skills 0 grasp, 1 push when grasped.
+    Gripper,
 }
 
 impl TaskArg {
@@ -39,6 +43,7 @@ impl TaskArg {
         match self {
             TaskArg::Reacher => "reacher",
             TaskArg::Walker => "walker",
+            TaskArg::Gripper => "gripper",
         }
     }
 }
@@ -46,7 +51,7 @@ impl TaskArg {
 /// The multi-skill task.
 #[derive(Args, Debug, Clone)]
 pub struct SkillTaskArgs {
-    /// Task: `reacher` (with `--targets`) or `walker`.
+    /// Task: `reacher` (with `--targets`), `walker` or `gripper`.
     #[arg(long, value_enum, default_value = "reacher")]
     pub task: TaskArg,
     /// Number of targets (reacher only).
@@ -55,7 +60,8 @@ pub struct SkillTaskArgs {
 }
 
 impl SkillTaskArgs {
-    /// `n` copies of the task, rewarding `skill` (None: no reward).
+    /// `n` copies of the task, rewarding `skill` (None: no reward). The gripper-pusher's
+    /// episodes start from the skill's start (without a skill: either, half each).
     pub fn build(&self, skill: Option<usize>, n: usize) -> Result<Vec<ImitationTask>> {
         match self.task {
             TaskArg::Reacher => {
@@ -84,6 +90,22 @@ impl SkillTaskArgs {
                     .map(|_| Ok(ImitationTask::Walker(Walker::new(&scene, config.clone())?)))
                     .collect()
             }
+            TaskArg::Gripper => {
+                let scene = Scene::load("gripper_pusher_v1")?;
+                let config = GraspPushConfig {
+                    skill,
+                    start: skill,
+                    ..GraspPushConfig::default()
+                };
+                (0..n)
+                    .map(|_| {
+                        Ok(ImitationTask::GraspPush(GraspPush::new(
+                            &scene,
+                            config.clone(),
+                        )?))
+                    })
+                    .collect()
+            }
         }
     }
 
@@ -91,6 +113,7 @@ impl SkillTaskArgs {
     pub fn name(&self) -> String {
         match self.task {
             TaskArg::Walker => "walker2d".into(),
+            TaskArg::Gripper => "gripper_pusher".into(),
             TaskArg::Reacher => format!("reacher{}", self.targets),
         }
     }
@@ -99,15 +122,17 @@ impl SkillTaskArgs {
     pub fn skills(&self) -> usize {
         match self.task {
             TaskArg::Walker => WALKER_SKILLS.len(),
+            TaskArg::Gripper => GRASP_PUSH_SKILLS.len(),
             TaskArg::Reacher => self.targets,
         }
     }
 
     /// The PPO settings of the task's experts and generators (the reacher's short
-    /// horizon, the walker's locomotion).
+    /// horizon, the walker's locomotion, the gripper's manipulation).
     pub fn ppo(&self) -> PpoConfig {
         match self.task {
             TaskArg::Walker => locomotion_ppo(),
+            TaskArg::Gripper => manipulation_ppo(),
             TaskArg::Reacher => short_horizon_ppo(),
         }
     }
@@ -116,6 +141,7 @@ impl SkillTaskArgs {
     pub fn expert_training(&self) -> ExpertTraining {
         match self.task {
             TaskArg::Walker => ExpertTraining::locomotion(),
+            TaskArg::Gripper => ExpertTraining::manipulation(),
             TaskArg::Reacher => ExpertTraining::default(),
         }
     }
@@ -124,6 +150,9 @@ impl SkillTaskArgs {
     pub fn skill_name(&self, j: usize) -> String {
         match self.task {
             TaskArg::Walker => WALKER_SKILLS
+                .get(j)
+                .map_or(format!("skill {j}"), |s| s.to_string()),
+            TaskArg::Gripper => GRASP_PUSH_SKILLS
                 .get(j)
                 .map_or(format!("skill {j}"), |s| s.to_string()),
             TaskArg::Reacher => format!("target {j}"),
@@ -185,7 +214,7 @@ pub fn expert(g: Global, a: ExpertArgs) -> Result<()> {
     })?;
     pb.finish_and_clear();
     run.recreate()?;
-    let mut env = a.task.build(None, 1)?.remove(0);
+    let mut env = a.task.build(Some(a.skill), 1)?.remove(0);
     let summary = evaluate_expert(&mut env, &policy, a.skill, 20, g.seed ^ 0xE7A1)?;
     let train = training.optimiser.settings_json();
     let metrics = serde_json::json!({
@@ -262,7 +291,7 @@ pub struct DemosArgs {
 
 /// Runs `demos`.
 pub fn demos(g: Global, a: DemosArgs) -> Result<()> {
-    let mut env = a.task.build(None, 1)?.remove(0);
+    let env = a.task.build(None, 1)?.remove(0);
     let spec = env.spec().clone();
     if a.experts.len() != env.skills() {
         bail!(
@@ -276,6 +305,9 @@ pub fn demos(g: Global, a: DemosArgs) -> Result<()> {
     }
     let mut demos = Demonstrations::default();
     for (skill, dir) in a.experts.iter().enumerate() {
+        // The skill's own env: its start (the gripper-pusher's differ) and its reward, so
+        // the printed returns are the expert's; the pairs do not keep the reward.
+        let mut env = a.task.build(Some(skill), 1)?.remove(0);
         let loaded = ppo_run::load(dir)?;
         let policy = Policy {
             model: loaded.model,

@@ -2,15 +2,17 @@
 //! time and keep one generic code path (the learners are generic over `Env`). It only
 //! delegates.
 
-use super::{MultiReacher, SkillTask, Walker};
+use super::{GraspPush, MultiReacher, SkillTask, Walker};
 use closedloop_core::{CoreError, Env, EnvSpec, EnvState, Step};
 
-/// A reacher with k targets or the walker.
+/// A reacher with k targets, the walker or the gripper-pusher.
 pub enum ImitationTask {
     /// [`MultiReacher`].
     Reacher(MultiReacher),
     /// [`Walker`].
     Walker(Walker),
+    /// [`GraspPush`].
+    GraspPush(GraspPush),
 }
 
 macro_rules! each {
@@ -18,6 +20,7 @@ macro_rules! each {
         match $self {
             ImitationTask::Reacher($t) => $e,
             ImitationTask::Walker($t) => $e,
+            ImitationTask::GraspPush($t) => $e,
         }
     };
 }
