@@ -5,8 +5,8 @@
 //! - 0 **grasp**: from a random arm pose with the fingers closed and the block 8–14 cm
 //!   ahead of the grip site (within ±0.3 rad of the fingers' axis, yaw ±0.3 rad), open the
 //!   fingers, bring the block between them and close them on it. (The scene's own reset
-//!   puts the block behind the outstretched hand, so the arm must fold round it: PPO
-//!   experts of 1.2 M steps grasped from none of 20 test resets of that start.)
+//!   puts the block behind the outstretched hand, so the arm must fold round it; we chose
+//!   this easier start while experts at the scene's full torques grasped from neither.)
 //! - 1 **push when grasped**: from a random arm pose with the block already between the
 //!   fingers (fingers touching it), bring the block to the goal.
 //!
@@ -128,10 +128,20 @@ impl GraspPush {
     /// The task on `scene` (a gripper_pusher_v1-compatible MJCF).
     pub fn new(scene: &Scene, config: GraspPushConfig) -> Result<Self, ImitationError> {
         let n = GRASP_PUSH_SKILLS.len();
-        if let Some(j) = config.skill.or(config.start).filter(|j| *j >= n) {
+        if let Some(j) = [config.skill, config.start]
+            .into_iter()
+            .flatten()
+            .find(|j| *j >= n)
+        {
             return Err(ImitationError::Config(format!(
                 "skill {j} of the gripper-pusher, whose skills are 0 {}, 1 {}",
                 GRASP_PUSH_SKILLS[0], GRASP_PUSH_SKILLS[1]
+            )));
+        }
+        if !(config.torque_scale.is_finite() && config.torque_scale > 0.0) {
+            return Err(ImitationError::Config(format!(
+                "torque_scale must be positive, not {}",
+                config.torque_scale
             )));
         }
         let cfg = |e: closedloop_sim::SimError| ImitationError::Config(e.to_string());

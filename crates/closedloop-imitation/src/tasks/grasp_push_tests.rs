@@ -104,6 +104,19 @@ fn a_skill_it_does_not_have_is_refused() {
         .err()
         .expect("refused");
     assert!(err.to_string().contains("push when grasped"), "{err}");
+    let bad_start = GraspPushConfig {
+        start: Some(2),
+        ..GraspPushConfig::expert(0)
+    };
+    assert!(
+        GraspPush::new(&scene, bad_start).is_err(),
+        "a start it lacks"
+    );
+    let limp = GraspPushConfig {
+        torque_scale: 0.0,
+        ..GraspPushConfig::default()
+    };
+    assert!(GraspPush::new(&scene, limp).is_err(), "no torque at all");
     let other = Scene::load("reacher_v1").expect("scene");
     assert!(GraspPush::new(&other, GraspPushConfig::default()).is_err());
 }
