@@ -45,6 +45,11 @@ pub struct SwitchRollout {
 /// its `usize` is the step count so far.
 pub type Watcher<'a> = dyn FnMut(&mut GraspPush, usize) -> Result<(), ImitationError> + 'a;
 
+/// The [`Watcher`] that looks at nothing.
+pub fn unwatched(_: &mut GraspPush, _: usize) -> Result<(), ImitationError> {
+    Ok(())
+}
+
 /// `episodes` episodes on `env` from seeds `first_seed, …`: `first` until the block has
 /// been grasped for `rule.hold_steps` consecutive steps, then `second` for the task's
 /// episode length from there. Without a switch the episode ends with the first policy's.
@@ -176,8 +181,7 @@ mod tests {
             ))
         };
         let rule = SwitchRule::default();
-        let mut quiet = |_: &mut GraspPush, _: usize| -> Result<(), ImitationError> { Ok(()) };
-        let r = switch_rollouts(&mut env, &mut still, &mut never, rule, 2, 0, &mut quiet)
+        let r = switch_rollouts(&mut env, &mut still, &mut never, rule, 2, 0, &mut unwatched)
             .expect("rollouts");
         assert!(
             r.iter()

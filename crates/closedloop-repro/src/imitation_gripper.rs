@@ -26,7 +26,9 @@ use closedloop_imitation::ImitationError;
 use closedloop_imitation::evaluate::per_intention;
 use closedloop_imitation::expert::manipulation_ppo;
 use closedloop_imitation::latent::LatentSpec;
-use closedloop_imitation::switching::{SwitchRollout, SwitchRule, switch_rates, switch_rollouts};
+use closedloop_imitation::switching::{
+    SwitchRollout, SwitchRule, switch_rates, switch_rollouts, unwatched,
+};
 use closedloop_imitation::tasks::{GRASP_PUSH_SKILLS, GraspPush, GraspPushConfig};
 use closedloop_rl::Policy;
 use closedloop_sim::Scene;
@@ -177,13 +179,20 @@ pub(crate) struct Picture {
     pub(crate) rollout: SwitchRollout,
 }
 
-fn picture(
+/// The switching test of `first` → `second`, rendering its first test reset on the way;
+/// returns the rollouts and that reset's picture.
+fn switch_test_pictured(
     scene: &Scene,
     first: &mut closedloop_imitation::demos::Actor<'_>,
     second: &mut closedloop_imitation::demos::Actor<'_>,
-) -> Result<Picture, ImitationError> {
-    let (mut all, mut goal) = (Vec::new(), [0.0; 2]);
-    let mut watch = |env: &mut GraspPush, _: usize| -> Result<(), ImitationError> {
+    episodes: usize,
+) -> Result<(Vec<SwitchRollout>, Picture), ImitationError> {
+    let (mut all, mut goal, mut resets) = (Vec::new(), [0.0; 2], 0);
+    let mut watch = |env: &mut GraspPush, t: usize| -> Result<(), ImitationError> {
+        resets += usize::from(t == 0);
+        if resets > 1 {
+            return Ok(());
+        }
         let img = env.render("top", FRAME_SIZE.0, FRAME_SIZE.1)?;
         goal = env.goal();
         all.push(Frame {
@@ -193,8 +202,18 @@ fn picture(
         });
         Ok(())
     };
-    let rollout = switch_test(scene, first, second, 1, &mut watch)?.remove(0);
-    // Evenly spaced frames, the switch among them.
+    let rollouts = switch_test(scene, first, second, episodes, &mut watch)?;
+    let first_reset = rollouts
+        .first()
+        .cloned()
+        .ok_or_else(|| ImitationError::Config("a switching test of no episodes".into()))?;
+    let picture = picture(all, goal, first_reset);
+    Ok((rollouts, picture))
+}
+
+/// `FRAMES` of the first reset's rendered frames `all`, evenly spaced, the switch among
+/// them.
+fn picture(all: Vec<Frame>, goal: [f64; 2], rollout: SwitchRollout) -> Picture {
     let n = all.len();
     let mut keep: Vec<usize> = (0..FRAMES).map(|k| k * (n - 1) / (FRAMES - 1)).collect();
     if let Some(s) = rollout.switched_at {
@@ -206,11 +225,11 @@ fn picture(
         keep.dedup();
     }
     let frames = keep.into_iter().map(|k| all[k].clone()).collect();
-    Ok(Picture {
+    Picture {
         frames,
         goal,
         rollout,
-    })
+    }
 }
 
 pub(crate) fn paths_plot(name: &str, pic: &Picture) -> Scatter {
@@ -253,10 +272,15 @@ pub fn run(budget: Budget, seed: u64, progress: &dyn Fn(&str)) -> Result<Report,
     } = experts(make, "gripper", &p, seed, progress).map_err(imitation_err)?;
     let mut grasp = |x: &[f64]| -> Result<Vec<f64>, ImitationError> { Ok(policies[0].act(x)?) };
     let mut push = |x: &[f64]| -> Result<Vec<f64>, ImitationError> { Ok(policies[1].act(x)?) };
-    let mut quiet = |_: &mut GraspPush, _: usize| -> Result<(), ImitationError> { Ok(()) };
     let experts_switched = SwitchSummary::of(
-        &switch_test(&scene, &mut grasp, &mut push, p.test_episodes, &mut quiet)
-            .map_err(imitation_err)?,
+        &switch_test(
+            &scene,
+            &mut grasp,
+            &mut push,
+            p.test_episodes,
+            &mut unwatched,
+        )
+        .map_err(imitation_err)?,
     );
     progress(&format!(
         "gripper: experts switched — held {:.0} %, at the goal {:.0} %",
@@ -292,15 +316,21 @@ pub fn run(budget: Budget, seed: u64, progress: &dyn Fn(&str)) -> Result<Report,
         let grid = latent.grid();
         let mut first = with_intention(&policy, &grid[g]);
         let mut second = with_intention(&policy, &grid[q]);
-        let run = |a: &mut closedloop_imitation::demos::Actor<'_>,
-                   b: &mut closedloop_imitation::demos::Actor<'_>| {
-            let mut quiet = |_: &mut GraspPush, _: usize| -> Result<(), ImitationError> { Ok(()) };
-            switch_test(&scene, a, b, p.test_episodes, &mut quiet).map_err(imitation_err)
-        };
-        let switched = SwitchSummary::of(&run(&mut first, &mut second)?);
+        let (rolled, pic) = switch_test_pictured(&scene, &mut first, &mut second, p.test_episodes)
+            .map_err(imitation_err)?;
+        let switched = SwitchSummary::of(&rolled);
+        pictures.push(pic);
         let mut again = with_intention(&policy, &grid[g]);
-        let kept = SwitchSummary::of(&run(&mut first, &mut again)?);
-        pictures.push(picture(&scene, &mut first, &mut second).map_err(imitation_err)?);
+        let kept = SwitchSummary::of(
+            &switch_test(
+                &scene,
+                &mut first,
+                &mut again,
+                p.test_episodes,
+                &mut unwatched,
+            )
+            .map_err(imitation_err)?,
+        );
         progress(&format!(
             "gripper, {}: {} grasps, {} pushes; switched — at the goal {:.0} % (kept: {:.0} %)",
             variant.name,

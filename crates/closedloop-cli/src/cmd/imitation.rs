@@ -118,12 +118,20 @@ impl SkillTaskArgs {
         }
     }
 
+    /// The skills' names (the reacher's are its target indices: none here).
+    fn skill_names(&self) -> &'static [&'static str] {
+        match self.task {
+            TaskArg::Walker => &WALKER_SKILLS,
+            TaskArg::Gripper => &GRASP_PUSH_SKILLS,
+            TaskArg::Reacher => &[],
+        }
+    }
+
     /// Number of skills.
     pub fn skills(&self) -> usize {
         match self.task {
-            TaskArg::Walker => WALKER_SKILLS.len(),
-            TaskArg::Gripper => GRASP_PUSH_SKILLS.len(),
             TaskArg::Reacher => self.targets,
+            _ => self.skill_names().len(),
         }
     }
 
@@ -149,13 +157,11 @@ impl SkillTaskArgs {
     /// What skill `j` is, for messages.
     pub fn skill_name(&self, j: usize) -> String {
         match self.task {
-            TaskArg::Walker => WALKER_SKILLS
-                .get(j)
-                .map_or(format!("skill {j}"), |s| s.to_string()),
-            TaskArg::Gripper => GRASP_PUSH_SKILLS
-                .get(j)
-                .map_or(format!("skill {j}"), |s| s.to_string()),
             TaskArg::Reacher => format!("target {j}"),
+            _ => self
+                .skill_names()
+                .get(j)
+                .map_or(format!("skill {j}"), |s| s.to_string()),
         }
     }
 }
