@@ -5,7 +5,8 @@
 //! and `wgpu` exist when the crate features of the same name are enabled.
 
 use crate::NetsError;
-use burn::tensor::Device;
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::tensor::{Bool, Device, Int, Tensor};
 use serde::{Deserialize, Serialize};
 
 /// A tensor backend.
@@ -60,15 +61,53 @@ impl Backend {
 
 static SEED_LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-/// Runs `init` right after seeding `device`'s generator, holding a process-wide lock so that
-/// concurrent initialisations (parallel tests, several learners) cannot interleave their
-/// draws: the same seed then always gives the same parameters on the same backend.
-pub fn seeded<T>(device: &Device, seed: u64, init: impl FnOnce() -> T) -> T {
+/// Runs `draw` right after seeding `device`'s generator, holding a process-wide lock so
+/// that concurrent draws (parallel tests, several learners on worker threads) cannot
+/// interleave: the same seed then always gives the same tensors on the same backend.
+/// `draw` must draw eagerly (`Tensor::random`); for modules use [`seeded`], because Burn
+/// initialises a module's parameters lazily, at their first use.
+pub fn seeded_draws<T>(device: &Device, seed: u64, draw: impl FnOnce() -> T) -> T {
     let _guard = SEED_LOCK
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
     device.seed(seed);
-    init()
+    draw()
+}
+
+/// A module built by `init` whose parameters are all drawn, under the lock of
+/// [`seeded_draws`], from `device`'s generator seeded with `seed`. Burn's initialisers are
+/// lazy: without forcing them here the draws would happen at the first forward pass, from
+/// whatever state the shared generator then has, so the seed would not fix the
+/// parameters and parallel runs would not be reproducible.
+pub fn seeded<M: Module>(device: &Device, seed: u64, init: impl FnOnce() -> M) -> M {
+    seeded_draws(device, seed, || materialised(init()))
+}
+
+/// [`seeded`] for a fallible `init`.
+pub fn try_seeded<M: Module, E>(
+    device: &Device,
+    seed: u64,
+    init: impl FnOnce() -> Result<M, E>,
+) -> Result<M, E> {
+    seeded_draws(device, seed, || init().map(materialised))
+}
+
+/// `module` with every lazily initialised parameter drawn now.
+fn materialised<M: Module>(module: M) -> M {
+    struct Draw;
+    impl ModuleVisitor for Draw {
+        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+            let _ = param.val();
+        }
+        fn visit_int<const D: usize>(&mut self, param: &Param<Tensor<D, Int>>) {
+            let _ = param.val();
+        }
+        fn visit_bool<const D: usize>(&mut self, param: &Param<Tensor<D, Bool>>) {
+            let _ = param.val();
+        }
+    }
+    module.visit(&mut Draw);
+    module
 }
 
 #[cfg(test)]
@@ -81,5 +120,27 @@ mod tests {
         assert_eq!(Backend::parse("wgpu").ok(), Some(Backend::Wgpu));
         assert!(Backend::parse("tpu").is_err());
         assert!(Backend::Flex.device().is_ok());
+    }
+
+    fn first_weight(net: &crate::Mlp) -> Vec<f32> {
+        let w = net.layers[0].weight.val();
+        w.into_data().try_to_vec::<f32>().unwrap_or_default()
+    }
+
+    /// The seed alone fixes a module's parameters: reseeding the shared generator between
+    /// building the module and its first use (another learner starting on another thread)
+    /// changes nothing.
+    #[test]
+    fn a_seeded_module_does_not_draw_at_its_first_use() {
+        let device = Backend::Flex.device().expect("flex device");
+        let build = || crate::MlpConfig::new(3, vec![4], 2).init(&device);
+        let a = seeded(&device, 11, build);
+        let b = seeded(&device, 11, build);
+        seeded_draws(&device, 99, || ());
+        let c = seeded(&device, 12, build);
+        assert_eq!(first_weight(&a), first_weight(&b));
+        assert_ne!(first_weight(&a), first_weight(&c));
+        let d = try_seeded(&device, 11, || Ok::<_, ()>(build())).expect("infallible init");
+        assert_eq!(first_weight(&a), first_weight(&d));
     }
 }

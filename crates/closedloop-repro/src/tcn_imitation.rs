@@ -193,7 +193,7 @@ pub fn run(
     let device = Backend::Flex.device().map_err(TcnError::from)?;
     let mut rewards = learned.rewards;
     let cfg = base.net_config(96, 96);
-    let untrained = closedloop_nets::device::seeded(&device, seed, || cfg.init(&device))
+    let untrained = closedloop_nets::device::try_seeded(&device, seed, || cfg.init(&device))
         .map_err(TcnError::from)?;
     rewards.push((
         "untrained TCN".into(),

@@ -198,7 +198,7 @@ pub fn run(
         ("random".to_string(), Embedder::Random(32, seed)),
         ("raw pixels (16×16)".to_string(), Embedder::Pixels(16)),
     ];
-    let untrained = closedloop_nets::device::seeded(&device, seed, || net_config.init(&device))
+    let untrained = closedloop_nets::device::try_seeded(&device, seed, || net_config.init(&device))
         .map_err(closedloop_tcn::TcnError::from)?;
     baselines.push((
         "untrained TCN".into(),

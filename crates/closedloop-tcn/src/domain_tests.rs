@@ -12,7 +12,7 @@ use closedloop_sim::Scene;
 fn untrained() -> Embedder {
     let device = Backend::Flex.device().expect("device");
     let cfg = TrainConfig::default().net_config(96, 96);
-    let net = closedloop_nets::device::seeded(&device, 5, || cfg.init(&device)).expect("net");
+    let net = closedloop_nets::device::try_seeded(&device, 5, || cfg.init(&device)).expect("net");
     Embedder::Net(Box::new(net), device)
 }
 

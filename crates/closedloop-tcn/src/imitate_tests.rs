@@ -19,7 +19,7 @@ fn the_env_carries_joints_features_and_the_step_target_and_imitation_runs() {
     let scene = Scene::load("pour_v1").expect("scene");
     let device = Backend::Flex.device().expect("device");
     let cfg = TrainConfig::default().net_config(96, 96);
-    let net = closedloop_nets::device::seeded(&device, 3, || cfg.init(&device)).expect("net");
+    let net = closedloop_nets::device::try_seeded(&device, 3, || cfg.init(&device)).expect("net");
     let embedder = Arc::new(Embedder::Net(Box::new(net), device));
     let render = RenderConfig {
         width: 96,

@@ -20,7 +20,7 @@ use burn::optim::{AdamConfig, GradientsParams};
 use burn::tensor::{Device, Tensor};
 use closedloop_core::seed::{SeedSeq, rng_from_seed};
 use closedloop_nets::convert::{tensor, values};
-use closedloop_nets::device::seeded;
+use closedloop_nets::device::try_seeded;
 use closedloop_nets::losses::{TRIPLET_MARGIN, triplet_semihard_loss};
 use closedloop_nets::{Backend, Tcn};
 use rand::RngExt;
@@ -208,7 +208,7 @@ pub fn train_pose(
         ..config.clone()
     }
     .net_config(set.height, set.width);
-    let mut model = seeded(
+    let mut model = try_seeded(
         &device,
         seeds.child(0),
         || -> Result<PoseModel, TcnError> {

@@ -18,7 +18,7 @@ use burn::tensor::activation::log_softmax;
 use burn::tensor::{Device, Int, Tensor};
 use closedloop_core::seed::{SeedSeq, rng_from_seed};
 use closedloop_nets::convert::values;
-use closedloop_nets::device::seeded;
+use closedloop_nets::device::try_seeded;
 use closedloop_nets::losses::{
     LIFTED_MARGIN, NPAIRS_REG, TRIPLET_MARGIN, lifted_structured_loss, npairs_loss,
     triplet_margin_loss, triplet_semihard_loss,
@@ -285,7 +285,7 @@ pub fn train(
     let device = backend.train_device()?;
     let seeds = SeedSeq::new(config.seed);
     let net_config = config.net_config(train.height, train.width);
-    let mut model = seeded(&device, seeds.child(0), || -> Result<TcnModel, TcnError> {
+    let mut model = try_seeded(&device, seeds.child(0), || -> Result<TcnModel, TcnError> {
         Ok(TcnModel {
             tcn: net_config.init(&device)?,
             order: (config.method == Method::ShuffleLearn)

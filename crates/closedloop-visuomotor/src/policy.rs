@@ -145,7 +145,7 @@ impl VisionPolicy {
         tensors: &NamedTensors,
     ) -> Result<Self, VisuomotorError> {
         let device = train_device();
-        let net = closedloop_nets::device::seeded(&device, 0, || config.init(&device))?;
+        let net = closedloop_nets::device::try_seeded(&device, 0, || config.init(&device))?;
         let net = closedloop_nets::load_named(net, tensors)?.freeze_trunk();
         Ok(Self {
             inference: net.valid(),

@@ -9,7 +9,7 @@ use crate::VisuomotorError;
 use burn::tensor::Device;
 use closedloop_data::Checkpoint;
 use closedloop_nets::convert::{tensor, values};
-use closedloop_nets::device::seeded;
+use closedloop_nets::device::try_seeded;
 use closedloop_nets::{NamedTensors, VisuomotorConfig, VisuomotorNet, load_named, named_tensors};
 use closedloop_sim::CameraImage;
 use std::path::Path;
@@ -33,7 +33,7 @@ impl FrozenTrunk {
     /// A randomly initialised trunk (the "untrained" baseline, and tests).
     pub fn random(config: &VisuomotorConfig, seed: u64) -> Result<Self, VisuomotorError> {
         let device = Device::flex();
-        let net = seeded(&device, seed, || config.init(&device))?;
+        let net = try_seeded(&device, seed, || config.init(&device))?;
         Ok(Self {
             net,
             config: config.clone(),
@@ -47,7 +47,7 @@ impl FrozenTrunk {
         tensors: &NamedTensors,
     ) -> Result<Self, VisuomotorError> {
         let device = Device::flex();
-        let fresh = seeded(&device, 0, || config.init(&device))?;
+        let fresh = try_seeded(&device, 0, || config.init(&device))?;
         let trunk: NamedTensors = tensors
             .iter()
             .filter(|(n, _)| is_trunk(n))

@@ -41,7 +41,7 @@ pub fn export(
                 }
             };
             let device = Backend::Flex.device()?;
-            let net = closedloop_nets::device::seeded(&device, seed, || cfg.init(&device))?;
+            let net = closedloop_nets::device::try_seeded(&device, seed, || cfg.init(&device))?;
             let config = serde_json::json!({
                 "kind": "visuomotor",
                 "architecture": cfg,

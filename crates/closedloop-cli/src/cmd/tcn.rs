@@ -275,7 +275,7 @@ pub fn eval(g: Global, a: TcnEvalArgs) -> Result<()> {
         (None, Some(BaselineArg::Pixels)) => (Embedder::Pixels(16), "pixels".into()),
         (None, Some(BaselineArg::Untrained)) => {
             let cfg = TrainConfig::default().net_config(set.height, set.width);
-            let net = closedloop_nets::device::seeded(&device, g.seed, || cfg.init(&device))?;
+            let net = closedloop_nets::device::try_seeded(&device, g.seed, || cfg.init(&device))?;
             (Embedder::Net(Box::new(net), device), "untrained".into())
         }
         (None, None) => bail!("give --checkpoint DIR or --baseline random|untrained|pixels"),

@@ -29,7 +29,7 @@ fn a_gradient_step_lowers_each_loss() {
     for which in 0..3 {
         // Seeded inputs: the semi-hard mining makes the triplet loss piecewise, so a fixed
         // draw and a small step keep the check about the gradient, not about luck.
-        let (x, p) = crate::device::seeded(&device, 40 + which, || {
+        let (x, p) = crate::device::seeded_draws(&device, 40 + which, || {
             (
                 Tensor::<2>::random([6, 4], Distribution::Default, &device),
                 Tensor::<2>::random([6, 4], Distribution::Default, &device),

@@ -9,7 +9,7 @@ use burn::optim::{GradientsParams, ModuleOptimizer, SgdConfig, momentum::Momentu
 use burn::tensor::{Device, Tensor};
 use closedloop_core::seed::{SeedSeq, rng_from_seed};
 use closedloop_nets::convert::{tensor, values};
-use closedloop_nets::device::seeded;
+use closedloop_nets::device::try_seeded;
 use closedloop_nets::{Backend, NamedTensors, VisuomotorConfig, VisuomotorNet, named_tensors};
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
@@ -74,7 +74,7 @@ impl PoseTrainer {
         }
         let device = backend.train_device()?;
         let seeds = SeedSeq::new(config.seed);
-        let net = seeded(&device, seeds.child(0), || net_config.init(&device))?;
+        let net = try_seeded(&device, seeds.child(0), || net_config.init(&device))?;
         let optim = SgdConfig::new()
             .with_momentum(Some(
                 MomentumConfig::new()
