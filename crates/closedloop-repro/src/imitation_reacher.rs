@@ -17,6 +17,7 @@ use crate::imitation_runs::{
     Experts, Make, Protocol, TEST_SEED, Variant, VariantResult, imitation_err, train_variant,
 };
 use crate::imitation_split::split_rule;
+use crate::workers::map_in_threads;
 use crate::{Budget, ReproError};
 use closedloop_core::Env;
 use closedloop_imitation::ImitationError;
@@ -126,10 +127,11 @@ pub(crate) fn generator(
     Ok((result, policy))
 }
 
-/// Runs the reproduction.
+/// Runs the reproduction, `threads` generators at a time.
 pub fn run(
     budget: Budget,
     seed: u64,
+    threads: usize,
     progress: &dyn Fn(&str),
 ) -> Result<crate::Report, ReproError> {
     let p = Protocol::of(budget);
@@ -144,23 +146,11 @@ pub fn run(
             baseline,
             ..
         } = experts(&scene, k, &p, seed, progress).map_err(imitation_err)?;
-        let variants = variants(k)
-            .iter()
-            .map(|v| {
-                generator(
-                    &scene,
-                    k,
-                    v,
-                    &demos,
-                    (&expert_returns, &baseline),
-                    &p,
-                    seed,
-                    progress,
-                )
-                .map(|(result, _)| result)
-            })
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(imitation_err)?;
+        let variants = map_in_threads(&variants(k), threads, progress, |v, say| {
+            let ends = (expert_returns.as_slice(), baseline.as_slice());
+            generator(&scene, k, v, &demos, ends, &p, seed, say).map(|(result, _)| result)
+        })
+        .map_err(imitation_err)?;
         all.push(TargetsResult {
             targets: k,
             experts,
@@ -170,5 +160,12 @@ pub fn run(
             variants,
         });
     }
-    crate::imitation_report::report(budget, seed, &p, &all, t0.elapsed().as_secs_f64())
+    let threads = threads.clamp(1, variants(2).len());
+    crate::imitation_report::report(
+        budget,
+        seed,
+        &p,
+        &all,
+        (t0.elapsed().as_secs_f64(), threads),
+    )
 }

@@ -135,7 +135,7 @@ pub(crate) fn report(
     seed: u64,
     p: &Protocol,
     all: &[TargetsResult],
-    seconds: f64,
+    (seconds, threads): (f64, usize),
 ) -> Result<Report, ReproError> {
     let mut md = String::new();
     let w = |e: std::fmt::Error| ReproError::Usage(e.to_string());
@@ -148,7 +148,8 @@ pub(crate) fn report(
         md,
         "Budget `{budget:?}`, seed {seed}: {} agents × {} steps per iteration, experts {} PPO \
          iterations, {} demonstration episodes per target, {} generator iterations (PPO), \
-         {} test resets per intention. Wall time {:.0} s.\n",
+         {} test resets per intention. Wall time {:.0} s, {threads} generators trained at a \
+         time.\n",
         p.agents,
         p.steps,
         p.expert_iterations,
@@ -261,6 +262,7 @@ pub(crate) fn report(
             "budget": budget,
             "seed": seed,
             "seconds": seconds,
+            "threads": threads,
             "results": all,
         }),
         plots,

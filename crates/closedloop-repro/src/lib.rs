@@ -33,6 +33,7 @@
 //!   tcn` / `eval tcn`).
 //! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
 //! - [`experiments`]: the registry by CLI name.
+//! - `workers`: independent jobs of one experiment (generator variants) on worker threads.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
 //! - [`plot`], [`heatmap`], [`bars`], [`frames`], [`scatter`], [`visits`], [`report`],
 //!   [`budget`]: learning-curve, matrix heat-map, bar, camera-frame, scatter and
@@ -76,6 +77,7 @@ pub mod tcn_tables;
 pub mod vision_pretrain;
 pub mod visits;
 pub mod visuomotor_budget;
+mod workers;
 
 #[cfg(test)]
 mod state_probe;
