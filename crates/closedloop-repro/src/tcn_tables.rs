@@ -15,6 +15,7 @@ use crate::ReproError;
 use crate::plot::LinePlot;
 use crate::report::{Figure, Report};
 use crate::tcn_run::{TrainSummary, learning_curve, neighbour_strip, projections, save_selected};
+use crate::workers::map_in_threads;
 use closedloop_nets::Backend;
 use closedloop_sim::Scene;
 use closedloop_tcn::dataset::SequenceSet;
@@ -24,8 +25,6 @@ use closedloop_tcn::model::{Embedder, SetEmbeddings};
 use closedloop_tcn::plan::{SplitPlan, specs};
 use closedloop_tcn::train::{Method, TrainConfig, TrainOutcome, train};
 use std::fmt::Write as _;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc;
 use std::time::Instant;
 
 /// One row of the tables.
@@ -89,48 +88,21 @@ pub(crate) fn train_all(
     threads: usize,
     progress: &dyn Fn(&str),
 ) -> Result<Vec<(Method, TrainOutcome)>, ReproError> {
-    let next = AtomicUsize::new(0);
-    let (tx, rx) = mpsc::channel::<String>();
-    let results = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..threads.clamp(1, methods.len().max(1)))
-            .map(|_| {
-                let tx = tx.clone();
-                let next = &next;
-                s.spawn(move || {
-                    let mut out = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, Ordering::Relaxed);
-                        let Some(&method) = methods.get(i) else {
-                            break;
-                        };
-                        let cfg = TrainConfig {
-                            method,
-                            ..base.clone()
-                        };
-                        let r = train(train_set, val_set, &cfg, Backend::Flex, &mut |st, n, p| {
-                            let _ = tx.send(format!(
-                                "{}: step {st}/{n}, val loss {:.4}, val class. {:.1} %",
-                                method.label(),
-                                p.val_loss,
-                                100.0 * p.val_classification.unwrap_or(f64::NAN)
-                            ));
-                        });
-                        out.push(r.map(|o| (method, o)));
-                    }
-                    out
-                })
-            })
-            .collect();
-        drop(tx);
-        for msg in rx {
-            progress(&msg);
-        }
-        workers
-            .into_iter()
-            .flat_map(|w| w.join().unwrap_or_default())
-            .collect::<Vec<_>>()
-    });
-    let mut out = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let mut out = map_in_threads(methods, threads, progress, |&method, say| {
+        let cfg = TrainConfig {
+            method,
+            ..base.clone()
+        };
+        train(train_set, val_set, &cfg, Backend::Flex, &mut |st, n, p| {
+            say(&format!(
+                "{}: step {st}/{n}, val loss {:.4}, val class. {:.1} %",
+                method.label(),
+                p.val_loss,
+                100.0 * p.val_classification.unwrap_or(f64::NAN)
+            ));
+        })
+        .map(|o| (method, o))
+    })?;
     out.sort_by_key(|(m, _)| Method::ALL.iter().position(|x| x == m));
     Ok(out)
 }

@@ -5,13 +5,13 @@ and pitch, 60 deg yaw, all scaled by NOISE), close the fingers with constant tor
 force grip), lift 0.65 s, shake 2 s (±3 cm, ±15 deg, sinusoids of period 0.5 s), and
 report whether the object is still in the hand.
 
-Usage: .venv/bin/python scenes/gen/hand3_grasp_check.py OBJECT [SEED] [NOISE] [BALL_TOP]
+Usage: .venv/bin/python scripts/scenes/hand3_grasp_check.py OBJECT [SEED] [NOISE] [BALL_TOP]
 Measured (2026-12-21, MuJoCo 3.17): every object held with NOISE 0; with NOISE 1 over seeds
 1-20: cylinder 4/20, box 11/20, ball 1/20, novel 2/20 (thesis, real robot: 41.8, 40.7,
 52.9, 40.1 %).
 """
 import mujoco, numpy as np, sys
-m=mujoco.MjModel.from_xml_path(str(__import__('pathlib').Path(__file__).resolve().parents[1] / 'hand3_tactile_v1.xml'))
+m=mujoco.MjModel.from_xml_path(str(__import__('pathlib').Path(__file__).resolve().parents[2] / 'scenes' / 'hand3_tactile_v1.xml'))
 d=mujoco.MjData(m)
 obj=sys.argv[1] if len(sys.argv)>1 else 'cylinder'
 bx={'cylinder':0.0,'box':0.45,'ball':0.9,'novel':1.35}[obj]
