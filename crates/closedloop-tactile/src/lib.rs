@@ -13,8 +13,11 @@
 //! - [`general`]: the general regrasping policy, one tanh hidden layer trained by
 //!   Levenberg–Marquardt with early stopping (Sec. 4.4.3).
 //!
-//! Not yet here (issue 10): the REPS regrasp loop (over `closedloop_traj::reps`), the simulated three-finger hand and its grasp
-//! trials. It links no simulator and no network library.
+//! - [`regrasp`]: the linear regrasp policies Δ = W φ learned by REPS
+//!   (`closedloop_traj::reps`) against any [`regrasp::GraspWorld`] (Sec. 4.4.2, 4.5.2).
+//!
+//! Not yet here (issue 10): the simulated three-finger hand's grasp trials (the world
+//! the regrasp learner acts on). It links no simulator and no network library.
 
 pub mod crossval;
 pub mod error;
@@ -23,6 +26,7 @@ pub mod image;
 pub mod ksvd;
 pub mod omp;
 pub mod pca;
+pub mod regrasp;
 pub mod sthmp;
 pub mod svm;
 
@@ -32,5 +36,6 @@ pub use general::{GeneralPolicy, GeneralPolicyConfig, LmHistory};
 pub use ksvd::{KsvdConfig, LearnedDictionary, learn};
 pub use omp::{OmpCoder, SparseCode};
 pub use pca::Pca;
+pub use regrasp::{GraspWorld, LinearRegrasp, RegraspConfig, RegraspRun, learn_regrasp};
 pub use sthmp::{StHmp, StHmpConfig, temporal_pool};
 pub use svm::{LinearSvm, SvmConfig};
