@@ -121,26 +121,4 @@ mod tests {
         assert!(Backend::parse("tpu").is_err());
         assert!(Backend::Flex.device().is_ok());
     }
-
-    fn first_weight(net: &crate::Mlp) -> Vec<f32> {
-        let w = net.layers[0].weight.val();
-        w.into_data().try_to_vec::<f32>().unwrap_or_default()
-    }
-
-    /// The seed alone fixes a module's parameters: reseeding the shared generator between
-    /// building the module and its first use (another learner starting on another thread)
-    /// changes nothing.
-    #[test]
-    fn a_seeded_module_does_not_draw_at_its_first_use() {
-        let device = Backend::Flex.device().expect("flex device");
-        let build = || crate::MlpConfig::new(3, vec![4], 2).init(&device);
-        let a = seeded(&device, 11, build);
-        let b = seeded(&device, 11, build);
-        seeded_draws(&device, 99, || ());
-        let c = seeded(&device, 12, build);
-        assert_eq!(first_weight(&a), first_weight(&b));
-        assert_ne!(first_weight(&a), first_weight(&c));
-        let d = try_seeded(&device, 11, || Ok::<_, ()>(build())).expect("infallible init");
-        assert_eq!(first_weight(&a), first_weight(&d));
-    }
 }

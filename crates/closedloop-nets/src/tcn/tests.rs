@@ -144,9 +144,12 @@ fn torch_pth_state_dicts_load() {
 #[test]
 fn batch_norm_adaptation_fixes_the_statistics_of_its_images() {
     let device = Device::flex();
-    let net = tiny().init(&device).expect("tcn");
+    // Seeded draws: the shared generator is reseeded by tests running beside this one.
+    let net = crate::device::try_seeded(&device, 21, || tiny().init(&device)).expect("tcn");
     // A "domain": images with an offset colour, far from the init's running statistics.
-    let x = Tensor::<4>::random([6, 3, 80, 80], Distribution::Uniform(0.2, 0.9), &device);
+    let x = crate::device::seeded_draws(&device, 22, || {
+        Tensor::<4>::random([6, 3, 80, 80], Distribution::Uniform(0.2, 0.9), &device)
+    });
     let adapted = net.adapt_batch_norm(x.clone()).expect("adapt");
     // Batch statistics of the same batch (autodiff device, training mode) …
     let ad = device.clone().autodiff();
