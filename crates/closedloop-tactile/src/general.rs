@@ -15,6 +15,7 @@
 //! transfer set's collection.
 
 use crate::TactileError;
+use crate::moments::column_moments;
 use closedloop_core::seed::{Rng, rng_from_seed};
 use nalgebra::{DMatrix, DVector};
 use rand::RngExt;
@@ -120,8 +121,8 @@ impl GeneralPolicy {
                 "hidden units and patience must be ≥ 1".into(),
             ));
         }
-        let (in_mean, in_scale) = moments(train.0);
-        let (out_mean, out_scale) = moments(train.1);
+        let (in_mean, in_scale) = column_moments(train.0);
+        let (out_mean, out_scale) = column_moments(train.1);
         let mut net = Self {
             inputs,
             hidden: cfg.hidden,
@@ -276,21 +277,6 @@ fn shapes((x, y): Split<'_>) -> Result<(usize, usize), TactileError> {
         ));
     }
     Ok((ni, no))
-}
-
-/// Per-column mean and standard deviation (1 where constant).
-fn moments(x: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
-    let (n, d) = (x.len() as f64, x[0].len());
-    let mean: Vec<f64> = (0..d)
-        .map(|j| x.iter().map(|r| r[j]).sum::<f64>() / n)
-        .collect();
-    let scale = (0..d)
-        .map(|j| {
-            let v = x.iter().map(|r| (r[j] - mean[j]).powi(2)).sum::<f64>() / n;
-            if v > 1e-24 { v.sqrt() } else { 1.0 }
-        })
-        .collect();
-    (mean, scale)
 }
 
 /// Glorot-uniform weights, zero biases.

@@ -24,6 +24,7 @@ pub mod error;
 pub mod general;
 pub mod image;
 pub mod ksvd;
+mod moments;
 pub mod omp;
 pub mod pca;
 pub mod regrasp;

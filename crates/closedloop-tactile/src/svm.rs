@@ -13,6 +13,7 @@
 //! (`crossval`).
 
 use crate::TactileError;
+use crate::moments::column_moments;
 use closedloop_core::seed::rng_from_seed;
 use rand::seq::SliceRandom;
 use serde::{Deserialize, Serialize};
@@ -75,7 +76,7 @@ impl LinearSvm {
                 "training data of one class only ({pos} stable, {neg} failed)"
             )));
         }
-        let (mean, scale) = standardisation(x, dim);
+        let (mean, scale) = column_moments(x);
         let z: Vec<Vec<f64>> = x.iter().map(|r| standardise(r, &mean, &scale)).collect();
         let s: Vec<f64> = y.iter().map(|&v| if v { 1.0 } else { -1.0 }).collect();
         // Q_ii = ‖z_i‖² + 1 (the bias feature).
@@ -173,27 +174,6 @@ fn check(x: &[Vec<f64>], y: &[bool]) -> Result<usize, TactileError> {
         )));
     }
     Ok(dim)
-}
-
-fn standardisation(x: &[Vec<f64>], dim: usize) -> (Vec<f64>, Vec<f64>) {
-    let n = x.len() as f64;
-    let mut mean = vec![0.0; dim];
-    for r in x {
-        for (m, v) in mean.iter_mut().zip(r) {
-            *m += v / n;
-        }
-    }
-    let mut var = vec![0.0; dim];
-    for r in x {
-        for ((s, v), m) in var.iter_mut().zip(r).zip(&mean) {
-            *s += (v - m) * (v - m) / n;
-        }
-    }
-    let scale = var
-        .into_iter()
-        .map(|v| if v > 1e-24 { v.sqrt() } else { 1.0 })
-        .collect();
-    (mean, scale)
 }
 
 fn standardise(x: &[f64], mean: &[f64], scale: &[f64]) -> Vec<f64> {
