@@ -111,7 +111,7 @@ pub fn run_experiment(
         "fig7.7-swing-peg" => swing_peg::run(budget, seed, threads, progress),
         "fig5.6-pouring" => crate::tcn_imitation::run(budget, seed, threads, pouring, progress),
         "fig6.3-reacher" => crate::imitation_reacher::run(budget, seed, threads, progress),
-        "fig6.4-one-target" => crate::imitation_single::run(budget, seed, progress),
+        "fig6.4-one-target" => crate::imitation_single::run(budget, seed, threads, progress),
         "fig6.5-walker" => crate::imitation_walker::run(budget, seed, progress),
         "fig6.6-gripper" => crate::imitation_gripper::run(budget, seed, progress),
         "table5.4-pose" => crate::tcn_pose::run(budget, seed, threads, progress),

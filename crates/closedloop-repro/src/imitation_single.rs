@@ -12,6 +12,7 @@ use crate::imitation_reacher::{experts, generator, reacher};
 use crate::imitation_runs::{Experts, Protocol, TEST_SEED, Variant, VariantResult, imitation_err};
 use crate::report::Report;
 use crate::visits::VisitMaps;
+use crate::workers::map_in_threads;
 use crate::{Budget, ReproError};
 use closedloop_core::seed::{rng_from_seed, standard_normal};
 use closedloop_imitation::ImitationError;
@@ -107,8 +108,13 @@ fn measure(
     })
 }
 
-/// Runs the reproduction.
-pub fn run(budget: Budget, seed: u64, progress: &dyn Fn(&str)) -> Result<Report, ReproError> {
+/// Runs the reproduction, its two generators `threads` at a time.
+pub fn run(
+    budget: Budget,
+    seed: u64,
+    threads: usize,
+    progress: &dyn Fn(&str),
+) -> Result<Report, ReproError> {
     let p = Protocol::of(budget);
     let scene = Scene::load("reacher_v1")?;
     let t0 = std::time::Instant::now();
@@ -120,8 +126,7 @@ pub fn run(budget: Budget, seed: u64, progress: &dyn Fn(&str)) -> Result<Report,
         ..
     } = experts(&scene, 1, &p, seed, progress).map_err(imitation_err)?;
     let demos = subsample(&demos, DEMO_FRACTION);
-    let mut out = Vec::new();
-    for lambda in [1.0, 0.0] {
+    let out = map_in_threads(&[1.0, 0.0], threads, progress, |&lambda, say| {
         let variant = Variant {
             name: format!(
                 "categorical, {} intention cost",
@@ -130,26 +135,18 @@ pub fn run(budget: Budget, seed: u64, progress: &dyn Fn(&str)) -> Result<Report,
             latent: "categorical:2".into(),
             lambda_intention: lambda,
         };
-        let (result, policy) = generator(
-            &scene,
-            1,
-            &variant,
-            &demos,
-            (&expert_returns, &baseline),
-            &p,
-            seed,
-            progress,
-        )
-        .map_err(imitation_err)?;
-        let m = measure(&scene, result, &policy, seed).map_err(imitation_err)?;
-        progress(&format!(
+        let ends = (expert_returns.as_slice(), baseline.as_slice());
+        let (result, policy) = generator(&scene, 1, &variant, &demos, ends, &p, seed, say)?;
+        let m = measure(&scene, result, &policy, seed)?;
+        say(&format!(
             "1 target, {}: reached {:.0?} %, paths {:.1} cm apart",
             variant.name,
             m.reached.iter().map(|r| 100.0 * r).collect::<Vec<_>>(),
             100.0 * m.separation
         ));
-        out.push(m);
-    }
+        Ok(m)
+    })
+    .map_err(imitation_err)?;
     report(
         budget,
         seed,
