@@ -15,7 +15,7 @@
 //! transfer set's collection.
 
 use crate::TactileError;
-use crate::moments::column_moments;
+use crate::moments::{column_moments, standardise};
 use closedloop_core::seed::{Rng, rng_from_seed};
 use nalgebra::{DMatrix, DVector};
 use rand::RngExt;
@@ -94,9 +94,7 @@ impl GeneralPolicy {
                 x.len()
             )));
         }
-        let z: Vec<f64> = (0..self.inputs)
-            .map(|i| (x[i] - self.in_mean[i]) / self.in_scale[i])
-            .collect();
+        let z = standardise(x, &self.in_mean, &self.in_scale);
         let (y, _) = self.forward(&self.theta, &z);
         Ok((0..self.outputs)
             .map(|k| y[k] * self.out_scale[k] + self.out_mean[k])
@@ -191,19 +189,12 @@ impl GeneralPolicy {
 
     /// Standardised copies of a split.
     fn standardised(&self, (x, y): Split<'_>) -> Vec<(Vec<f64>, Vec<f64>)> {
-        let norm = |v: &[f64], m: &[f64], s: &[f64]| -> Vec<f64> {
-            v.iter()
-                .zip(m)
-                .zip(s)
-                .map(|((v, m), s)| (v - m) / s)
-                .collect()
-        };
         x.iter()
             .zip(y)
             .map(|(a, b)| {
                 (
-                    norm(a, &self.in_mean, &self.in_scale),
-                    norm(b, &self.out_mean, &self.out_scale),
+                    standardise(a, &self.in_mean, &self.in_scale),
+                    standardise(b, &self.out_mean, &self.out_scale),
                 )
             })
             .collect()

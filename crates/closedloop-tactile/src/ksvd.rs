@@ -75,12 +75,13 @@ pub fn learn(y: &DMatrix<f64>, cfg: &KsvdConfig) -> Result<LearnedDictionary, Ta
     for _ in 0..cfg.iterations {
         let coder = OmpCoder::new(&d)?;
         let mut x = coder.encode_all(y, cfg.sparsity)?;
-        rmse.push(error(y, &d, &x));
-        update_dictionary(y, &mut d, &mut x);
+        let residual = y - &d * &x;
+        rmse.push(rms(&residual));
+        update_dictionary(y, &mut d, &mut x, residual);
     }
     let coder = OmpCoder::new(&d)?;
     let x = coder.encode_all(y, cfg.sparsity)?;
-    rmse.push(error(y, &d, &x));
+    rmse.push(rms(&(y - &d * &x)));
     Ok(LearnedDictionary { coder, rmse })
 }
 
@@ -103,15 +104,19 @@ fn initial(y: &DMatrix<f64>, cfg: &KsvdConfig) -> Result<DMatrix<f64>, TactileEr
     Ok(d)
 }
 
-/// RMS of Y − DX over all entries.
-fn error(y: &DMatrix<f64>, d: &DMatrix<f64>, x: &DMatrix<f64>) -> f64 {
-    ((y - d * x).norm_squared() / y.len() as f64).sqrt()
+/// RMS over all entries of a residual Y − DX.
+fn rms(residual: &DMatrix<f64>) -> f64 {
+    (residual.norm_squared() / residual.len() as f64).sqrt()
 }
 
-/// One sweep of rank-1 codeword updates (keeps X's support).
-fn update_dictionary(y: &DMatrix<f64>, d: &mut DMatrix<f64>, x: &mut DMatrix<f64>) {
+/// One sweep of rank-1 codeword updates (keeps X's support), from the residual Y − DX.
+fn update_dictionary(
+    y: &DMatrix<f64>,
+    d: &mut DMatrix<f64>,
+    x: &mut DMatrix<f64>,
+    mut residual: DMatrix<f64>,
+) {
     let h = y.nrows();
-    let mut residual = y - &*d * &*x;
     for m in 0..d.ncols() {
         let users: Vec<usize> = (0..x.ncols()).filter(|&i| x[(m, i)] != 0.0).collect();
         if users.is_empty() {

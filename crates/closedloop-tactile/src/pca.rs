@@ -12,6 +12,7 @@
 //! standardises its own inputs).
 
 use crate::TactileError;
+use crate::moments::column_means;
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 
@@ -50,12 +51,7 @@ impl Pca {
                 d.min(n - 1)
             )));
         }
-        let mut mean = vec![0.0; d];
-        for r in x {
-            for (m, v) in mean.iter_mut().zip(r) {
-                *m += v / n as f64;
-            }
-        }
+        let mean = column_means(x);
         let centred = DMatrix::from_fn(n, d, |i, j| x[i][j] - mean[j]);
         let total_variance = centred.norm_squared() / (n - 1) as f64;
         let (dirs, vals) = if d <= n {

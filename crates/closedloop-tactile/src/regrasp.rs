@@ -183,13 +183,12 @@ pub fn learn_regrasp(
                 let theta: DVector<f64> = search.sample(&mut rng);
                 let policy = LinearRegrasp::from_theta(theta.as_slice(), cfg.features)?;
                 grasp = world.regrasp(&policy.adjust(&grasp.features)?)?;
-                let outcome = match (
-                    grasp.predicted_stable,
-                    grasp.predicted_stable && world.shake()?,
-                ) {
-                    (false, _) => Outcome::PredictedFail,
-                    (true, false) => Outcome::Dropped,
-                    (true, true) => Outcome::Held,
+                let outcome = if !grasp.predicted_stable {
+                    Outcome::PredictedFail
+                } else if world.shake()? {
+                    Outcome::Held
+                } else {
+                    Outcome::Dropped
                 };
                 thetas.push(theta);
                 rewards.push(outcome.reward());

@@ -54,7 +54,6 @@ pub type TactileSequence = [Vec<Vec<f64>>];
 pub struct StHmp {
     coder: OmpCoder,
     cfg: StHmpConfig,
-    positions: usize,
 }
 
 impl StHmp {
@@ -88,11 +87,7 @@ impl StHmp {
         if cfg.temporal_levels.contains(&0) {
             return Err(TactileError::Config("temporal level 0".into()));
         }
-        Ok(Self {
-            coder,
-            cfg,
-            positions,
-        })
+        Ok(Self { coder, cfg })
     }
 
     /// The settings.
@@ -121,12 +116,16 @@ impl StHmp {
         let (ps, n) = patches(image, self.cfg.patch)?;
         let m = self.coder.atoms();
         let mut out: Vec<f64> = vec![0.0; self.spatial_cells() * m];
+        // Each patch is coded once; every pyramid level pools the same codes.
+        let codes = ps
+            .iter()
+            .map(|patch| self.coder.encode(patch, self.cfg.sparsity))
+            .collect::<Result<Vec<_>, _>>()?;
         let mut base = 0;
         for &l in &self.cfg.spatial_levels {
-            for (i, patch) in ps.iter().enumerate() {
+            for (i, code) in codes.iter().enumerate() {
                 let (r, c) = (i / n, i % n);
                 let cell = (r * l / n) * l + c * l / n;
-                let code = self.coder.encode(patch, self.cfg.sparsity)?;
                 for (&a, v) in code.atoms.iter().zip(&code.values) {
                     let slot = &mut out[(base + cell) * m + a];
                     *slot = (*slot).max(v.abs());
@@ -134,7 +133,6 @@ impl StHmp {
             }
             base += l * l;
         }
-        debug_assert_eq!(n, self.positions);
         Ok(out)
     }
 

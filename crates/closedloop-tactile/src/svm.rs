@@ -13,7 +13,7 @@
 //! (`crossval`).
 
 use crate::TactileError;
-use crate::moments::column_moments;
+use crate::moments::{column_moments, standardise};
 use closedloop_core::seed::rng_from_seed;
 use rand::seq::SliceRandom;
 use serde::{Deserialize, Serialize};
@@ -174,14 +174,6 @@ fn check(x: &[Vec<f64>], y: &[bool]) -> Result<usize, TactileError> {
         )));
     }
     Ok(dim)
-}
-
-fn standardise(x: &[f64], mean: &[f64], scale: &[f64]) -> Vec<f64> {
-    x.iter()
-        .zip(mean)
-        .zip(scale)
-        .map(|((v, m), s)| (v - m) / s)
-        .collect()
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

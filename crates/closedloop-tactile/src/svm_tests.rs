@@ -1,5 +1,6 @@
 use super::*;
 use crate::crossval::{cross_validate, stratified_folds};
+use crate::moments::standardise;
 use closedloop_core::seed::{Rng, rng_from_seed, standard_normal};
 
 /// `n` examples per class of two Gaussians in `dim` dimensions whose means differ by
