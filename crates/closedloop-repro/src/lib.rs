@@ -33,7 +33,7 @@
 //!   tcn` / `eval tcn`).
 //! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
 //! - [`experiments`]: the registry by CLI name.
-//! - `workers`: independent jobs of one experiment (generator variants, TCN training runs)
+//! - `workers`: independent jobs of one experiment (generator variants, TCN and pose training runs)
 //!   on worker threads.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
 //! - [`plot`], [`heatmap`], [`bars`], [`frames`], [`scatter`], [`visits`], [`report`],

@@ -7,6 +7,7 @@
 //! predict the mean training pose and uniformly random poses.
 
 use crate::report::{Figure, Report};
+use crate::workers::map_in_threads;
 use crate::{Budget, ReproError};
 use closedloop_core::SeedSeq;
 use closedloop_nets::Backend;
@@ -21,7 +22,6 @@ use closedloop_tcn::pose_imitation::{JointError, Supervision, joint_error, predi
 use closedloop_tcn::train::TrainConfig;
 use rand::RngExt;
 use std::fmt::Write as _;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 fn waves(actor: PourActor, palette: Palette, n: usize, seed: u64) -> Vec<SequenceSpec> {
@@ -79,41 +79,17 @@ pub fn run(
         seed,
         ..TrainConfig::default()
     };
-    let next = AtomicUsize::new(0);
-    let results = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..threads.clamp(1, Supervision::ALL.len()))
-            .map(|_| {
-                s.spawn(|| {
-                    let device = Backend::Flex.device()?;
-                    let mut out = Vec::new();
-                    while let Some(&sup) =
-                        Supervision::ALL.get(next.fetch_add(1, Ordering::Relaxed))
-                    {
-                        let o = train_pose(&set, &labelled, sup, &config, Backend::Flex)?;
-                        let mut err = Vec::new();
-                        for view in 0..test.views.len() {
-                            err.push(joint_error(&test, &predict(&o, &test, view, &device)?)?);
-                        }
-                        out.push((sup, err, o.curve));
-                    }
-                    Ok::<_, TcnError>(out)
-                })
-            })
-            .collect();
-        workers
-            .into_iter()
-            .map(|w| {
-                w.join()
-                    .unwrap_or_else(|_| Err(TcnError::Config("a training thread panicked".into())))
-            })
-            .collect::<Vec<_>>()
-    });
+    // In Supervision::ALL's order.
+    let trained = map_in_threads(&Supervision::ALL, threads, progress, |&sup, _| {
+        let device = Backend::Flex.device()?;
+        let o = train_pose(&set, &labelled, sup, &config, Backend::Flex)?;
+        let mut err = Vec::new();
+        for view in 0..test.views.len() {
+            err.push(joint_error(&test, &predict(&o, &test, view, &device)?)?);
+        }
+        Ok::<_, TcnError>((sup, err, o.curve))
+    })?;
     let mut rows: Vec<(String, Vec<JointError>)> = Vec::new();
-    let mut trained = Vec::new();
-    for r in results {
-        trained.extend(r?);
-    }
-    trained.sort_by_key(|(s, _, _)| Supervision::ALL.iter().position(|x| x == s));
     // Baselines: the mean pose of the robot's training motions, and uniform random poses.
     let robot_poses: Vec<[f64; 4]> = set.sequences[..n_robot]
         .iter()
