@@ -273,9 +273,9 @@
     <position name="mpitch" joint="mpitch" kp="150" kv="10" forcerange="-40 40"/>
     <position name="mroll" joint="mroll" kp="150" kv="10" forcerange="-40 40"/>
     <position name="spread" joint="f1_spread" kp="20" kv="1" forcerange="-5 5"/>
-    <motor name="f1" joint="f1_prox" gear="0.8" ctrlrange="-1 1"/>
-    <motor name="f2" joint="f2_prox" gear="0.8" ctrlrange="-1 1"/>
-    <motor name="f3" joint="f3_prox" gear="0.8" ctrlrange="-1 1"/>
+    <motor name="f1" joint="f1_prox" gear="2.0" ctrlrange="-1 1"/>
+    <motor name="f2" joint="f2_prox" gear="2.0" ctrlrange="-1 1"/>
+    <motor name="f3" joint="f3_prox" gear="2.0" ctrlrange="-1 1"/>
   </actuator>
   <sensor>
     <touch name="f1_e1" site="f1_e1"/>

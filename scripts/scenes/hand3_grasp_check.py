@@ -6,16 +6,15 @@ force grip), lift 0.65 s, shake 2 s (±3 cm, ±15 deg, sinusoids of period 0.5 s
 report whether the object is still in the hand.
 
 Usage: .venv/bin/python scripts/scenes/hand3_grasp_check.py OBJECT [SEED] [NOISE] [BALL_TOP]
-Measured (2026-12-21, MuJoCo 3.17): every object held with NOISE 0; with NOISE 1 over seeds
-1-20: cylinder 4/20, box 11/20, ball 1/20, novel 2/20 (thesis, real robot: 41.8, 40.7,
-52.9, 40.1 %).
+The palm's underside stops 4.5 cm above the object's top, as closedloop_tactile::hand's
+TrialConfig does (whose Rust trials, `closedloop tactile collect`, are the measured ones).
 """
 import mujoco, numpy as np, sys
 m=mujoco.MjModel.from_xml_path(str(__import__('pathlib').Path(__file__).resolve().parents[2] / 'scenes' / 'hand3_tactile_v1.xml'))
 d=mujoco.MjData(m)
 obj=sys.argv[1] if len(sys.argv)>1 else 'cylinder'
 bx={'cylinder':0.0,'box':0.45,'ball':0.9,'novel':1.35}[obj]
-top={'cylinder':0.14,'box':0.12,'ball':float(sys.argv[4]) if len(sys.argv)>4 else 0.13,'novel':0.1}[obj]
+top={'cylinder':0.14,'box':0.12,'ball':float(sys.argv[4]) if len(sys.argv)>4 else 0.10,'novel':0.1}[obj]
 rng=np.random.default_rng(int(sys.argv[2]) if len(sys.argv)>2 else 0)
 noise=float(sys.argv[3]) if len(sys.argv)>3 else 0.0
 def act(name): return m.actuator(name).id
@@ -26,7 +25,7 @@ def run(t, ctrl):
         mujoco.mj_step(m,d)
 dx,dy,dz=(rng.normal(0,0.01,3)*noise)
 yaw=rng.normal(0,np.radians(60))*noise; pitch=rng.normal(0,np.radians(10))*noise; roll=rng.normal(0,np.radians(10))*noise
-z_grasp=top+0.03 - 0.45 + dz
+z_grasp=top+0.045 - 0.41 + dz
 base=dict(mx=bx+dx,my=dy,myaw=yaw,mpitch=pitch,mroll=roll,spread=0.0,f1=-0.3,f2=-0.3,f3=-0.3)
 run(0.6, dict(base, mz=0.0))
 run(0.8, dict(base, mz=lambda s: z_grasp*s))

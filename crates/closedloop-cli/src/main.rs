@@ -54,6 +54,10 @@ enum Command {
     /// The versioned scenes in scenes/.
     #[command(subcommand)]
     Scenes(cmd::scenes::ScenesCmd),
+    /// Tactile regrasping (ch. 4): grasp trials, ST-HMP, stability predictor, regrasp
+    /// policies.
+    #[command(subcommand)]
+    Tactile(cmd::tactile::TactileCmd),
     /// Visuomotor PI-GPS (ch. 2): demonstrations, pose data, training, evaluation.
     #[command(subcommand)]
     Visuomotor(cmd::visuomotor::VisuomotorCmd),
@@ -94,6 +98,7 @@ fn main() {
         Command::Simopt(a) => cmd::simopt::run(g, a),
         Command::Randomize(a) => cmd::randomize::run(g, a),
         Command::Gap(c) => cmd::gap::run(g, c),
+        Command::Tactile(c) => cmd::tactile::run(g, c),
         Command::Visuomotor(c) => cmd::visuomotor::run(g, c),
     };
     if let Err(e) = result {

@@ -69,6 +69,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         "Fig. 6.6: gripper-pusher grasp and push-when-grasped options from one unlabelled demonstration set; grasp, switch the intention, push",
     ),
     (
+        "table4.1-regrasp",
+        "Sec. 4.5 / Fig. 4.4 / Table 4.1: grasp-stability SVM on ST-HMP, REPS regrasping, general policy, simulated three-finger hand",
+    ),
+    (
         "table5.4-pose",
         "Table 5.4: pose imitation by self-regression (Self, Human, TC+Self, TC+Human, TC+Human+Self vs mean / random poses)",
     ),
@@ -114,6 +118,7 @@ pub fn run_experiment(
         "fig6.4-one-target" => crate::imitation_single::run(budget, seed, threads, progress),
         "fig6.5-walker" => crate::imitation_walker::run(budget, seed, progress),
         "fig6.6-gripper" => crate::imitation_gripper::run(budget, seed, progress),
+        "table4.1-regrasp" => crate::tactile_regrasp::run(budget, seed, threads, progress),
         "table5.4-pose" => crate::tcn_pose::run(budget, seed, threads, progress),
         "tcn-tables" => {
             crate::tcn_tables::run(budget, seed, threads, &out.join("checkpoints"), progress)

@@ -29,6 +29,9 @@
 //!   intention cost.
 //! - [`imitation_gripper`]: Fig. 6.6 — the gripper-pusher's grasping and pushing options,
 //!   the intention switched once the block is held.
+//! - [`tactile_regrasp`] (with [`tactile_report`]): Sec. 4.5 / Fig. 4.4 / Table 4.1 —
+//!   grasp-stability prediction, REPS regrasping and the general policy on the simulated
+//!   three-finger hand.
 //! - [`tcn_run`]: TCN training runs and evaluation figures (shared with `closedloop train
 //!   tcn` / `eval tcn`).
 //! - [`visuomotor_budget`]: what each budget means for the visuomotor stages.
@@ -71,6 +74,8 @@ pub mod report;
 pub mod run;
 pub mod scatter;
 pub mod swing_peg;
+pub mod tactile_regrasp;
+pub mod tactile_report;
 pub mod tcn_imitation;
 pub mod tcn_pose;
 pub mod tcn_run;

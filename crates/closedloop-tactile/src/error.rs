@@ -30,6 +30,12 @@ pub enum TactileError {
     /// Inputs whose shapes do not agree.
     #[error("shape mismatch: {0}")]
     Shape(String),
+    /// The simulator refused or failed (its message).
+    #[error("simulator: {0}")]
+    Sim(String),
+    /// A dataset or file could not be read or written (its message).
+    #[error("data: {0}")]
+    Data(String),
     /// A cross-validation fold (or a training set) with examples of one class only.
     #[error("degenerate fold: {0}")]
     DegenerateFold(String),

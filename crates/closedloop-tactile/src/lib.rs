@@ -16,27 +16,43 @@
 //! - [`regrasp`]: the linear regrasp policies Δ = W φ learned by REPS
 //!   (`closedloop_traj::reps`) against any [`regrasp::GraspWorld`] (Sec. 4.4.2, 4.5.2).
 //!
-//! Not yet here (issue 10): the simulated three-finger hand's grasp trials (the world
-//! the regrasp learner acts on). It links no simulator and no network library.
+//! - [`features`]: a grasp's feature vector (ST-HMP of its fingertips, optionally the
+//!   pooled force-torque and finger angles) with its learned dictionary;
+//!   [`predictor`]: that extractor, the SVM and the regrasp PCA as one trained artefact.
+//! - [`hand`]: the simulated three-finger hand of `hand3_tactile_v1` (MuJoCo, through
+//!   `closedloop-sim`): the grasp trials of Sec. 4.5.1 and the [`GraspWorld`] on them.
+//! - [`dataset`]: grasp trials as a LeRobot dataset (closedloop-data).
+//! - [`transfer`]: the general policy's transfer set from the individual policies.
+//! - [`evaluate`]: the Table 4.1 evaluation of a regrasp policy on the simulated hand.
+//!
+//! It links no network library.
 
 pub mod crossval;
+pub mod dataset;
 pub mod error;
+pub mod evaluate;
+pub mod features;
 pub mod general;
+pub mod hand;
 pub mod image;
 pub mod ksvd;
 mod moments;
 pub mod omp;
 pub mod pca;
+pub mod predictor;
 pub mod regrasp;
 pub mod sthmp;
 pub mod svm;
+pub mod transfer;
 
 pub use crossval::{CrossValidation, cross_validate};
 pub use error::TactileError;
+pub use features::{GraspFeatureConfig, GraspFeatures, GraspSequence};
 pub use general::{GeneralPolicy, GeneralPolicyConfig, LmHistory};
 pub use ksvd::{KsvdConfig, LearnedDictionary, learn};
 pub use omp::{OmpCoder, SparseCode};
 pub use pca::Pca;
+pub use predictor::{Assessment, StabilityPredictor};
 pub use regrasp::{GraspWorld, LinearRegrasp, RegraspConfig, RegraspRun, learn_regrasp};
 pub use sthmp::{StHmp, StHmpConfig, temporal_pool};
 pub use svm::{LinearSvm, SvmConfig};

@@ -108,7 +108,8 @@ impl Outcome {
 }
 
 /// REPS regrasp-learning settings (defaults: the thesis' 100 regrasps per update, up to
-/// three regrasps per failed grasp, 5 features).
+/// three regrasps per failed grasp, 5 features; the initial spread is ours: 1 cm, 1 cm,
+/// 0.5 cm, 0.1 rad, 0.1 rad, 0.5 rad).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RegraspConfig {
     /// Features n of the linear map.
@@ -119,8 +120,9 @@ pub struct RegraspConfig {
     pub max_regrasps: usize,
     /// Policy updates.
     pub updates: usize,
-    /// Initial standard deviation of every weight.
-    pub init_std: f64,
+    /// Initial spread of each adjustment dimension (m, m, m, rad, rad, rad) for unit-variance
+    /// features: each of its n weights starts with standard deviation `adjustment_std / √n`.
+    pub adjustment_std: [f64; ADJUSTMENT_DIMS],
     /// REPS's KL bound and floors.
     pub reps: RepsConfig,
     /// Seed of the parameter draws.
@@ -134,7 +136,7 @@ impl Default for RegraspConfig {
             samples_per_update: 100,
             max_regrasps: 3,
             updates: 8,
-            init_std: 0.01,
+            adjustment_std: [0.01, 0.01, 0.005, 0.1, 0.1, 0.5],
             reps: RepsConfig::default(),
             seed: 0,
         }
@@ -169,7 +171,10 @@ pub fn learn_regrasp(
         ));
     }
     let dims = ADJUSTMENT_DIMS * cfg.features;
-    let mut search = GaussianSearch::new(&vec![0.0; dims], &vec![cfg.init_std; dims]);
+    let per_weight: Vec<f64> = (0..dims)
+        .map(|i| cfg.adjustment_std[i / cfg.features] / (cfg.features as f64).sqrt())
+        .collect();
+    let mut search = GaussianSearch::new(&vec![0.0; dims], &per_weight);
     let mut rng = rng_from_seed(cfg.seed);
     let mut mean_reward = Vec::with_capacity(cfg.updates + 1);
     for update in 0..=cfg.updates {

@@ -57,7 +57,8 @@ fn toy(seed: u64) -> Toy {
 fn reps_learns_a_correcting_linear_map() {
     let cfg = RegraspConfig {
         updates: 15,
-        init_std: 0.15,
+        // 0.15 per weight on its 5 features.
+        adjustment_std: [0.15 * 5f64.sqrt(); ADJUSTMENT_DIMS],
         seed: 3,
         ..RegraspConfig::default()
     };

@@ -95,6 +95,11 @@ impl StHmp {
         &self.cfg
     }
 
+    /// The sparse coder (and its dictionary).
+    pub fn coder(&self) -> &OmpCoder {
+        &self.coder
+    }
+
     /// Spatial cells S.
     pub fn spatial_cells(&self) -> usize {
         self.cfg.spatial_levels.iter().map(|l| l * l).sum()

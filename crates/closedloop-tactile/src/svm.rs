@@ -29,6 +29,9 @@ pub struct SvmConfig {
     pub tolerance: f64,
     /// Seed of the coordinate order.
     pub seed: u64,
+    /// Weigh each class's margin violations by n / (2 n_class), so that a rare class
+    /// (e.g. the few stable grasps of the ball) is not simply outvoted.
+    pub balanced: bool,
 }
 
 impl Default for SvmConfig {
@@ -38,6 +41,7 @@ impl Default for SvmConfig {
             max_epochs: 1000,
             tolerance: 1e-3,
             seed: 0,
+            balanced: false,
         }
     }
 }
@@ -79,6 +83,14 @@ impl LinearSvm {
         let (mean, scale) = column_moments(x);
         let z: Vec<Vec<f64>> = x.iter().map(|r| standardise(r, &mean, &scale)).collect();
         let s: Vec<f64> = y.iter().map(|&v| if v { 1.0 } else { -1.0 }).collect();
+        // Per-example bound of the dual variable: C, or C n / (2 n_class) when balanced.
+        let n = x.len() as f64;
+        let bound = |i: usize| match (cfg.balanced, y[i]) {
+            (false, _) => cfg.c,
+            (true, true) => cfg.c * n / (2.0 * pos as f64),
+            (true, false) => cfg.c * n / (2.0 * neg as f64),
+        };
+        let c: Vec<f64> = (0..x.len()).map(bound).collect();
         // Q_ii = ‖z_i‖² + 1 (the bias feature).
         let qii: Vec<f64> = z.iter().map(|r| dot(r, r) + 1.0).collect();
         let (mut w, mut b) = (vec![0.0; dim], 0.0);
@@ -94,7 +106,7 @@ impl LinearSvm {
                 let g = s[i] * (dot(&w, &z[i]) + b) - 1.0;
                 let pg = if alpha[i] <= 0.0 {
                     g.min(0.0)
-                } else if alpha[i] >= cfg.c {
+                } else if alpha[i] >= c[i] {
                     g.max(0.0)
                 } else {
                     g
@@ -103,7 +115,7 @@ impl LinearSvm {
                 lo = lo.min(pg);
                 if pg.abs() > 1e-12 {
                     let old = alpha[i];
-                    alpha[i] = (old - g / qii[i]).clamp(0.0, cfg.c);
+                    alpha[i] = (old - g / qii[i]).clamp(0.0, c[i]);
                     let step = (alpha[i] - old) * s[i];
                     for (wj, zj) in w.iter_mut().zip(&z[i]) {
                         *wj += step * zj;

@@ -122,3 +122,40 @@ fn refuses_one_class_folds_and_malformed_input() {
     ragged[2].push(0.0);
     assert!(LinearSvm::fit(&ragged, &y, &SvmConfig::default()).is_err());
 }
+
+/// With one stable grasp per nine failed ones on overlapping classes, the plain SVM finds
+/// few of the stable ones; the balanced one finds more of them (at some cost in failed
+/// grasps called stable).
+#[test]
+fn balancing_the_classes_recalls_the_rare_one() {
+    let mut rng = rng_from_seed(8);
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for i in 0..400 {
+        let stable = i % 10 == 0;
+        let mut row: Vec<f64> = (0..3).map(|_| standard_normal(&mut rng)).collect();
+        row[0] += if stable { 1.0 } else { -0.25 };
+        x.push(row);
+        y.push(stable);
+    }
+    let recall = |svm: &LinearSvm| {
+        let hits = (0..x.len())
+            .filter(|&i| y[i] && svm.predict(&x[i]).expect("predict"))
+            .count();
+        hits as f64 / 40.0
+    };
+    let plain = LinearSvm::fit(&x, &y, &SvmConfig::default()).expect("fit");
+    let balanced = LinearSvm::fit(
+        &x,
+        &y,
+        &SvmConfig {
+            balanced: true,
+            ..SvmConfig::default()
+        },
+    )
+    .expect("fit");
+    let (p, b) = (recall(&plain), recall(&balanced));
+    assert!(
+        p < 0.3 && b > 0.6,
+        "recall of the stable grasps: plain {p}, balanced {b}"
+    );
+}

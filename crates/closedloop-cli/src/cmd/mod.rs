@@ -20,6 +20,8 @@ pub mod render;
 pub mod scenes;
 pub mod simopt;
 pub mod simopt_io;
+pub mod tactile;
+mod tactile_io;
 pub mod tcn;
 pub mod train;
 pub mod train_pose;

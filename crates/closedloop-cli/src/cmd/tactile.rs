@@ -1,0 +1,417 @@
+//! `closedloop tactile ...`: the tactile regrasping pipeline of thesis ch. 4 on the
+//! simulated hand — grasp trials into a LeRobot dataset, ST-HMP dictionaries, the
+//! stability predictor, REPS regrasp policies, the general policy, and their evaluation.
+//! Each step writes JSON artefacts the next one reads; the algorithms live in
+//! closedloop-tactile.
+
+use super::tactile_io::{PolicyFile, load_json, object_trials, parse_objects, save_json};
+use crate::Global;
+use crate::progress::bar;
+use anyhow::{Context, Result, bail};
+use clap::{Args, Subcommand};
+use closedloop_sim::Scene;
+use closedloop_tactile::dataset::{read_trials, write_trials};
+use closedloop_tactile::evaluate::{RegraspPolicy, evaluate};
+use closedloop_tactile::hand::{CollectSpec, HandSim, HandWorld, SCENE, TrialConfig, collect};
+use closedloop_tactile::transfer::{TransferSet, transfer_set};
+use closedloop_tactile::{
+    GeneralPolicy, GeneralPolicyConfig, GraspFeatureConfig, GraspFeatures, GraspSequence,
+    KsvdConfig, RegraspConfig, StabilityPredictor, SvmConfig, cross_validate, learn_regrasp,
+};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Tactile subcommands.
+#[derive(Subcommand, Debug)]
+pub enum TactileCmd {
+    /// Random top grasps with the thesis' pose noise, lifted and shaken, into a dataset.
+    Collect(CollectArgs),
+    /// Learn an ST-HMP dictionary (K-SVD) on a grasp dataset's tactile patches.
+    Features(FeaturesArgs),
+    /// Train (and cross-validate) the grasp-stability SVM of one object.
+    TrainPredictor(PredictorArgs),
+    /// Learn a linear regrasp policy by REPS on the simulated hand.
+    TrainRegrasp(RegraspArgs),
+    /// Train the general policy on the individual policies' transfer set.
+    TrainGeneral(GeneralArgs),
+    /// Table 4.1: success without regrasp and within k regrasps of a policy.
+    Eval(EvalArgs),
+}
+
+/// `tactile collect`
+#[derive(Args, Debug)]
+pub struct CollectArgs {
+    /// Objects (cylinder, box, ball, novel).
+    #[arg(long, value_delimiter = ',', default_value = "cylinder,box,ball,novel")]
+    pub objects: Vec<String>,
+    /// Trials per object.
+    #[arg(long, default_value_t = 50)]
+    pub trials: usize,
+    /// Pose-noise scale (1: 1 cm, 10° roll / pitch, 60° yaw).
+    #[arg(long, default_value_t = 1.0)]
+    pub noise: f64,
+    /// Worker threads.
+    #[arg(long, default_value_t = 2)]
+    pub threads: usize,
+    /// Dataset folder.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace an existing dataset.
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+/// `tactile features`
+#[derive(Args, Debug)]
+pub struct FeaturesArgs {
+    /// Grasp dataset.
+    #[arg(long)]
+    pub dataset: PathBuf,
+    /// Objects whose grasps to learn on (default: all in the dataset).
+    #[arg(long, value_delimiter = ',')]
+    pub object: Vec<String>,
+    /// Codewords M.
+    #[arg(long, default_value_t = 32)]
+    pub atoms: usize,
+    /// K-SVD iterations.
+    #[arg(long, default_value_t = 10)]
+    pub iterations: usize,
+    /// Append the pooled force-torque and finger angles to the descriptor.
+    #[arg(long)]
+    pub with_state: bool,
+    /// Output JSON.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `tactile train-predictor`
+#[derive(Args, Debug)]
+pub struct PredictorArgs {
+    /// Grasp dataset.
+    #[arg(long)]
+    pub dataset: PathBuf,
+    /// Objects to train on (one, or several for a shared predictor).
+    #[arg(long, value_delimiter = ',')]
+    pub object: Vec<String>,
+    /// A dictionary from `tactile features` (default: learn one here).
+    #[arg(long)]
+    pub features: Option<PathBuf>,
+    /// Append the pooled force-torque and finger angles (when learning the dictionary).
+    #[arg(long)]
+    pub with_state: bool,
+    /// Cross-validation folds.
+    #[arg(long, default_value_t = 5)]
+    pub folds: usize,
+    /// Principal components for the regrasp policies (5 individual, 20 general).
+    #[arg(long, default_value_t = 5)]
+    pub components: usize,
+    /// SVM penalty C.
+    #[arg(long, default_value_t = 1.0)]
+    pub c: f64,
+    /// Weigh the classes' margin violations by their rarity.
+    #[arg(long)]
+    pub balanced: bool,
+    /// Output folder (predictor.json, metrics.json).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `tactile train-regrasp`
+#[derive(Args, Debug)]
+pub struct RegraspArgs {
+    /// predictor.json of the object.
+    #[arg(long)]
+    pub predictor: PathBuf,
+    /// REPS updates.
+    #[arg(long, default_value_t = 8)]
+    pub updates: usize,
+    /// Regrasps per update.
+    #[arg(long, default_value_t = 100)]
+    pub samples: usize,
+    /// Output folder (policy.json).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `tactile train-general`
+#[derive(Args, Debug)]
+pub struct GeneralArgs {
+    /// Grasp dataset (its failed grasps are the transfer set's inputs).
+    #[arg(long)]
+    pub dataset: PathBuf,
+    /// policy.json files of the individual policies.
+    #[arg(long, value_delimiter = ',')]
+    pub policies: Vec<PathBuf>,
+    /// predictor.json shared by all objects (20 components).
+    #[arg(long)]
+    pub shared: PathBuf,
+    /// Output folder (policy.json, metrics.json).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `tactile eval`
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    /// predictor.json judging the grasps (its components are the policy's inputs).
+    #[arg(long)]
+    pub predictor: PathBuf,
+    /// policy.json (linear or general).
+    #[arg(long)]
+    pub policy: PathBuf,
+    /// Object.
+    #[arg(long)]
+    pub object: String,
+    /// Random grasps.
+    #[arg(long, default_value_t = 100)]
+    pub trials: usize,
+    /// Regrasps per failed grasp at most.
+    #[arg(long, default_value_t = 3)]
+    pub regrasps: usize,
+}
+
+/// Runs a tactile subcommand.
+pub fn run(g: Global, c: TactileCmd) -> Result<()> {
+    match c {
+        TactileCmd::Collect(a) => run_collect(g, a),
+        TactileCmd::Features(a) => run_features(g, a),
+        TactileCmd::TrainPredictor(a) => run_predictor(g, a),
+        TactileCmd::TrainRegrasp(a) => run_regrasp(g, a),
+        TactileCmd::TrainGeneral(a) => run_general(g, a),
+        TactileCmd::Eval(a) => run_eval(g, a),
+    }
+}
+
+fn run_collect(g: Global, a: CollectArgs) -> Result<()> {
+    if a.trials == 0 {
+        bail!("--trials must be at least 1");
+    }
+    let spec = CollectSpec {
+        objects: parse_objects(&a.objects)?,
+        trials: a.trials,
+        noise_scale: a.noise,
+        seed: g.seed,
+        threads: a.threads.max(1),
+    };
+    let scene = Scene::load(SCENE)?;
+    let pb = bar((spec.objects.len() * a.trials) as u64, "grasps", g.quiet);
+    let t0 = Instant::now();
+    let trials = collect(&scene, &TrialConfig::default(), &spec, &|done, _| {
+        pb.set_position(done as u64)
+    })?;
+    pb.finish_and_clear();
+    let secs = t0.elapsed().as_secs_f64();
+    let dir = write_trials(&a.out, &trials, a.overwrite)?;
+    if !g.quiet {
+        for o in &spec.objects {
+            let n = trials.iter().filter(|t| t.object == *o).count();
+            let held = trials.iter().filter(|t| t.object == *o && t.held).count();
+            println!("{:>9}: {held}/{n} held after the shake", o.name());
+        }
+        println!(
+            "{} trials in {secs:.1} s ({:.1} trials/s on {} threads) -> {}",
+            trials.len(),
+            trials.len() as f64 / secs.max(1e-9),
+            spec.threads,
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+fn feature_cfg(atoms: usize, iterations: usize, with_state: bool) -> GraspFeatureConfig {
+    GraspFeatureConfig {
+        ksvd: KsvdConfig {
+            atoms,
+            iterations,
+            ..KsvdConfig::default()
+        },
+        with_state,
+        ..GraspFeatureConfig::default()
+    }
+}
+
+fn run_features(g: Global, a: FeaturesArgs) -> Result<()> {
+    let trials = read_trials(&a.dataset)?;
+    let chosen = object_trials(&trials, &a.object)?;
+    let seqs: Vec<&GraspSequence> = chosen.iter().map(|t| &t.sequence).collect();
+    let mut cfg = feature_cfg(a.atoms, a.iterations, a.with_state);
+    cfg.ksvd.seed = g.seed;
+    let f = GraspFeatures::learn(&seqs, &cfg)?;
+    save_json(&a.out, &f)?;
+    if !g.quiet {
+        let d = f.describe(seqs[0])?.len();
+        println!(
+            "dictionary of {} codewords on {} grasps: RMSE {:.4} -> {:.4}; descriptor {d} values -> {}",
+            a.atoms,
+            seqs.len(),
+            f.rmse.first().copied().unwrap_or(f64::NAN),
+            f.rmse.last().copied().unwrap_or(f64::NAN),
+            a.out.display()
+        );
+    }
+    Ok(())
+}
+
+fn run_predictor(g: Global, a: PredictorArgs) -> Result<()> {
+    let trials = read_trials(&a.dataset)?;
+    let chosen = object_trials(&trials, &a.object)?;
+    let seqs: Vec<&GraspSequence> = chosen.iter().map(|t| &t.sequence).collect();
+    let held: Vec<bool> = chosen.iter().map(|t| t.held).collect();
+    let features = match &a.features {
+        Some(p) => load_json::<GraspFeatures>(p)?,
+        None => GraspFeatures::learn(&seqs, &feature_cfg(32, 10, a.with_state))?,
+    };
+    let x = seqs
+        .iter()
+        .map(|s| features.describe(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let svm = SvmConfig {
+        seed: g.seed,
+        c: a.c,
+        balanced: a.balanced,
+        ..SvmConfig::default()
+    };
+    let cv = cross_validate(&x, &held, a.folds, &svm)
+        .with_context(|| format!("{}-fold cross-validation", a.folds))?;
+    let name = a.object.join("+");
+    let name = if name.is_empty() {
+        "all".to_string()
+    } else {
+        name
+    };
+    let p = StabilityPredictor::with_features(&name, features, &seqs, &held, &svm, a.components)?;
+    save_json(&a.out.join("predictor.json"), &p)?;
+    save_json(&a.out.join("metrics.json"), &cv)?;
+    if !g.quiet {
+        println!(
+            "{name}: {}-fold CV accuracy {:.1} % on {} grasps ({:.1} % held) -> {}",
+            a.folds,
+            100.0 * cv.accuracy,
+            seqs.len(),
+            100.0 * cv.stable_fraction,
+            a.out.display()
+        );
+    }
+    Ok(())
+}
+
+fn world<'a>(p: &'a StabilityPredictor, object: &str, seed: u64) -> Result<HandWorld<'a>> {
+    let o = parse_objects(&[object.to_string()])?[0];
+    let sim = HandSim::new(&Scene::load(SCENE)?, o, TrialConfig::default())?;
+    Ok(HandWorld::new(sim, p, 1.0, seed))
+}
+
+fn run_regrasp(g: Global, a: RegraspArgs) -> Result<()> {
+    let pred: StabilityPredictor = load_json(&a.predictor)?;
+    let cfg = RegraspConfig {
+        features: pred.pca.dims(),
+        samples_per_update: a.samples,
+        updates: a.updates,
+        seed: g.seed,
+        ..RegraspConfig::default()
+    };
+    let mut w = world(&pred, &pred.object, g.seed.wrapping_add(1))?;
+    let t0 = Instant::now();
+    let run = learn_regrasp(&mut w, &cfg)?;
+    let file = PolicyFile::Linear {
+        object: pred.object.clone(),
+        predictor: a.predictor.clone(),
+        policy: run.policy(cfg.features)?,
+        mean_reward: run.mean_reward.clone(),
+    };
+    save_json(&a.out.join("policy.json"), &file)?;
+    if !g.quiet {
+        let r: Vec<String> = run.mean_reward.iter().map(|r| format!("{r:.2}")).collect();
+        println!(
+            "{}: mean reward per update [{}] ({} grasps, {} regrasps, {:.0} s) -> {}",
+            pred.object,
+            r.join(", "),
+            w.stats.grasps,
+            w.stats.regrasps,
+            t0.elapsed().as_secs_f64(),
+            a.out.display()
+        );
+    }
+    Ok(())
+}
+
+fn run_general(g: Global, a: GeneralArgs) -> Result<()> {
+    let trials = read_trials(&a.dataset)?;
+    let shared: StabilityPredictor = load_json(&a.shared)?;
+    let mut set = TransferSet::default();
+    for path in &a.policies {
+        let PolicyFile::Linear {
+            object,
+            predictor,
+            policy,
+            ..
+        } = load_json(path)?
+        else {
+            bail!("{}: not a linear (individual) policy", path.display());
+        };
+        let own: StabilityPredictor = load_json(&predictor)?;
+        let failed: Vec<&GraspSequence> = object_trials(&trials, std::slice::from_ref(&object))?
+            .into_iter()
+            .filter(|t| !t.held)
+            .map(|t| &t.sequence)
+            .collect();
+        set.extend(transfer_set(&failed, &own, &policy, &shared)?);
+    }
+    if set.len() < 10 {
+        bail!(
+            "the transfer set has {} pairs; at least 10 are needed to split it",
+            set.len()
+        );
+    }
+    let (n_train, n_val) = ((set.len() * 70) / 100, (set.len() * 15) / 100);
+    let (tx, rest_x) = set.inputs.split_at(n_train);
+    let (ty, rest_y) = set.targets.split_at(n_train);
+    let cfg = GeneralPolicyConfig {
+        seed: g.seed,
+        ..GeneralPolicyConfig::default()
+    };
+    let (policy, history) =
+        GeneralPolicy::fit((tx, ty), (&rest_x[..n_val], &rest_y[..n_val]), &cfg)?;
+    save_json(&a.out.join("metrics.json"), &history)?;
+    if !g.quiet {
+        println!(
+            "general policy ({} parameters) on {} transfer pairs, best epoch {} -> {}",
+            policy.parameters(),
+            set.len(),
+            history.best_epoch,
+            a.out.display()
+        );
+    }
+    save_json(&a.out.join("policy.json"), &PolicyFile::General { policy })?;
+    Ok(())
+}
+
+fn run_eval(g: Global, a: EvalArgs) -> Result<()> {
+    let pred: StabilityPredictor = load_json(&a.predictor)?;
+    let policy: Box<dyn RegraspPolicy> = match load_json(&a.policy)? {
+        PolicyFile::Linear { policy, .. } => Box::new(policy),
+        PolicyFile::General { policy } => Box::new(policy),
+    };
+    let mut w = world(&pred, &a.object, g.seed)?;
+    let pb = bar(a.trials as u64, "trials", g.quiet);
+    let ev = evaluate(&mut w, policy.as_ref(), a.trials, a.regrasps, &|d, _| {
+        pb.set_position(d as u64)
+    })?;
+    pb.finish_and_clear();
+    let within: Vec<String> = (1..=a.regrasps)
+        .map(|k| format!("{k}: {:.1} %", 100.0 * ev.rate_within(k)))
+        .collect();
+    println!(
+        "{}: no regrasp {:.1} %; within {} ({} trials, {} regrasps)",
+        a.object,
+        100.0 * ev.base_rate(),
+        within.join(", "),
+        ev.trials,
+        ev.regrasps
+    );
+    if !g.quiet {
+        println!("{}", serde_json::to_string(&ev)?);
+    }
+    Ok(())
+}

@@ -1,0 +1,85 @@
+use super::*;
+use closedloop_core::seed::{rng_from_seed, standard_normal};
+
+/// A synthetic 3-fingertip grasp whose contact sits at electrode `at` and grows over
+/// `frames` frames.
+fn grasp(frames: usize, at: usize, seed: u64) -> GraspSequence {
+    let mut rng = rng_from_seed(seed);
+    let mut g = GraspSequence::default();
+    for t in 0..frames {
+        let mut row = vec![0.0; 3 * ELECTRODES];
+        for f in 0..3 {
+            row[f * ELECTRODES + (at + f) % ELECTRODES] = t as f64 / frames as f64;
+            row[f * ELECTRODES + (at + f + 1) % ELECTRODES] =
+                0.5 * t as f64 / frames as f64 + 0.01 * standard_normal(&mut rng).abs();
+        }
+        g.tactile.push(row);
+        g.state.push((0..13).map(|k| (k * t) as f64).collect());
+    }
+    g
+}
+
+fn small() -> GraspFeatureConfig {
+    GraspFeatureConfig {
+        ksvd: KsvdConfig {
+            atoms: 8,
+            iterations: 3,
+            ..KsvdConfig::default()
+        },
+        ..GraspFeatureConfig::default()
+    }
+}
+
+/// Descriptors have 3 × S × T × M values (+ T × 13 with the state), and a stored
+/// extractor describes grasps exactly as the learned one.
+#[test]
+fn descriptors_have_their_size_and_survive_serialisation() {
+    let gs: Vec<GraspSequence> = (0..6).map(|i| grasp(20, i, i as u64)).collect();
+    let refs: Vec<&GraspSequence> = gs.iter().collect();
+    let f = GraspFeatures::learn(&refs, &small()).expect("learn");
+    let d = f.describe(&gs[0]).expect("describe");
+    assert_eq!(d.len(), 3 * 5 * 7 * 8);
+    assert!(d.iter().any(|v| *v > 0.0));
+    let json = serde_json::to_string(&f).expect("serialise");
+    let back: GraspFeatures = serde_json::from_str(&json).expect("deserialise");
+    assert_eq!(
+        back.describe(&gs[3]).expect("describe"),
+        f.describe(&gs[3]).expect("describe")
+    );
+
+    let with_state = GraspFeatures::learn(
+        &refs,
+        &GraspFeatureConfig {
+            with_state: true,
+            ..small()
+        },
+    )
+    .expect("learn");
+    let d = with_state.describe(&gs[0]).expect("describe");
+    assert_eq!(d.len(), 3 * 5 * 7 * 8 + 7 * 13);
+    // The pooled state's first cell is the max over all frames of k·t: value 13 → 12·19.
+    assert_eq!(d[3 * 5 * 7 * 8 + 12], (12 * 19) as f64);
+}
+
+/// Bad input: frames of the wrong width, sequences shorter than the temporal pyramid,
+/// a stored dictionary of a broken shape.
+#[test]
+fn bad_grasps_are_refused_with_their_reason() {
+    let gs: Vec<GraspSequence> = (0..4).map(|i| grasp(20, i, 0)).collect();
+    let refs: Vec<&GraspSequence> = gs.iter().collect();
+    let f = GraspFeatures::learn(&refs, &small()).expect("learn");
+    let mut bad = gs[0].clone();
+    bad.tactile[3].pop();
+    assert!(matches!(f.describe(&bad), Err(TactileError::Shape(_))));
+    assert!(matches!(
+        f.describe(&grasp(3, 0, 0)),
+        Err(TactileError::SequenceTooShort {
+            frames: 3,
+            cells: 4
+        })
+    ));
+    assert!(GraspFeatures::learn(&[], &small()).is_err());
+    let mut v: serde_json::Value = serde_json::to_value(&f).expect("value");
+    v["patch_len"] = serde_json::json!(7);
+    assert!(serde_json::from_value::<GraspFeatures>(v).is_err());
+}

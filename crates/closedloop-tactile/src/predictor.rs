@@ -1,0 +1,95 @@
+//! The grasp-stability predictor of Sec. 4.5.1 as one trained artefact: the feature
+//! extractor (its learned dictionary included) and the linear SVM on its descriptors,
+//! plus the PCA the regrasp policies read (Sec. 4.4.1: the leading components of the
+//! same descriptors). Saved and loaded as one JSON file.
+
+use crate::TactileError;
+use crate::features::{GraspFeatureConfig, GraspFeatures, GraspSequence};
+use crate::pca::Pca;
+use crate::svm::{LinearSvm, SvmConfig};
+use serde::{Deserialize, Serialize};
+
+/// A trained predictor.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct StabilityPredictor {
+    /// The object it was trained on (a name; `all` for a combined one).
+    pub object: String,
+    /// Descriptor extraction.
+    pub features: GraspFeatures,
+    /// Stable (true) vs. failing grasps.
+    pub svm: LinearSvm,
+    /// The regrasp policies' inputs.
+    pub pca: Pca,
+}
+
+/// What the predictor sees of one grasp.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assessment {
+    /// The descriptor.
+    pub descriptor: Vec<f64>,
+    /// The SVM's decision value (positive: stable).
+    pub decision: f64,
+    /// The leading principal components of the descriptor, each in units of its standard
+    /// deviation over the training grasps (what the regrasp policies read).
+    pub components: Vec<f64>,
+}
+
+impl StabilityPredictor {
+    /// Learns the dictionary on `grasps`, then as [`StabilityPredictor::with_features`].
+    pub fn train(
+        object: &str,
+        grasps: &[&GraspSequence],
+        held: &[bool],
+        features: &GraspFeatureConfig,
+        svm: &SvmConfig,
+        components: usize,
+    ) -> Result<Self, TactileError> {
+        let features = GraspFeatures::learn(grasps, features)?;
+        Self::with_features(object, features, grasps, held, svm, components)
+    }
+
+    /// Describes `grasps` with `features`, fits the SVM on `held` and the PCA with
+    /// `components` components.
+    pub fn with_features(
+        object: &str,
+        features: GraspFeatures,
+        grasps: &[&GraspSequence],
+        held: &[bool],
+        svm: &SvmConfig,
+        components: usize,
+    ) -> Result<Self, TactileError> {
+        if grasps.len() != held.len() {
+            return Err(TactileError::Shape(format!(
+                "{} grasps but {} outcomes",
+                grasps.len(),
+                held.len()
+            )));
+        }
+        let x = grasps
+            .iter()
+            .map(|g| features.describe(g))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            object: object.into(),
+            svm: LinearSvm::fit(&x, held, svm)?,
+            pca: Pca::fit(&x, components)?,
+            features,
+        })
+    }
+
+    /// Describes, classifies and projects one grasp.
+    pub fn assess(&self, grasp: &GraspSequence) -> Result<Assessment, TactileError> {
+        let descriptor = self.features.describe(grasp)?;
+        Ok(Assessment {
+            decision: self.svm.decision(&descriptor)?,
+            components: self
+                .pca
+                .transform(&descriptor)?
+                .iter()
+                .zip(&self.pca.variance)
+                .map(|(c, v)| c / v.sqrt().max(1e-12))
+                .collect(),
+            descriptor,
+        })
+    }
+}
