@@ -26,6 +26,9 @@ pub enum BenchCmd {
     Ppo(super::bench_ppo::PpoBenchArgs),
     /// SimOpt parameter samples/s on drawer_v1 (1 vs all threads) vs the raw simulator rate.
     Simopt(super::bench_simopt::SimOptBenchArgs),
+    /// Grasp trials/s of the tactile hand; K-SVD and Batch-OMP vs scikit-learn on the same
+    /// tactile patches.
+    Tactile(super::bench_tactile::TactileBenchArgs),
 }
 
 /// Arguments of `bench sim`.
@@ -151,6 +154,7 @@ pub fn run(g: Global, c: BenchCmd) -> Result<()> {
         BenchCmd::Nets(a) => super::bench_nets::run(g, a),
         BenchCmd::Ppo(a) => super::bench_ppo::run(g, a),
         BenchCmd::Simopt(a) => super::bench_simopt::run(g, a),
+        BenchCmd::Tactile(a) => super::bench_tactile::run(g, a),
         BenchCmd::Sim(a) => {
             let scene = Scene::load(&a.scene)?;
             let mut rust = serde_json::Map::new();

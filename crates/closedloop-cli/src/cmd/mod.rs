@@ -4,6 +4,7 @@ pub mod bench;
 pub mod bench_nets;
 pub mod bench_ppo;
 pub mod bench_simopt;
+pub mod bench_tactile;
 pub mod bench_traj;
 pub mod checkpoint;
 pub mod dataset;
