@@ -101,9 +101,17 @@ pub fn run(g: Global, a: TactileBenchArgs) -> Result<()> {
     let rmse = ((&y - dict.coder.dictionary() * &codes).norm_squared() / y.len() as f64).sqrt();
     std::fs::create_dir_all(&a.out)?;
     // Column-major H × N is row-major N × H: one patch per row, one codeword per row.
-    write_npy(&a.out.join("patches.npy"), &[y.ncols(), y.nrows()], y.as_slice())?;
+    write_npy(
+        &a.out.join("patches.npy"),
+        &[y.ncols(), y.nrows()],
+        y.as_slice(),
+    )?;
     let d = dict.coder.dictionary();
-    write_npy(&a.out.join("dictionary.npy"), &[d.ncols(), d.nrows()], d.as_slice())?;
+    write_npy(
+        &a.out.join("dictionary.npy"),
+        &[d.ncols(), d.nrows()],
+        d.as_slice(),
+    )?;
     let n = y.ncols() as f64;
     println!(
         "{} patches of 3 x 3, {} codewords, K = {}, {} iterations",
@@ -112,7 +120,10 @@ pub fn run(g: Global, a: TactileBenchArgs) -> Result<()> {
         a.sparsity,
         a.iterations
     );
-    println!("{:<14} {:>14} {:>14} {:>12}", "", "learn s", "OMP codes/s", "RMSE");
+    println!(
+        "{:<14} {:>14} {:>14} {:>12}",
+        "", "learn s", "OMP codes/s", "RMSE"
+    );
     println!(
         "{:<14} {:>14.3} {:>14.0} {:>12.4}",
         "closedloop",

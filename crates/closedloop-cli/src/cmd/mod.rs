@@ -23,6 +23,7 @@ pub mod simopt;
 pub mod simopt_io;
 pub mod tactile;
 mod tactile_io;
+mod tactile_policy;
 pub mod tcn;
 pub mod train;
 pub mod train_pose;
