@@ -152,36 +152,19 @@ fn bad_tactile_inputs_are_refused_with_their_reason() {
         .stderr(contains("unknown object 'teapot'"));
     collect(root);
     let grasps = root.join("grasps");
-    closedloop()
-        .args([
-            "tactile",
-            "train-predictor",
-            "--object",
-            "ball",
-            "--dataset",
-        ])
-        .arg(&grasps)
-        .arg("--out")
-        .arg(root.join("p"))
-        .assert()
-        .failure()
-        .stderr(contains("no grasps of the ball"));
+    let predictor = |extra: &[&str]| {
+        closedloop()
+            .args(["tactile", "train-predictor", "--dataset"])
+            .arg(&grasps)
+            .arg("--out")
+            .arg(root.join("p"))
+            .args(extra)
+            .assert()
+            .failure()
+    };
+    predictor(&["--object", "ball"]).stderr(contains("no grasps of the ball"));
     // More folds than grasps: a fold would test nothing.
-    closedloop()
-        .args([
-            "tactile",
-            "train-predictor",
-            "--object",
-            "cylinder",
-            "--folds",
-            "11",
-        ])
-        .arg("--dataset")
-        .arg(&grasps)
-        .arg("--out")
-        .arg(root.join("p"))
-        .assert()
-        .failure()
+    predictor(&["--object", "cylinder", "--folds", "11"])
         .stderr(contains("degenerate fold").and(contains("cannot fill 11 folds")));
     closedloop()
         .args([
@@ -192,8 +175,8 @@ fn bad_tactile_inputs_are_refused_with_their_reason() {
             "4",
             "--iterations",
             "1",
-            "--dataset",
         ])
+        .arg("--dataset")
         .arg(&grasps)
         .arg("--out")
         .arg(root.join("f.json"))
@@ -205,21 +188,8 @@ fn bad_tactile_inputs_are_refused_with_their_reason() {
     // Settings for 2 × 2 patches over a dictionary of 3 × 3 codewords.
     f["config"]["sthmp"]["patch"] = serde_json::json!(2);
     std::fs::write(root.join("f4.json"), f.to_string()).expect("write");
-    closedloop()
-        .args([
-            "tactile",
-            "train-predictor",
-            "--object",
-            "cylinder",
-            "--dataset",
-        ])
-        .arg(&grasps)
-        .arg("--features")
-        .arg(root.join("f4.json"))
-        .arg("--out")
-        .arg(root.join("p"))
-        .assert()
-        .failure()
+    let f4 = root.join("f4.json").display().to_string();
+    predictor(&["--object", "cylinder", "--features", &f4])
         .stderr(contains("codewords have 9 values but the patches have 4"));
 }
 
