@@ -59,8 +59,8 @@ fn report(label: &str, rows: &[Vec<f64>], ts: &[&GraspTrial], nominal: &MountPos
     };
     let (a, test) = (design(0, half), design(half, ts.len()));
     let mut line = format!("{label}: held-out R² of x y z roll pitch yaw:");
-    for k in 0..6 {
-        let err = |i: usize| ts[i].pose[k] - nominal[k];
+    for (k, nominal_k) in nominal.iter().enumerate() {
+        let err = |i: usize| ts[i].pose[k] - nominal_k;
         let b = DVector::from_fn(half, |i, _| err(i));
         let gram = a.transpose() * &a + DMatrix::identity(d + 1, d + 1) * half as f64;
         let Some(chol) = gram.cholesky() else {
