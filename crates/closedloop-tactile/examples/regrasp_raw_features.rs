@@ -1,0 +1,108 @@
+//! Diagnostic: REPS regrasping of the cylinder with another policy input — the 5 whitened
+//! principal components of the window means of the 57 electrodes and 13 state values
+//! (which keep a grasp's tilt, see `pose_from_touch`) instead of those of the ST-HMP
+//! descriptor. The stability predictor (the SVM on the descriptor) still judges grasps.
+//!
+//! `cargo run -p closedloop-tactile --example regrasp_raw_features -- DATASET [UPDATES]`
+
+use closedloop_sim::Scene;
+use closedloop_tactile::dataset::read_trials;
+use closedloop_tactile::hand::{GraspObject, HandSim, HandWorld, TrialConfig};
+use closedloop_tactile::regrasp::{ADJUSTMENT_DIMS, Grasp, GraspWorld};
+use closedloop_tactile::{
+    GraspFeatureConfig, GraspSequence, Pca, RegraspConfig, StabilityPredictor, SvmConfig,
+    TactileError, learn_regrasp,
+};
+
+fn raw_means(s: &GraspSequence) -> Vec<f64> {
+    let n = s.len().max(1) as f64;
+    let mut out = vec![0.0; s.tactile[0].len() + s.state[0].len()];
+    for (t, st) in s.tactile.iter().zip(&s.state) {
+        for (o, v) in out.iter_mut().zip(t.iter().chain(st)) {
+            *o += v / n;
+        }
+    }
+    out
+}
+
+/// The hand world with the policy's features replaced.
+struct RawWorld<'a> {
+    inner: HandWorld<'a>,
+    pca: Pca,
+}
+
+impl RawWorld<'_> {
+    fn swap(&self, g: Grasp) -> Result<Grasp, TactileError> {
+        let rec = self
+            .inner
+            .last
+            .as_ref()
+            .ok_or_else(|| TactileError::Sim("no grasp".into()))?;
+        let c = self.pca.transform(&raw_means(&rec.sequence))?;
+        let features = c
+            .iter()
+            .zip(&self.pca.variance)
+            .map(|(c, v)| c / v.sqrt().max(1e-12))
+            .collect();
+        Ok(Grasp { features, ..g })
+    }
+}
+
+impl GraspWorld for RawWorld<'_> {
+    fn random_grasp(&mut self) -> Result<Grasp, TactileError> {
+        let g = self.inner.random_grasp()?;
+        self.swap(g)
+    }
+    fn regrasp(&mut self, a: &[f64; ADJUSTMENT_DIMS]) -> Result<Grasp, TactileError> {
+        let g = self.inner.regrasp(a)?;
+        self.swap(g)
+    }
+    fn shake(&mut self) -> Result<bool, TactileError> {
+        self.inner.shake()
+    }
+}
+
+fn main() -> Result<(), TactileError> {
+    let path = std::env::args()
+        .nth(1)
+        .ok_or_else(|| TactileError::Config("usage: DATASET [UPDATES]".into()))?;
+    let updates = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(8);
+    let trials = read_trials(std::path::Path::new(&path))?;
+    let o = GraspObject::Cylinder;
+    let ts: Vec<_> = trials.iter().filter(|t| t.object == o).collect();
+    let seqs: Vec<&GraspSequence> = ts.iter().map(|t| &t.sequence).collect();
+    let held: Vec<bool> = ts.iter().map(|t| t.held).collect();
+    let features = GraspFeatureConfig {
+        with_state: true,
+        ..GraspFeatureConfig::default()
+    };
+    let svm = SvmConfig {
+        balanced: true,
+        ..SvmConfig::default()
+    };
+    let pred = StabilityPredictor::train(o.name(), &seqs, &held, &features, &svm, 5)?;
+    let raw: Vec<Vec<f64>> = seqs.iter().map(|s| raw_means(s)).collect();
+    let pca = Pca::fit(&raw, 5)?;
+    let scene = Scene::load("hand3_tactile_v1").map_err(|e| TactileError::Sim(e.to_string()))?;
+    let sim = HandSim::new(&scene, o, TrialConfig::default())?;
+    let mut world = RawWorld {
+        inner: HandWorld::new(sim, &pred, 1.0, 4),
+        pca,
+    };
+    let cfg = RegraspConfig {
+        features: 5,
+        updates,
+        seed: 3,
+        ..RegraspConfig::default()
+    };
+    let run = learn_regrasp(&mut world, &cfg)?;
+    let r: Vec<String> = run.mean_reward.iter().map(|v| format!("{v:.3}")).collect();
+    println!(
+        "cylinder, raw-mean components: REPS mean reward per update [{}]",
+        r.join(", ")
+    );
+    Ok(())
+}
