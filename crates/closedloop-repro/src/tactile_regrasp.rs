@@ -18,7 +18,7 @@
 //!
 //! The objects' jobs run `threads` at a time; every job has its own seed.
 
-use crate::tactile_report::{self, General, ObjectResult, Outcome};
+use crate::tactile_report::{self, ObjectResult, Outcome};
 use crate::workers::map_in_threads;
 use crate::{Budget, Report, ReproError};
 use closedloop_core::seed::SeedSeq;
@@ -28,11 +28,10 @@ use closedloop_tactile::evaluate::evaluate;
 use closedloop_tactile::hand::{
     CollectSpec, GraspObject, HandSim, HandWorld, SCENE, TrialConfig, collect,
 };
-use closedloop_tactile::transfer::{TransferSet, transfer_set};
+use closedloop_tactile::transfer::{MIN_PAIRS, TransferSet, transfer_set};
 use closedloop_tactile::{
-    GeneralPolicy, GeneralPolicyConfig, GraspFeatureConfig, GraspFeatures, GraspSequence,
-    KsvdConfig, RegraspConfig, StabilityPredictor, SvmConfig, TactileError, cross_validate,
-    learn_regrasp,
+    GeneralPolicyConfig, GraspFeatureConfig, GraspFeatures, GraspSequence, KsvdConfig,
+    RegraspConfig, StabilityPredictor, SvmConfig, TactileError, cross_validate, learn_regrasp,
 };
 use std::time::Instant;
 
@@ -82,26 +81,34 @@ fn features_cfg(p: &Protocol, with_state: bool) -> GraspFeatureConfig {
     }
 }
 
-/// Cross-validated accuracy of the (plain) SVM on `trials`' descriptors.
-fn cv_accuracy(
+/// One set of grasps described by a dictionary learned on them (without their labels).
+struct Described {
+    features: GraspFeatures,
+    x: Vec<Vec<f64>>,
+    held: Vec<bool>,
+}
+
+fn describe(
     trials: &[&GraspTrial],
     p: &Protocol,
     with_state: bool,
-    seed: u64,
-) -> Result<Option<f64>, ReproError> {
+) -> Result<Described, ReproError> {
     let seqs: Vec<&GraspSequence> = trials.iter().map(|t| &t.sequence).collect();
-    let y: Vec<bool> = trials.iter().map(|t| t.held).collect();
-    let f = GraspFeatures::learn(&seqs, &features_cfg(p, with_state)).map_err(tactile)?;
-    let x = seqs
-        .iter()
-        .map(|s| f.describe(s))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(tactile)?;
+    let features = GraspFeatures::learn(&seqs, &features_cfg(p, with_state)).map_err(tactile)?;
+    Ok(Described {
+        x: features.describe_all(&seqs).map_err(tactile)?,
+        held: trials.iter().map(|t| t.held).collect(),
+        features,
+    })
+}
+
+/// Cross-validated accuracy of the (plain) SVM on the descriptors.
+fn cv_accuracy(d: &Described, p: &Protocol, seed: u64) -> Result<Option<f64>, ReproError> {
     let svm = SvmConfig {
         seed,
         ..SvmConfig::default()
     };
-    match cross_validate(&x, &y, p.folds, &svm) {
+    match cross_validate(&d.x, &d.held, p.folds, &svm) {
         Ok(cv) => Ok(Some(cv.accuracy)),
         // Too few failures or successes for the folds: reported as missing, not as 0.
         Err(TactileError::DegenerateFold(_)) => Ok(None),
@@ -110,23 +117,21 @@ fn cv_accuracy(
 }
 
 /// The predictor that judges grasps during regrasping (combined features, balanced
-/// classes) with `components` principal components.
+/// classes) with `components` principal components, from descriptors made with the
+/// combined features.
 fn predictor(
     name: &str,
-    trials: &[&GraspTrial],
-    p: &Protocol,
+    d: Described,
     components: usize,
     seed: u64,
 ) -> Result<StabilityPredictor, ReproError> {
-    let seqs: Vec<&GraspSequence> = trials.iter().map(|t| &t.sequence).collect();
-    let y: Vec<bool> = trials.iter().map(|t| t.held).collect();
     let svm = SvmConfig {
         seed,
         balanced: true,
         ..SvmConfig::default()
     };
-    let k = components.min(trials.len().saturating_sub(1)).max(1);
-    StabilityPredictor::train(name, &seqs, &y, &features_cfg(p, true), &svm, k).map_err(tactile)
+    let k = components.min(d.x.len().saturating_sub(1)).max(1);
+    StabilityPredictor::with_features(name, d.features, &d.x, &d.held, &svm, k).map_err(tactile)
 }
 
 /// Runs the reproduction.
@@ -160,7 +165,12 @@ pub fn run(
 
     let training = [GraspObject::Cylinder, GraspObject::Box, GraspObject::Ball];
     let shared_trials: Vec<&GraspTrial> = training.iter().flat_map(|o| of(*o)).collect();
-    let shared = predictor("cylinder+box+ball", &shared_trials, &p, 20, seeds.child(1))?;
+    let shared = predictor(
+        "cylinder+box+ball",
+        describe(&shared_trials, &p, true)?,
+        20,
+        seeds.child(1),
+    )?;
     progress("shared predictor trained");
 
     let t1 = Instant::now();
@@ -184,7 +194,16 @@ pub fn run(
             pooled.extend(t.clone());
         }
     }
-    let general = train_general(&pooled, seeds.child(2))?;
+    // Too few pairs to split (tiny budgets): no general policy, reported as such.
+    let general = if pooled.len() < MIN_PAIRS {
+        None
+    } else {
+        let cfg = GeneralPolicyConfig {
+            seed: seeds.child(2),
+            ..GeneralPolicyConfig::default()
+        };
+        Some(pooled.fit_general(&cfg).map_err(tactile)?)
+    };
     progress(&format!("general policy: {} transfer pairs", pooled.len()));
     let general_eval = match &general {
         Some(g) => Some(map_in_threads(
@@ -228,8 +247,10 @@ fn object_job(
 ) -> Result<ObjectResult, ReproError> {
     let seeds = SeedSeq::new(seed);
     let held = trials.iter().filter(|t| t.held).count();
-    let cv_tactile = cv_accuracy(trials, p, false, seeds.child(0))?;
-    let cv_combined = cv_accuracy(trials, p, true, seeds.child(1))?;
+    let cv_tactile = cv_accuracy(&describe(trials, p, false)?, p, seeds.child(0))?;
+    // The combined descriptors serve the cross-validation and the regrasp predictor.
+    let combined = describe(trials, p, true)?;
+    let cv_combined = cv_accuracy(&combined, p, seeds.child(1))?;
     say(&format!(
         "{}: {held}/{} held; CV accuracy tactile {cv_tactile:?}, + force/angles {cv_combined:?}",
         o.name(),
@@ -248,7 +269,7 @@ fn object_job(
     if o == GraspObject::Novel || held == 0 || held == trials.len() {
         return Ok(result);
     }
-    let pred = predictor(o.name(), trials, p, 5, seeds.child(2))?;
+    let pred = predictor(o.name(), combined, 5, seeds.child(2))?;
     let reps = RegraspConfig {
         features: pred.pca.dims(),
         samples_per_update: p.samples_per_update,
@@ -277,48 +298,4 @@ fn object_job(
         .collect();
     result.transfer = Some(transfer_set(&failed, &pred, &policy, shared).map_err(tactile)?);
     Ok(result)
-}
-
-/// The general policy on a 70 / 15 / 15 split of the pooled transfer set, with its
-/// test-split mean squared error (m², rad² averaged over the 6 outputs); none when the set
-/// is too small to split.
-fn train_general(set: &TransferSet, seed: u64) -> Result<Option<General>, ReproError> {
-    use rand::seq::SliceRandom;
-    let n = set.len();
-    if n < 10 {
-        return Ok(None);
-    }
-    let mut order: Vec<usize> = (0..n).collect();
-    order.shuffle(&mut closedloop_core::seed::rng_from_seed(seed));
-    let (n_train, n_val) = ((n * 70) / 100, ((n * 15) / 100).max(1));
-    let pick =
-        |idx: &[usize], from: &[Vec<f64>]| idx.iter().map(|&i| from[i].clone()).collect::<Vec<_>>();
-    let (tr, rest) = order.split_at(n_train);
-    let (va, te) = rest.split_at(n_val);
-    let cfg = GeneralPolicyConfig {
-        seed,
-        ..GeneralPolicyConfig::default()
-    };
-    let (policy, history) = GeneralPolicy::fit(
-        (&pick(tr, &set.inputs), &pick(tr, &set.targets)),
-        (&pick(va, &set.inputs), &pick(va, &set.targets)),
-        &cfg,
-    )
-    .map_err(tactile)?;
-    let mut se = 0.0;
-    for &i in te {
-        let y = policy.act(&set.inputs[i]).map_err(tactile)?;
-        se += y
-            .iter()
-            .zip(&set.targets[i])
-            .map(|(a, b)| (a - b).powi(2))
-            .sum::<f64>();
-    }
-    let test_mse = se / (te.len() * 6).max(1) as f64;
-    Ok(Some(General {
-        policy,
-        history,
-        test_mse,
-        split: [tr.len(), va.len(), te.len()],
-    }))
 }

@@ -6,8 +6,7 @@ use crate::tactile_regrasp::Protocol;
 use crate::{Budget, Report, ReproError};
 use closedloop_tactile::evaluate::RegraspEvaluation;
 use closedloop_tactile::hand::GraspObject;
-use closedloop_tactile::transfer::TransferSet;
-use closedloop_tactile::{GeneralPolicy, LmHistory};
+use closedloop_tactile::transfer::{GeneralFit, TransferSet};
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -33,20 +32,6 @@ pub struct ObjectResult {
     pub transfer: Option<TransferSet>,
 }
 
-/// The general policy.
-#[derive(Debug, Clone, Serialize)]
-pub struct General {
-    /// The network.
-    #[serde(skip)]
-    pub policy: GeneralPolicy,
-    /// Levenberg–Marquardt's history.
-    pub history: LmHistory,
-    /// Test-split MSE (per output).
-    pub test_mse: f64,
-    /// Train / validation / test pairs.
-    pub split: [usize; 3],
-}
-
 /// Everything the run measured.
 #[derive(Debug, Clone, Serialize)]
 pub struct Outcome {
@@ -67,7 +52,7 @@ pub struct Outcome {
     /// Pairs in the pooled transfer set.
     pub transfer_pairs: usize,
     /// The general policy, if the transfer set was large enough.
-    pub general: Option<General>,
+    pub general: Option<GeneralFit>,
     /// Its evaluation with one regrasp, per object in `GraspObject::ALL` order.
     pub general_eval: Option<Vec<RegraspEvaluation>>,
 }

@@ -15,18 +15,6 @@ use closedloop_tactile::{
 };
 use nalgebra::{DMatrix, DVector};
 
-/// Window means of every electrode and state value.
-fn raw_means(s: &GraspSequence) -> Vec<f64> {
-    let n = s.len().max(1) as f64;
-    let mut out = vec![0.0; s.tactile[0].len() + s.state[0].len()];
-    for (t, st) in s.tactile.iter().zip(&s.state) {
-        for (o, v) in out.iter_mut().zip(t.iter().chain(st)) {
-            *o += v / n;
-        }
-    }
-    out
-}
-
 /// Held-out R² of each pose dimension's error from `rows` (ridge on the first `half`).
 fn report(label: &str, rows: &[Vec<f64>], ts: &[&GraspTrial], nominal: &MountPose, half: usize) {
     let d = rows[0].len();
@@ -88,7 +76,7 @@ fn main() -> Result<(), TactileError> {
         let seqs: Vec<&GraspSequence> = ts.iter().map(|t| &t.sequence).collect();
         let held: Vec<bool> = ts.iter().map(|t| t.held).collect();
         let nominal = cfg.nominal_pose(o);
-        let raw: Vec<Vec<f64>> = seqs.iter().map(|s| raw_means(s)).collect();
+        let raw: Vec<Vec<f64>> = seqs.iter().map(|s| s.window_means()).collect();
         report(
             &format!("{} raw means (70)", o.name()),
             &raw,

@@ -14,17 +14,6 @@ use closedloop_tactile::{
     TactileError, learn_regrasp,
 };
 
-fn raw_means(s: &GraspSequence) -> Vec<f64> {
-    let n = s.len().max(1) as f64;
-    let mut out = vec![0.0; s.tactile[0].len() + s.state[0].len()];
-    for (t, st) in s.tactile.iter().zip(&s.state) {
-        for (o, v) in out.iter_mut().zip(t.iter().chain(st)) {
-            *o += v / n;
-        }
-    }
-    out
-}
-
 /// The hand world with the policy's features replaced.
 struct RawWorld<'a> {
     inner: HandWorld<'a>,
@@ -38,12 +27,7 @@ impl RawWorld<'_> {
             .last
             .as_ref()
             .ok_or_else(|| TactileError::Sim("no grasp".into()))?;
-        let c = self.pca.transform(&raw_means(&rec.sequence))?;
-        let features = c
-            .iter()
-            .zip(&self.pca.variance)
-            .map(|(c, v)| c / v.sqrt().max(1e-12))
-            .collect();
+        let features = self.pca.transform_whitened(&rec.sequence.window_means())?;
         Ok(Grasp { features, ..g })
     }
 }
@@ -84,7 +68,7 @@ fn main() -> Result<(), TactileError> {
         ..SvmConfig::default()
     };
     let pred = StabilityPredictor::train(o.name(), &seqs, &held, &features, &svm, 5)?;
-    let raw: Vec<Vec<f64>> = seqs.iter().map(|s| raw_means(s)).collect();
+    let raw: Vec<Vec<f64>> = seqs.iter().map(|s| s.window_means()).collect();
     let pca = Pca::fit(&raw, 5)?;
     let scene = Scene::load("hand3_tactile_v1").map_err(|e| TactileError::Sim(e.to_string()))?;
     let sim = HandSim::new(&scene, o, TrialConfig::default())?;

@@ -50,6 +50,20 @@ impl GraspSequence {
         self.state.truncate(n);
     }
 
+    /// The mean over the window of every electrode value, then of every non-tactile value.
+    pub fn window_means(&self) -> Vec<f64> {
+        let n = self.len().max(1) as f64;
+        let width =
+            self.tactile.first().map_or(0, Vec::len) + self.state.first().map_or(0, Vec::len);
+        let mut out = vec![0.0; width];
+        for (t, st) in self.tactile.iter().zip(&self.state) {
+            for (o, v) in out.iter_mut().zip(t.iter().chain(st)) {
+                *o += v / n;
+            }
+        }
+        out
+    }
+
     /// The tactile images, `frames[t][sensor]` (5 × 5 row-major each).
     pub fn images(&self) -> Result<Vec<Vec<Vec<f64>>>, TactileError> {
         self.tactile
@@ -199,6 +213,11 @@ impl GraspFeatures {
     /// The ST-HMP extractor.
     pub fn extractor(&self) -> &StHmp {
         &self.extractor
+    }
+
+    /// Feature vectors of `grasps`, in order.
+    pub fn describe_all(&self, grasps: &[&GraspSequence]) -> Result<Vec<Vec<f64>>, TactileError> {
+        grasps.iter().map(|g| self.describe(g)).collect()
     }
 
     /// Feature vector of one grasp.

@@ -83,3 +83,15 @@ fn bad_grasps_are_refused_with_their_reason() {
     v["patch_len"] = serde_json::json!(7);
     assert!(serde_json::from_value::<GraspFeatures>(v).is_err());
 }
+
+/// Window means: every electrode's, then every state value's mean over the frames.
+#[test]
+fn window_means_average_every_value_over_the_frames() {
+    let g = grasp(20, 4, 0);
+    let m = g.window_means();
+    assert_eq!(m.len(), 3 * ELECTRODES + 13);
+    // Electrode 4 of fingertip 0 grows as t / 20: mean 19 / 40.
+    assert!((m[4] - 19.0 / 40.0).abs() < 1e-12);
+    // State value k is k·t: mean 9.5 k.
+    assert!((m[3 * ELECTRODES + 2] - 19.0).abs() < 1e-12);
+}

@@ -105,6 +105,17 @@ impl Pca {
             .collect())
     }
 
+    /// The projection of `x` in units of each component's standard deviation over the
+    /// training examples (whitened).
+    pub fn transform_whitened(&self, x: &[f64]) -> Result<Vec<f64>, TactileError> {
+        Ok(self
+            .transform(x)?
+            .iter()
+            .zip(&self.variance)
+            .map(|(c, v)| c / v.sqrt().max(1e-12))
+            .collect())
+    }
+
     /// Fraction of the total variance the components keep.
     pub fn explained(&self) -> f64 {
         self.variance.iter().sum::<f64>() / self.total_variance.max(1e-300)
@@ -179,6 +190,21 @@ mod tests {
             assert!(pca.explained() > 0.95);
             let z = pca.transform(&x[0]).expect("projection");
             assert_eq!(z.len(), 3);
+        }
+    }
+
+    /// Whitened projections of the training examples have unit variance per component.
+    #[test]
+    fn whitened_components_have_unit_variance_on_the_training_set() {
+        let (x, _) = data(400, 6, 3);
+        let pca = Pca::fit(&x, 3).expect("pca");
+        let z: Vec<Vec<f64>> = x
+            .iter()
+            .map(|r| pca.transform_whitened(r).expect("z"))
+            .collect();
+        for k in 0..3 {
+            let var = z.iter().map(|r| r[k] * r[k]).sum::<f64>() / (z.len() - 1) as f64;
+            assert!((var - 1.0).abs() < 0.02, "component {k}: variance {var}");
         }
     }
 

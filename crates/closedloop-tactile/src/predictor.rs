@@ -35,7 +35,8 @@ pub struct Assessment {
 }
 
 impl StabilityPredictor {
-    /// Learns the dictionary on `grasps`, then as [`StabilityPredictor::with_features`].
+    /// Learns the dictionary on `grasps`, describes them, then as
+    /// [`StabilityPredictor::with_features`].
     pub fn train(
         object: &str,
         grasps: &[&GraspSequence],
@@ -45,34 +46,31 @@ impl StabilityPredictor {
         components: usize,
     ) -> Result<Self, TactileError> {
         let features = GraspFeatures::learn(grasps, features)?;
-        Self::with_features(object, features, grasps, held, svm, components)
+        let x = features.describe_all(grasps)?;
+        Self::with_features(object, features, &x, held, svm, components)
     }
 
-    /// Describes `grasps` with `features`, fits the SVM on `held` and the PCA with
-    /// `components` components.
+    /// Fits the SVM on the `descriptors` (made by `features`) and their outcomes `held`,
+    /// and the PCA with `components` components.
     pub fn with_features(
         object: &str,
         features: GraspFeatures,
-        grasps: &[&GraspSequence],
+        descriptors: &[Vec<f64>],
         held: &[bool],
         svm: &SvmConfig,
         components: usize,
     ) -> Result<Self, TactileError> {
-        if grasps.len() != held.len() {
+        if descriptors.len() != held.len() {
             return Err(TactileError::Shape(format!(
                 "{} grasps but {} outcomes",
-                grasps.len(),
+                descriptors.len(),
                 held.len()
             )));
         }
-        let x = grasps
-            .iter()
-            .map(|g| features.describe(g))
-            .collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
             object: object.into(),
-            svm: LinearSvm::fit(&x, held, svm)?,
-            pca: Pca::fit(&x, components)?,
+            svm: LinearSvm::fit(descriptors, held, svm)?,
+            pca: Pca::fit(descriptors, components)?,
             features,
         })
     }
@@ -82,13 +80,7 @@ impl StabilityPredictor {
         let descriptor = self.features.describe(grasp)?;
         Ok(Assessment {
             decision: self.svm.decision(&descriptor)?,
-            components: self
-                .pca
-                .transform(&descriptor)?
-                .iter()
-                .zip(&self.pca.variance)
-                .map(|(c, v)| c / v.sqrt().max(1e-12))
-                .collect(),
+            components: self.pca.transform_whitened(&descriptor)?,
             descriptor,
         })
     }

@@ -261,10 +261,7 @@ fn run_predictor(g: Global, a: PredictorArgs) -> Result<()> {
         Some(p) => load_json::<GraspFeatures>(p)?,
         None => GraspFeatures::learn(&seqs, &feature_cfg(32, 10, a.with_state))?,
     };
-    let x = seqs
-        .iter()
-        .map(|s| features.describe(s))
-        .collect::<Result<Vec<_>, _>>()?;
+    let x = features.describe_all(&seqs)?;
     let svm = SvmConfig {
         seed: g.seed,
         c: a.c,
@@ -279,7 +276,7 @@ fn run_predictor(g: Global, a: PredictorArgs) -> Result<()> {
     } else {
         name
     };
-    let p = StabilityPredictor::with_features(&name, features, &seqs, &held, &svm, a.components)?;
+    let p = StabilityPredictor::with_features(&name, features, &x, &held, &svm, a.components)?;
     save_json(&a.out.join("predictor.json"), &p)?;
     save_json(&a.out.join("metrics.json"), &cv)?;
     if !g.quiet {

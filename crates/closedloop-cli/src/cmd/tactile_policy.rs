@@ -13,8 +13,7 @@ use closedloop_tactile::evaluate::{RegraspPolicy, evaluate};
 use closedloop_tactile::hand::{HandSim, HandWorld, SCENE, TrialConfig};
 use closedloop_tactile::transfer::{TransferSet, transfer_set};
 use closedloop_tactile::{
-    GeneralPolicy, GeneralPolicyConfig, GraspSequence, RegraspConfig, StabilityPredictor,
-    learn_regrasp,
+    GeneralPolicyConfig, GraspSequence, RegraspConfig, StabilityPredictor, learn_regrasp,
 };
 use std::time::Instant;
 
@@ -80,32 +79,26 @@ pub fn run_general(g: Global, a: GeneralArgs) -> Result<()> {
             .collect();
         set.extend(transfer_set(&failed, &own, &policy, &shared)?);
     }
-    if set.len() < 10 {
-        bail!(
-            "the transfer set has {} pairs; at least 10 are needed to split it",
-            set.len()
-        );
-    }
-    let (n_train, n_val) = ((set.len() * 70) / 100, (set.len() * 15) / 100);
-    let (tx, rest_x) = set.inputs.split_at(n_train);
-    let (ty, rest_y) = set.targets.split_at(n_train);
     let cfg = GeneralPolicyConfig {
         seed: g.seed,
         ..GeneralPolicyConfig::default()
     };
-    let (policy, history) =
-        GeneralPolicy::fit((tx, ty), (&rest_x[..n_val], &rest_y[..n_val]), &cfg)?;
-    save_json(&a.out.join("metrics.json"), &history)?;
+    let fit = set.fit_general(&cfg)?;
+    save_json(&a.out.join("metrics.json"), &fit)?;
     if !g.quiet {
         println!(
-            "general policy ({} parameters) on {} transfer pairs, best epoch {} -> {}",
-            policy.parameters(),
+            "general policy ({} parameters) on {} transfer pairs, best epoch {}, test MSE {:.3e} -> {}",
+            fit.policy.parameters(),
             set.len(),
-            history.best_epoch,
+            fit.history.best_epoch,
+            fit.test_mse,
             a.out.display()
         );
     }
-    save_json(&a.out.join("policy.json"), &PolicyFile::General { policy })?;
+    save_json(
+        &a.out.join("policy.json"),
+        &PolicyFile::General { policy: fit.policy },
+    )?;
     Ok(())
 }
 

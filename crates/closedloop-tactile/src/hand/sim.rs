@@ -59,7 +59,6 @@ pub struct HandSim {
     mount: [usize; 6],
     fingers: [usize; FINGERS],
     spread_actuator: usize,
-    nu: usize,
     steps_per_frame: usize,
     /// The pose of the last grasp, while the hand holds (or tried to hold) something.
     pose: Option<MountPose>,
@@ -108,7 +107,6 @@ impl HandSim {
         let spread = ElectrodeSpread::new(&centres, cfg.spread_m)?;
         let dt = shooter.timestep();
         let steps_per_frame = ((1.0 / cfg.frame_rate_hz) / dt).round().max(1.0) as usize;
-        let nu = shooter.nu();
         Ok(Self {
             shooter,
             cfg,
@@ -117,7 +115,6 @@ impl HandSim {
             mount,
             fingers,
             spread_actuator,
-            nu,
             steps_per_frame,
             pose: None,
         })
@@ -159,7 +156,7 @@ impl HandSim {
         mut record: Option<&mut GraspSequence>,
     ) -> Result<(), TactileError> {
         let n = self.steps(seconds);
-        let mut ctrl = vec![0.0; self.nu];
+        let mut ctrl = vec![0.0; self.shooter.nu()];
         for i in 0..n {
             let p = pose(i as f64 / n as f64);
             for (k, a) in self.mount.iter().enumerate() {
