@@ -143,20 +143,23 @@ def lqr_flm(K0, k0, C0, dyn, cm, cv, kl_step, passes):
     t, du, dx = K0.shape
     Ci0 = np.linalg.inv(C0)
     eta = np.ones(t)
-    lo, hi = np.full(t, 1e-8), np.full(t, 1e16)
+    prev = None
     for _ in range(passes):
         e = eta.copy()
         K, k, C = backward(K0, k0, C0, Ci0, fm, fv, cm, cv, e, dx)
         xm, xc = forward(K, k, C, fm, fv, noise, x0m, x0c)
         kl = kl_steps(K, k, C, K0, k0, C0, Ci0, xm, xc)
-        eta = e
-        up = kl > kl_step
-        lo = np.where(up, eta, lo)
-        hi = np.where(up & (hi <= lo), 1e16, hi)
-        hi = np.where(~up, eta, hi)
-        lo = np.where(~up & (lo >= hi), 1e-8, lo)
-        geo = np.sqrt(lo * hi)
-        eta = np.where(up, np.minimum(geo, 10 * lo), np.maximum(geo, 0.1 * hi))
+        # Per-step secant on log KL against log eta (at most a decade; slope -1 without one).
+        le, lk = np.log(e), np.log(np.maximum(kl, np.finfo(float).tiny))
+        slope = -np.ones(t)
+        if prev is not None:
+            d = le - prev[0]
+            ok = np.abs(d) > 1e-9
+            s = np.where(ok, (lk - prev[1]) / np.where(ok, d, 1.0), -1.0)
+            slope = np.where(s < -0.05, s, -1.0)
+        prev = (le, lk)
+        step = np.clip((np.log(kl_step) - lk) / slope, -np.log(10.0), np.log(10.0))
+        eta = np.clip(np.exp(le + step), 1e-8, 1e16)
     return K, k, C
 
 

@@ -92,7 +92,14 @@ pub fn kl_per_step(
             let tr = (qi * p.cov(t)).trace();
             let mahal = (dm.transpose() * qi * &dm)[(0, 0)];
             let spread = (dk.transpose() * qi * &dk).component_mul(&x_cov[t]).sum();
-            (0.5 * (tr - du + q.log_det_cov(t) - p.log_det_cov(t) + mahal + spread)).max(0.0)
+            let kl = 0.5 * (tr - du + q.log_det_cov(t) - p.log_det_cov(t) + mahal + spread);
+            // Unmeasurable (a non-finite state distribution downstream of an unusable
+            // model) reads as unbounded, never as zero: `f64::max` would turn NaN into 0.
+            if kl.is_nan() {
+                f64::INFINITY
+            } else {
+                kl.max(0.0)
+            }
         })
         .collect()
 }

@@ -168,7 +168,7 @@ fn unconstrained_lqr_flm_is_the_riccati_solution() {
     let (d, q) = exact_model();
     let reference = Tvlg::constant(T, 2, &[0.0], 1.0);
     let cfg = LqrConfig::default();
-    let r = lqr_flm(&reference, &d, &q, &vec![1e6; T], &vec![1e-8; T], &cfg);
+    let r = lqr_flm(&reference, &d, &q, &[1e6; T], &[1e-8; T], &cfg);
     let (gains, _) = riccati();
     for t in 0..T {
         assert!(
@@ -182,10 +182,13 @@ fn unconstrained_lqr_flm_is_the_riccati_solution() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
     #[test]
-    fn lqr_flm_meets_every_per_step_kl_bound(eps in 0.02f64..2.0, var in 0.05f64..2.0) {
+    fn lqr_flm_meets_every_per_step_kl_bound(ln_eps in (0.002f64).ln()..(5.0f64).ln(),
+                                             ln_var in (0.01f64).ln()..(10.0f64).ln()) {
+        // Log-uniform: ε over 3.4 decades, the reference variance over three.
+        let (eps, var) = (ln_eps.exp(), ln_var.exp());
         let (d, q) = exact_model();
         let reference = Tvlg::constant(T, 2, &[0.0], var);
-        let r = lqr_flm(&reference, &d, &q, &vec![eps; T], &vec![1.0; T], &LqrConfig::default());
+        let r = lqr_flm(&reference, &d, &q, &[eps; T], &[1.0; T], &LqrConfig::default());
         let m = forward(&r.controller, &d);
         let kl = kl_per_step(&r.controller, &reference, &m.x_mean, &m.x_cov);
         for t in 0..T {
@@ -333,4 +336,46 @@ fn global_sampling_targets_follow_the_configured_linearisation() {
         jacobian > 4.0 * regression,
         "jacobian {jacobian} vs regression {regression}"
     );
+}
+
+#[test]
+fn an_unusable_model_step_keeps_the_reference_downstream_and_ends_the_search() {
+    let (mut d, q) = exact_model();
+    d.fm[10][(0, 0)] = f64::NAN;
+    let reference = Tvlg::constant(T, 2, &[0.0], 0.5);
+    let eps = 0.5;
+    let r = lqr_flm(
+        &reference,
+        &d,
+        &q,
+        &[eps; T],
+        &[1.0; T],
+        &LqrConfig::default(),
+    );
+    let c = &r.controller;
+    assert!(
+        c.gains.iter().all(|m| m.iter().all(|v| v.is_finite()))
+            && c.offsets.iter().all(|m| m.iter().all(|v| v.is_finite()))
+            && c.covs().iter().all(|m| m.iter().all(|v| v.is_finite())),
+        "non-finite controller"
+    );
+    // Upstream steps still meet their bound; from the broken step on, the KL cannot be
+    // measured, so the controller is the reference there (η_t at its largest), and the
+    // search says it did not converge instead of spending all its passes.
+    for t in 0..10 {
+        assert!(
+            (0.9 * eps..=1.1 * eps).contains(&r.kl[t]),
+            "step {t}: {}",
+            r.kl[t]
+        );
+    }
+    for t in 10..T {
+        assert!(r.eta[t] >= 1e15, "step {t}: η {}", r.eta[t]);
+        assert!(
+            (&c.gains[t] - &reference.gains[t]).norm() < 1e-9,
+            "step {t}"
+        );
+    }
+    assert!(!r.converged);
+    assert!(r.iterations < 40, "{} passes", r.iterations);
 }

@@ -9,10 +9,14 @@
 //! definite, η_t grows (×10) until it is — as η_t → ∞ the matrix tends to Ĉ_t⁻¹, which is
 //! PD by construction, so the loop ends without panicking or producing NaN.
 //!
-//! [`lqr_flm`] searches the η_t in log space (per-step bracketing, bisection on
-//! log η) until every step's KL, measured under the *new* controller's state distribution
-//! (the thesis' footnote to Eq. 3.6), is within ±`tolerance` of ε_t, or ε_t is not reached
-//! even at the smallest η (the constraint is inactive).
+//! [`lqr_flm`] searches the η_t in log space (a per-step secant on log KL_t against
+//! log η_t, at most a decade per pass) until every step's KL, measured under the *new*
+//! controller's state distribution (the thesis' footnote to Eq. 3.6), is within
+//! ±`tolerance` of ε_t, or ε_t is not reached even at the smallest η (the constraint is
+//! inactive). A step the backward pass forces to
+//! the largest η (an unusable model) keeps the reference for the rest of the search, and a
+//! KL that cannot be measured (a non-finite state distribution downstream) counts as
+//! unbounded, so those steps keep the reference too and the result says it did not converge.
 
 use crate::Tvlg;
 use crate::cost::QuadraticCost;
@@ -21,6 +25,7 @@ use crate::forward::{forward, kl_per_step};
 use crate::spd::{cholesky, symmetrize};
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
+use std::f64::consts::LN_10;
 
 /// Dual-search settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -140,14 +145,19 @@ pub fn lqr_flm(
         .iter()
         .map(|e| e.clamp(cfg.min_eta, cfg.max_eta))
         .collect();
-    let mut lo = vec![cfg.min_eta; t_max];
-    let mut hi = vec![cfg.max_eta; t_max];
-    let mut best: Option<(bool, f64, Tvlg, Vec<f64>, Vec<f64>)> = None;
+    let mut best: Option<Iterate> = None;
     let mut iterations = 0;
+    let mut prev: Vec<Option<(f64, f64)>> = vec![None; t_max];
+    // Steps the backward pass forced to the largest η (an unusable model, or no PD
+    // Q_uu/η + Ĉ⁻¹ below it) keep the reference for the rest of the search.
+    let mut pinned = vec![false; t_max];
     for _ in 0..cfg.max_iterations {
         iterations += 1;
         let mut e = eta.clone();
         let c = backward(reference, dynamics, cost, &mut e, cfg);
+        for ((p, forced), asked) in pinned.iter_mut().zip(&e).zip(&eta) {
+            *p |= *forced >= cfg.max_eta && *asked < cfg.max_eta;
+        }
         let m = forward(&c, dynamics);
         let kl = kl_per_step(&c, reference, &m.x_mean, &m.x_cov);
         let mut done = true;
@@ -157,31 +167,31 @@ pub fn lqr_flm(
             violation = violation.max((k - eps) / eps);
             // The backward pass may have raised η_t for positive definiteness.
             eta[t] = e[t];
-            // Steps are coupled (through V_{t+1} and the state distribution), so a bracket
-            // can turn out wrong once the other η move: it is then reopened.
-            if k > eps * (1.0 + cfg.tolerance) && eta[t] < cfg.max_eta {
+            // Steps are coupled (through V_{t+1} and the state distribution), so each
+            // step takes its own secant step on log KL_t against log η_t from its last
+            // two iterates; without a usable slope it assumes KL_t ∝ 1/η_t.
+            let above = k > eps * (1.0 + cfg.tolerance) && eta[t] < cfg.max_eta;
+            let below = k < eps * (1.0 - cfg.tolerance)
+                && eta[t] > cfg.min_eta * (1.0 + 1e-9)
+                && !pinned[t];
+            let (le, lk) = (eta[t].ln(), k.max(f64::MIN_POSITIVE).ln());
+            if above || below {
                 done = false;
-                lo[t] = eta[t];
-                if hi[t] <= lo[t] * (1.0 + 1e-6) {
-                    hi[t] = cfg.max_eta;
-                }
-                eta[t] = next_eta(lo[t], hi[t], true);
-            } else if k < eps * (1.0 - cfg.tolerance) && eta[t] > cfg.min_eta * (1.0 + 1e-9) {
-                done = false;
-                hi[t] = eta[t];
-                if lo[t] >= hi[t] / (1.0 + 1e-6) {
-                    lo[t] = cfg.min_eta;
-                }
-                eta[t] = next_eta(lo[t], hi[t], false);
+                eta[t] = secant_ln_eta(le, lk, eps.ln(), prev[t])
+                    .exp()
+                    .clamp(cfg.min_eta, cfg.max_eta);
             }
+            prev[t] = Some((le, lk));
         }
         if done {
+            // An unmeasurable KL (held at the reference, η_t at its largest) is not met.
+            let converged = kl.iter().all(|k| k.is_finite());
             return LqrResult {
                 controller: c,
                 eta: e,
                 kl,
                 iterations,
-                converged: true,
+                converged,
             };
         }
         // Not there yet: remember the feasible iterate with the largest steps, else the
@@ -192,31 +202,48 @@ pub fn lqr_flm(
         } else {
             violation
         };
-        let better = match &best {
-            None => true,
-            Some((f, s, ..)) => (feasible && (!f || score < *s)) || (!feasible && !f && score < *s),
-        };
+        let better = best.as_ref().is_none_or(|b| match (feasible, b.feasible) {
+            (true, false) => true,
+            (false, true) => false,
+            _ => score < b.score,
+        });
         if better {
-            best = Some((feasible, score, c, e, kl));
+            best = Some(Iterate {
+                feasible,
+                score,
+                result: LqrResult {
+                    controller: c,
+                    eta: e,
+                    kl,
+                    iterations: 0,
+                    converged: false,
+                },
+            });
         }
     }
-    let (_, _, controller, eta, kl) = best.expect("at least one backward pass");
-    LqrResult {
-        controller,
-        eta,
-        kl,
-        iterations,
-        converged: false,
-    }
+    let mut result = best.expect("at least one backward pass").result;
+    result.iterations = iterations;
+    result
 }
 
-/// Next η inside the bracket (lo, hi): the geometric mean, but at most a decade away from
-/// the bound just moved so that unbounded brackets are explored gradually.
-fn next_eta(lo: f64, hi: f64, raised: bool) -> f64 {
-    let geo = (lo * hi).sqrt();
-    if raised {
-        geo.min(10.0 * lo)
-    } else {
-        geo.max(0.1 * hi)
-    }
+/// The best unconverged iterate so far: feasible ones rank above infeasible ones, then by
+/// `score` (minus the KL sum if feasible, else the worst relative violation; lower wins).
+struct Iterate {
+    feasible: bool,
+    score: f64,
+    result: LqrResult,
+}
+
+/// Next log η_t: the secant root of log KL_t − log ε_t from this iterate (`ln_eta`, `ln_kl`)
+/// and the previous one, at most a decade away.
+fn secant_ln_eta(ln_eta: f64, ln_kl: f64, ln_eps: f64, prev: Option<(f64, f64)>) -> f64 {
+    let slope = match prev {
+        Some((pe, pk)) if (ln_eta - pe).abs() > 1e-9 => {
+            let s = (ln_kl - pk) / (ln_eta - pe);
+            // KL_t falls as η_t grows; a flat or rising secant (coupling noise) is ignored.
+            if s < -0.05 { s } else { -1.0 }
+        }
+        _ => -1.0,
+    };
+    ln_eta + ((ln_eps - ln_kl) / slope).clamp(-LN_10, LN_10)
 }
