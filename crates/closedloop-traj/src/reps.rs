@@ -4,8 +4,11 @@
 //! Each update weights the sampled θ_i by w_i ∝ exp(−J_i/η), η minimising the REPS dual
 //! g(η) = ηε + η log (1/N) Σ exp(−J_i/η) with η ≥ `min_temperature` (the same dual as PI2's
 //! per-step one, [`crate::pi2::temperature`]), and refits μ, Σ by weighted maximum
-//! likelihood; Σ is floored at `min_variance`. There are no state features (contextual
-//! REPS is out of scope).
+//! likelihood; Σ is floored at `min_variance`. Optionally the refit of Σ counts the old Σ
+//! as `prior_samples` samples (a MAP refit, Σ ← (n_eff Σ_w + n₀ Σ_old) / (n_eff + n₀) with
+//! n_eff = 1 / Σ w_i²): with fewer effective samples than parameters the weighted ML
+//! covariance is rank-deficient and exploration collapses onto the span of the few
+//! weighted samples. There are no state features (contextual REPS is out of scope).
 
 use crate::pi2::{softmax_weights, temperature};
 use crate::spd::{cholesky_jitter, floor_eigenvalues};
@@ -22,6 +25,9 @@ pub struct RepsConfig {
     pub min_temperature: f64,
     /// Floor of Σ's eigenvalues.
     pub min_variance: f64,
+    /// Weight n₀ of the old Σ in its refit, in samples (0: plain weighted ML).
+    #[serde(default)]
+    pub prior_samples: f64,
 }
 
 impl Default for RepsConfig {
@@ -30,6 +36,7 @@ impl Default for RepsConfig {
             kl_bound: 0.5,
             min_temperature: 1e-6,
             min_variance: 1e-10,
+            prior_samples: 0.0,
         }
     }
 }
@@ -83,6 +90,10 @@ impl GaussianSearch {
             let d = t - &mean;
             cov += &d * d.transpose() * *wi;
         }
+        if cfg.prior_samples > 0.0 {
+            let n_eff = 1.0 / w.iter().map(|wi| wi * wi).sum::<f64>().max(1e-300);
+            cov = (cov * n_eff + &self.cov * cfg.prior_samples) / (n_eff + cfg.prior_samples);
+        }
         self.mean = mean;
         self.cov = floor_eigenvalues(&cov, cfg.min_variance);
         eta
@@ -106,5 +117,33 @@ mod tests {
         }
         assert!(f(&s.mean) < 1e-3, "{}", s.mean);
         assert!(s.cov.iter().all(|v| v.is_finite()));
+    }
+
+    /// Few effective samples in many dimensions: plain ML leaves Σ rank-deficient (almost
+    /// no exploration off the weighted samples' span); the prior keeps every direction.
+    #[test]
+    fn prior_samples_keep_the_covariance_full_rank() {
+        let dims = 20;
+        let mut rng = rng_from_seed(9);
+        let start = GaussianSearch::new(&vec![0.0; dims], &vec![1.0; dims]);
+        let th: Vec<_> = (0..40).map(|_| start.sample(&mut rng)).collect();
+        // Only 5 samples earn anything: n_eff ≈ 5 < 20 dimensions.
+        let j: Vec<f64> = (0..40).map(|i| if i < 5 { -1.0 } else { 0.0 }).collect();
+        let smallest = |cfg: &RepsConfig| {
+            let mut s = start.clone();
+            s.update(&th, &j, cfg);
+            nalgebra::SymmetricEigen::new(s.cov).eigenvalues.min()
+        };
+        let plain = RepsConfig {
+            kl_bound: 5.0,
+            ..RepsConfig::default()
+        };
+        let prior = RepsConfig {
+            prior_samples: 20.0,
+            ..plain
+        };
+        assert!(smallest(&plain) < 1e-6, "{}", smallest(&plain));
+        // (n_eff · 0 + 20 · 1) / (n_eff + 20) ≥ 0.7 for n_eff ≤ ~8.
+        assert!(smallest(&prior) > 0.6, "{}", smallest(&prior));
     }
 }
