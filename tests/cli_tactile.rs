@@ -1,8 +1,9 @@
 //! The chapter-4 pipeline from the command line at a size that only checks the plumbing:
 //! `tactile collect` → `features` → `train-predictor` → `train-regrasp` → `train-general`
-//! → `eval`, the `table4.1-regrasp` experiment at its tiny budget, and the bad inputs — an
-//! unknown object, an object missing from the dataset, a stored dictionary of another
-//! patch size, more folds than grasps.
+//! → `eval`, the `table4.1-regrasp` experiment (either policy input) at its tiny budget,
+//! and the bad inputs — an unknown object, an object missing from the dataset, a stored
+//! dictionary of another patch size, more folds than grasps, a policy input the features
+//! cannot give.
 
 use closedloop_e2e::closedloop;
 use predicates::prelude::PredicateBooleanExt;
@@ -191,41 +192,55 @@ fn bad_tactile_inputs_are_refused_with_their_reason() {
     let f4 = root.join("f4.json").display().to_string();
     predictor(&["--object", "cylinder", "--features", &f4])
         .stderr(contains("codewords have 9 values but the patches have 4"));
+    // The `state` policy input reads the pooled force-torque / finger angles, which
+    // tactile-only features do not have.
+    let f = root.join("f.json").display().to_string();
+    predictor(&[
+        "--object",
+        "cylinder",
+        "--features",
+        &f,
+        "--policy-input",
+        "state",
+    ])
+    .stderr(contains("non-tactile signals"));
+    predictor(&["--object", "cylinder", "--policy-input", "tactile"])
+        .stderr(contains("unknown --policy-input \"tactile\""));
 }
 
 #[test]
-fn table4_1_regrasp_runs_at_the_tiny_budget() {
-    let dir = tempfile::tempdir().expect("tempdir");
-    let out = dir.path().join("t41");
-    closedloop()
-        .args([
-            "--quiet",
-            "experiment",
-            "table4.1-regrasp",
-            "--budget",
-            "tiny",
-            "--out",
-        ])
-        .arg(&out)
-        .assert()
-        .success();
-    let md = std::fs::read_to_string(out.join("report.md")).expect("report");
-    for s in [
-        "Sec. 4.5.1",
-        "Table 4.1",
-        "fig4_4_reps.png",
-        "cylinder",
-        "novel",
+fn table4_1_regrasp_runs_at_the_tiny_budget_with_either_policy_input() {
+    for (name, input) in [
+        ("table4.1-regrasp", "whole descriptor"),
+        ("table4.1-regrasp-state", "finger-angle part"),
     ] {
-        assert!(md.contains(s), "{s} missing from the report");
+        let dir = tempfile::tempdir().expect("tempdir");
+        let out = dir.path().join("t41");
+        closedloop()
+            .args(["--quiet", "experiment", name, "--budget", "tiny", "--out"])
+            .arg(&out)
+            .assert()
+            .success();
+        let md = std::fs::read_to_string(out.join("report.md")).expect("report");
+        for s in [
+            "Sec. 4.5.1",
+            "Table 4.1",
+            "fig4_4_reps.png",
+            "cylinder",
+            "novel",
+            input,
+        ] {
+            assert!(md.contains(s), "{s} missing from the report of {name}");
+        }
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("json"))
+                .expect("valid json");
+        assert_eq!(json["budget"], "tiny");
+        assert_eq!(json["experiment"], name);
+        assert_eq!(json["outcome"]["trials"], 48);
+        assert_eq!(
+            &std::fs::read(out.join("fig4_4_reps.png")).expect("png")[..4],
+            b"\x89PNG"
+        );
     }
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("json"))
-            .expect("valid json");
-    assert_eq!(json["budget"], "tiny");
-    assert_eq!(json["outcome"]["trials"], 48);
-    assert_eq!(
-        &std::fs::read(out.join("fig4_4_reps.png")).expect("png")[..4],
-        b"\x89PNG"
-    );
 }

@@ -5,6 +5,7 @@ use crate::{
     Budget, Report, ReproError, adaptation, door, drawer_dr, drawer_simopt, generalisation,
     gripper, point_mass, reacher, swing_peg,
 };
+use closedloop_tactile::InputSource;
 
 /// The experiments by CLI name.
 pub const EXPERIMENTS: &[(&str, &str)] = &[
@@ -73,6 +74,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         "Sec. 4.5 / Fig. 4.4 / Table 4.1: grasp-stability SVM on ST-HMP, REPS regrasping, general policy, simulated three-finger hand",
     ),
     (
+        "table4.1-regrasp-state",
+        "table4.1-regrasp with the regrasp policies reading the principal components of the standardised force-torque / finger-angle part of the descriptor instead of the whole descriptor",
+    ),
+    (
         "table5.4-pose",
         "Table 5.4: pose imitation by self-regression (Self, Human, TC+Self, TC+Human, TC+Human+Self vs mean / random poses)",
     ),
@@ -118,7 +123,12 @@ pub fn run_experiment(
         "fig6.4-one-target" => crate::imitation_single::run(budget, seed, threads, progress),
         "fig6.5-walker" => crate::imitation_walker::run(budget, seed, progress),
         "fig6.6-gripper" => crate::imitation_gripper::run(budget, seed, progress),
-        "table4.1-regrasp" => crate::tactile_regrasp::run(budget, seed, threads, progress),
+        "table4.1-regrasp" => {
+            crate::tactile_regrasp::run(budget, seed, threads, InputSource::Descriptor, progress)
+        }
+        "table4.1-regrasp-state" => {
+            crate::tactile_regrasp::run(budget, seed, threads, InputSource::State, progress)
+        }
         "table5.4-pose" => crate::tcn_pose::run(budget, seed, threads, progress),
         "tcn-tables" => {
             crate::tcn_tables::run(budget, seed, threads, &out.join("checkpoints"), progress)

@@ -30,8 +30,9 @@ use closedloop_tactile::hand::{
 };
 use closedloop_tactile::transfer::{MIN_PAIRS, TransferSet, transfer_set};
 use closedloop_tactile::{
-    GeneralPolicyConfig, GraspFeatureConfig, GraspFeatures, GraspSequence, KsvdConfig,
-    RegraspConfig, StabilityPredictor, SvmConfig, TactileError, cross_validate, learn_regrasp,
+    GeneralPolicyConfig, GraspFeatureConfig, GraspFeatures, GraspSequence, InputSource, KsvdConfig,
+    PolicyInputConfig, RegraspConfig, StabilityPredictor, SvmConfig, TactileError, cross_validate,
+    learn_regrasp,
 };
 use std::time::Instant;
 
@@ -50,11 +51,13 @@ pub struct Protocol {
     pub eval_trials: usize,
     /// Cross-validation folds.
     pub folds: usize,
+    /// What the regrasp policies read (the thesis: the whole descriptor).
+    pub policy_input: InputSource,
 }
 
 impl Protocol {
-    /// The protocol of `budget`.
-    pub fn of(budget: Budget) -> Self {
+    /// The protocol of `budget` with the policies reading `policy_input`.
+    pub fn of(budget: Budget, policy_input: InputSource) -> Self {
         Self {
             grasps_per_object: budget.pick(12, 100, 500),
             ksvd_iterations: budget.pick(2, 6, 10),
@@ -62,6 +65,7 @@ impl Protocol {
             samples_per_update: budget.pick(6, 40, 100),
             eval_trials: budget.pick(4, 40, 100),
             folds: budget.pick(3, 5, 5),
+            policy_input,
         }
     }
 }
@@ -123,6 +127,7 @@ fn predictor(
     name: &str,
     d: Described,
     components: usize,
+    source: InputSource,
     seed: u64,
 ) -> Result<StabilityPredictor, ReproError> {
     let svm = SvmConfig {
@@ -130,18 +135,23 @@ fn predictor(
         balanced: true,
         ..SvmConfig::default()
     };
-    let k = components.min(d.x.len().saturating_sub(1)).max(1);
-    StabilityPredictor::with_features(name, d.features, &d.x, &d.held, &svm, k).map_err(tactile)
+    let inputs = PolicyInputConfig {
+        source,
+        components: components.min(d.x.len().saturating_sub(1)).max(1),
+    };
+    StabilityPredictor::with_features(name, d.features, &d.x, &d.held, &svm, &inputs)
+        .map_err(tactile)
 }
 
-/// Runs the reproduction.
+/// Runs the reproduction with the regrasp policies reading `policy_input`.
 pub fn run(
     budget: Budget,
     seed: u64,
     threads: usize,
+    policy_input: InputSource,
     progress: &dyn Fn(&str),
 ) -> Result<Report, ReproError> {
-    let p = Protocol::of(budget);
+    let p = Protocol::of(budget, policy_input);
     let scene = Scene::load(SCENE)?;
     let cfg = TrialConfig::default();
     let seeds = SeedSeq::new(seed);
@@ -169,6 +179,7 @@ pub fn run(
         "cylinder+box+ball",
         describe(&shared_trials, &p, true)?,
         20,
+        policy_input,
         seeds.child(1),
     )?;
     progress("shared predictor trained");
@@ -269,9 +280,9 @@ fn object_job(
     if o == GraspObject::Novel || held == 0 || held == trials.len() {
         return Ok(result);
     }
-    let pred = predictor(o.name(), combined, 5, seeds.child(2))?;
+    let pred = predictor(o.name(), combined, 5, p.policy_input, seeds.child(2))?;
     let reps = RegraspConfig {
-        features: pred.pca.dims(),
+        features: pred.inputs.dims(),
         samples_per_update: p.samples_per_update,
         updates: p.updates,
         seed: seeds.child(3),

@@ -4,6 +4,7 @@
 use crate::plot::{LinePlot, Series};
 use crate::tactile_regrasp::Protocol;
 use crate::{Budget, Report, ReproError};
+use closedloop_tactile::InputSource;
 use closedloop_tactile::evaluate::RegraspEvaluation;
 use closedloop_tactile::hand::GraspObject;
 use closedloop_tactile::transfer::{GeneralFit, TransferSet};
@@ -114,8 +115,17 @@ pub fn report(budget: Budget, seed: u64, o: &Outcome) -> Result<Report, ReproErr
     let _ = writeln!(
         md,
         "\n## REPS learning curves (Fig. 4.4)\n\n{} regrasps per update, up to 3 per failed \
-         grasp, rewards 0 / 0.5 / 1. ![REPS](fig4_4_reps.png)\n",
-        o.protocol.samples_per_update
+         grasp, rewards 0 / 0.5 / 1. The policies read {}. ![REPS](fig4_4_reps.png)\n",
+        o.protocol.samples_per_update,
+        match o.protocol.policy_input {
+            InputSource::Descriptor => {
+                "the whitened principal components of the whole descriptor (the thesis)"
+            }
+            InputSource::State => {
+                "the whitened principal components of the standardised force-torque / \
+                 finger-angle part of the descriptor (`table4.1-regrasp-state`)"
+            }
+        }
     );
     let _ = writeln!(
         md,
@@ -188,7 +198,10 @@ pub fn report(budget: Budget, seed: u64, o: &Outcome) -> Result<Report, ReproErr
     Ok(Report {
         markdown: md,
         json: serde_json::json!({
-            "experiment": "table4.1-regrasp",
+            "experiment": match o.protocol.policy_input {
+                InputSource::Descriptor => "table4.1-regrasp",
+                InputSource::State => "table4.1-regrasp-state",
+            },
             "budget": budget,
             "seed": seed,
             "outcome": o,

@@ -1,6 +1,7 @@
 //! Diagnostic: how much of a random grasp's pose error (its offset from the nominal top
 //! grasp, which a perfect regrasp would undo) can a linear map read from what the regrasp
-//! policies see — the k whitened principal components of the descriptor — and, for
+//! policies see — the k whitened principal components of the combined descriptor, or of its
+//! standardised non-tactile part (`InputSource::State`) — and, for
 //! comparison, from the raw window means of the 57 electrodes and 13 state values? Ridge
 //! regression (standardised inputs clipped to ±3, λ = n) fitted on the first half of an object's grasps,
 //! R² on the second half, per pose dimension.
@@ -11,7 +12,8 @@
 use closedloop_tactile::dataset::{GraspTrial, read_trials};
 use closedloop_tactile::hand::{GraspObject, MountPose, TrialConfig};
 use closedloop_tactile::{
-    GraspFeatureConfig, GraspSequence, StabilityPredictor, SvmConfig, TactileError,
+    GraspFeatureConfig, GraspFeatures, GraspSequence, InputSource, PolicyInputConfig, PolicyInputs,
+    TactileError,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -74,7 +76,6 @@ fn main() -> Result<(), TactileError> {
         let ts: Vec<&GraspTrial> = trials.iter().filter(|t| t.object == o).collect();
         let half = ts.len() / 2;
         let seqs: Vec<&GraspSequence> = ts.iter().map(|t| &t.sequence).collect();
-        let held: Vec<bool> = ts.iter().map(|t| t.held).collect();
         let nominal = cfg.nominal_pose(o);
         let raw: Vec<Vec<f64>> = seqs.iter().map(|s| s.window_means()).collect();
         report(
@@ -84,26 +85,30 @@ fn main() -> Result<(), TactileError> {
             &nominal,
             half,
         );
-        for k in [5usize, 20] {
-            let features = GraspFeatureConfig {
+        // One dictionary, learned on the first half; every grasp described once.
+        let features = GraspFeatures::learn(
+            &seqs[..half],
+            &GraspFeatureConfig {
                 with_state: true,
                 ..GraspFeatureConfig::default()
+            },
+        )?;
+        let described = features.describe_all(&seqs)?;
+        for (source, k) in [5usize, 20]
+            .into_iter()
+            .flat_map(|k| [(InputSource::Descriptor, k), (InputSource::State, k)])
+        {
+            let cfg = PolicyInputConfig {
+                source,
+                components: k,
             };
-            let svm = SvmConfig::default();
-            let p = StabilityPredictor::train(
-                o.name(),
-                &seqs[..half],
-                &held[..half],
-                &features,
-                &svm,
-                k,
-            )?;
-            let rows = seqs
+            let p = PolicyInputs::fit(&described[..half], features.state_len(), &cfg)?;
+            let rows = described
                 .iter()
-                .map(|s| p.assess(s).map(|a| a.components))
+                .map(|d| p.components(d))
                 .collect::<Result<Vec<_>, _>>()?;
             report(
-                &format!("{} {k} components", o.name()),
+                &format!("{} {k} components of the {source:?}", o.name()),
                 &rows,
                 &ts,
                 &nominal,

@@ -10,8 +10,8 @@ use closedloop_tactile::dataset::read_trials;
 use closedloop_tactile::hand::{GraspObject, HandSim, HandWorld, TrialConfig};
 use closedloop_tactile::regrasp::{ADJUSTMENT_DIMS, Grasp, GraspWorld};
 use closedloop_tactile::{
-    GraspFeatureConfig, GraspSequence, Pca, RegraspConfig, StabilityPredictor, SvmConfig,
-    TactileError, learn_regrasp,
+    GraspFeatureConfig, GraspSequence, Pca, PolicyInputConfig, RegraspConfig, StabilityPredictor,
+    SvmConfig, TactileError, learn_regrasp,
 };
 
 /// The hand world with the policy's features replaced.
@@ -67,7 +67,14 @@ fn main() -> Result<(), TactileError> {
         balanced: true,
         ..SvmConfig::default()
     };
-    let pred = StabilityPredictor::train(o.name(), &seqs, &held, &features, &svm, 5)?;
+    let pred = StabilityPredictor::train(
+        o.name(),
+        &seqs,
+        &held,
+        &features,
+        &svm,
+        &PolicyInputConfig::default(),
+    )?;
     let raw: Vec<Vec<f64>> = seqs.iter().map(|s| s.window_means()).collect();
     let pca = Pca::fit(&raw, 5)?;
     let scene = Scene::load("hand3_tactile_v1").map_err(|e| TactileError::Sim(e.to_string()))?;

@@ -114,6 +114,9 @@ impl Default for GraspFeatureConfig {
 pub struct GraspFeatures {
     cfg: GraspFeatureConfig,
     extractor: StHmp,
+    /// How many trailing descriptor values are the pooled non-tactile signals (0 without
+    /// them): T × the training grasps' non-tactile width.
+    state_len: usize,
     /// K-SVD's reconstruction error after each iteration.
     pub rmse: Vec<f64>,
 }
@@ -124,6 +127,9 @@ struct StoredFeatures {
     config: GraspFeatureConfig,
     patch_len: usize,
     dictionary: Vec<f64>,
+    /// Trailing non-tactile descriptor values (absent in files written before it: 0).
+    #[serde(default)]
+    state_len: usize,
     rmse: Vec<f64>,
 }
 
@@ -146,6 +152,7 @@ impl TryFrom<StoredFeatures> for GraspFeatures {
         Ok(Self {
             cfg: s.config,
             extractor,
+            state_len: s.state_len,
             rmse: s.rmse,
         })
     }
@@ -158,6 +165,7 @@ impl From<GraspFeatures> for StoredFeatures {
             patch_len: d.nrows(),
             dictionary: d.as_slice().to_vec(),
             config: f.cfg,
+            state_len: f.state_len,
             rmse: f.rmse,
         }
     }
@@ -198,8 +206,15 @@ impl GraspFeatures {
             ..cfg.ksvd.clone()
         };
         let learned = learn(&y, &ksvd)?;
+        let extractor = StHmp::new(learned.coder, cfg.sthmp.clone())?;
+        let state_width = grasps[0].state.first().map_or(0, Vec::len);
         Ok(Self {
-            extractor: StHmp::new(learned.coder, cfg.sthmp.clone())?,
+            state_len: if cfg.with_state {
+                extractor.temporal_cells() * state_width
+            } else {
+                0
+            },
+            extractor,
             cfg: cfg.clone(),
             rmse: learned.rmse,
         })
@@ -213,6 +228,12 @@ impl GraspFeatures {
     /// The ST-HMP extractor.
     pub fn extractor(&self) -> &StHmp {
         &self.extractor
+    }
+
+    /// How many values at the end of a descriptor are the pooled non-tactile signals (0
+    /// when the features are tactile only).
+    pub fn state_len(&self) -> usize {
+        self.state_len
     }
 
     /// Feature vectors of `grasps`, in order.
@@ -231,10 +252,16 @@ impl GraspFeatures {
                     grasp.state.len()
                 )));
             }
-            out.extend(temporal_pool(
-                &self.cfg.sthmp.temporal_levels,
-                &grasp.state,
-            )?);
+            let pooled = temporal_pool(&self.cfg.sthmp.temporal_levels, &grasp.state)?;
+            if self.state_len > 0 && pooled.len() != self.state_len {
+                return Err(TactileError::Shape(format!(
+                    "the grasp's non-tactile signals pool to {} values; the features were \
+                     learned on grasps whose signals pool to {}",
+                    pooled.len(),
+                    self.state_len
+                )));
+            }
+            out.extend(pooled);
         }
         Ok(out)
     }

@@ -59,6 +59,18 @@ fn descriptors_have_their_size_and_survive_serialisation() {
     assert_eq!(d.len(), 3 * 5 * 7 * 8 + 7 * 13);
     // The pooled state's first cell is the max over all frames of k·t: value 13 → 12·19.
     assert_eq!(d[3 * 5 * 7 * 8 + 12], (12 * 19) as f64);
+    // The extractor knows where the non-tactile part starts, stored or learned, and
+    // refuses a grasp whose non-tactile signals are of another width.
+    assert_eq!((f.state_len(), with_state.state_len()), (0, 7 * 13));
+    let json = serde_json::to_string(&with_state).expect("serialise");
+    let back: GraspFeatures = serde_json::from_str(&json).expect("deserialise");
+    assert_eq!(back.state_len(), 7 * 13);
+    let mut narrow = gs[0].clone();
+    narrow.state.iter_mut().for_each(|s| {
+        s.pop();
+    });
+    let e = with_state.describe(&narrow).expect_err("narrow state");
+    assert!(e.to_string().contains("pool to 84 values"), "{e}");
 }
 
 /// Bad input: frames of the wrong width, sequences shorter than the temporal pyramid,

@@ -9,7 +9,9 @@
 //!   (Sec. 4.3.3).
 //! - [`svm`]: the linear SVM grasp-stability predictor (dual coordinate descent);
 //!   [`crossval`]: its stratified k-fold cross-validation (Sec. 4.5.1).
-//! - [`pca`]: the principal components the regrasp policies read (Sec. 4.4.1).
+//! - [`pca`]: principal component analysis; [`policy_input`]: the whitened components the
+//!   regrasp policies read, of the whole descriptor (Sec. 4.4.1) or of its standardised
+//!   non-tactile part.
 //! - [`general`]: the general regrasping policy, one tanh hidden layer trained by
 //!   Levenberg–Marquardt with early stopping (Sec. 4.4.3).
 //!
@@ -39,6 +41,7 @@ pub mod ksvd;
 mod moments;
 pub mod omp;
 pub mod pca;
+pub mod policy_input;
 pub mod predictor;
 pub mod regrasp;
 pub mod sthmp;
@@ -52,6 +55,7 @@ pub use general::{GeneralPolicy, GeneralPolicyConfig, LmHistory};
 pub use ksvd::{KsvdConfig, LearnedDictionary, learn};
 pub use omp::{OmpCoder, SparseCode};
 pub use pca::Pca;
+pub use policy_input::{InputSource, PolicyInputConfig, PolicyInputs};
 pub use predictor::{Assessment, StabilityPredictor};
 pub use regrasp::{GraspWorld, LinearRegrasp, RegraspConfig, RegraspRun, learn_regrasp};
 pub use sthmp::{StHmp, StHmpConfig, temporal_pool};

@@ -1,11 +1,12 @@
 //! The grasp-stability predictor of Sec. 4.5.1 as one trained artefact: the feature
 //! extractor (its learned dictionary included) and the linear SVM on its descriptors,
-//! plus the PCA the regrasp policies read (Sec. 4.4.1: the leading components of the
-//! same descriptors). Saved and loaded as one JSON file.
+//! plus the components the regrasp policies read (Sec. 4.4.1: the leading principal
+//! components of the same descriptors, or of their non-tactile part — `policy_input`).
+//! Saved and loaded as one JSON file.
 
 use crate::TactileError;
 use crate::features::{GraspFeatureConfig, GraspFeatures, GraspSequence};
-use crate::pca::Pca;
+use crate::policy_input::{PolicyInputConfig, PolicyInputs};
 use crate::svm::{LinearSvm, SvmConfig};
 use serde::{Deserialize, Serialize};
 
@@ -19,7 +20,7 @@ pub struct StabilityPredictor {
     /// Stable (true) vs. failing grasps.
     pub svm: LinearSvm,
     /// The regrasp policies' inputs.
-    pub pca: Pca,
+    pub inputs: PolicyInputs,
 }
 
 /// What the predictor sees of one grasp.
@@ -29,8 +30,8 @@ pub struct Assessment {
     pub descriptor: Vec<f64>,
     /// The SVM's decision value (positive: stable).
     pub decision: f64,
-    /// The leading principal components of the descriptor, each in units of its standard
-    /// deviation over the training grasps (what the regrasp policies read).
+    /// The regrasp policies' inputs: leading principal components, each in units of its
+    /// standard deviation over the training grasps.
     pub components: Vec<f64>,
 }
 
@@ -43,22 +44,22 @@ impl StabilityPredictor {
         held: &[bool],
         features: &GraspFeatureConfig,
         svm: &SvmConfig,
-        components: usize,
+        inputs: &PolicyInputConfig,
     ) -> Result<Self, TactileError> {
         let features = GraspFeatures::learn(grasps, features)?;
         let x = features.describe_all(grasps)?;
-        Self::with_features(object, features, &x, held, svm, components)
+        Self::with_features(object, features, &x, held, svm, inputs)
     }
 
     /// Fits the SVM on the `descriptors` (made by `features`) and their outcomes `held`,
-    /// and the PCA with `components` components.
+    /// and the policies' `inputs`.
     pub fn with_features(
         object: &str,
         features: GraspFeatures,
         descriptors: &[Vec<f64>],
         held: &[bool],
         svm: &SvmConfig,
-        components: usize,
+        inputs: &PolicyInputConfig,
     ) -> Result<Self, TactileError> {
         if descriptors.len() != held.len() {
             return Err(TactileError::Shape(format!(
@@ -70,7 +71,7 @@ impl StabilityPredictor {
         Ok(Self {
             object: object.into(),
             svm: LinearSvm::fit(descriptors, held, svm)?,
-            pca: Pca::fit(descriptors, components)?,
+            inputs: PolicyInputs::fit(descriptors, features.state_len(), inputs)?,
             features,
         })
     }
@@ -80,7 +81,7 @@ impl StabilityPredictor {
         let descriptor = self.features.describe(grasp)?;
         Ok(Assessment {
             decision: self.svm.decision(&descriptor)?,
-            components: self.pca.transform_whitened(&descriptor)?,
+            components: self.inputs.components(&descriptor)?,
             descriptor,
         })
     }

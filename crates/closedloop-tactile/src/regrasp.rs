@@ -108,8 +108,12 @@ impl Outcome {
 }
 
 /// REPS regrasp-learning settings (defaults: the thesis' 100 regrasps per update, up to
-/// three regrasps per failed grasp, 5 features; the initial spread is ours: 1 cm, 1 cm,
-/// 0.5 cm, 0.1 rad, 0.1 rad, 0.5 rad).
+/// three regrasps per failed grasp, 5 features; ours: the initial spread 1 cm, 1 cm,
+/// 0.5 cm, 0.1 rad, 0.1 rad, 0.5 rad, and REPS refitting Σ with the old Σ counted as 30
+/// samples — the 6 × 5 parameters — because only a tenth of the first regrasps earn a
+/// reward, and the plain weighted-ML Σ of ~10 rewarded samples in 30 dimensions collapses
+/// exploration onto their span: 0.12 → 0.12 mean reward over 8 updates on the cylinder
+/// without the prior, 0.12 → 0.16 with it, `examples/regrasp_reps_input.rs`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RegraspConfig {
     /// Features n of the linear map.
@@ -137,7 +141,10 @@ impl Default for RegraspConfig {
             max_regrasps: 3,
             updates: 8,
             adjustment_std: [0.01, 0.01, 0.005, 0.1, 0.1, 0.5],
-            reps: RepsConfig::default(),
+            reps: RepsConfig {
+                prior_samples: 30.0,
+                ..RepsConfig::default()
+            },
             seed: 0,
         }
     }

@@ -51,7 +51,7 @@ fn toy(seed: u64) -> Toy {
     }
 }
 
-/// REPS learns to correct failed grasps: the mean regrasp reward climbs from 0.1 to 0.8
+/// REPS learns to correct failed grasps: the mean regrasp reward climbs from 0.1 to 0.75
 /// (seed 3) and the learned map points against the error (diagonal ≈ −0.4).
 #[test]
 fn reps_learns_a_correcting_linear_map() {

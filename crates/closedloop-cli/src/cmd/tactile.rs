@@ -14,8 +14,8 @@ use closedloop_sim::Scene;
 use closedloop_tactile::dataset::{read_trials, write_trials};
 use closedloop_tactile::hand::{CollectSpec, SCENE, TrialConfig, collect};
 use closedloop_tactile::{
-    GraspFeatureConfig, GraspFeatures, GraspSequence, KsvdConfig, StabilityPredictor, SvmConfig,
-    cross_validate,
+    GraspFeatureConfig, GraspFeatures, GraspSequence, InputSource, KsvdConfig, PolicyInputConfig,
+    StabilityPredictor, SvmConfig, cross_validate,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -104,6 +104,11 @@ pub struct PredictorArgs {
     /// Principal components for the regrasp policies (5 individual, 20 general).
     #[arg(long, default_value_t = 5)]
     pub components: usize,
+    /// What the regrasp policies read: `descriptor` (the thesis: PCA of the whole
+    /// descriptor) or `state` (PCA of its standardised force-torque / finger-angle part;
+    /// needs --with-state).
+    #[arg(long, default_value = "descriptor")]
+    pub policy_input: String,
     /// SVM penalty C.
     #[arg(long, default_value_t = 1.0)]
     pub c: f64,
@@ -253,6 +258,16 @@ fn run_features(g: Global, a: FeaturesArgs) -> Result<()> {
 }
 
 fn run_predictor(g: Global, a: PredictorArgs) -> Result<()> {
+    let source = InputSource::parse(&a.policy_input).with_context(|| {
+        format!(
+            "unknown --policy-input {:?} (descriptor, state)",
+            a.policy_input
+        )
+    })?;
+    let inputs = PolicyInputConfig {
+        source,
+        components: a.components,
+    };
     let trials = read_trials(&a.dataset)?;
     let chosen = object_trials(&trials, &a.object)?;
     let seqs: Vec<&GraspSequence> = chosen.iter().map(|t| &t.sequence).collect();
@@ -276,7 +291,7 @@ fn run_predictor(g: Global, a: PredictorArgs) -> Result<()> {
     } else {
         name
     };
-    let p = StabilityPredictor::with_features(&name, features, &x, &held, &svm, a.components)?;
+    let p = StabilityPredictor::with_features(&name, features, &x, &held, &svm, &inputs)?;
     save_json(&a.out.join("predictor.json"), &p)?;
     save_json(&a.out.join("metrics.json"), &cv)?;
     if !g.quiet {

@@ -26,7 +26,7 @@ fn world<'a>(p: &'a StabilityPredictor, object: &str, seed: u64) -> Result<HandW
 pub fn run_regrasp(g: Global, a: RegraspArgs) -> Result<()> {
     let pred: StabilityPredictor = load_json(&a.predictor)?;
     let cfg = RegraspConfig {
-        features: pred.pca.dims(),
+        features: pred.inputs.dims(),
         samples_per_update: a.samples,
         updates: a.updates,
         seed: g.seed,
