@@ -257,6 +257,7 @@ mod tests {
             kl_bound: 1.0,
             min_temperature: 1e-3,
             min_variance: 1e-10,
+            prior_samples: 0.0,
         };
         for _ in 0..15 {
             let xi = d.sample(&space, 200, &mut rng);

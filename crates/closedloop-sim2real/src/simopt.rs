@@ -68,6 +68,7 @@ impl Default for SimOptConfig {
                 kl_bound: 1.0,
                 min_temperature: 1e-3,
                 min_variance: 1e-10,
+                prior_samples: 0.0,
             },
             discrepancy: DiscrepancyConfig::default(),
             observed: Vec::new(),

@@ -2,6 +2,7 @@
 //! the block and an opened one lets it go, each skill's reward, and bad settings.
 
 use super::*;
+use crate::tasks::SkillTask;
 
 fn task(config: GraspPushConfig) -> GraspPush {
     let scene = Scene::load("gripper_pusher_v1").expect("scene");

@@ -1,6 +1,5 @@
 //! The effect library of the gap diagnosis: eleven named unmodelled effects, the elements
-//! of a scene each can sit on (one element or `all`), and how a hypothesised value becomes
-//! model overrides plus [`Runtime`] effects.
+//! of a scene each can sit on (one element or `all`), and each candidate's search space.
 //!
 //! Values are in SI units. `actuator_gain` and `body_mass` are scales (real = value ×
 //! nominal); `joint_friction`, `joint_damping`, `joint_armature`, `actuator_saturation`
@@ -11,13 +10,12 @@
 //! Each candidate also carries its search space — bounds, linear or log coordinate and a
 //! coarse screening grid — scaled from the scene's nominal values and from the recorded
 //! data itself (command sizes, joint speeds, observation spreads), never from a table of
-//! known scenes. See [`super::scales`] for those statistics.
+//! known scenes. See [`super::scales`] for those statistics, and [`super::hypothesis`] for
+//! how candidates with values become overrides and runtime effects.
 
 use super::scales::DataScales;
-use super::shoot::Runtime;
+use closedloop_sim::Scene;
 use closedloop_sim::elements::{self, ActuatorInfo};
-use closedloop_sim::overrides::Param;
-use closedloop_sim::{Override, Scene};
 use serde::{Deserialize, Serialize};
 
 /// One effect of the library.
@@ -362,50 +360,4 @@ pub fn find<'c>(cands: &'c [Candidate], effect: Effect, target: &str) -> Option<
     cands
         .iter()
         .find(|c| c.effect == effect && c.target == target)
-}
-
-/// A hypothesis: candidates with values.
-pub type Hypothesis<'a> = [(&'a Candidate, f64)];
-
-/// The model overrides and runtime effects of a hypothesis, for a scene with `nobs`
-/// observed dimensions.
-pub fn realize(scene: &Scene, nobs: usize, h: &Hypothesis<'_>) -> (Vec<Override>, Runtime) {
-    let mut rt = Runtime::none(scene.model.ffi().nu as usize, nobs);
-    let mut ov = Vec::new();
-    for (c, v) in h {
-        let v = *v;
-        for e in &c.elements {
-            let (param, value) = match c.effect {
-                Effect::ActuatorDelay => {
-                    rt.actuator_delay_s[e.index] = v.max(0.0);
-                    continue;
-                }
-                Effect::ActuatorDeadzone => {
-                    rt.deadzone[e.index] = v.max(0.0);
-                    continue;
-                }
-                Effect::SensorBias => {
-                    rt.sensor_bias[e.index] = v;
-                    continue;
-                }
-                Effect::SensorDelay => {
-                    rt.sensor_delay_s[e.index] = v.max(0.0);
-                    continue;
-                }
-                Effect::ActuatorGain => (Param::ActuatorGain, e.base * v),
-                Effect::ActuatorSaturation => (Param::ActuatorForceLimit, v / e.base),
-                Effect::JointFriction => (Param::JointFrictionloss, v),
-                Effect::JointDamping => (Param::JointDamping, v),
-                Effect::JointArmature => (Param::JointArmature, v),
-                Effect::BodyMass => (Param::BodyMass, e.base * v),
-                Effect::ContactFriction => (Param::GeomFriction, v),
-            };
-            ov.push(Override {
-                param,
-                object: e.name.clone(),
-                value: vec![value],
-            });
-        }
-    }
-    (ov, rt)
 }

@@ -14,7 +14,7 @@
 //! of the segments left out: a rare segment where the prediction is chaotic even for the
 //! true model (an impact that a noisy anchor shifts) must not outweigh the rest.
 
-use super::effects::{Hypothesis, realize};
+use super::hypothesis::{Hypothesis, realize};
 use super::score::residuals;
 use super::shoot::{Commands, Prediction, Runtime, ShootConfig, predict};
 use crate::Sim2RealError;

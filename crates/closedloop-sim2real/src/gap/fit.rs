@@ -7,8 +7,9 @@
 //! It minimises the training discrepancy only; ranking on held-out episodes is
 //! [`super::diagnose`]'s.
 
-use super::effects::{Candidate, Coord, Hypothesis, realize};
+use super::effects::{Candidate, Coord};
 use super::evaluate::{Evaluator, Realized};
+use super::hypothesis::{Hypothesis, realize};
 use closedloop_core::seed::{Rng, rng_from_seed, standard_normal};
 
 /// Fitting settings.

@@ -9,7 +9,8 @@
 //! - [`score`]: noise levels estimated from the data, noise-normalised residuals, each
 //!   dimension's share of them.
 //! - [`effects`]: the 11-effect library, its candidates per element (and `all`) with
-//!   search spaces scaled by [`scales`], and hypotheses → overrides + runtime effects.
+//!   search spaces scaled by [`scales`]; [`hypothesis`]: hypotheses → overrides + runtime
+//!   effects.
 //! - [`evaluate`]: parallel scoring of hypotheses, the bootstrap noise floor and the
 //!   model-based noise refinement; [`fit`]: grid screening, CEM, golden-section polish.
 //! - [`select`]: the shooting horizon and greedy forward selection; [`locate`]: shares per
@@ -24,6 +25,7 @@ pub mod effects;
 pub mod evaluate;
 pub mod fit;
 pub mod forces;
+pub mod hypothesis;
 pub mod locate;
 pub mod report;
 pub mod scales;

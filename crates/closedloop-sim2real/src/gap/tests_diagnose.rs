@@ -3,8 +3,9 @@
 //! benchmark in bench/gap checks the same on data made without any shared code.
 
 use super::diagnose::{DiagnoseConfig, diagnose, split};
-use super::effects::{Effect, catalog, realize};
+use super::effects::{Effect, catalog};
 use super::fit::FitConfig;
+use super::hypothesis::realize;
 use super::scales::DataScales;
 use super::shoot::Commands;
 use super::{RealData, RealEpisode};
