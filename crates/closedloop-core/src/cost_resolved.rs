@@ -225,7 +225,7 @@ mod tests {
 
     #[test]
     fn unknown_names_are_errors() {
-        let err = ResolvedCost::resolve(&spec(), &["a".to_string()]).unwrap_err();
+        let err = ResolvedCost::resolve(&spec(), &["a".to_string()]).expect_err("must be rejected");
         assert_eq!(err.name, "b");
     }
 
@@ -261,7 +261,7 @@ mod tests {
         fn expansion_matches_finite_differences(
             x in proptest::collection::vec(-1.0f64..1.0, 3), t in 0usize..10
         ) {
-            let c = ResolvedCost::resolve(&spec(), &names()).unwrap();
+            let c = ResolvedCost::resolve(&spec(), &names()).expect("names exist");
             let e = c.state_expansion(&x, t);
             prop_assert!((e.value - c.state_value(&x, t)).abs() < 1e-12);
             let h = 1e-5;
@@ -284,7 +284,7 @@ mod tests {
 
     #[test]
     fn terms_sum_state_and_action() {
-        let c = ResolvedCost::resolve(&spec(), &names()).unwrap();
+        let c = ResolvedCost::resolve(&spec(), &names()).expect("names exist");
         let x = [0.1, 0.4, 0.2];
         let terms = c.terms(&x, &[1.0, 2.0], 4);
         assert_eq!(terms.len(), 2);

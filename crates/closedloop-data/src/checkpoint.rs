@@ -235,7 +235,7 @@ mod tests {
             },
         ];
         let e = Checkpoint::load_expecting(&dir, &wrong)
-            .unwrap_err()
+            .expect_err("must be rejected")
             .to_string();
         assert!(
             e.contains("fc.weight")

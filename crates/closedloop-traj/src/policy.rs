@@ -238,7 +238,7 @@ mod tests {
             .iter()
             .map(|x| DVector::from_element(1, 2.0 * x[0] - x[1] + 0.5))
             .collect();
-        let mse = p.fit(&xs, &ys, &vec![1.0; 20], 0);
+        let mse = p.fit(&xs, &ys, &[1.0; 20], 0);
         assert!(mse < 1e-8, "{mse}");
         let lin = linearize(&p, &xs[..3]);
         assert!(

@@ -98,6 +98,6 @@ mod tests {
         assert!((f[(1, 1)] - 1e-3).abs() < 1e-12);
         let inv = inverse_spd(&f);
         assert!(((&f * &inv) - DMatrix::identity(2, 2)).norm() < 1e-9);
-        assert!((log_det(&cholesky(&f).unwrap()) - (2.0f64 * 1e-3).ln()).abs() < 1e-9);
+        assert!((log_det(&cholesky(&f).expect("PD")) - (2.0f64 * 1e-3).ln()).abs() < 1e-9);
     }
 }

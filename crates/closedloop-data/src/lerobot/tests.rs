@@ -114,7 +114,7 @@ fn writer_rejects_nan_and_leaves_nothing() {
     let mut w = DatasetWriter::create(&root, 10, None, feats, false).expect("create");
     let e = w
         .add_frame(&[("action", FeatureValue::Floats(&[f64::NAN]))], "t")
-        .unwrap_err();
+        .expect_err("must be rejected");
     assert!(e.to_string().contains("NaN"), "{e}");
     drop(w);
     assert!(!root.exists());
@@ -134,7 +134,7 @@ fn corruptions_are_reported() {
     let data = root.join("data/chunk-000/file-000.parquet");
     let bytes = std::fs::read(&data).expect("read");
     std::fs::write(&data, &bytes[..bytes.len() / 2]).expect("truncate");
-    let e = Dataset::open(&root).unwrap_err();
+    let e = Dataset::open(&root).expect_err("must be rejected");
     assert!(
         matches!(e, DataError::Parquet { .. }) && e.to_string().contains("truncated"),
         "{e}"
@@ -143,7 +143,7 @@ fn corruptions_are_reported() {
     let root = fresh("noinfo");
     std::fs::remove_file(root.join("meta/info.json")).expect("rm");
     assert!(matches!(
-        Dataset::open(&root).unwrap_err(),
+        Dataset::open(&root).expect_err("must be rejected"),
         DataError::Missing { .. }
     ));
     // wrong declared shape
@@ -155,7 +155,9 @@ fn corruptions_are_reported() {
         1,
     );
     std::fs::write(&p, text).expect("write");
-    let e = Dataset::open(&root).unwrap_err().to_string();
+    let e = Dataset::open(&root)
+        .expect_err("must be rejected")
+        .to_string();
     assert!(
         e.contains("observation.state") && e.contains("shape"),
         "{e}"
@@ -165,7 +167,7 @@ fn corruptions_are_reported() {
     std::fs::remove_dir_all(root.join("meta/episodes")).expect("rm");
     assert!(
         Dataset::open(&root)
-            .unwrap_err()
+            .expect_err("must be rejected")
             .to_string()
             .contains("meta/episodes")
     );
@@ -178,7 +180,7 @@ fn corruptions_are_reported() {
     std::fs::write(&p, text).expect("write");
     assert!(
         Dataset::open(&root)
-            .unwrap_err()
+            .expect_err("must be rejected")
             .to_string()
             .contains("total_frames")
     );

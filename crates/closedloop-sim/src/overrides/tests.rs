@@ -10,7 +10,7 @@ fn text_round_trip_and_errors() {
     assert!(
         "joint.viscosity:j1=1"
             .parse::<Override>()
-            .unwrap_err()
+            .expect_err("must be rejected")
             .to_string()
             .contains("joint.damping")
     );
@@ -67,6 +67,9 @@ fn applies_to_the_model_and_reads_back() {
             .is_err()
     );
     let unknown: Override = "joint.damping:nope=1".parse().expect("parses");
-    let e = unknown.apply(&mut model).unwrap_err().to_string();
+    let e = unknown
+        .apply(&mut model)
+        .expect_err("must be rejected")
+        .to_string();
     assert!(e.contains("nope") && e.contains("j1"), "{e}");
 }

@@ -160,10 +160,12 @@ impl TrainConfig {
         if self.samples < 2 {
             return bad("samples per condition must be at least 2");
         }
-        if !(self.init_variance > 0.0) || !(self.min_variance > 0.0) {
+        // NaN fails `> 0.0` too.
+        let positive = |v: f64| v > 0.0;
+        if !positive(self.init_variance) || !positive(self.min_variance) {
             return bad("init_variance and min_variance must be positive");
         }
-        if !(self.lqr_kl_step > 0.0) || !(self.pi2.kl_step > 0.0) {
+        if !positive(self.lqr_kl_step) || !positive(self.pi2.kl_step) {
             return bad("KL steps must be positive");
         }
         if self.scheme.samples_globally() && self.algo != Algo::Pi2 {
