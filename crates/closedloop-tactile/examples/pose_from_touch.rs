@@ -9,12 +9,14 @@
 //! `cargo run -p closedloop-tactile --example pose_from_touch -- DATASET` (a dataset of
 //! `closedloop tactile collect` with at least 40 grasps of the cylinder and of the box).
 
+mod diagnostics;
+
 use closedloop_tactile::dataset::{GraspTrial, read_trials};
 use closedloop_tactile::hand::{GraspObject, MountPose, TrialConfig};
 use closedloop_tactile::{
-    GraspFeatureConfig, GraspFeatures, GraspSequence, InputSource, PolicyInputConfig, PolicyInputs,
-    TactileError,
+    GraspFeatures, InputSource, PolicyInputConfig, PolicyInputs, TactileError,
 };
+use diagnostics::{combined_features, object_grasps};
 use nalgebra::{DMatrix, DVector};
 
 /// Held-out R² of each pose dimension's error from `rows` (ridge on the first `half`).
@@ -73,27 +75,21 @@ fn main() -> Result<(), TactileError> {
     let trials = read_trials(std::path::Path::new(&path))?;
     let cfg = TrialConfig::default();
     for o in [GraspObject::Cylinder, GraspObject::Box] {
-        let ts: Vec<&GraspTrial> = trials.iter().filter(|t| t.object == o).collect();
+        let g = object_grasps(&trials, o);
+        let (ts, seqs) = (&g.trials, &g.seqs);
         let half = ts.len() / 2;
-        let seqs: Vec<&GraspSequence> = ts.iter().map(|t| &t.sequence).collect();
         let nominal = cfg.nominal_pose(o);
         let raw: Vec<Vec<f64>> = seqs.iter().map(|s| s.window_means()).collect();
         report(
             &format!("{} raw means (70)", o.name()),
             &raw,
-            &ts,
+            ts,
             &nominal,
             half,
         );
         // One dictionary, learned on the first half; every grasp described once.
-        let features = GraspFeatures::learn(
-            &seqs[..half],
-            &GraspFeatureConfig {
-                with_state: true,
-                ..GraspFeatureConfig::default()
-            },
-        )?;
-        let described = features.describe_all(&seqs)?;
+        let features = GraspFeatures::learn(&seqs[..half], &combined_features())?;
+        let described = features.describe_all(seqs)?;
         for (source, k) in [5usize, 20]
             .into_iter()
             .flat_map(|k| [(InputSource::Descriptor, k), (InputSource::State, k)])
@@ -110,7 +106,7 @@ fn main() -> Result<(), TactileError> {
             report(
                 &format!("{} {k} components of the {source:?}", o.name()),
                 &rows,
-                &ts,
+                ts,
                 &nominal,
                 half,
             );

@@ -8,7 +8,8 @@
 //!
 //! `cargo run -p closedloop-tactile --example regrasp_linear_ceiling -- DATASET [TRIALS]`
 
-use closedloop_core::seed::rng_from_seed;
+mod diagnostics;
+
 use closedloop_sim::Scene;
 use closedloop_tactile::dataset::read_trials;
 use closedloop_tactile::hand::{GraspObject, HandSim, MountPose, TrialConfig};
@@ -16,6 +17,7 @@ use closedloop_tactile::{
     GraspFeatureConfig, GraspFeatures, GraspSequence, InputSource, PolicyInputConfig, PolicyInputs,
     TactileError,
 };
+use diagnostics::{combined_features, object_grasps, saves_per_correction};
 use nalgebra::{DMatrix, DVector};
 
 /// Ridge map (λ = n / 10) of the policies' form Δ = W φ (no intercept) from inputs to the
@@ -47,27 +49,22 @@ fn main() -> Result<(), TactileError> {
     let cfg = TrialConfig::default();
     let scene = Scene::load("hand3_tactile_v1").map_err(|e| TactileError::Sim(e.to_string()))?;
     for o in [GraspObject::Cylinder, GraspObject::Box] {
-        let ts: Vec<_> = data.iter().filter(|t| t.object == o).collect();
-        let seqs: Vec<&GraspSequence> = ts.iter().map(|t| &t.sequence).collect();
+        let g = object_grasps(&data, o);
+        let seqs = &g.seqs;
         let nominal = cfg.nominal_pose(o);
-        let target: Vec<MountPose> = ts
+        let target: Vec<MountPose> = g
+            .trials
             .iter()
             .map(|t| std::array::from_fn(|k| nominal[k] - t.pose[k]))
             .collect();
         // One dictionary per feature setting, each grasp described once.
         let extractors = [
-            GraspFeatures::learn(&seqs, &GraspFeatureConfig::default())?,
-            GraspFeatures::learn(
-                &seqs,
-                &GraspFeatureConfig {
-                    with_state: true,
-                    ..GraspFeatureConfig::default()
-                },
-            )?,
+            GraspFeatures::learn(seqs, &GraspFeatureConfig::default())?,
+            GraspFeatures::learn(seqs, &combined_features())?,
         ];
         let described = extractors
             .iter()
-            .map(|f| f.describe_all(&seqs))
+            .map(|f| f.describe_all(seqs))
             .collect::<Result<Vec<_>, _>>()?;
         // (name, extractor, source, components)
         let variants = [
@@ -99,25 +96,21 @@ fn main() -> Result<(), TactileError> {
             })
             .collect::<Result<_, TactileError>>()?;
         let mut sim = HandSim::new(&scene, o, cfg.clone())?;
-        let (mut failed, mut saved) = (0, vec![0usize; names.len() + 1]);
-        for i in 0..trials {
-            let pose = cfg.random_pose(o, 1.0, &mut rng_from_seed(500 + i as u64));
-            sim.grasp(pose)?;
-            if sim.shake()? {
-                continue;
-            }
-            failed += 1;
-            for v in 0..=names.len() {
-                let rec = sim.grasp(pose)?;
-                let adj = if v == names.len() {
+        // The fitted maps, then the oracle.
+        let (failed, saved) = saves_per_correction(
+            &mut sim,
+            &cfg,
+            o,
+            trials,
+            names.len() + 1,
+            |v, pose, rec| {
+                Ok(if v == names.len() {
                     std::array::from_fn(|k| nominal[k] - pose[k])
                 } else {
                     apply(&maps[v], &input(v, &rec.sequence)?)
-                };
-                sim.regrasp(&adj)?;
-                saved[v] += usize::from(sim.shake()?);
-            }
-        }
+                })
+            },
+        )?;
         println!(
             "{}: {failed} of {trials} random grasps failed; one regrasp by the fitted linear map saves:",
             o.name()

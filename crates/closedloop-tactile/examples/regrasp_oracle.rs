@@ -5,10 +5,12 @@
 //!
 //! `cargo run -p closedloop-tactile --example regrasp_oracle [TRIALS]`
 
-use closedloop_core::seed::rng_from_seed;
+mod diagnostics;
+
 use closedloop_sim::Scene;
 use closedloop_tactile::TactileError;
 use closedloop_tactile::hand::{GraspObject, HandSim, MountPose, TrialConfig};
+use diagnostics::saves_per_correction;
 
 fn main() -> Result<(), TactileError> {
     let trials: usize = std::env::args()
@@ -20,21 +22,11 @@ fn main() -> Result<(), TactileError> {
     for o in [GraspObject::Cylinder, GraspObject::Box] {
         let mut sim = HandSim::new(&scene, o, cfg.clone())?;
         let nominal = cfg.nominal_pose(o);
-        let (mut failed, mut oracle, mut zero) = (0, 0, 0);
-        for i in 0..trials {
-            let pose = cfg.random_pose(o, 1.0, &mut rng_from_seed(500 + i as u64));
-            sim.grasp(pose)?;
-            if sim.shake()? {
-                continue;
-            }
-            failed += 1;
+        let (failed, saved) = saves_per_correction(&mut sim, &cfg, o, trials, 2, |v, pose, _| {
             let back: MountPose = std::array::from_fn(|k| nominal[k] - pose[k]);
-            for (adjustment, count) in [(back, &mut oracle), ([0.0; 6], &mut zero)] {
-                sim.grasp(pose)?;
-                sim.regrasp(&adjustment)?;
-                *count += usize::from(sim.shake()?);
-            }
-        }
+            Ok(if v == 0 { back } else { [0.0; 6] })
+        })?;
+        let (oracle, zero) = (saved[0], saved[1]);
         println!(
             "{}: {failed} of {trials} random grasps failed; regrasped back to the nominal pose \
              {oracle} held, regrasped in place {zero} held",

@@ -5,14 +5,14 @@
 //!
 //! `cargo run -p closedloop-tactile --example regrasp_raw_features -- DATASET [UPDATES]`
 
+mod diagnostics;
+
 use closedloop_sim::Scene;
 use closedloop_tactile::dataset::read_trials;
 use closedloop_tactile::hand::{GraspObject, HandSim, HandWorld, TrialConfig};
 use closedloop_tactile::regrasp::{ADJUSTMENT_DIMS, Grasp, GraspWorld};
-use closedloop_tactile::{
-    GraspFeatureConfig, GraspSequence, Pca, PolicyInputConfig, RegraspConfig, StabilityPredictor,
-    SvmConfig, TactileError, learn_regrasp,
-};
+use closedloop_tactile::{Pca, PolicyInputConfig, RegraspConfig, TactileError, learn_regrasp};
+use diagnostics::{object_grasps, regrasp_predictor};
 
 /// The hand world with the policy's features replaced.
 struct RawWorld<'a> {
@@ -56,26 +56,9 @@ fn main() -> Result<(), TactileError> {
         .unwrap_or(8);
     let trials = read_trials(std::path::Path::new(&path))?;
     let o = GraspObject::Cylinder;
-    let ts: Vec<_> = trials.iter().filter(|t| t.object == o).collect();
-    let seqs: Vec<&GraspSequence> = ts.iter().map(|t| &t.sequence).collect();
-    let held: Vec<bool> = ts.iter().map(|t| t.held).collect();
-    let features = GraspFeatureConfig {
-        with_state: true,
-        ..GraspFeatureConfig::default()
-    };
-    let svm = SvmConfig {
-        balanced: true,
-        ..SvmConfig::default()
-    };
-    let pred = StabilityPredictor::train(
-        o.name(),
-        &seqs,
-        &held,
-        &features,
-        &svm,
-        &PolicyInputConfig::default(),
-    )?;
-    let raw: Vec<Vec<f64>> = seqs.iter().map(|s| s.window_means()).collect();
+    let g = object_grasps(&trials, o);
+    let pred = regrasp_predictor(o, &g, &PolicyInputConfig::default())?;
+    let raw: Vec<Vec<f64>> = g.seqs.iter().map(|s| s.window_means()).collect();
     let pca = Pca::fit(&raw, 5)?;
     let scene = Scene::load("hand3_tactile_v1").map_err(|e| TactileError::Sim(e.to_string()))?;
     let sim = HandSim::new(&scene, o, TrialConfig::default())?;

@@ -7,19 +7,22 @@
 //!
 //! `cargo run -p closedloop-tactile --example regrasp_reps_input -- DATASET [SOURCE] [OBJECT] [UPDATES] [PRIOR]`
 
+mod diagnostics;
+
 use closedloop_sim::Scene;
 use closedloop_tactile::dataset::read_trials;
 use closedloop_tactile::evaluate::evaluate;
 use closedloop_tactile::hand::{GraspObject, HandSim, HandWorld, TrialConfig};
 use closedloop_tactile::{
-    GraspFeatureConfig, GraspSequence, InputSource, PolicyInputConfig, RegraspConfig,
-    StabilityPredictor, SvmConfig, TactileError, learn_regrasp,
+    InputSource, PolicyInputConfig, RegraspConfig, TactileError, learn_regrasp,
 };
+use diagnostics::{object_grasps, regrasp_predictor};
 
 fn main() -> Result<(), TactileError> {
     let mut args = std::env::args().skip(1);
-    let usage =
-        || TactileError::Config("usage: DATASET [descriptor|state] [OBJECT] [UPDATES]".into());
+    let usage = || {
+        TactileError::Config("usage: DATASET [descriptor|state] [OBJECT] [UPDATES] [PRIOR]".into())
+    };
     let path = args.next().ok_or_else(usage)?;
     let source =
         InputSource::parse(&args.next().unwrap_or_else(|| "state".into())).ok_or_else(usage)?;
@@ -28,22 +31,11 @@ fn main() -> Result<(), TactileError> {
     let updates = args.next().and_then(|s| s.parse().ok()).unwrap_or(8);
     let prior: Option<f64> = args.next().and_then(|s| s.parse().ok());
     let trials = read_trials(std::path::Path::new(&path))?;
-    let ts: Vec<_> = trials.iter().filter(|t| t.object == o).collect();
-    let seqs: Vec<&GraspSequence> = ts.iter().map(|t| &t.sequence).collect();
-    let held: Vec<bool> = ts.iter().map(|t| t.held).collect();
-    let features = GraspFeatureConfig {
-        with_state: true,
-        ..GraspFeatureConfig::default()
-    };
-    let svm = SvmConfig {
-        balanced: true,
-        ..SvmConfig::default()
-    };
     let inputs = PolicyInputConfig {
         source,
         components: 5,
     };
-    let pred = StabilityPredictor::train(o.name(), &seqs, &held, &features, &svm, &inputs)?;
+    let pred = regrasp_predictor(o, &object_grasps(&trials, o), &inputs)?;
     let scene = Scene::load("hand3_tactile_v1").map_err(|e| TactileError::Sim(e.to_string()))?;
     let sim = HandSim::new(&scene, o, TrialConfig::default())?;
     let mut world = HandWorld::new(sim, &pred, 1.0, 4);
