@@ -16,12 +16,23 @@ pub struct UnknownObservation {
     pub name: String,
 }
 
+/// z_i = Σ_j c_ij x[n_ij] − offset_i, one entry per component.
+type Comps = Vec<(Vec<(usize, f64)>, f64)>;
+
+#[derive(Debug, Clone)]
+struct StatePart {
+    loss: LossTerm,
+    comps: Comps,
+    // s_t of a scaled term: l(s_t z).
+    scale: Option<Schedule>,
+}
+
 #[derive(Debug, Clone)]
 struct ResolvedTerm {
     name: String,
     weight: Schedule,
     // None for action terms.
-    state: Option<(LossTerm, Vec<(usize, Option<usize>, f64)>)>,
+    state: Option<StatePart>,
 }
 
 /// A [`CostSpec`] bound to an observation layout.
@@ -56,17 +67,34 @@ impl ResolvedCost {
         };
         let mut terms = Vec::with_capacity(spec.terms.len());
         for t in &spec.terms {
-            let state = match &t.kind {
-                TermKind::Action => None,
-                TermKind::State { loss, z } => {
-                    let mut comps = Vec::with_capacity(z.len());
-                    for c in z {
-                        let minus = c.minus.as_deref().map(|m| find(&t.name, m)).transpose()?;
-                        comps.push((find(&t.name, &c.plus)?, minus, c.offset));
-                    }
-                    Some((*loss, comps))
+            let (loss, z, scale) = match &t.kind {
+                TermKind::Action => {
+                    terms.push(ResolvedTerm {
+                        name: t.name.clone(),
+                        weight: t.weight,
+                        state: None,
+                    });
+                    continue;
                 }
+                TermKind::State { loss, z } => (loss, z, None),
+                TermKind::ScaledState { loss, z, scale } => (loss, z, Some(*scale)),
             };
+            let mut comps = Vec::with_capacity(z.len());
+            for c in z {
+                let mut lin = vec![(find(&t.name, &c.plus)?, 1.0)];
+                if let Some(m) = &c.minus {
+                    lin.push((find(&t.name, m)?, -1.0));
+                }
+                for (n, k) in &c.extra {
+                    lin.push((find(&t.name, n)?, *k));
+                }
+                comps.push((lin, c.offset));
+            }
+            let state = Some(StatePart {
+                loss: *loss,
+                comps,
+                scale,
+            });
             terms.push(ResolvedTerm {
                 name: t.name.clone(),
                 weight: t.weight,
@@ -93,7 +121,7 @@ impl ResolvedCost {
                 let w = term.weight.at(t);
                 let v = match &term.state {
                     None => u.iter().map(|a| a * a).sum::<f64>(),
-                    Some((loss, comps)) => loss.value(&z_of(comps, x_next)),
+                    Some(p) => p.loss.value(&p.z(x_next, t)),
                 };
                 (term.name.clone(), w * v)
             })
@@ -103,7 +131,7 @@ impl ResolvedCost {
     /// Total state cost at `x` for step `t`.
     pub fn state_value(&self, x: &[f64], t: usize) -> f64 {
         self.state_terms()
-            .map(|(w, loss, comps)| w.at(t) * loss.value(&z_of(comps, x)))
+            .map(|(w, p)| w.at(t) * p.loss.value(&p.z(x, t)))
             .sum()
     }
 
@@ -112,7 +140,7 @@ impl ResolvedCost {
     pub fn distance(&self, x: &[f64]) -> Option<f64> {
         self.state_terms()
             .next()
-            .map(|(_, _, comps)| z_of(comps, x).iter().map(|v| v * v).sum::<f64>().sqrt())
+            .map(|(_, p)| z_of(&p.comps, x).iter().map(|v| v * v).sum::<f64>().sqrt())
     }
 
     /// Name of the term [`ResolvedCost::distance`] measures.
@@ -140,30 +168,24 @@ impl ResolvedCost {
             grad: vec![0.0; dx],
             hess: vec![0.0; dx * dx],
         };
-        for (w, loss, comps) in self.state_terms() {
+        for (w, p) in self.state_terms() {
             let w = w.at(t);
             if w == 0.0 {
                 continue;
             }
-            let z = z_of(comps, x);
-            out.value += w * loss.value(&z);
-            let g = loss.gradient(&z);
-            let h = loss.hessian(&z);
+            let s = p.scale.map_or(1.0, |s| s.at(t));
+            let z = p.z(x, t);
+            out.value += w * p.loss.value(&z);
+            let g = p.loss.gradient(&z);
+            let h = p.loss.hessian(&z);
             let n = z.len();
-            // x enters z linearly: z_i = x[p_i] − x[m_i] − c_i, so ∂z_i/∂x = e_p − e_m.
-            let sel = |i: usize| -> [(usize, f64); 2] {
-                let (p, m, _) = comps[i];
-                match m {
-                    Some(m) => [(p, 1.0), (m, -1.0)],
-                    None => [(p, 1.0), (p, 0.0)],
-                }
-            };
+            // x enters z linearly: z_i = s Σ_j c_ij x[n_ij] − …, so ∂z_i/∂x[n_ij] = s c_ij.
             for i in 0..n {
-                for (a, sa) in sel(i) {
-                    out.grad[a] += w * sa * g[i];
+                for &(a, ca) in &p.comps[i].0 {
+                    out.grad[a] += w * s * ca * g[i];
                     for j in 0..n {
-                        for (b, sb) in sel(j) {
-                            out.hess[a * dx + b] += w * sa * sb * h[i * n + j];
+                        for &(b, cb) in &p.comps[j].0 {
+                            out.hess[a * dx + b] += w * s * s * ca * cb * h[i * n + j];
                         }
                     }
                 }
@@ -172,21 +194,29 @@ impl ResolvedCost {
         out
     }
 
-    fn state_terms(
-        &self,
-    ) -> impl Iterator<Item = (&Schedule, &LossTerm, &[(usize, Option<usize>, f64)])> {
-        self.terms.iter().filter_map(|term| {
-            term.state
-                .as_ref()
-                .map(|(loss, comps)| (&term.weight, loss, comps.as_slice()))
-        })
+    fn state_terms(&self) -> impl Iterator<Item = (&Schedule, &StatePart)> {
+        self.terms
+            .iter()
+            .filter_map(|term| term.state.as_ref().map(|p| (&term.weight, p)))
     }
 }
 
-fn z_of(comps: &[(usize, Option<usize>, f64)], x: &[f64]) -> Vec<f64> {
+impl StatePart {
+    /// s_t z(x).
+    fn z(&self, x: &[f64], t: usize) -> Vec<f64> {
+        let mut z = z_of(&self.comps, x);
+        if let Some(s) = self.scale {
+            let s = s.at(t);
+            z.iter_mut().for_each(|v| *v *= s);
+        }
+        z
+    }
+}
+
+fn z_of(comps: &Comps, x: &[f64]) -> Vec<f64> {
     comps
         .iter()
-        .map(|&(p, m, c)| x[p] - m.map_or(0.0, |m| x[m]) - c)
+        .map(|(lin, c)| lin.iter().map(|&(i, k)| k * x[i]).sum::<f64>() - c)
         .collect()
 }
 
@@ -214,6 +244,18 @@ mod tests {
                     name: "torque".into(),
                     kind: TermKind::Action,
                     weight: Schedule::Constant(1e-3),
+                },
+                CostTerm {
+                    name: "mid_log".into(),
+                    kind: TermKind::ScaledState {
+                        loss: LossTerm::log(0.0, 0.1, 1e-2),
+                        z: vec![Component::midpoint_minus("a", "b", "c")],
+                        scale: Schedule::QuadraticRamp {
+                            scale: 1.0,
+                            horizon: 10,
+                        },
+                    },
+                    weight: Schedule::Constant(4.0),
                 },
             ],
         }
@@ -287,8 +329,11 @@ mod tests {
         let c = ResolvedCost::resolve(&spec(), &names()).expect("names exist");
         let x = [0.1, 0.4, 0.2];
         let terms = c.terms(&x, &[1.0, 2.0], 4);
-        assert_eq!(terms.len(), 2);
-        assert!((terms[0].1 - c.state_value(&x, 4)).abs() < 1e-12);
+        assert_eq!(terms.len(), 3);
+        assert!((terms[0].1 + terms[2].1 - c.state_value(&x, 4)).abs() < 1e-12);
+        // mid_log: 4 · ½ · 0.1 · log(γ + (s·(½(a + b) − c))²), s = (5/10)², a = 0.4, b = 0.1.
+        let z: f64 = 0.25 * (0.5 * (0.4 + 0.1) - 0.2);
+        assert!((terms[2].1 - 4.0 * 0.05 * (1e-2 + z * z).ln()).abs() < 1e-12);
         assert!((terms[1].1 - 5e-3).abs() < 1e-15);
         assert!((c.action_weight(4) - 1e-3).abs() < 1e-15);
     }

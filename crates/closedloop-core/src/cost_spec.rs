@@ -12,7 +12,7 @@
 use crate::LossTerm;
 use serde::{Deserialize, Serialize};
 
-/// One component of a term's z vector: `x[plus] − x[minus] − offset`.
+/// One component of a term's z vector: `x[plus] − x[minus] − offset + Σ c_j x[n_j]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Component {
     /// Observation name added.
@@ -21,6 +21,9 @@ pub struct Component {
     pub minus: Option<String>,
     /// Constant subtracted.
     pub offset: f64,
+    /// Further observations with their coefficients (e.g. a midpoint of two sites).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub extra: Vec<(String, f64)>,
 }
 
 impl Component {
@@ -30,6 +33,14 @@ impl Component {
             plus: plus.into(),
             minus: Some(minus.into()),
             offset: 0.0,
+            extra: Vec::new(),
+        }
+    }
+    /// `½(x[a] + x[b]) − x[minus]`: the midpoint of two observed points minus a third.
+    pub fn midpoint_minus(a: &str, b: &str, minus: &str) -> Self {
+        Self {
+            extra: vec![(a.into(), -0.5), (b.into(), 0.5)],
+            ..Self::diff(a, minus)
         }
     }
     /// `x[plus:a] − x[minus:a]` for each axis suffix `a` (e.g. `site:tip` − `body:target`
@@ -45,6 +56,7 @@ impl Component {
             plus: plus.into(),
             minus: None,
             offset,
+            extra: Vec::new(),
         }
     }
 }
@@ -101,6 +113,16 @@ pub enum TermKind {
         loss: LossTerm,
         /// The components of z.
         z: Vec<Component>,
+    },
+    /// l(s_t z) over observation differences: z scaled by a schedule inside the loss (the
+    /// reference implementation's ramped log term, ½β log(γ + s_t²‖z‖²)).
+    ScaledState {
+        /// The loss.
+        loss: LossTerm,
+        /// The components of z.
+        z: Vec<Component>,
+        /// s_t.
+        scale: Schedule,
     },
     /// ‖u‖² over all action dimensions.
     Action,

@@ -23,7 +23,7 @@ pub mod space;
 pub mod trajectory;
 
 pub use check::{CheckEnvError, check_env};
-pub use cost::LossTerm;
+pub use cost::{LossShape, LossTerm};
 pub use cost_resolved::{ResolvedCost, StateExpansion, UnknownObservation};
 pub use cost_spec::{Component, CostSpec, CostTerm, Schedule, TermKind};
 pub use env::{Env, EnvSpec, EnvState, Outcome, Step, StepInfo};

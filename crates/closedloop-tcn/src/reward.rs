@@ -69,6 +69,7 @@ pub fn cost_spec(reward: &TcnReward, dim: usize) -> CostSpec {
                         alpha: 2.0 * reward.alpha,
                         beta: reward.beta,
                         gamma: reward.gamma,
+                        shape: closedloop_core::LossShape::Sqrt,
                     },
                     z: (0..dim)
                         .map(|k| Component::diff(&feature_name(k), &target_name(k)))

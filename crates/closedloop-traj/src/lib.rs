@@ -9,6 +9,7 @@
 //!   otherwise).
 //! - [`eval`]: noise-free evaluation rollouts with cost, final distance and success.
 //! - [`forward`]: state–action marginals, expected cost and per-step KL.
+//! - [`init`]: initial controllers (the reference's `init_lqr` PD around x₀).
 //! - [`lqr`]: LQR-FLM with a KL bound per step (A.1.1).
 //! - [`pi2`]: PI2 with per-step temperatures from the KL dual (Eq. 3.4).
 //! - [`pilqr`]: PILQR, LQR-FLM then PI2 on the cost residuals (Algorithm 2).
@@ -28,6 +29,7 @@ pub mod dynamics;
 pub mod error;
 pub mod eval;
 pub mod forward;
+pub mod init;
 pub mod lqr;
 pub mod pi2;
 pub mod pilqr;
@@ -40,6 +42,7 @@ pub mod trainer;
 
 pub use controller::Tvlg;
 pub use error::TrajError;
+pub use init::{InitController, InitLqr};
 pub use samples::{Condition, NoisyPolicy, Samples};
 pub use trainer::{Algo, IterationStats, Linearization, Scheme, TrainConfig, Trainer};
 

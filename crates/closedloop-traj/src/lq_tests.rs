@@ -96,6 +96,7 @@ fn cost() -> ResolvedCost {
                         alpha: 1.0,
                         beta: 0.0,
                         gamma: 0.0,
+                        shape: closedloop_core::LossShape::Sqrt,
                     },
                     z: vec![
                         Component::minus_const("p", 0.0),
@@ -208,6 +209,11 @@ fn train(algo: Algo, iterations: usize) -> (Trainer, Vec<f64>) {
         seed: 11,
         ..TrainConfig::default()
     };
+    let mut cfg = cfg;
+    // On this exactly linear system the prior only adds information: keep 5 iterations of
+    // 8 rollouts in it (the reference's 20 leaves the noise-free controller 0.28 % above
+    // the optimum after 15 iterations instead of < 0.2 %).
+    cfg.prior.max_rollouts = 40;
     let mut tr = Trainer::new(cfg, vec![Condition::from_seed(0)], T, 2, &[0.0]).expect("valid");
     let mut envs = vec![LinearEnv::new(), LinearEnv::new()];
     let c = cost();

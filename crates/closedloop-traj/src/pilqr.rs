@@ -153,7 +153,9 @@ pub struct PilqrResult {
 
 /// One PILQR update of the controller that produced `s` (`sampler`), constrained against
 /// `reference` (the same controller for trajectory optimisation; the global policy's
-/// linearisation under MDGPS). `step_mult` and `eta` carry over between iterations.
+/// linearisation under MDGPS). `step_mult` and `eta` carry over between iterations; the
+/// step rule adapts `step_mult` only when `adapt` (the reference skips it on the first
+/// iteration, whose controller no model has produced yet).
 #[allow(clippy::too_many_arguments)]
 pub fn pilqr_update(
     sampler: &Tvlg,
@@ -163,6 +165,7 @@ pub fn pilqr_update(
     q: &QuadraticCost,
     step_mult: &[f64],
     eta: &[f64],
+    adapt: bool,
     cfg: &PilqrConfig,
 ) -> PilqrResult {
     let t_max = sampler.horizon();
@@ -205,7 +208,9 @@ pub fn pilqr_update(
     let hi = linspace(cfg.max_mult.0, cfg.max_mult.1, t_max);
     let mult: Vec<f64> = (0..t_max)
         .map(|t| {
-            let f = if ratio[t] > cfg.ratio_decrease {
+            let f = if !adapt {
+                1.0
+            } else if ratio[t] > cfg.ratio_decrease {
                 0.5
             } else if ratio[t] < cfg.ratio_increase {
                 2.0

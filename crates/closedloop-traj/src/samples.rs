@@ -1,7 +1,7 @@
 //! Rollouts of a stochastic controller from one fixed condition, with their noise.
 //!
 //! States are the environment's observations x_0..x_T (T+1 of them), actions u_0..u_{T-1}
-//! as applied (clipped to the action space), ε_0..ε_{T-1} the standard-normal draws behind
+//! as commanded or as applied (clipped to the action space, [`ActionRecord`]), ε_0..ε_{T-1} the standard-normal draws behind
 //! each action, and stage costs c_0..c_T from a [`ResolvedCost`]:
 //! c_t = l_state(x_t; t−1)·[t ≥ 1] + w_u(t)‖u_t‖² for t < T and c_T = l_state(x_T; T−1), so
 //! that Σ_t c_t is exactly minus the episode's reward (the reward of step t is measured on
@@ -167,8 +167,23 @@ pub fn cost_to_go(cost: &[Vec<f64>]) -> Vec<Vec<f64>> {
 }
 
 /// Runs `n` rollouts of `policy` from `condition`, spread over `envs` (one thread each).
+/// Which action a rollout records: the controller's command or what the env applied after
+/// clipping it to the action space.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ActionRecord {
+    /// The controller's output, before the env clips it (the reference implementation
+    /// stores these: the TVLG's Gaussian, its KL bound, PI2's re-weighting and the fitted
+    /// dynamics then all live in the one action space the controller acts in, and the
+    /// dynamics absorb the saturation).
+    #[default]
+    Commanded,
+    /// The clipped action the simulator received.
+    Applied,
+}
+
 /// Rollout i draws its noise from child seed i of `seed`; the result does not depend on
-/// the number of envs.
+/// the number of envs. Records the applied (clipped) actions; [`sample_with`] chooses.
 pub fn sample<E: Env + Send>(
     envs: &mut [E],
     policy: &dyn NoisyPolicy,
@@ -177,6 +192,30 @@ pub fn sample<E: Env + Send>(
     horizon: usize,
     cost: &ResolvedCost,
     seed: u64,
+) -> Result<Samples, TrajError> {
+    sample_with(
+        envs,
+        policy,
+        condition,
+        n,
+        horizon,
+        cost,
+        seed,
+        ActionRecord::Applied,
+    )
+}
+
+/// As [`sample`], recording the actions as `record` says.
+#[allow(clippy::too_many_arguments)]
+pub fn sample_with<E: Env + Send>(
+    envs: &mut [E],
+    policy: &dyn NoisyPolicy,
+    condition: &Condition,
+    n: usize,
+    horizon: usize,
+    cost: &ResolvedCost,
+    seed: u64,
+    record: ActionRecord,
 ) -> Result<Samples, TrajError> {
     if envs.is_empty() {
         return Err(TrajError::Config("no environments to sample with".into()));
@@ -191,6 +230,7 @@ pub fn sample<E: Env + Send>(
             cost,
             i,
             seeds.child(i as u64),
+            record,
         )
     })?;
     let mut out = Samples {
@@ -254,6 +294,7 @@ fn rollout<E: Env>(
     cost: &ResolvedCost,
     index: usize,
     seed: u64,
+    record: ActionRecord,
 ) -> Result<Rollout, TrajError> {
     let mut rng = rng_from_seed(seed);
     let space = env.spec().action.clone();
@@ -273,8 +314,12 @@ fn rollout<E: Env>(
                 step: t,
             });
         }
-        space.clip(&mut u);
-        let step = env.step(&u)?;
+        let mut applied = u.clone();
+        space.clip(&mut applied);
+        let step = env.step(&applied)?;
+        if record == ActionRecord::Applied {
+            u = applied;
+        }
         obs = step.obs;
         success = step.info.success;
         xs.push(DVector::from_column_slice(&obs));

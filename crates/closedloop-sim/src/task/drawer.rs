@@ -83,6 +83,7 @@ fn axis_term(axis: &str, offset: f64) -> Component {
         plus: format!("site:ee:{axis}"),
         minus: Some(format!("site:ee_back:{axis}")),
         offset,
+        extra: Vec::new(),
     }
 }
 

@@ -73,6 +73,7 @@ fn peg_minus_hole(axis: &str) -> Vec<Component> {
         plus: format!("site:peg:{axis}"),
         minus: Some(format!("site:hole:{axis}")),
         offset: 0.0,
+        extra: Vec::new(),
     }]
 }
 

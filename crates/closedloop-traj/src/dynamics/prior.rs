@@ -1,6 +1,8 @@
-//! The GMM dynamics prior: a buffer of recent transitions [x_t; u_t; x_{t+1}] from all
-//! conditions, a mixture fitted on it, and per-step normal-inverse-Wishart parameters from
-//! the mixture's moments under that step's responsibilities.
+//! The GMM dynamics prior: a buffer of recent transitions [x_t; u_t; x_{t+1}], a mixture
+//! fitted on it, and per-step normal-inverse-Wishart parameters from the mixture's moments
+//! under that step's responsibilities. The trainer keeps one per condition (the reference
+//! implementation's layout: each condition's dynamics object owns its prior) unless
+//! [`PriorConfig::shared`] pools all conditions into one.
 
 use super::gmm::{EmConfig, Gmm};
 use crate::Samples;
@@ -23,6 +25,9 @@ pub struct PriorConfig {
     pub em_iterations: usize,
     /// EM stops when the mean log-likelihood per point gains less than this.
     pub em_tol: f64,
+    /// One prior over all conditions' rollouts instead of one per condition.
+    #[serde(default)]
+    pub shared: bool,
 }
 
 impl Default for PriorConfig {
@@ -30,10 +35,11 @@ impl Default for PriorConfig {
         Self {
             max_clusters: 20,
             min_points_per_cluster: 40,
-            max_rollouts: 40,
+            max_rollouts: 20,
             strength: 1.0,
             em_iterations: 100,
             em_tol: 1e-5,
+            shared: false,
         }
     }
 }

@@ -78,6 +78,9 @@ pub struct TrainConfig {
     pub scheme: Scheme,
     /// Rollouts per condition per iteration.
     pub samples: usize,
+    /// How the local controllers start (default K = 0, k = 0 with `init_variance`).
+    #[serde(default)]
+    pub init: crate::InitController,
     /// Initial controller variance (K = 0, k = 0), for every action dimension.
     pub init_variance: f64,
     /// Per-action initial variances; overrides `init_variance` when given (actions with very
@@ -108,6 +111,10 @@ pub struct TrainConfig {
     /// KL bound (and, in global sampling, into the controller whose new means π is fitted to).
     #[serde(default)]
     pub policy_linearization: Linearization,
+    /// Which actions rollouts record for learning (default: the commanded ones, as the
+    /// reference implementation).
+    #[serde(default)]
+    pub actions: crate::samples::ActionRecord,
     /// Root seed.
     pub seed: u64,
 }
@@ -118,6 +125,7 @@ impl Default for TrainConfig {
             algo: Algo::Pilqr,
             scheme: Scheme::Local,
             samples: 20,
+            init: crate::InitController::Zero,
             init_variance: 1.0,
             init_variance_per_action: None,
             min_variance: 1e-6,
@@ -131,6 +139,7 @@ impl Default for TrainConfig {
             reps: RepsConfig::default(),
             policy_cost_weight: 0.01,
             policy_linearization: Linearization::default(),
+            actions: crate::samples::ActionRecord::Commanded,
             seed: 0,
         }
     }

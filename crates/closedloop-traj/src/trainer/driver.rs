@@ -9,10 +9,11 @@ use crate::cost::QuadraticCost;
 use crate::dynamics::{DynamicsPrior, fit_dynamics};
 use crate::policy::{GlobalPolicy, linearize};
 use crate::policy_fit::linearize_on_samples;
-use crate::samples::sample;
+use crate::samples::sample_with;
 use crate::{Condition, Samples, TrajError};
 use closedloop_core::{Env, ResolvedCost, SeedSeq};
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// What one iteration did.
@@ -59,12 +60,15 @@ pub struct Trainer {
     pub history: Vec<IterationStats>,
     /// Whether the global policy has been fitted at least once.
     pub policy_fitted: bool,
-    #[serde(skip, default = "empty_prior")]
-    prior: DynamicsPrior,
+    /// The dynamics priors: one per condition, or one shared ([`PriorConfig::shared`]).
+    #[serde(skip)]
+    priors: Vec<DynamicsPrior>,
 }
 
-fn empty_prior() -> DynamicsPrior {
-    DynamicsPrior::new(Default::default())
+/// The priors a run over `conditions` keeps.
+fn new_priors(cfg: &crate::dynamics::PriorConfig, conditions: usize) -> Vec<DynamicsPrior> {
+    let n = if cfg.shared { 1 } else { conditions.max(1) };
+    (0..n).map(|_| DynamicsPrior::new(*cfg)).collect()
 }
 
 impl Trainer {
@@ -87,7 +91,7 @@ impl Trainer {
             .map(|_| LocalState::new(horizon, dx, init_action, &cov))
             .collect();
         Ok(Self {
-            prior: DynamicsPrior::new(config.prior),
+            priors: new_priors(&config.prior, conditions.len()),
             config,
             conditions,
             horizon,
@@ -99,9 +103,42 @@ impl Trainer {
         })
     }
 
+    /// A run whose local controllers start as [`TrainConfig::init`] says, around each
+    /// condition's initial state `x0[m]` (for [`crate::InitController::Zero`] the states are
+    /// not used and the controllers start as in [`Trainer::new`] with zero actions).
+    pub fn with_initial_states(
+        config: TrainConfig,
+        conditions: Vec<Condition>,
+        horizon: usize,
+        x0: &[Vec<f64>],
+        du: usize,
+    ) -> Result<Self, TrajError> {
+        let dx = x0.first().map_or(0, Vec::len);
+        let mut t = Self::new(config, conditions, horizon, dx, &vec![0.0; du])?;
+        if let crate::InitController::Lqr(init) = &t.config.init {
+            if x0.len() != t.conditions.len() {
+                return Err(TrajError::Config(format!(
+                    "{} initial states for {} conditions",
+                    x0.len(),
+                    t.conditions.len()
+                )));
+            }
+            if init.positions.len() != du {
+                return Err(TrajError::Config(format!(
+                    "init_lqr names {} joints for {du} actions",
+                    init.positions.len()
+                )));
+            }
+            for (l, x) in t.locals.iter_mut().zip(x0) {
+                l.controller = init.controller(x, horizon, t.config.min_variance)?;
+            }
+        }
+        Ok(t)
+    }
+
     /// Restores cached factors after deserialisation.
     pub fn after_load(&mut self) {
-        self.prior = DynamicsPrior::new(self.config.prior);
+        self.priors = new_priors(&self.config.prior, self.conditions.len());
         for l in &mut self.locals {
             l.controller.refresh();
         }
@@ -175,7 +212,7 @@ impl Trainer {
         let mut all = Vec::with_capacity(self.conditions.len());
         for (m, cond) in self.conditions.iter().enumerate() {
             let seed = SeedSeq::new(self.iteration_seed(1)).child(m as u64);
-            all.push(sample(
+            all.push(sample_with(
                 envs,
                 &self.locals[m].controller,
                 cond,
@@ -183,17 +220,27 @@ impl Trainer {
                 self.horizon,
                 cost,
                 seed,
+                self.config.actions,
             )?);
         }
         self.samples_total += n * self.conditions.len();
         let needs_model = self.config.algo != Algo::Pi2;
         if needs_model {
-            self.prior
-                .update(&all.iter().collect::<Vec<_>>(), self.iteration_seed(2));
+            let seed = self.iteration_seed(2);
+            if self.config.prior.shared {
+                self.priors[0].update(&all.iter().collect::<Vec<_>>(), seed);
+            } else {
+                self.priors
+                    .par_iter_mut()
+                    .zip(&all)
+                    .enumerate()
+                    .for_each(|(m, (p, s))| p.update(&[s], SeedSeq::new(seed).child(m as u64)));
+            }
         }
         let mut local_stats = Vec::with_capacity(all.len());
         for (m, s) in all.iter().enumerate() {
-            let d = fit_dynamics(s, needs_model.then_some(&self.prior), &self.config.dynamics);
+            let prior = &self.priors[if self.config.prior.shared { 0 } else { m }];
+            let d = fit_dynamics(s, needs_model.then_some(prior), &self.config.dynamics);
             let q = if needs_model {
                 QuadraticCost::from_samples(cost, s)
             } else {

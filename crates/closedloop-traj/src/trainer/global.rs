@@ -23,7 +23,7 @@ use crate::pi2::{feedforward, pi2_update};
 use crate::policy::{GlobalPolicy, NoisyGlobal, linearize};
 use crate::policy_fit::linearize_on_samples;
 use crate::reps::reps_weights;
-use crate::samples::sample;
+use crate::samples::sample_with;
 use crate::{Condition, Samples, TrajError};
 use closedloop_core::{Env, ResolvedCost, SeedSeq};
 use nalgebra::{DMatrix, DVector};
@@ -56,7 +56,16 @@ pub(super) fn iterate<E: Env + Send>(
         let noisy = NoisyGlobal::new(pi);
         for (m, cond) in instances.iter().enumerate() {
             let seed = SeedSeq::new(tr.iteration_seed(1)).child(m as u64);
-            all.push(sample(envs, &noisy, cond, n, tr.horizon, cost, seed)?);
+            all.push(sample_with(
+                envs,
+                &noisy,
+                cond,
+                n,
+                tr.horizon,
+                cost,
+                seed,
+                tr.config.actions,
+            )?);
         }
     }
     tr.samples_total += n * instances.len();

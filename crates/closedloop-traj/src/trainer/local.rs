@@ -123,6 +123,7 @@ impl LocalState {
                     q,
                     &self.step_mult,
                     &self.eta,
+                    self.previous.is_some(),
                     &pc,
                 );
                 stats.lqr_kl = Some(mean(&r.lqr.kl));
