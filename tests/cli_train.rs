@@ -2,26 +2,9 @@
 //! tiny budgets: learning (the cost falls), resuming a killed run, MDGPS with a global
 //! policy, checkpoints readable by `checkpoint inspect`, and clear errors on bad input.
 
-use closedloop_e2e::closedloop;
+use closedloop_e2e::{closedloop, train_traj as train, traj_history as history};
 use predicates::prelude::*;
 use predicates::str::contains;
-use std::path::Path;
-
-fn history(run: &Path) -> Vec<serde_json::Value> {
-    std::fs::read_to_string(run.join("history.jsonl"))
-        .expect("history.jsonl")
-        .lines()
-        .map(|l| serde_json::from_str(l).expect("json line"))
-        .collect()
-}
-
-fn train(dir: &Path, args: &[&str]) -> assert_cmd::assert::Assert {
-    closedloop()
-        .args(["--quiet", "train", "traj", "--checkpoints"])
-        .arg(dir)
-        .args(args)
-        .assert()
-}
 
 #[test]
 fn lqr_flm_learns_point_mass_reaching_and_eval_reads_the_checkpoint() {
@@ -181,6 +164,12 @@ fn bad_training_requests_are_clear_errors() {
     train(tmp.path(), &["--samples", "1", "--run", "y"])
         .failure()
         .stderr(contains("at least 2"));
+    for run in ["x", "y"] {
+        assert!(
+            !tmp.path().join(run).exists(),
+            "run folder {run} left behind"
+        );
+    }
     closedloop()
         .args(["eval", "--checkpoint", "/nonexistent/final"])
         .assert()

@@ -68,3 +68,21 @@ pub fn entries(dir: &std::path::Path) -> Vec<String> {
     v.sort();
     v
 }
+
+/// `closedloop --quiet train traj --checkpoints DIR ARGS…`, asserted by the caller.
+pub fn train_traj(dir: &std::path::Path, args: &[&str]) -> assert_cmd::assert::Assert {
+    closedloop()
+        .args(["--quiet", "train", "traj", "--checkpoints"])
+        .arg(dir)
+        .args(args)
+        .assert()
+}
+
+/// A `train traj` run folder's `history.jsonl`, one value per iteration.
+pub fn traj_history(run: &std::path::Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(run.join("history.jsonl"))
+        .expect("history.jsonl")
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("json line"))
+        .collect()
+}

@@ -87,10 +87,26 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
     ),
 ];
 
+/// The experiments that have a `--scene ref` variant on a scene rebuilt from the author's
+/// reference models.
+pub const REFERENCE_VARIANTS: &[&str] = &["fig3.3-gripper"];
+
+/// Which scene an experiment runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SceneChoice {
+    /// The project's own scene (the default).
+    #[default]
+    Project,
+    /// The scene rebuilt from the reference implementation's model, with its settings.
+    Reference,
+}
+
 /// Runs experiment `name`. `out` is the report folder; experiments that export trained
 /// models (tcn-tables: its selected TCN checkpoints) write them under `out/checkpoints/`.
 /// `pouring` holds fig5.6-pouring's options (trained TCNs to load instead of training
 /// its own, the reward's normalisation); the other experiments refuse them.
+/// `scene` picks the reference-scene variant where one exists ([`REFERENCE_VARIANTS`]).
+#[allow(clippy::too_many_arguments)]
 pub fn run_experiment(
     name: &str,
     budget: Budget,
@@ -98,8 +114,18 @@ pub fn run_experiment(
     threads: usize,
     out: &std::path::Path,
     pouring: &PouringOptions,
+    scene: SceneChoice,
     progress: &dyn Fn(&str),
 ) -> Result<Report, ReproError> {
+    if scene == SceneChoice::Reference {
+        return match name {
+            "fig3.3-gripper" => crate::gripper_ref::run(budget, seed, threads, progress),
+            _ => Err(ReproError::Usage(format!(
+                "experiment '{name}' has no reference scene (--scene ref is available for: {})",
+                REFERENCE_VARIANTS.join(", ")
+            ))),
+        };
+    }
     if let Some(flag) = pouring.flag_given().filter(|_| name != "fig5.6-pouring") {
         return Err(ReproError::Usage(format!(
             "{flag} is read only by fig5.6-pouring, not by '{name}'"

@@ -5,7 +5,8 @@
 //!   displaced door / bottle.
 //! - [`generalisation`] (with [`vision_pretrain`]): Fig. 2.7 — visuomotor policies from
 //!   camera images, global policy sampling vs local sampling, door and pick-and-place.
-//! - [`gripper`]: Fig. 3.3 (left) / A.2 — PI2 vs LQR-FLM vs PILQR on the gripper pusher.
+//! - [`gripper`]: Fig. 3.3 (left) / A.2 — PI2 vs LQR-FLM vs PILQR on the gripper pusher;
+//!   [`gripper_ref`]: the same on the reference scene with the reference settings.
 //! - [`door`]: Fig. 3.4 (left) — MDGPS with PILQR / LQR-FLM / PI2 on door opening.
 //! - [`reacher`]: Fig. 3.3 (right) — MDGPS with LQR-FLM / PILQR / PI2 vs PPO / TRPO on the
 //!   reacher ([`reacher_eval`]: its final-distance test measure).
@@ -39,6 +40,7 @@
 //! - `workers`: independent jobs of one experiment (generator variants, TCN and pose training runs)
 //!   on worker threads.
 //! - [`run`]: in-process training runs (shared with `closedloop train traj`).
+//! - [`reference`]: the author's reference settings for the `*_ref_v1` scenes.
 //! - [`plot`], [`heatmap`], [`bars`], [`frames`], [`scatter`], [`visits`], [`report`],
 //!   [`budget`]: learning-curve, matrix heat-map, bar, camera-frame, scatter and
 //!   visitation heat-map PNGs, report folders, budgets.
@@ -57,6 +59,7 @@ pub mod experiments;
 pub mod frames;
 pub mod generalisation;
 pub mod gripper;
+pub mod gripper_ref;
 pub mod heatmap;
 pub mod imitation_gripper;
 mod imitation_gripper_report;
@@ -70,6 +73,7 @@ pub mod plot;
 pub mod point_mass;
 pub mod reacher;
 pub mod reacher_eval;
+pub mod reference;
 pub mod report;
 pub mod run;
 pub mod scatter;
@@ -90,5 +94,5 @@ mod state_probe;
 
 pub use budget::Budget;
 pub use error::ReproError;
-pub use experiments::{EXPERIMENTS, run_experiment};
+pub use experiments::{EXPERIMENTS, SceneChoice, run_experiment};
 pub use report::{Figure, Report};

@@ -185,7 +185,8 @@ pub fn run_traj(
         .scheme
         .has_global_policy()
         .then(|| opts.policy.build(dx, du, cov, config.seed));
-    let mut trainer = Trainer::new(config, conds, t, dx, &vec![0.0; du])?;
+    let x0 = crate::reference::initial_states(&mut envs[0], &conds)?;
+    let mut trainer = Trainer::with_initial_states(config, conds, t, &x0, du)?;
     let mut history = Vec::with_capacity(iterations);
     for _ in 0..iterations {
         let p = policy.as_mut().map(|p| p.as_mut() as &mut dyn GlobalPolicy);

@@ -5,7 +5,8 @@
 //! - [`probe`]: named reads of the simulator state (`qpos:<joint>`, `site:<site>:x`, ...),
 //!   the same names datasets use for their features.
 //! - [`task`]: reset distributions, cost/reward terms and success predicates for the scenes
-//!   (`point_mass_v1`, `reacher_v1`, `gripper_pusher_v1`, `door_v1`, `drawer_v1`,
+//!   (`point_mass_v1`, `reacher_v1`, `gripper_pusher_v1`, `gripper_pusher_ref_v1` (the
+//!   author's reference model), `door_v1`, `drawer_v1`,
 //!   `swing_peg_v1`, `arm7_*`, `pour_v1` with its two embodiments) and a generic task for
 //!   any MJCF.
 //! - [`env`]: [`MujocoEnv`], the [`closedloop_core::Env`] over a scene and a task, with frame

@@ -12,7 +12,7 @@ use closedloop_core::{ResolvedCost, SeedSeq};
 use closedloop_data::atomic::write_file;
 use closedloop_repro::run::make_envs;
 use closedloop_sim::Scene;
-use closedloop_traj::eval::{EvalSummary, evaluate};
+use closedloop_traj::eval::{Episode, EvalSummary, evaluate};
 use closedloop_traj::policy::NoisyGlobal;
 use closedloop_traj::{Condition, NoisyPolicy};
 use std::path::PathBuf;
@@ -71,7 +71,7 @@ pub fn run(g: Global, mut a: EvalArgs) -> Result<()> {
     let spec = closedloop_core::Env::spec(&envs[0]).clone();
     let cost = ResolvedCost::resolve(envs[0].cost_spec(), &spec.observation.names)
         .context("binding the task's cost to its observation")?;
-    let mut out: Vec<(&str, EvalSummary)> = Vec::new();
+    let mut out: Vec<(&str, EvalSummary, Vec<Episode>)> = Vec::new();
     let locals: Vec<&dyn NoisyPolicy> = loaded
         .locals
         .iter()
@@ -84,7 +84,7 @@ pub fn run(g: Global, mut a: EvalArgs) -> Result<()> {
         loaded.horizon,
         &cost,
     )?;
-    out.push(("local_train", EvalSummary::of(&eps)));
+    out.push(("local_train", EvalSummary::of(&eps), eps));
     if let Some(p) = &loaded.policy {
         let noisy = NoisyGlobal::new(p.as_ref_dyn());
         let on_train: Vec<&dyn NoisyPolicy> = loaded
@@ -99,14 +99,14 @@ pub fn run(g: Global, mut a: EvalArgs) -> Result<()> {
             loaded.horizon,
             &cost,
         )?;
-        out.push(("global_train", EvalSummary::of(&eps)));
+        out.push(("global_train", EvalSummary::of(&eps), eps));
         let seeds = SeedSeq::new(g.seed ^ 0x7E57);
         let test: Vec<Condition> = (0..a.episodes)
             .map(|i| Condition::from_seed(seeds.child(i as u64)))
             .collect();
         let pols: Vec<&dyn NoisyPolicy> = test.iter().map(|_| &noisy as &dyn NoisyPolicy).collect();
         let eps = evaluate(&mut envs, &pols, &test, loaded.horizon, &cost)?;
-        out.push(("global_test", EvalSummary::of(&eps)));
+        out.push(("global_test", EvalSummary::of(&eps), eps));
     }
     let distance = cost.distance_name().unwrap_or("distance");
     if !g.quiet {
@@ -118,7 +118,7 @@ pub fn run(g: Global, mut a: EvalArgs) -> Result<()> {
             format!("final {distance}"),
             "success"
         );
-        for (k, s) in &out {
+        for (k, s, _) in &out {
             println!(
                 "{k:<14} {:>9} {:>12.4} {:>16.4} {:>8.1}%",
                 s.episodes,
@@ -129,9 +129,23 @@ pub fn run(g: Global, mut a: EvalArgs) -> Result<()> {
         }
     }
     if let Some(path) = &a.json {
+        // Each summary with its episodes (condition index, cost, final distance, success).
         let map: serde_json::Map<String, serde_json::Value> = out
             .iter()
-            .map(|(k, s)| Ok((k.to_string(), serde_json::to_value(s)?)))
+            .map(|(k, s, eps)| {
+                let mut v = serde_json::to_value(s)?;
+                let per: Vec<serde_json::Value> = eps
+                    .iter()
+                    .enumerate()
+                    .map(|(i, e)| {
+                        serde_json::json!({"condition": i, "cost": e.cost,
+                            "final_distance": e.final_distance, "success": e.success})
+                    })
+                    .collect();
+                v["distance"] = serde_json::json!(distance);
+                v["per_episode"] = serde_json::Value::Array(per);
+                Ok((k.to_string(), v))
+            })
             .collect::<Result<_>>()?;
         write_file(path, serde_json::to_string_pretty(&map)?.as_bytes())?;
     }

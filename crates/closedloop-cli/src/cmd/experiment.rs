@@ -5,7 +5,7 @@ use crate::Global;
 use anyhow::Result;
 use clap::Args;
 use closedloop_repro::tcn_imitation::PouringOptions;
-use closedloop_repro::{Budget, EXPERIMENTS, run_experiment};
+use closedloop_repro::{Budget, EXPERIMENTS, SceneChoice, run_experiment};
 use closedloop_tcn::domain::RewardNorm;
 use std::path::PathBuf;
 
@@ -32,6 +32,18 @@ pub struct ExperimentArgs {
     /// (each frame's own; the default).
     #[arg(long, value_parser = parse_norm)]
     pub reward_norm: Option<RewardNorm>,
+    /// Scene: `project` (ours, the default) or `ref` (rebuilt from the author's reference
+    /// model, run with its settings; fig3.3-gripper).
+    #[arg(long, default_value = "project", value_parser = parse_scene)]
+    pub scene: SceneChoice,
+}
+
+fn parse_scene(s: &str) -> Result<SceneChoice, String> {
+    match s {
+        "project" => Ok(SceneChoice::Project),
+        "ref" => Ok(SceneChoice::Reference),
+        _ => Err(format!("'{s}': expected project or ref")),
+    }
 }
 
 fn parse_norm(s: &str) -> Result<RewardNorm, String> {
@@ -67,6 +79,7 @@ pub fn run(g: Global, a: ExperimentArgs) -> Result<()> {
             checkpoints: a.checkpoints.clone(),
             reward_norm: a.reward_norm,
         },
+        a.scene,
         &progress,
     )?;
     let files = report.write(&out)?;

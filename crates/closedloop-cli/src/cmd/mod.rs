@@ -28,6 +28,7 @@ pub mod tcn;
 pub mod train;
 pub mod train_pose;
 pub mod train_ppo;
+mod traj_args;
 pub mod traj_run;
 pub mod visuomotor;
 pub mod visuomotor_gps;

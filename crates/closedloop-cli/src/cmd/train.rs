@@ -3,6 +3,7 @@
 //! iteration, so a killed run resumes with `--resume`), `history.jsonl`, and on completion
 //! the `final/` checkpoint (local TVLG controllers and the global policy as safetensors).
 
+use super::traj_args::{ActionsArg, InitArg, PriorArg, apply_overrides};
 use super::traj_run::{PolicyState, RunState, save_final};
 use crate::Global;
 use anyhow::{Context, Result, bail};
@@ -106,6 +107,18 @@ pub struct TrajArgs {
     /// range)², 1 if unbounded).
     #[arg(long)]
     pub init_variance: Option<f64>,
+    /// Initial controllers: `zero` (K = 0, k = 0) or `lqr` (the reference's init_lqr PD
+    /// around each condition's start; the default on `*_ref_v1` scenes).
+    #[arg(long, value_enum)]
+    pub init: Option<InitArg>,
+    /// Dynamics prior: one per condition (the reference's layout, the default) or one
+    /// shared by all conditions.
+    #[arg(long, value_enum)]
+    pub prior: Option<PriorArg>,
+    /// Actions the rollouts record for learning: the controller's commands (default, as the
+    /// reference) or the clipped actions the simulator applied.
+    #[arg(long, value_enum)]
+    pub actions: Option<ActionsArg>,
     /// PI2 KL bound per step (nats).
     #[arg(long)]
     pub pi2_kl: Option<f64>,
@@ -187,16 +200,6 @@ fn config_of(g: Global, a: &TrajArgs) -> TrainConfig {
         seed: g.seed,
         ..TrainConfig::default()
     };
-    if let Some(v) = a.init_variance {
-        c.init_variance = v;
-    }
-    if let Some(v) = a.pi2_kl {
-        c.pi2.kl_step = v;
-        c.pilqr.pi2.kl_step = v;
-    }
-    if let Some(v) = a.lqr_kl {
-        c.lqr_kl_step = v;
-    }
     c.policy_linearization = match a.policy_linearization {
         LinearizationArg::Jacobian => closedloop_traj::Linearization::Jacobian,
         LinearizationArg::Regression => closedloop_traj::Linearization::Regression,
@@ -235,7 +238,15 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
             );
         }
         let mut config = config_of(g, &a);
-        if a.init_variance.is_none() {
+        let reference = closedloop_repro::reference::apply_reference(&envs[0], &mut config)?;
+        if reference && !g.quiet {
+            eprintln!(
+                "{}: the reference implementation's settings (docs/results/reference_audit.md)",
+                scene.name
+            );
+        }
+        apply_overrides(&mut config, &a, &envs)?;
+        if a.init_variance.is_none() && !reference {
             config.init_variance_per_action = Some(default_variances(&spec));
         }
         let conditions = build_conditions(&mut envs[0], &a.conditions, g.seed)?;
@@ -276,7 +287,8 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
                 Ok::<_, anyhow::Error>(PolicyState::Linear(p))
             })
             .transpose()?;
-        let trainer = Trainer::new(config, conditions, horizon, dx, &vec![0.0; du])?;
+        let x0 = closedloop_repro::reference::initial_states(&mut envs[0], &conditions)?;
+        let trainer = Trainer::with_initial_states(config, conditions, horizon, &x0, du)?;
         // Only now that the request is known to be valid is an old run replaced.
         run.recreate()?;
         RunState {

@@ -11,6 +11,7 @@ mod door;
 mod drawer;
 mod generic;
 mod gripper_pusher;
+mod gripper_pusher_ref;
 mod point_mass;
 mod pour;
 mod reach;
@@ -25,6 +26,7 @@ pub use door::DoorTask;
 pub use drawer::{DRAWER_JOINTS, DrawerTask, OPEN_TARGET_M, SUCCESS_OPEN_M};
 pub use generic::GenericTask;
 pub use gripper_pusher::GripperPusherTask;
+pub use gripper_pusher_ref::{GripperPusherRefTask, REF_CONDITIONS, REF_SUCCESS_FRACTION};
 pub use point_mass::PointMassTask;
 pub use pour::{POURING_DISTANCE_M, PourActor, PourLabels, PourTask, ROBOT_PARK, pour_labels};
 pub use reacher::ReacherTask;
@@ -92,6 +94,8 @@ pub enum TaskKind {
     Reacher,
     /// `gripper_pusher_v1`
     GripperPusher,
+    /// `gripper_pusher_ref_v1` (the reference implementation's gripper pusher)
+    GripperPusherRef,
     /// `door_v1`
     Door,
     /// `drawer_v1`
@@ -117,6 +121,7 @@ impl TaskKind {
             "point_mass_v1" => TaskKind::PointMass,
             "reacher_v1" => TaskKind::Reacher,
             "gripper_pusher_v1" => TaskKind::GripperPusher,
+            "gripper_pusher_ref_v1" => TaskKind::GripperPusherRef,
             "door_v1" => TaskKind::Door,
             "drawer_v1" => TaskKind::Drawer,
             "swing_peg_v1" => TaskKind::SwingPeg,
@@ -134,6 +139,7 @@ impl TaskKind {
             TaskKind::PointMass => Box::new(PointMassTask::new(model)?),
             TaskKind::Reacher => Box::new(ReacherTask::new(model)?),
             TaskKind::GripperPusher => Box::new(GripperPusherTask::new(model)?),
+            TaskKind::GripperPusherRef => Box::new(GripperPusherRefTask::new(model)?),
             TaskKind::Door => Box::new(DoorTask::new(model)?),
             TaskKind::Drawer => Box::new(DrawerTask::new(model)?),
             TaskKind::SwingPeg => Box::new(SwingPegTask::new(model)?),

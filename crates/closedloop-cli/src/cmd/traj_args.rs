@@ -1,0 +1,87 @@
+//! `train traj`'s settings that override the defaults or the reference implementation's
+//! (`--init`, `--prior`, `--actions`, `--init-variance`, `--pi2-kl`, `--lqr-kl`).
+
+use super::train::TrajArgs;
+use anyhow::{Context, Result};
+use clap::ValueEnum;
+use closedloop_traj::TrainConfig;
+
+/// Initial controllers on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum InitArg {
+    /// K = 0, k = 0, C = the initial variance.
+    Zero,
+    /// The reference's init_lqr (needs a task whose actuators drive observed joints).
+    Lqr,
+}
+
+/// Dynamics-prior layouts on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum PriorArg {
+    /// One prior per condition.
+    PerCondition,
+    /// One prior for all conditions.
+    Shared,
+}
+
+/// Recorded actions on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ActionsArg {
+    /// The controller's commands.
+    Commanded,
+    /// The clipped actions applied.
+    Applied,
+}
+
+/// The command line's explicit settings, applied over the defaults or the reference's.
+pub(super) fn apply_overrides(
+    c: &mut TrainConfig,
+    a: &TrajArgs,
+    envs: &[closedloop_sim::MujocoEnv],
+) -> Result<()> {
+    match a.init {
+        Some(InitArg::Zero) => c.init = closedloop_traj::InitController::Zero,
+        Some(InitArg::Lqr) if !matches!(c.init, closedloop_traj::InitController::Lqr(_)) => {
+            let (positions, velocities) =
+                closedloop_repro::reference::actuated_joint_indices(&envs[0])
+                    .context("--init lqr")?;
+            c.init = closedloop_traj::InitController::Lqr(closedloop_traj::InitLqr {
+                variance: c.init_variance,
+                stiffness: 1.0,
+                stiffness_vel: 0.5,
+                final_weight: 1.0,
+                gains: vec![],
+                dt: closedloop_core::Env::spec(&envs[0]).dt_s,
+                positions,
+                velocities,
+            });
+        }
+        _ => {}
+    }
+    match a.prior {
+        Some(PriorArg::Shared) => c.prior.shared = true,
+        Some(PriorArg::PerCondition) => c.prior.shared = false,
+        None => {}
+    }
+    match a.actions {
+        Some(ActionsArg::Commanded) => {
+            c.actions = closedloop_traj::samples::ActionRecord::Commanded
+        }
+        Some(ActionsArg::Applied) => c.actions = closedloop_traj::samples::ActionRecord::Applied,
+        None => {}
+    }
+    if let Some(v) = a.init_variance {
+        c.init_variance = v;
+        if let closedloop_traj::InitController::Lqr(init) = &mut c.init {
+            init.variance = v;
+        }
+    }
+    if let Some(v) = a.pi2_kl {
+        c.pi2.kl_step = v;
+        c.pilqr.pi2.kl_step = v;
+    }
+    if let Some(v) = a.lqr_kl {
+        c.lqr_kl_step = v;
+    }
+    Ok(())
+}

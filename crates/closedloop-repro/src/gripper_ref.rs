@@ -1,0 +1,184 @@
+//! Fig. 3.3 (left) and Fig. A.2 on the reference scene (`--scene ref`):
+//! `gripper_pusher_ref_v1` with the author's settings ([`crate::reference`]), all four
+//! conditions trained together (one TVLG controller and one dynamics prior each), PI2 vs
+//! LQR-FLM vs PILQR at 20 rollouts × 20 iterations, plus PI2 with 10× the rollouts.
+//! Measures: each iteration's average final block–goal distance over its noisy rollouts,
+//! and the final controllers' noise-free episodes with the task's success rule (the block
+//! ends within 0.1 of the distance it started at).
+
+use crate::plot::{LinePlot, Series, mean_std};
+use crate::report::Report;
+use crate::run::{GlobalFamily, RunOptions, make_envs, run_traj, task_cost};
+use crate::{Budget, ReproError};
+use closedloop_sim::Scene;
+use closedloop_traj::eval::evaluate;
+use closedloop_traj::{Algo, NoisyPolicy, Scheme, TrainConfig};
+use serde_json::json;
+
+const SCENE: &str = "gripper_pusher_ref_v1";
+
+/// Runs the experiment; `progress` is told what starts.
+pub fn run(
+    budget: Budget,
+    seed: u64,
+    threads: usize,
+    progress: &dyn Fn(&str),
+) -> Result<Report, ReproError> {
+    let start = std::time::Instant::now();
+    let iterations = budget.pick(2, 10, 20);
+    let samples = budget.pick(4, 10, 20);
+    let horizon = budget.pick(Some(20), None, None);
+    let seeds = budget.pick(1, 2, 3);
+    let mut methods = vec![
+        ("PI2", Algo::Pi2, 1),
+        ("LQR-FLM", Algo::Lqr, 1),
+        ("PILQR", Algo::Pilqr, 1),
+    ];
+    if budget == Budget::Full {
+        methods.push(("PI2 (10x samples)", Algo::Pi2, 10));
+    }
+    let scene = Scene::load(SCENE)?;
+    let mut envs = make_envs(&scene, threads)?;
+    let cost = task_cost(&envs[0])?;
+    let conditions = 4;
+    // curves[method][condition] = per-seed distance curves.
+    let mut curves = vec![vec![Vec::new(); conditions]; methods.len()];
+    let mut results = Vec::new();
+    for (mi, &(name, algo, mult)) in methods.iter().enumerate() {
+        for s in 0..seeds {
+            progress(&format!("{name}, seed {s}"));
+            let mut cfg = TrainConfig {
+                algo,
+                scheme: Scheme::Local,
+                samples: samples * mult,
+                seed: seed.wrapping_add(1000 * s as u64),
+                ..TrainConfig::default()
+            };
+            crate::reference::apply_reference(&envs[0], &mut cfg)?;
+            // The reference's PI2 runs with the same trajectory-optimiser settings.
+            cfg.pi2 = cfg.pilqr.pi2;
+            let r = run_traj(
+                SCENE,
+                "thesis",
+                cfg,
+                iterations,
+                &RunOptions {
+                    horizon,
+                    threads,
+                    policy: GlobalFamily::Linear { memory: 0.0 },
+                },
+            )?;
+            for (c, curve) in curves[mi].iter_mut().enumerate() {
+                curve.push(
+                    r.history
+                        .iter()
+                        .map(|h| h.final_distance[c])
+                        .collect::<Vec<f64>>(),
+                );
+            }
+            let locals: Vec<&dyn NoisyPolicy> = r
+                .trainer
+                .locals
+                .iter()
+                .map(|l| &l.controller as &dyn NoisyPolicy)
+                .collect();
+            let eps = evaluate(
+                &mut envs,
+                &locals,
+                &r.trainer.conditions,
+                r.trainer.horizon,
+                &cost,
+            )?;
+            results.push(json!({
+                "method": name, "seed": s, "samples_per_iteration": samples * mult,
+                "final_distance_per_iteration": r.history.iter().map(|h| &h.final_distance).collect::<Vec<_>>(),
+                "success_rate_per_iteration": r.history.iter().map(|h| &h.success_rate).collect::<Vec<_>>(),
+                "noise_free": eps,
+            }));
+        }
+    }
+    let mut table = String::from(
+        "| method | rollouts per condition | final distance (m) of the last iteration's rollouts, conditions 0–3 (mean ± std over seeds) | noise-free successes per seed (conditions 0–3) | seeds solving all four |\n|---|---|---|---|---|\n",
+    );
+    let mut plots = Vec::new();
+    let mut series_per_cond: Vec<Vec<Series>> = vec![Vec::new(); conditions];
+    for (mi, &(name, _, mult)) in methods.iter().enumerate() {
+        let mut cells = Vec::new();
+        for c in 0..conditions {
+            let (mean, std) = mean_std(&curves[mi][c]);
+            cells.push(format!(
+                "{:.3} ± {:.3}",
+                mean.last().copied().unwrap_or(f64::NAN),
+                std.last().copied().unwrap_or(f64::NAN)
+            ));
+            series_per_cond[c].push(Series {
+                name: name.into(),
+                x: (1..=mean.len())
+                    .map(|i| (i * samples * mult) as f64)
+                    .collect(),
+                mean,
+                std: Some(std),
+            });
+        }
+        let runs: Vec<&serde_json::Value> =
+            results.iter().filter(|r| r["method"] == name).collect();
+        let marks: Vec<String> = runs
+            .iter()
+            .map(|r| {
+                r["noise_free"]
+                    .as_array()
+                    .map(|eps| {
+                        eps.iter()
+                            .map(|e| if e["success"] == true { "✓" } else { "✗" })
+                            .collect::<String>()
+                    })
+                    .unwrap_or_default()
+            })
+            .collect();
+        let all = marks.iter().filter(|m| !m.contains('✗')).count();
+        table.push_str(&format!(
+            "| {name} | {} | {} | {} | {all}/{} |\n",
+            samples * mult * iterations,
+            cells.join(", "),
+            marks.join(" "),
+            runs.len()
+        ));
+    }
+    for (c, series) in series_per_cond.into_iter().enumerate() {
+        plots.push((
+            format!("gripper_ref_condition{c}.png"),
+            LinePlot {
+                title: format!("Gripper pusher (reference scene), condition {c}"),
+                x_label: "# rollouts".into(),
+                y_label: "avg final block-goal distance (m)".into(),
+                series,
+                log_x: false,
+            }
+            .into(),
+        ));
+    }
+    let images: String = plots
+        .iter()
+        .map(|(f, _)| format!("![{f}]({f})\n"))
+        .collect();
+    let wall = start.elapsed().as_secs_f64();
+    let b = format!("{budget:?}").to_lowercase();
+    let markdown = format!(
+        "# Fig. 3.3 (left) / Fig. A.2 — gripper pusher on the reference scene: PI2 vs LQR-FLM vs PILQR\n\n\
+         Command: `closedloop experiment fig3.3-gripper --scene ref --budget {b}` (seed {seed}; \
+         {threads} threads, {wall:.0} s).\n\n\
+         Protocol ({b} budget): `{SCENE}` with the reference implementation's settings \
+         (docs/results/reference_audit.md), its four conditions trained together, {iterations} \
+         iterations × {samples} rollouts per condition, horizon {h}, {seeds} seed(s). Curves: mean ± std \
+         over seeds of the average final block–goal distance of each iteration's (noisy) rollouts. \
+         Success: the final controller's noise-free episode ends with the block within 0.1 of its \
+         initial distance to the goal (x–z plane).\n\n{table}\n{images}",
+        h = horizon.map_or("100 (task default)".to_string(), |h| h.to_string()),
+    );
+    Ok(Report {
+        markdown,
+        json: json!({"experiment": "fig3.3-gripper", "scene": SCENE, "budget": budget, "seed": seed,
+            "iterations": iterations, "samples": samples, "wall_s": wall, "results": results}),
+        plots,
+    })
+}
