@@ -8,8 +8,8 @@
      so its inertia is the 0.04 armature of its two slide joints, damping 0.07) slides in x
      and z; the goal is a mocap marker that does not collide; an invisible mocap marker
      keeps where the block started (the success rule is relative to that distance). Sites as the reference's
-     end-effector points: tip_l, tip_r (the prongs), obj (block), goal; framelinvel sensors
-     give their velocities. The task places block and goal per condition (block through its
+     end-effector points: tip_l, tip_r (the prongs), obj (block), goal (the task differences
+     them over each control step for their velocities, as the reference does). The task places block and goal per condition (block through its
      slide joints, goal through the mocap body). Rendering: no shadows, no multisampling. -->
 <mujoco model="gripper_pusher_ref_v1">
   <compiler angle="radian" inertiafromgeom="true"/>
@@ -69,10 +69,4 @@
     <motor name="distal_j_2" joint="distal_j_2" ctrlrange="-2 2" ctrllimited="true"/>
     <motor name="distal_j_3" joint="distal_j_3" ctrlrange="-2 2" ctrllimited="true"/>
   </actuator>
-  <sensor>
-    <framelinvel name="tip_l_vel" objtype="site" objname="tip_l"/>
-    <framelinvel name="tip_r_vel" objtype="site" objname="tip_r"/>
-    <framelinvel name="obj_vel" objtype="site" objname="obj"/>
-    <framelinvel name="goal_vel" objtype="site" objname="goal"/>
-  </sensor>
 </mujoco>

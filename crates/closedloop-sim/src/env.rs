@@ -25,6 +25,7 @@ pub struct MujocoEnv {
     task: Box<dyn Task>,
     spec: EnvSpec,
     probes: Vec<Probe>,
+    fd: crate::finite_diff::FiniteDiffs,
     cost: ResolvedCost,
     cost_spec: CostSpec,
     frame_skip: usize,
@@ -82,7 +83,8 @@ impl MujocoEnv {
         let model = scene.model_with(overrides)?;
         let task = kind.build(&scene.name, &model)?;
         let obs_names = task.observation_names();
-        let probes = Probe::parse_all(&model, &obs_names)?;
+        let (base_names, fd) = crate::finite_diff::FiniteDiffs::parse(&obs_names);
+        let probes = Probe::parse_all(&model, &base_names)?;
         let cost_spec = task.cost();
         let cost =
             ResolvedCost::resolve(&cost_spec, &obs_names).map_err(|e| SimError::InvalidValue {
@@ -104,6 +106,7 @@ impl MujocoEnv {
             task,
             spec,
             probes,
+            fd,
             cost,
             cost_spec,
             frame_skip,
@@ -283,6 +286,7 @@ impl Env for MujocoEnv {
         let mut rng = rng_from_seed(seed);
         self.task.reset(&mut self.data, &mut rng);
         self.data.forward();
+        self.fd.clear();
         self.step_index = 0;
         self.running = true;
         Ok(self.observe())
@@ -301,9 +305,19 @@ impl Env for MujocoEnv {
         self.spec.action.clip(&mut a);
         self.data.ctrl_mut().copy_from_slice(&a);
         let bad_before = bad_acceleration_warnings(&self.data);
+        self.fd.before_step(&self.probes, &self.data);
         for _ in 0..self.frame_skip {
             self.data.step();
         }
+        if self.fd.active() {
+            // mj_step leaves positions from the start of its last substep; reset and
+            // set_state leave them current. Differences need one convention on both paths
+            // (set_state(get_state()) must reproduce the next step), so envs with `fd:`
+            // observations recompute the kinematics here — mj_forward is idempotent for the
+            // next mj_step, so the dynamics are unchanged.
+            self.data.forward();
+        }
+        self.fd.after_step(&self.probes, &self.data, self.spec.dt_s);
         if diverged(&self.data, bad_before) {
             self.running = false;
             return Err(SimError::Diverged {
@@ -359,13 +373,16 @@ impl Env for MujocoEnv {
             .set_state(&state.values, STATE_SPEC)
             .map_err(|e| CoreError::Simulator(e.to_string()))?;
         self.data.forward();
+        self.fd.clear();
         self.step_index = state.step_index;
         self.running = self.step_index < self.spec.max_episode_steps;
         Ok(())
     }
 
     fn observe(&self) -> Vec<f64> {
-        self.probes.iter().map(|p| p.read(&self.data)).collect()
+        let mut obs: Vec<f64> = self.probes.iter().map(|p| p.read(&self.data)).collect();
+        self.fd.fill(&mut obs);
+        obs
     }
 }
 

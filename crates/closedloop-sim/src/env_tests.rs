@@ -14,6 +14,7 @@ fn every_scene_passes_check_env() {
         "point_mass_v1",
         "reacher_v1",
         "gripper_pusher_v1",
+        "gripper_pusher_ref_v1",
         "door_v1",
         "drawer_v1",
         "swing_peg_v1",

@@ -29,6 +29,7 @@ pub mod elements;
 pub mod env;
 mod env_blend;
 pub mod error;
+mod finite_diff;
 pub mod overrides;
 pub mod parallel;
 pub mod probe;

@@ -9,6 +9,7 @@
 //! | `body:<body>:x\|y\|z` | body frame position in the world (mocap bodies included) |
 //! | `site:<site>:x\|y\|z` | site position in the world |
 //! | `ctrl:<actuator>` | actuator control |
+//! | `fd:<probe>` | the probe's change over the last control step / dt (env observations only; 0 at reset) |
 
 use crate::SimError;
 use mujoco_rs::mujoco_c::mjtJoint;

@@ -286,6 +286,7 @@ type Rollout = (
     bool,
 );
 
+#[allow(clippy::too_many_arguments)]
 fn rollout<E: Env>(
     env: &mut E,
     policy: &dyn NoisyPolicy,

@@ -15,10 +15,12 @@
 //!   of them uniformly (the reference defines no other).
 //! - Success: block − goal in the x–z plane within 0.1 of the distance it started at.
 //!
-//! Deviations: the end-effector velocities are MuJoCo's site velocities, not finite
-//! differences of positions over a control step; the block and goal are placed through the
-//! block's slide joints and a mocap goal instead of edited body positions (the same world
-//! positions; the block's slide coordinates then start at the offset instead of 0).
+//! The end-effector velocities are, as in the reference, finite differences of the points
+//! over each control step (`fd:` observations, zero at the first state).
+//!
+//! Deviation: the block and goal are placed through the block's slide joints and a mocap
+//! goal instead of edited body positions (the same world positions; the block's slide
+//! coordinates then start at the offset instead of 0).
 
 use super::{Data, Task, state_term};
 use crate::SimError;
@@ -118,7 +120,7 @@ impl Task for GripperPusherRefTask {
             n.extend(["x", "y", "z"].map(|a| format!("site:{p}:{a}")));
         }
         for p in POINTS {
-            n.extend((0..3).map(|i| format!("sensor:{p}_vel:{i}")));
+            n.extend(["x", "y", "z"].map(|a| format!("fd:site:{p}:{a}")));
         }
         n
     }
@@ -219,6 +221,22 @@ mod tests {
         }
         let y = env.observe();
         assert!((y[0] - x[0]).abs() > 0.1, "shoulder moved");
+        // The tips' fd velocities are their last step's displacement over 0.05 s.
+        let i = spec
+            .observation
+            .names
+            .iter()
+            .position(|n| n == "fd:site:tip_l:x")
+            .expect("fd");
+        let before = env.observe()[24];
+        assert_eq!(i, 24);
+        assert!(before != 0.0);
+        let p0 = env.observe()[12];
+        env.step(&[0.0; 4]).expect("step");
+        let z = env.observe();
+        assert!((z[24] - (z[12] - p0) / 0.05).abs() < 1e-9);
+        env.set_state(&state).expect("restore");
+        assert!(env.observe()[24..36].iter().all(|v| *v == 0.0));
         assert!((y[4] - x[4]).abs() < 1e-9 && (y[5] - x[5]).abs() < 1e-9);
     }
 }
