@@ -115,17 +115,13 @@ pub fn run(
         }
         plots.push((
             format!("gripper_condition{c}.png"),
-            LinePlot {
-                title: format!(
+            distance_figure(
+                format!(
                     "Gripper pusher, condition {c}{}",
                     if c == 0 || c == 2 { " (hard)" } else { "" }
                 ),
-                x_label: "# rollouts".into(),
-                y_label: "avg final block-goal distance (m)".into(),
                 series,
-                log_x: false,
-            }
-            .into(),
+            ),
         ));
     }
     let images: String = plots
@@ -150,4 +146,17 @@ pub fn run(
             "conditions": conditions, "results": results}),
         plots,
     })
+}
+
+/// One condition's learning curves: the average final block–goal distance of each
+/// iteration's rollouts against the rollouts used (also the reference-scene variant's).
+pub(crate) fn distance_figure(title: String, series: Vec<Series>) -> crate::Figure {
+    LinePlot {
+        title,
+        x_label: "# rollouts".into(),
+        y_label: "avg final block-goal distance (m)".into(),
+        series,
+        log_x: false,
+    }
+    .into()
 }

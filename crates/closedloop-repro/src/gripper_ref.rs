@@ -6,12 +6,14 @@
 //! and the final controllers' noise-free episodes with the task's success rule (the block
 //! ends within 0.1 of the distance it started at).
 
-use crate::plot::{LinePlot, Series, mean_std};
+use crate::gripper::distance_figure;
+use crate::plot::{Series, mean_std};
 use crate::report::Report;
 use crate::run::{GlobalFamily, RunOptions, make_envs, run_traj, task_cost};
 use crate::{Budget, ReproError};
 use closedloop_sim::Scene;
-use closedloop_traj::eval::evaluate;
+use closedloop_sim::task::REF_CONDITIONS;
+use closedloop_traj::eval::{Episode, evaluate};
 use closedloop_traj::{Algo, NoisyPolicy, Scheme, TrainConfig};
 use serde_json::json;
 
@@ -40,9 +42,11 @@ pub fn run(
     let scene = Scene::load(SCENE)?;
     let mut envs = make_envs(&scene, threads)?;
     let cost = task_cost(&envs[0])?;
-    let conditions = 4;
-    // curves[method][condition] = per-seed distance curves.
+    let conditions = REF_CONDITIONS.len();
+    // curves[method][condition] = per-seed distance curves; noise_free[method] = per-seed
+    // noise-free episodes of the final controllers.
     let mut curves = vec![vec![Vec::new(); conditions]; methods.len()];
+    let mut noise_free: Vec<Vec<Vec<Episode>>> = vec![Vec::new(); methods.len()];
     let mut results = Vec::new();
     for (mi, &(name, algo, mult)) in methods.iter().enumerate() {
         for s in 0..seeds {
@@ -95,6 +99,7 @@ pub fn run(
                 "success_rate_per_iteration": r.history.iter().map(|h| &h.success_rate).collect::<Vec<_>>(),
                 "noise_free": eps,
             }));
+            noise_free[mi].push(eps);
         }
     }
     let mut table = String::from(
@@ -120,41 +125,33 @@ pub fn run(
                 std: Some(std),
             });
         }
-        let runs: Vec<&serde_json::Value> =
-            results.iter().filter(|r| r["method"] == name).collect();
-        let marks: Vec<String> = runs
+        let marks: Vec<String> = noise_free[mi]
             .iter()
-            .map(|r| {
-                r["noise_free"]
-                    .as_array()
-                    .map(|eps| {
-                        eps.iter()
-                            .map(|e| if e["success"] == true { "✓" } else { "✗" })
-                            .collect::<String>()
-                    })
-                    .unwrap_or_default()
+            .map(|eps| {
+                eps.iter()
+                    .map(|e| if e.success { '✓' } else { '✗' })
+                    .collect()
             })
             .collect();
-        let all = marks.iter().filter(|m| !m.contains('✗')).count();
+        let all = noise_free[mi]
+            .iter()
+            .filter(|eps| eps.iter().all(|e| e.success))
+            .count();
         table.push_str(&format!(
             "| {name} | {} | {} | {} | {all}/{} |\n",
             samples * mult * iterations,
             cells.join(", "),
             marks.join(" "),
-            runs.len()
+            marks.len()
         ));
     }
     for (c, series) in series_per_cond.into_iter().enumerate() {
         plots.push((
             format!("gripper_ref_condition{c}.png"),
-            LinePlot {
-                title: format!("Gripper pusher (reference scene), condition {c}"),
-                x_label: "# rollouts".into(),
-                y_label: "avg final block-goal distance (m)".into(),
+            distance_figure(
+                format!("Gripper pusher (reference scene), condition {c}"),
                 series,
-                log_x: false,
-            }
-            .into(),
+            ),
         ));
     }
     let images: String = plots

@@ -8,7 +8,7 @@ use crate::ReproError;
 use closedloop_core::Env;
 use closedloop_sim::MujocoEnv;
 use closedloop_traj::pi2::CovarianceUpdate;
-use closedloop_traj::{Condition, InitController, InitLqr, TrainConfig};
+use closedloop_traj::{InitController, InitLqr, TrainConfig};
 
 /// The scenes that have reference settings.
 pub const REFERENCE_SCENES: [&str; 1] = ["gripper_pusher_ref_v1"];
@@ -44,15 +44,10 @@ pub fn apply_reference(env: &MujocoEnv, config: &mut TrainConfig) -> Result<bool
     }
     let (positions, velocities) = actuated_joint_indices(env)?;
     // experiments/mjc_gripper_pusher_pilqr/hyperparams.py
+    // init_var 10, init_gains 1 / GP_GAINS = 1, the rest INIT_LG_LQR's defaults.
     config.init = InitController::Lqr(InitLqr {
         variance: 10.0,
-        stiffness: 1.0,
-        stiffness_vel: 0.5,
-        final_weight: 1.0,
-        gains: vec![1.0; positions.len()],
-        dt: env.spec().dt_s,
-        positions,
-        velocities,
+        ..InitLqr::new(env.spec().dt_s, positions, velocities)
     });
     config.pilqr.base_kl_start = 0.6;
     config.pilqr.base_kl_end = 0.2;
@@ -72,15 +67,4 @@ pub fn apply_reference(env: &MujocoEnv, config: &mut TrainConfig) -> Result<bool
     // The reference's initial state variance floor (algorithm.py, `initial_state_var`).
     config.dynamics.min_x0_variance = 1e-6;
     Ok(true)
-}
-
-/// Each condition's first observation.
-pub fn initial_states(
-    env: &mut MujocoEnv,
-    conditions: &[Condition],
-) -> Result<Vec<Vec<f64>>, ReproError> {
-    conditions
-        .iter()
-        .map(|c| c.reset(env).map_err(ReproError::from))
-        .collect()
 }

@@ -73,6 +73,17 @@ pub fn build_conditions(
         .collect())
 }
 
+/// Each condition's first observation.
+pub fn initial_states(
+    env: &mut MujocoEnv,
+    conditions: &[Condition],
+) -> Result<Vec<Vec<f64>>, ReproError> {
+    conditions
+        .iter()
+        .map(|c| c.reset(env).map_err(ReproError::from))
+        .collect()
+}
+
 /// Per action: (0.3 · half its range)² where bounded, 1 otherwise.
 pub fn default_variances(spec: &EnvSpec) -> Vec<f64> {
     let a = &spec.action;
@@ -185,7 +196,7 @@ pub fn run_traj(
         .scheme
         .has_global_policy()
         .then(|| opts.policy.build(dx, du, cov, config.seed));
-    let x0 = crate::reference::initial_states(&mut envs[0], &conds)?;
+    let x0 = initial_states(&mut envs[0], &conds)?;
     let mut trainer = Trainer::with_initial_states(config, conds, t, &x0, du)?;
     let mut history = Vec::with_capacity(iterations);
     for _ in 0..iterations {

@@ -55,6 +55,22 @@ pub enum InitController {
 }
 
 impl InitLqr {
+    /// The reference's defaults (`INIT_LG_LQR`: σ² 1, stiffness 1, velocity stiffness 0.5,
+    /// final weight 1, unit gains) for a control period `dt` and the actuated joints'
+    /// position and velocity indices.
+    pub fn new(dt: f64, positions: Vec<usize>, velocities: Vec<usize>) -> Self {
+        Self {
+            variance: 1.0,
+            stiffness: 1.0,
+            stiffness_vel: 0.5,
+            final_weight: 1.0,
+            gains: Vec::new(),
+            dt,
+            positions,
+            velocities,
+        }
+    }
+
     /// The controller over `horizon` steps that holds `x0` (dx values).
     pub fn controller(
         &self,
@@ -149,13 +165,7 @@ mod tests {
     fn cfg(variance: f64) -> InitLqr {
         InitLqr {
             variance,
-            stiffness: 1.0,
-            stiffness_vel: 0.5,
-            final_weight: 1.0,
-            gains: vec![],
-            dt: 0.05,
-            positions: vec![0],
-            velocities: vec![2],
+            ..InitLqr::new(0.05, vec![0], vec![2])
         }
     }
 

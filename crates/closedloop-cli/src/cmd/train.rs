@@ -287,7 +287,7 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
                 Ok::<_, anyhow::Error>(PolicyState::Linear(p))
             })
             .transpose()?;
-        let x0 = closedloop_repro::reference::initial_states(&mut envs[0], &conditions)?;
+        let x0 = closedloop_repro::run::initial_states(&mut envs[0], &conditions)?;
         let trainer = Trainer::with_initial_states(config, conditions, horizon, &x0, du)?;
         // Only now that the request is known to be valid is an old run replaced.
         run.recreate()?;

@@ -47,13 +47,11 @@ pub(super) fn apply_overrides(
                     .context("--init lqr")?;
             c.init = closedloop_traj::InitController::Lqr(closedloop_traj::InitLqr {
                 variance: c.init_variance,
-                stiffness: 1.0,
-                stiffness_vel: 0.5,
-                final_weight: 1.0,
-                gains: vec![],
-                dt: closedloop_core::Env::spec(&envs[0]).dt_s,
-                positions,
-                velocities,
+                ..closedloop_traj::InitLqr::new(
+                    closedloop_core::Env::spec(&envs[0]).dt_s,
+                    positions,
+                    velocities,
+                )
             });
         }
         _ => {}
