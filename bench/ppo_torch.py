@@ -2,7 +2,7 @@
 `mujoco`, for `closedloop bench ppo`: environment steps per second of whole PPO iterations
 (collection + update) with the same agents, steps, epochs, minibatch and network sizes as
 the Rust run. The env mirrors closedloop's reacher_v1 task (frame skip 2, 50-step episodes,
-observation qpos/qvel/fingertip xy/target xy, reward −sqrt(d² + 1e-5) − 1e-3‖u‖²).
+observation qpos/qvel/fingertip xy/target xy/fingertip − target xy, reward −sqrt(d² + 1e-5) − 1e-3‖u‖²).
 
 Usage: python ppo_torch.py ARGS_JSON  ->  {"env_steps_per_s": ..., "seconds": ...}
 """
@@ -27,7 +27,8 @@ class Reacher:
 
     def obs(self):
         d = self.d
-        return np.concatenate([d.qpos, d.qvel, d.site_xpos[self.tip][:2], d.xpos[self.target][:2]])
+        tip, target = d.site_xpos[self.tip][:2], d.xpos[self.target][:2]
+        return np.concatenate([d.qpos, d.qvel, tip, target, tip - target])
 
     def reset(self):
         mujoco.mj_resetData(self.m, self.d)

@@ -62,6 +62,18 @@ fn train_eval_export_round_trip() {
         serde_json::from_str(&std::fs::read_to_string(&json).expect("eval json")).expect("json");
     assert_eq!(e["episodes"], 3);
     assert!(e["mean_return"].as_f64().expect("mean").is_finite());
+    // Every episode carries the task's headline distance; the summary is their mean.
+    let per = e["per_episode"].as_array().expect("per_episode");
+    let d: Vec<f64> = per
+        .iter()
+        .map(|p| p["final_distance"].as_f64().expect("final_distance"))
+        .collect();
+    assert!(d.iter().all(|v| v.is_finite() && *v >= 0.0), "{d:?}");
+    let mean = e["mean_final_distance"]
+        .as_f64()
+        .expect("mean_final_distance");
+    assert!((mean - d.iter().sum::<f64>() / 3.0).abs() < 1e-12);
+    assert!(e["distance"].is_string() && per.iter().all(|p| p["success"].is_boolean()));
 
     let out = root.path().join("export");
     closedloop()

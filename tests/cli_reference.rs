@@ -155,3 +155,94 @@ fn bad_reference_requests_are_clear_errors() {
         .failure()
         .stderr(contains("expected project or ref"));
 }
+
+#[test]
+fn reacher_comparison_runs_on_the_reference_reacher() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let out = tmp.path().join("reacher-ref");
+    closedloop()
+        .args(["--quiet", "experiment", "fig3.3-reacher", "--scene", "ref"])
+        .args(["--budget", "tiny", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let md = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    assert!(
+        md.contains("reacher_ref_v1") && md.contains("--scene ref"),
+        "{md}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("json"))
+            .expect("parse");
+    assert_eq!(json["scene"], "reacher_ref_v1");
+    for r in json["results"].as_array().expect("results") {
+        let d = r["final"].as_f64().expect("final distance");
+        // Inside the arena: the arm is 0.21 m long and the target within 0.2 m of the base.
+        assert!(d.is_finite() && (0.0..0.45).contains(&d), "{r}");
+    }
+}
+
+#[test]
+fn door_comparison_runs_on_the_reference_door() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let out = tmp.path().join("door-ref");
+    closedloop()
+        .args(["--quiet", "experiment", "fig3.4-door", "--scene", "ref"])
+        .args(["--budget", "tiny", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let md = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    assert!(md.contains("door_ref_v1") && md.contains("hinge"), "{md}");
+    for c in 0..4 {
+        let png = format!("door_ref_condition{c}.png");
+        assert!(md.contains(&png), "{png} not in the report");
+        assert_eq!(
+            &std::fs::read(out.join(&png)).expect("png")[..4],
+            b"\x89PNG"
+        );
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("json"))
+            .expect("parse");
+    assert_eq!(json["scene"], "door_ref_v1");
+    for r in json["results"].as_array().expect("results") {
+        // |hinge − (−1)| of a door that can swing from 0 to −2 rad.
+        for e in r["noise_free"].as_array().expect("episodes") {
+            let d = e["final_distance"].as_f64().expect("distance");
+            assert!((0.0..=1.0 + 1e-9).contains(&d), "{e}");
+        }
+    }
+}
+
+#[test]
+fn pilqr_reaches_for_the_handle_on_the_reference_door_with_its_step_rule() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let base = [
+        "--algo",
+        "pilqr",
+        "--task",
+        "door_ref_v1",
+        "--conditions",
+        "thesis:0",
+    ];
+    let mut args = base.to_vec();
+    args.extend(["--iterations", "5", "--samples", "8", "--run", "door"]);
+    train(tmp.path(), &args).success();
+    let h = history(&tmp.path().join("door"));
+    let cost = |i: usize| h[i]["mean_cost"].as_f64().expect("cost");
+    // The hook's reach terms fall first (143 → 83 over these five iterations, seed 0).
+    assert!(cost(4) < 0.7 * cost(0), "cost {} -> {}", cost(0), cost(4));
+    let rule = |run: &str| {
+        let c = closedloop_data::Checkpoint::load_config(&tmp.path().join(run).join("final"))
+            .expect("config");
+        c["train"]["pilqr"]["step_rule"].clone()
+    };
+    // The reference door experiment's 'const' rule, unless the command line says otherwise.
+    assert_eq!(rule("door"), "const");
+    let mut args = base.to_vec();
+    args.extend(["--iterations", "1", "--samples", "4", "--run", "res"]);
+    args.extend(["--step-rule", "res-percent"]);
+    train(tmp.path(), &args).success();
+    assert_eq!(rule("res"), "res-percent");
+}

@@ -1,7 +1,7 @@
 //! A [`CostSpec`] bound to an observation layout: term values per step (the env's reward
 //! terms), and the state part's value, gradient and Hessian — analytic, since z is linear
 //! in the observation and l(z) (Eq. A.1) has closed-form derivatives. Costs are separable
-//! into a state part and an action part (w_t‖u‖²).
+//! into a state part and an action part (w_t Σ c_i u_i², c_i = 1 unless per-dimension).
 
 use crate::LossTerm;
 use crate::cost_spec::{CostSpec, Schedule, TermKind};
@@ -33,6 +33,22 @@ struct ResolvedTerm {
     weight: Schedule,
     // None for action terms.
     state: Option<StatePart>,
+    // Per-dimension c_i of an action term (None: all 1).
+    action: Option<Vec<f64>>,
+}
+
+impl ResolvedTerm {
+    /// Σ c_i u_i² of an action term.
+    fn action_value(&self, u: &[f64]) -> f64 {
+        match &self.action {
+            None => u.iter().map(|a| a * a).sum(),
+            Some(c) => u
+                .iter()
+                .enumerate()
+                .map(|(i, a)| c.get(i).copied().unwrap_or(0.0) * a * a)
+                .sum(),
+        }
+    }
 }
 
 /// A [`CostSpec`] bound to an observation layout.
@@ -68,11 +84,16 @@ impl ResolvedCost {
         let mut terms = Vec::with_capacity(spec.terms.len());
         for t in &spec.terms {
             let (loss, z, scale) = match &t.kind {
-                TermKind::Action => {
+                TermKind::Action | TermKind::WeightedAction { .. } => {
+                    let action = match &t.kind {
+                        TermKind::WeightedAction { weights } => Some(weights.clone()),
+                        _ => None,
+                    };
                     terms.push(ResolvedTerm {
                         name: t.name.clone(),
                         weight: t.weight,
                         state: None,
+                        action,
                     });
                     continue;
                 }
@@ -99,6 +120,7 @@ impl ResolvedCost {
                 name: t.name.clone(),
                 weight: t.weight,
                 state,
+                action: None,
             });
         }
         Ok(Self {
@@ -120,7 +142,7 @@ impl ResolvedCost {
             .map(|term| {
                 let w = term.weight.at(t);
                 let v = match &term.state {
-                    None => u.iter().map(|a| a * a).sum::<f64>(),
+                    None => term.action_value(u),
                     Some(p) => p.loss.value(&p.z(x_next, t)),
                 };
                 (term.name.clone(), w * v)
@@ -151,13 +173,20 @@ impl ResolvedCost {
             .map(|t| t.name.as_str())
     }
 
-    /// Weight of ‖u‖² at step `t` (sum over action terms).
-    pub fn action_weight(&self, t: usize) -> f64 {
-        self.terms
-            .iter()
-            .filter(|term| term.state.is_none())
-            .map(|term| term.weight.at(t))
-            .sum()
+    /// The action part's weight of each u_i² at step `t` (sum over action terms): the
+    /// cost's action part is Σ_i d_i u_i² with d = this, length `du`.
+    pub fn action_diag(&self, t: usize, du: usize) -> Vec<f64> {
+        let mut d = vec![0.0; du];
+        for term in self.terms.iter().filter(|term| term.state.is_none()) {
+            let w = term.weight.at(t);
+            for (i, di) in d.iter_mut().enumerate() {
+                *di += w * term
+                    .action
+                    .as_ref()
+                    .map_or(1.0, |c| c.get(i).copied().unwrap_or(0.0));
+            }
+        }
+        d
     }
 
     /// Value, gradient and Hessian of the state cost at `x` for step `t`.
@@ -272,6 +301,26 @@ mod tests {
     }
 
     #[test]
+    fn per_dimension_action_weights_add_to_the_uniform_ones() {
+        let mut s = spec();
+        s.terms.push(CostTerm {
+            name: "joint_torque".into(),
+            kind: TermKind::WeightedAction {
+                weights: vec![2.0, 0.5],
+            },
+            weight: Schedule::Constant(0.1),
+        });
+        let c = ResolvedCost::resolve(&s, &names()).expect("resolve");
+        let d = c.action_diag(3, 3);
+        assert_eq!(d, vec![1e-3 + 0.2, 1e-3 + 0.05, 1e-3]);
+        let u = [1.0, -2.0, 3.0];
+        let terms = c.terms(&[0.0; 3], &u, 3);
+        let torque = |n: &str| terms.iter().find(|(m, _)| m == n).expect(n).1;
+        assert!((torque("joint_torque") - 0.1 * (2.0 + 0.5 * 4.0)).abs() < 1e-12);
+        assert!((torque("torque") - 1e-3 * 14.0).abs() < 1e-12);
+    }
+
+    #[test]
     fn schedules() {
         assert_eq!(
             Schedule::Window {
@@ -335,6 +384,6 @@ mod tests {
         let z: f64 = 0.25 * (0.5 * (0.4 + 0.1) - 0.2);
         assert!((terms[2].1 - 4.0 * 0.05 * (1e-2 + z * z).ln()).abs() < 1e-12);
         assert!((terms[1].1 - 5e-3).abs() < 1e-15);
-        assert!((c.action_weight(4) - 1e-3).abs() < 1e-15);
+        assert!((c.action_diag(4, 1)[0] - 1e-3).abs() < 1e-15);
     }
 }

@@ -126,6 +126,12 @@ pub enum TermKind {
     },
     /// ‖u‖² over all action dimensions.
     Action,
+    /// Σ_i c_i u_i²: per-dimension weights (the reference's `CostAction` with `wu` =
+    /// 5e-5 / PR2_GAINS on the door). Dimensions past the end of `weights` get 0.
+    WeightedAction {
+        /// c_i, one per action dimension.
+        weights: Vec<f64>,
+    },
 }
 
 /// A named, weighted cost term.

@@ -34,7 +34,14 @@ pub fn success<E: closedloop_core::Env + Send>(
     episodes: usize,
     seed: u64,
 ) -> Result<EvalSummary, ReproError> {
-    let eps = evaluate(&policy.model, &policy.normalizer, envs, episodes, seed)?;
+    let eps = evaluate(
+        &policy.model,
+        &policy.normalizer,
+        envs,
+        episodes,
+        seed,
+        None,
+    )?;
     Ok(EvalSummary::of(&eps))
 }
 

@@ -89,7 +89,7 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
 
 /// The experiments that have a `--scene ref` variant on a scene rebuilt from the author's
 /// reference models.
-pub const REFERENCE_VARIANTS: &[&str] = &["fig3.3-gripper"];
+pub const REFERENCE_VARIANTS: &[&str] = &["fig3.3-gripper", "fig3.3-reacher", "fig3.4-door"];
 
 /// Which scene an experiment runs on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -120,6 +120,8 @@ pub fn run_experiment(
     if scene == SceneChoice::Reference {
         return match name {
             "fig3.3-gripper" => crate::gripper_ref::run(budget, seed, threads, progress),
+            "fig3.3-reacher" => reacher::run(budget, seed, threads, "reacher_ref_v1", progress),
+            "fig3.4-door" => crate::door_ref::run(budget, seed, threads, progress),
             _ => Err(ReproError::Usage(format!(
                 "experiment '{name}' has no reference scene (--scene ref is available for: {})",
                 REFERENCE_VARIANTS.join(", ")
@@ -139,7 +141,7 @@ pub fn run_experiment(
         }
         "fig3.3-gripper" => gripper::run(budget, seed, threads, progress),
         "fig2.6-point-mass" => point_mass::run(budget, seed, threads, progress),
-        "fig3.3-reacher" => reacher::run(budget, seed, threads, progress),
+        "fig3.3-reacher" => reacher::run(budget, seed, threads, "reacher_v1", progress),
         "fig3.4-door" => door::run(budget, seed, threads, progress),
         "fig7.4-drawer-dr" => drawer_dr::run(budget, seed, threads, progress),
         "fig7.4-drawer-simopt" => drawer_simopt::run(budget, seed, threads, progress),

@@ -1,23 +1,24 @@
 //! Fig. 3.3 (left) and Fig. A.2 on the reference scene (`--scene ref`):
-//! `gripper_pusher_ref_v1` with the author's settings ([`crate::reference`]), all four
-//! conditions trained together (one TVLG controller and one dynamics prior each), PI2 vs
-//! LQR-FLM vs PILQR at 20 rollouts × 20 iterations, plus PI2 with 10× the rollouts.
-//! Measures: each iteration's average final block–goal distance over its noisy rollouts,
-//! and the final controllers' noise-free episodes with the task's success rule (the block
-//! ends within 0.1 of the distance it started at).
+//! `gripper_pusher_ref_v1` with the author's settings, PI2 vs LQR-FLM vs PILQR on its four
+//! conditions, plus PI2 with 10× the rollouts ([`crate::ref_tvlg`]). Success: the block ends
+//! within 0.1 of the distance it started at.
 
-use crate::gripper::distance_figure;
-use crate::plot::{Series, mean_std};
+use crate::ref_tvlg::RefTvlg;
 use crate::report::Report;
-use crate::run::{GlobalFamily, RunOptions, make_envs, run_traj, task_cost};
 use crate::{Budget, ReproError};
-use closedloop_sim::Scene;
-use closedloop_sim::task::REF_CONDITIONS;
-use closedloop_traj::eval::{Episode, evaluate};
-use closedloop_traj::{Algo, NoisyPolicy, Scheme, TrainConfig};
-use serde_json::json;
 
-const SCENE: &str = "gripper_pusher_ref_v1";
+/// The gripper pusher's reference-scene comparison.
+pub const GRIPPER_REF: RefTvlg = RefTvlg {
+    experiment: "fig3.3-gripper",
+    scene: "gripper_pusher_ref_v1",
+    title: "Fig. 3.3 (left) / Fig. A.2 — gripper pusher on the reference scene: PI2 vs LQR-FLM vs PILQR",
+    plot_title: "Gripper pusher (reference scene)",
+    plot_prefix: "gripper_ref_condition",
+    distance_label: "avg final block-goal distance (m)",
+    distance_column: "final distance (m)",
+    success: "ends with the block within 0.1 of its initial distance to the goal (x–z plane)",
+    pi2_10x: true,
+};
 
 /// Runs the experiment; `progress` is told what starts.
 pub fn run(
@@ -26,156 +27,5 @@ pub fn run(
     threads: usize,
     progress: &dyn Fn(&str),
 ) -> Result<Report, ReproError> {
-    let start = std::time::Instant::now();
-    let iterations = budget.pick(2, 10, 20);
-    let samples = budget.pick(4, 10, 20);
-    let horizon = budget.pick(Some(20), None, None);
-    let seeds = budget.pick(1, 2, 3);
-    let mut methods = vec![
-        ("PI2", Algo::Pi2, 1),
-        ("LQR-FLM", Algo::Lqr, 1),
-        ("PILQR", Algo::Pilqr, 1),
-    ];
-    if budget == Budget::Full {
-        methods.push(("PI2 (10x samples)", Algo::Pi2, 10));
-    }
-    let scene = Scene::load(SCENE)?;
-    let mut envs = make_envs(&scene, threads)?;
-    let cost = task_cost(&envs[0])?;
-    let conditions = REF_CONDITIONS.len();
-    // curves[method][condition] = per-seed distance curves; noise_free[method] = per-seed
-    // noise-free episodes of the final controllers.
-    let mut curves = vec![vec![Vec::new(); conditions]; methods.len()];
-    let mut noise_free: Vec<Vec<Vec<Episode>>> = vec![Vec::new(); methods.len()];
-    let mut results = Vec::new();
-    for (mi, &(name, algo, mult)) in methods.iter().enumerate() {
-        for s in 0..seeds {
-            progress(&format!("{name}, seed {s}"));
-            let mut cfg = TrainConfig {
-                algo,
-                scheme: Scheme::Local,
-                samples: samples * mult,
-                seed: seed.wrapping_add(1000 * s as u64),
-                ..TrainConfig::default()
-            };
-            crate::reference::apply_reference(&envs[0], &mut cfg)?;
-            // The reference's PI2 runs with the same trajectory-optimiser settings.
-            cfg.pi2 = cfg.pilqr.pi2;
-            let r = run_traj(
-                SCENE,
-                "thesis",
-                cfg,
-                iterations,
-                &RunOptions {
-                    horizon,
-                    threads,
-                    policy: GlobalFamily::Linear { memory: 0.0 },
-                },
-            )?;
-            for (c, curve) in curves[mi].iter_mut().enumerate() {
-                curve.push(
-                    r.history
-                        .iter()
-                        .map(|h| h.final_distance[c])
-                        .collect::<Vec<f64>>(),
-                );
-            }
-            let locals: Vec<&dyn NoisyPolicy> = r
-                .trainer
-                .locals
-                .iter()
-                .map(|l| &l.controller as &dyn NoisyPolicy)
-                .collect();
-            let eps = evaluate(
-                &mut envs,
-                &locals,
-                &r.trainer.conditions,
-                r.trainer.horizon,
-                &cost,
-            )?;
-            results.push(json!({
-                "method": name, "seed": s, "samples_per_iteration": samples * mult,
-                "final_distance_per_iteration": r.history.iter().map(|h| &h.final_distance).collect::<Vec<_>>(),
-                "success_rate_per_iteration": r.history.iter().map(|h| &h.success_rate).collect::<Vec<_>>(),
-                "noise_free": eps,
-            }));
-            noise_free[mi].push(eps);
-        }
-    }
-    let mut table = String::from(
-        "| method | rollouts per condition | final distance (m) of the last iteration's rollouts, conditions 0–3 (mean ± std over seeds) | noise-free successes per seed (conditions 0–3) | seeds solving all four |\n|---|---|---|---|---|\n",
-    );
-    let mut plots = Vec::new();
-    let mut series_per_cond: Vec<Vec<Series>> = vec![Vec::new(); conditions];
-    for (mi, &(name, _, mult)) in methods.iter().enumerate() {
-        let mut cells = Vec::new();
-        for c in 0..conditions {
-            let (mean, std) = mean_std(&curves[mi][c]);
-            cells.push(format!(
-                "{:.3} ± {:.3}",
-                mean.last().copied().unwrap_or(f64::NAN),
-                std.last().copied().unwrap_or(f64::NAN)
-            ));
-            series_per_cond[c].push(Series {
-                name: name.into(),
-                x: (1..=mean.len())
-                    .map(|i| (i * samples * mult) as f64)
-                    .collect(),
-                mean,
-                std: Some(std),
-            });
-        }
-        let marks: Vec<String> = noise_free[mi]
-            .iter()
-            .map(|eps| {
-                eps.iter()
-                    .map(|e| if e.success { '✓' } else { '✗' })
-                    .collect()
-            })
-            .collect();
-        let all = noise_free[mi]
-            .iter()
-            .filter(|eps| eps.iter().all(|e| e.success))
-            .count();
-        table.push_str(&format!(
-            "| {name} | {} | {} | {} | {all}/{} |\n",
-            samples * mult * iterations,
-            cells.join(", "),
-            marks.join(" "),
-            marks.len()
-        ));
-    }
-    for (c, series) in series_per_cond.into_iter().enumerate() {
-        plots.push((
-            format!("gripper_ref_condition{c}.png"),
-            distance_figure(
-                format!("Gripper pusher (reference scene), condition {c}"),
-                series,
-            ),
-        ));
-    }
-    let images: String = plots
-        .iter()
-        .map(|(f, _)| format!("![{f}]({f})\n"))
-        .collect();
-    let wall = start.elapsed().as_secs_f64();
-    let b = format!("{budget:?}").to_lowercase();
-    let markdown = format!(
-        "# Fig. 3.3 (left) / Fig. A.2 — gripper pusher on the reference scene: PI2 vs LQR-FLM vs PILQR\n\n\
-         Command: `closedloop experiment fig3.3-gripper --scene ref --budget {b}` (seed {seed}; \
-         {threads} threads, {wall:.0} s).\n\n\
-         Protocol ({b} budget): `{SCENE}` with the reference implementation's settings \
-         (docs/results/reference_audit.md), its four conditions trained together, {iterations} \
-         iterations × {samples} rollouts per condition, horizon {h}, {seeds} seed(s). Curves: mean ± std \
-         over seeds of the average final block–goal distance of each iteration's (noisy) rollouts. \
-         Success: the final controller's noise-free episode ends with the block within 0.1 of its \
-         initial distance to the goal (x–z plane).\n\n{table}\n{images}",
-        h = horizon.map_or("100 (task default)".to_string(), |h| h.to_string()),
-    );
-    Ok(Report {
-        markdown,
-        json: json!({"experiment": "fig3.3-gripper", "scene": SCENE, "budget": budget, "seed": seed,
-            "iterations": iterations, "samples": samples, "wall_s": wall, "results": results}),
-        plots,
-    })
+    crate::ref_tvlg::run(&GRIPPER_REF, budget, seed, threads, progress)
 }

@@ -7,7 +7,9 @@
 //!   camera images, global policy sampling vs local sampling, door and pick-and-place.
 //! - [`gripper`]: Fig. 3.3 (left) / A.2 — PI2 vs LQR-FLM vs PILQR on the gripper pusher;
 //!   [`gripper_ref`]: the same on the reference scene with the reference settings.
-//! - [`door`]: Fig. 3.4 (left) — MDGPS with PILQR / LQR-FLM / PI2 on door opening.
+//! - [`door`]: Fig. 3.4 (left) — MDGPS with PILQR / LQR-FLM / PI2 on door opening;
+//!   [`door_ref`]: TVLG PI2 / LQR-FLM / PILQR on the reference door scene.
+//! - [`ref_tvlg`]: the TVLG comparison both reference-scene variants share.
 //! - [`reacher`]: Fig. 3.3 (right) — MDGPS with LQR-FLM / PILQR / PI2 vs PPO / TRPO on the
 //!   reacher ([`reacher_eval`]: its final-distance test measure).
 //! - [`point_mass`]: Fig. 2.6 — PI-GPS vs PI-GPS-W vs REPS on the point mass (linear and
@@ -52,6 +54,7 @@ pub mod adaptation;
 pub mod bars;
 pub mod budget;
 pub mod door;
+pub mod door_ref;
 pub mod drawer_dr;
 pub mod drawer_simopt;
 pub mod error;
@@ -73,6 +76,7 @@ pub mod plot;
 pub mod point_mass;
 pub mod reacher;
 pub mod reacher_eval;
+pub mod ref_tvlg;
 pub mod reference;
 pub mod report;
 pub mod run;

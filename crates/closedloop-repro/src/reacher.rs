@@ -153,15 +153,17 @@ fn model_free(
     Ok(curve)
 }
 
-/// Runs the experiment; `progress` is told what starts.
+/// Runs the experiment on `scene_name` (`reacher_v1`, or `reacher_ref_v1` for
+/// `--scene ref`); `progress` is told what starts.
 pub fn run(
     budget: Budget,
     seed: u64,
     threads: usize,
+    scene_name: &str,
     progress: &dyn Fn(&str),
 ) -> Result<Report, ReproError> {
     let p = Protocol::of(budget);
-    let scene = Scene::load("reacher_v1")?;
+    let scene = Scene::load(scene_name)?;
     // The learners' agents keep their episodes running across iterations, so evaluation
     // gets an environment of its own (the last one).
     let mut envs = make_envs(&scene, threads.max(p.agents) + 1)?;
@@ -172,7 +174,7 @@ pub fn run(
     let tests: Vec<Condition> = (0..p.tests)
         .map(|i| Condition::from_seed(SeedSeq::new(seed ^ 0x7E57).child(i as u64)))
         .collect();
-    let mut eval = FinalDistance::new(envs[0].spec(), tests, horizon)?;
+    let mut eval = FinalDistance::new(task_cost(&envs[0])?, tests, horizon)?;
     let mut methods: Vec<Curves> = Vec::new();
     let mdgps_x: Vec<f64> = (1..=p.iterations)
         .map(|i| (i * p.conditions * p.samples) as f64)
@@ -225,10 +227,10 @@ pub fn run(
             runs,
         });
     }
-    Ok(write_up(budget, seed, &p, &methods))
+    Ok(write_up(budget, seed, scene_name, &p, &methods))
 }
 
-fn write_up(budget: Budget, seed: u64, p: &Protocol, methods: &[Curves]) -> Report {
+fn write_up(budget: Budget, seed: u64, scene: &str, p: &Protocol, methods: &[Curves]) -> Report {
     let finals: Vec<(f64, f64)> = methods
         .iter()
         .map(|m| {
@@ -278,9 +280,15 @@ fn write_up(budget: Budget, seed: u64, p: &Protocol, methods: &[Curves]) -> Repo
         log_x: true,
     };
     let b = format!("{budget:?}").to_lowercase();
+    let flag = if scene == "reacher_v1" {
+        ""
+    } else {
+        " --scene ref"
+    };
     let markdown = format!(
         "# Fig. 3.3 (right) — reacher: MDGPS with LQR-FLM / PILQR / PI2 vs PPO / TRPO\n\n\
-         Command: `closedloop experiment fig3.3-reacher --budget {b}` (seed {seed}).\n\n\
+         Command: `closedloop experiment fig3.3-reacher --budget {b}{flag}` (seed {seed}), \
+         scene `{scene}`.\n\n\
          Protocol ({b} budget): MDGPS trains one TVLG controller on each of {c} fixed random \
          conditions with {s} rollouts per condition per iteration for {i} iterations (initial \
          controller variance {INIT_VARIANCE} per action), and a 2×32 ReLU MLP global policy \
@@ -301,7 +309,7 @@ fn write_up(budget: Budget, seed: u64, p: &Protocol, methods: &[Curves]) -> Repo
     );
     Report {
         markdown,
-        json: json!({"experiment": "fig3.3-reacher", "budget": budget, "seed": seed, "results": results}),
+        json: json!({"experiment": "fig3.3-reacher", "scene": scene, "budget": budget, "seed": seed, "results": results}),
         plots: vec![("reacher_final_distance.png".into(), plot.into())],
     }
 }

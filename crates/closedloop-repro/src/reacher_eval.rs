@@ -1,10 +1,11 @@
-//! The reacher's test measure (Fig. 3.3 right): the final fingertip–target distance of
-//! noise-free episodes from fixed random test conditions, for any policy given as a closure
-//! from observation to action; the log-spaced evaluation schedule of the model-free
+//! The reacher's test measure (Fig. 3.3 right): the final fingertip–target distance (the
+//! task cost's headline distance, so any reacher observation works) of noise-free episodes
+//! from fixed random test conditions, for any policy given as a closure from observation to
+//! action; the log-spaced evaluation schedule of the model-free
 //! baselines; and "episodes to reach a distance".
 
 use crate::ReproError;
-use closedloop_core::{Env, EnvSpec};
+use closedloop_core::{Env, ResolvedCost};
 use closedloop_sim::MujocoEnv;
 use closedloop_traj::Condition;
 
@@ -15,26 +16,28 @@ pub type Act<'a> = dyn FnMut(&[f64]) -> Result<Vec<f64>, ReproError> + 'a;
 pub struct FinalDistance {
     tests: Vec<Condition>,
     horizon: usize,
-    tip: [usize; 2],
-    target: [usize; 2],
+    cost: ResolvedCost,
 }
 
 impl FinalDistance {
-    /// For a task whose observation holds `site:fingertip:x|y` and `body:target:x|y`.
-    pub fn new(spec: &EnvSpec, tests: Vec<Condition>, horizon: usize) -> Result<Self, ReproError> {
-        let find = |n: &str| {
-            spec.observation
-                .index_of(n)
-                .ok_or_else(|| ReproError::Usage(format!("the observation has no '{n}'")))
-        };
+    /// For a task whose cost (bound to its observation) has a headline distance.
+    pub fn new(
+        cost: ResolvedCost,
+        tests: Vec<Condition>,
+        horizon: usize,
+    ) -> Result<Self, ReproError> {
         if tests.is_empty() {
             return Err(ReproError::Usage("no test conditions".into()));
         }
+        if cost.distance_name().is_none() {
+            return Err(ReproError::Usage(
+                "the task's cost has no distance term".into(),
+            ));
+        }
         Ok(Self {
-            tip: [find("site:fingertip:x")?, find("site:fingertip:y")?],
-            target: [find("body:target:x")?, find("body:target:y")?],
             tests,
             horizon,
+            cost,
         })
     }
 
@@ -53,8 +56,7 @@ impl FinalDistance {
                     break;
                 }
             }
-            total += (obs[self.tip[0]] - obs[self.target[0]])
-                .hypot(obs[self.tip[1]] - obs[self.target[1]]);
+            total += self.cost.distance(&obs).unwrap_or(f64::NAN);
         }
         Ok(total / self.tests.len() as f64)
     }

@@ -8,10 +8,13 @@ use crate::ReproError;
 use closedloop_core::Env;
 use closedloop_sim::MujocoEnv;
 use closedloop_traj::pi2::CovarianceUpdate;
+use closedloop_traj::pilqr::StepRule;
 use closedloop_traj::{InitController, InitLqr, TrainConfig};
 
-/// The scenes that have reference settings.
-pub const REFERENCE_SCENES: [&str; 1] = ["gripper_pusher_ref_v1"];
+/// The scenes that have reference settings. (`reacher_ref_v1` has none: the reference
+/// repository holds no hyperparameters for its state-based reacher, so the project's
+/// defaults apply there.)
+pub const REFERENCE_SCENES: [&str; 2] = ["gripper_pusher_ref_v1", "door_ref_v1"];
 
 /// State indices of each actuated joint's position and velocity in the observation
 /// (`qpos:<joint>`, `qvel:<joint>` of the joint each motor drives), in actuator order.
@@ -43,6 +46,10 @@ pub fn apply_reference(env: &MujocoEnv, config: &mut TrainConfig) -> Result<bool
         return Ok(false);
     }
     let (positions, velocities) = actuated_joint_indices(env)?;
+    if name == "door_ref_v1" {
+        door(env, config, positions, velocities);
+        return Ok(true);
+    }
     // experiments/mjc_gripper_pusher_pilqr/hyperparams.py
     // init_var 10, init_gains 1 / GP_GAINS = 1, the rest INIT_LG_LQR's defaults.
     config.init = InitController::Lqr(InitLqr {
@@ -67,4 +74,33 @@ pub fn apply_reference(env: &MujocoEnv, config: &mut TrainConfig) -> Result<bool
     // The reference's initial state variance floor (algorithm.py, `initial_state_var`).
     config.dynamics.min_x0_variance = 1e-6;
     Ok(true)
+}
+
+/// experiments/mjc_door_opening_pilqr/hyperparams.py with algorithm/config.py's
+/// ALG_MDGPS_PILQR defaults: init_lqr with init_var 10 and init_gains 1 / PR2_GAINS; the
+/// LQR stage's KL step 0.4 → 0.2 per time step under the 'const' step rule (multipliers
+/// stay 1); the PI2 stage (traj_opt PILQR) with kl_threshold 0.5 and covariance_damping 10;
+/// one 20-cluster dynamics prior per condition over its last 20 rollouts.
+fn door(env: &MujocoEnv, config: &mut TrainConfig, positions: Vec<usize>, velocities: Vec<usize>) {
+    config.init = InitController::Lqr(InitLqr {
+        variance: 10.0,
+        gains: closedloop_sim::task::PR2_GAINS
+            .iter()
+            .map(|g| 1.0 / g)
+            .collect(),
+        ..InitLqr::new(env.spec().dt_s, positions, velocities)
+    });
+    config.pilqr.base_kl_start = 0.4;
+    config.pilqr.base_kl_end = 0.2;
+    config.pilqr.step_rule = StepRule::Const;
+    config.pilqr.pi2.kl_step = 0.5;
+    config.pilqr.pi2.covariance = CovarianceUpdate::Damped(10.0);
+    config.pilqr.pi2.min_temperature = 1e-3;
+    config.dynamics.regularization = 1e-6;
+    config.prior.max_clusters = 20;
+    config.prior.min_points_per_cluster = 40;
+    config.prior.max_rollouts = 20;
+    config.prior.strength = 1.0;
+    config.prior.shared = false;
+    config.dynamics.min_x0_variance = 1e-6;
 }

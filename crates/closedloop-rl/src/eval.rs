@@ -1,10 +1,13 @@
 //! Deterministic evaluation of a trained actor-critic: the policy's mean action on the
 //! normalised observation, episodes from seeded resets, run in parallel over environments.
+//! Each episode records its return, its success and, given the task's cost, the headline
+//! distance of its final observation (fingertip–target, block–goal: the cost's first state
+//! term, [`ResolvedCost::distance`]).
 
 use crate::RlError;
 use crate::agent::ActorCritic;
 use crate::normalizer::ObsNormalizer;
-use closedloop_core::Env;
+use closedloop_core::{Env, ResolvedCost};
 use closedloop_nets::convert::{matrix, rows};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -27,6 +30,9 @@ pub struct EpisodeResult {
     pub length: usize,
     /// Success predicate at the last step.
     pub success: bool,
+    /// The cost's headline distance at the final observation (None without a cost or a
+    /// state term).
+    pub final_distance: Option<f64>,
 }
 
 /// Episodes, mean and (population) standard deviation of the return, and success rate of a
@@ -41,6 +47,8 @@ pub struct EvalSummary {
     pub std_return: f64,
     /// Fraction of episodes whose success predicate held at the end.
     pub success_rate: f64,
+    /// Mean final distance, when every episode has one.
+    pub mean_final_distance: Option<f64>,
 }
 
 impl EvalSummary {
@@ -58,18 +66,26 @@ impl EvalSummary {
             mean_return: mean,
             std_return: var.sqrt(),
             success_rate: eps.iter().filter(|e| e.success).count() as f64 / n,
+            mean_final_distance: eps
+                .iter()
+                .map(|e| e.final_distance)
+                .sum::<Option<f64>>()
+                .filter(|_| !eps.is_empty())
+                .map(|d| d / n),
         }
     }
 }
 
 /// Runs `episodes` deterministic episodes with reset seeds `seed, seed+1, …`, spread over
-/// `envs` (the result does not depend on how many).
+/// `envs` (the result does not depend on how many). `cost`, when given, is the task's cost
+/// bound to its observation; it gives each episode's final distance.
 pub fn evaluate<E: Env + Send>(
     model: &ActorCritic,
     norm: &ObsNormalizer,
     envs: &mut [E],
     episodes: usize,
     seed: u64,
+    cost: Option<&ResolvedCost>,
 ) -> Result<Vec<EpisodeResult>, RlError> {
     if envs.is_empty() {
         return Err(RlError::Config(
@@ -97,6 +113,7 @@ pub fn evaluate<E: Env + Send>(
                                 episode_return: ret,
                                 length: len,
                                 success: step.info.success,
+                                final_distance: cost.and_then(|c| c.distance(&step.obs)),
                             });
                         }
                         obs = step.obs;

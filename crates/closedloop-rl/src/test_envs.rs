@@ -16,6 +16,6 @@ pub fn envs(name: &str, n: usize) -> Vec<MujocoEnv> {
 
 /// Mean return of `model`'s mean action over 16 episodes from reset seeds 1000…1015.
 pub fn mean_return(model: &ActorCritic, norm: &ObsNormalizer, envs: &mut [MujocoEnv]) -> f64 {
-    let r = evaluate(model, norm, envs, 16, 1_000).expect("eval");
+    let r = evaluate(model, norm, envs, 16, 1_000, None).expect("eval");
     r.iter().map(|e| e.episode_return).sum::<f64>() / r.len() as f64
 }

@@ -13,8 +13,10 @@ fn every_scene_passes_check_env() {
     for name in [
         "point_mass_v1",
         "reacher_v1",
+        "reacher_ref_v1",
         "gripper_pusher_v1",
         "gripper_pusher_ref_v1",
+        "door_ref_v1",
         "door_v1",
         "drawer_v1",
         "swing_peg_v1",
@@ -31,10 +33,43 @@ fn observation_names_match_the_model() {
     assert!((e.spec().dt_s - 0.02).abs() < 1e-12);
 }
 
+/// Both reachers observe fingertip − target; the reference one is Gym's 11 values, and on
+/// both the cost's headline distance is the fingertip–target distance in the plane.
+#[test]
+fn reachers_observe_the_fingertip_to_target_vector() {
+    use closedloop_core::ResolvedCost;
+    for (name, dim) in [("reacher_v1", 10), ("reacher_ref_v1", 11)] {
+        let mut e = env(name);
+        let names = e.spec().observation.names.clone();
+        assert_eq!(names.len(), dim, "{name}: {names:?}");
+        let cost = ResolvedCost::resolve(e.cost_spec(), &names).expect("cost binds");
+        e.reset(7).expect("reset");
+        let obs = e.step(&[0.3, -0.2]).expect("step").obs;
+        let ix = |n: &str| names.iter().position(|m| m == n).expect(n);
+        let (dx, dy) = (
+            obs[ix("rel:site:fingertip:body:target:x")],
+            obs[ix("rel:site:fingertip:body:target:y")],
+        );
+        let tip = e.data().site_xpos()[0];
+        let target = e.data().mocap_pos()[0];
+        assert!((dx - (tip[0] - target[0])).abs() < 1e-12, "{name}");
+        assert!((dy - (tip[1] - target[1])).abs() < 1e-12, "{name}");
+        let d = cost.distance(&obs).expect("a distance term");
+        assert!((d - dx.hypot(dy)).abs() < 1e-12, "{name}: {d}");
+    }
+    let e = env("reacher_ref_v1");
+    assert_eq!(e.spec().observation.names[0], "cos:qpos:joint0");
+    assert_eq!(e.spec().observation.names[2], "sin:qpos:joint0");
+}
+
 /// Learning-free sanity of the scripted controllers: they solve their own tasks.
 #[test]
 fn scripted_controllers_solve_their_tasks() {
-    for (name, episodes, need) in [("point_mass_v1", 5, 5), ("reacher_v1", 5, 5)] {
+    for (name, episodes, need) in [
+        ("point_mass_v1", 5, 5),
+        ("reacher_v1", 5, 5),
+        ("reacher_ref_v1", 5, 5),
+    ] {
         let mut e = env(name);
         let mut solved = 0;
         for seed in 0..episodes {

@@ -9,9 +9,12 @@
 //! | `body:<body>:x\|y\|z` | body frame position in the world (mocap bodies included) |
 //! | `site:<site>:x\|y\|z` | site position in the world |
 //! | `ctrl:<actuator>` | actuator control |
+//! | `rel:<body\|site>:<a>:<body\|site>:<b>:x\|y\|z` | position of `a` minus position of `b` (Gym's fingertip − target) |
+//! | `cos:qpos:<joint>` / `sin:qpos:<joint>` | cosine / sine of a joint position (Gym's unbounded angles) |
 //! | `fd:<probe>` | the probe's change over the last control step / dt (env observations only; 0 at reset) |
 
 use crate::SimError;
+use derived::{Point, parse_rel, parse_trig};
 use mujoco_rs::mujoco_c::mjtJoint;
 use mujoco_rs::prelude::{MjData, MjModel, MjtObjBase};
 use mujoco_rs::wrappers::mj_model::traits::ModelType;
@@ -153,6 +156,8 @@ pub fn model_name(model: &MjModel) -> String {
     String::from_utf8_lossy(&bytes).into_owned()
 }
 
+mod derived;
+
 /// Where a probe reads from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Source {
@@ -162,6 +167,10 @@ enum Source {
     BodyPos(usize, usize),
     SitePos(usize, usize),
     Ctrl(usize),
+    /// Point `a` minus point `b` along an axis.
+    Rel(Point, Point, usize),
+    /// cos (false) or sin (true) of a qpos address.
+    Trig(bool, usize),
 }
 
 /// A resolved, named read of one scalar of the simulator state.
@@ -234,6 +243,21 @@ pub(crate) fn joint_width(model: &MjModel, j: usize, vel: bool) -> usize {
 impl Probe {
     /// Parses and resolves a probe name against `model`.
     pub fn parse(model: &MjModel, spec: &str) -> Result<Self, SimError> {
+        let derived = if let Some(rest) = spec.strip_prefix("rel:") {
+            Some(parse_rel(model, spec, rest)?)
+        } else if let Some(inner) = spec.strip_prefix("cos:") {
+            Some(parse_trig(model, spec, false, inner)?)
+        } else if let Some(inner) = spec.strip_prefix("sin:") {
+            Some(parse_trig(model, spec, true, inner)?)
+        } else {
+            None
+        };
+        if let Some(source) = derived {
+            return Ok(Self {
+                name: spec.to_string(),
+                source,
+            });
+        }
         let mut parts = spec.splitn(3, ':');
         let (kind, name, rest) = (parts.next().unwrap_or(""), parts.next(), parts.next());
         let name = name
@@ -267,7 +291,7 @@ impl Probe {
                     what: "probe",
                     spec: spec.into(),
                     reason: format!(
-                        "unknown kind '{other}' (qpos, qvel, sensor, body, site, ctrl)"
+                        "unknown kind '{other}' (qpos, qvel, sensor, body, site, ctrl, rel, cos, sin)"
                     ),
                 });
             }
@@ -312,6 +336,9 @@ impl Probe {
             Source::BodyPos(b, k) => data.xpos()[b][k],
             Source::SitePos(s, k) => data.site_xpos()[s][k],
             Source::Ctrl(u) => data.ctrl()[u],
+            Source::Rel(a, b, k) => a.at(data, k) - b.at(data, k),
+            Source::Trig(false, a) => data.qpos()[a].cos(),
+            Source::Trig(true, a) => data.qpos()[a].sin(),
         }
     }
 }

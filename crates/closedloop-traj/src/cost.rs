@@ -67,7 +67,8 @@ impl StageCost for ResolvedCost {
             self.state_value(x, t - 1)
         };
         let action = u.map_or(0.0, |u| {
-            self.action_weight(t) * u.iter().map(|a| a * a).sum::<f64>()
+            let d = self.action_diag(t, u.len());
+            u.iter().zip(&d).map(|(a, w)| w * a * a).sum::<f64>()
         });
         state + action
     }
@@ -91,8 +92,8 @@ impl StageCost for ResolvedCost {
                 .copy_from(&DMatrix::from_row_slice(dx, dx, &e.hess));
         }
         if let Some(u) = u {
-            let w = self.action_weight(t);
-            for (i, a) in u.iter().enumerate() {
+            let d = self.action_diag(t, du);
+            for (i, (a, w)) in u.iter().zip(&d).enumerate() {
                 v += w * a * a;
                 g[dx + i] = 2.0 * w * a;
                 h[(dx + i, dx + i)] = 2.0 * w;

@@ -6,7 +6,8 @@
 //!    starting from the fitted initial-state mean; the residual is c̃ = c − ĉ.
 //! 2. The LQR KL step ε_t = base_t · m_t is adapted per step from the residual-to-total
 //!    cost-to-go ratio ρ_t (Sec. 3.4.4): ρ_t > `ratio_decrease` halves m_t (the model is
-//!    poor, lean on PI2), ρ_t < `ratio_increase` doubles it, within [min_mult, max_mult].
+//!    poor, lean on PI2), ρ_t < `ratio_increase` doubles it, within [min_mult, max_mult]
+//!    (the reference's `res_percent` rule; [`StepRule::Const`], its `const`, keeps m_t = 1).
 //! 3. The PI2 temperatures η_t come from the dual (Eq. 3.4) on the *total* costs-to-go.
 //! 4. LQR-FLM gives p̂ (Eq. 3.6); PI2 then re-weights the re-parametrised controls
 //!    û_{i,t} = K̂_t x_{i,t} + k̂_t + L̂_t ε_{i,t} by the residual costs-to-go (Eq. 3.5).
@@ -23,9 +24,23 @@ use crate::{Samples, Tvlg};
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
+/// How PILQR adapts its LQR step multipliers m_t (the reference's `step_rule`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StepRule {
+    /// By the residual ratio ρ_t (`res_percent`, the reference's default).
+    #[default]
+    ResPercent,
+    /// m_t stays at 1 (`const`, the reference's door experiment).
+    Const,
+}
+
 /// PILQR settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PilqrConfig {
+    /// How the step multipliers adapt.
+    #[serde(default)]
+    pub step_rule: StepRule,
     /// Base LQR KL step at the first step (nats).
     pub base_kl_start: f64,
     /// Base LQR KL step at the last step (linear in between; the reference used 0.4 → 0.2).
@@ -48,6 +63,7 @@ pub struct PilqrConfig {
 impl Default for PilqrConfig {
     fn default() -> Self {
         Self {
+            step_rule: StepRule::ResPercent,
             base_kl_start: 0.4,
             base_kl_end: 0.2,
             min_mult: (0.01, 0.5),
@@ -208,7 +224,7 @@ pub fn pilqr_update(
     let hi = linspace(cfg.max_mult.0, cfg.max_mult.1, t_max);
     let mult: Vec<f64> = (0..t_max)
         .map(|t| {
-            let f = if !adapt {
+            let f = if !adapt || cfg.step_rule == StepRule::Const {
                 1.0
             } else if ratio[t] > cfg.ratio_decrease {
                 0.5

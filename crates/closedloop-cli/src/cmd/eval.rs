@@ -157,12 +157,14 @@ fn eval_ppo(g: Global, a: &EvalArgs, checkpoint: &std::path::Path) -> Result<()>
     let loaded = super::ppo_run::load(checkpoint)?;
     let scene = Scene::load(&loaded.task)?;
     let mut envs = make_envs(&scene, a.threads.unwrap_or_else(rayon::current_num_threads))?;
+    let cost = task_cost(&envs[0])?;
     let eps = closedloop_rl::eval::evaluate(
         &loaded.model,
         &loaded.normalizer,
         &mut envs,
         a.episodes,
         g.seed ^ 0x7E57,
+        cost.as_ref(),
     )?;
     let summary = closedloop_rl::eval::EvalSummary::of(&eps);
     let (mean, sd, success) = (
@@ -170,9 +172,21 @@ fn eval_ppo(g: Global, a: &EvalArgs, checkpoint: &std::path::Path) -> Result<()>
         summary.std_return,
         summary.success_rate,
     );
+    let distance = cost
+        .as_ref()
+        .and_then(|c| c.distance_name().map(String::from));
     if !g.quiet {
+        let d = summary
+            .mean_final_distance
+            .map(|d| {
+                format!(
+                    ", final {} {d:.4}",
+                    distance.as_deref().unwrap_or("distance")
+                )
+            })
+            .unwrap_or_default();
         println!(
-            "policy on {}: {} episodes, mean return {mean:.4} ± {sd:.4}, success {:.1}%",
+            "policy on {}: {} episodes, mean return {mean:.4} ± {sd:.4}{d}, success {:.1}%",
             loaded.task,
             eps.len(),
             100.0 * success
@@ -181,10 +195,21 @@ fn eval_ppo(g: Global, a: &EvalArgs, checkpoint: &std::path::Path) -> Result<()>
     if let Some(path) = &a.json {
         let out = serde_json::json!({
             "task": loaded.task, "episodes": eps.len(), "mean_return": mean,
-            "std_return": sd, "success_rate": success, "per_episode": eps,
+            "std_return": sd, "success_rate": success,
+            "mean_final_distance": summary.mean_final_distance, "distance": distance,
+            "per_episode": eps,
             "algo": loaded.algo, "trained_with": loaded.train,
         });
         write_file(path, serde_json::to_string_pretty(&out)?.as_bytes())?;
     }
     Ok(())
+}
+
+/// The task's cost bound to its observation, for the headline distance; None for a scene
+/// whose cost has no state term (a generic MJCF).
+pub(crate) fn task_cost(env: &closedloop_sim::MujocoEnv) -> Result<Option<ResolvedCost>> {
+    let names = &closedloop_core::Env::spec(env).observation.names;
+    let cost = ResolvedCost::resolve(env.cost_spec(), names)
+        .context("binding the task's cost to its observation")?;
+    Ok(cost.distance_name().is_some().then_some(cost))
 }

@@ -17,7 +17,8 @@ pub struct ExperimentArgs {
     /// Compute budget: tiny (CI, seconds), small (minutes), full (the thesis protocol).
     #[arg(long, default_value = "tiny")]
     pub budget: Budget,
-    /// Report folder (default: docs/results/<name>).
+    /// Report folder (default: docs/results/<name>, or docs/results/<name>-ref with
+    /// `--scene ref`).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Simulation threads (default: all cores).
@@ -61,7 +62,10 @@ pub fn run(g: Global, a: ExperimentArgs) -> Result<()> {
     let out = a
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from("docs/results").join(&a.name));
+        .unwrap_or_else(|| {
+            let suffix = if a.scene == SceneChoice::Reference { "-ref" } else { "" };
+            PathBuf::from("docs/results").join(format!("{}{suffix}", a.name))
+        });
     let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
     let start = std::time::Instant::now();
     let progress = |msg: &str| {

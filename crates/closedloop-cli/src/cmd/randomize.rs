@@ -125,8 +125,8 @@ pub fn run(g: Global, a: RandomizeArgs) -> Result<()> {
         .collect::<Result<_, _>>()?;
     let seed = g.seed ^ 0xE7A1;
     let eval = serde_json::json!({
-        "nominal": EvalSummary::of(&evaluate(&policy.model, &policy.normalizer, &mut nominal, a.eval_episodes, seed)?),
-        "randomized": EvalSummary::of(&evaluate(&policy.model, &policy.normalizer, &mut randomized, a.eval_episodes, seed)?),
+        "nominal": EvalSummary::of(&evaluate(&policy.model, &policy.normalizer, &mut nominal, a.eval_episodes, seed, None)?),
+        "randomized": EvalSummary::of(&evaluate(&policy.model, &policy.normalizer, &mut randomized, a.eval_episodes, seed, None)?),
         "redraws": trained.redraws,
         "diverged": trained.diverged,
         "distribution": source.distribution,

@@ -3,7 +3,7 @@
 //! iteration, so a killed run resumes with `--resume`), `history.jsonl`, and on completion
 //! the `final/` checkpoint (local TVLG controllers and the global policy as safetensors).
 
-use super::traj_args::{ActionsArg, InitArg, PriorArg, apply_overrides};
+use super::traj_args::{ActionsArg, InitArg, PriorArg, StepRuleArg, apply_overrides};
 use super::traj_run::{PolicyState, RunState, save_final};
 use crate::Global;
 use anyhow::{Context, Result, bail};
@@ -125,6 +125,10 @@ pub struct TrajArgs {
     /// LQR-FLM KL step per time step (nats).
     #[arg(long)]
     pub lqr_kl: Option<f64>,
+    /// PILQR's step rule: `res-percent` (adapt the LQR step by the residual ratio, the
+    /// default) or `const` (keep it; the reference door experiment's).
+    #[arg(long, value_enum)]
+    pub step_rule: Option<StepRuleArg>,
     /// Global policy family for the MDGPS schemes: `linear` or `mlp` (Burn, ReLU).
     #[arg(long, default_value = "linear")]
     pub policy: String,

@@ -224,20 +224,27 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
     let mut final_metrics = serde_json::json!({ "last_iteration": last });
     if a.eval_episodes > 0 {
         let policy = learner.policy();
+        let cost = super::eval::task_cost(&envs[0])?;
         let eps = evaluate(
             &policy.model,
             &policy.normalizer,
             &mut envs,
             a.eval_episodes,
             g.seed ^ 0xE7A1,
+            cost.as_ref(),
         )?;
         let summary = closedloop_rl::eval::EvalSummary::of(&eps);
         let (mean, success) = (summary.mean_return, summary.success_rate);
         final_metrics["eval_mean_return"] = mean.into();
         final_metrics["eval_success_rate"] = success.into();
+        final_metrics["eval_mean_final_distance"] = summary.mean_final_distance.into();
         if !g.quiet {
+            let distance = summary
+                .mean_final_distance
+                .map(|d| format!(", final distance {d:.4}"))
+                .unwrap_or_default();
             println!(
-                "deterministic evaluation: {} episodes, mean return {mean:.3}, success {:.1}%",
+                "deterministic evaluation: {} episodes, mean return {mean:.3}{distance}, success {:.1}%",
                 eps.len(),
                 100.0 * success
             );

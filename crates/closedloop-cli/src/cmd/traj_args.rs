@@ -1,5 +1,6 @@
 //! `train traj`'s settings that override the defaults or the reference implementation's
-//! (`--init`, `--prior`, `--actions`, `--init-variance`, `--pi2-kl`, `--lqr-kl`).
+//! (`--init`, `--prior`, `--actions`, `--step-rule`, `--init-variance`, `--pi2-kl`,
+//! `--lqr-kl`).
 
 use super::train::TrajArgs;
 use anyhow::{Context, Result};
@@ -31,6 +32,15 @@ pub enum ActionsArg {
     Commanded,
     /// The clipped actions applied.
     Applied,
+}
+
+/// PILQR step rules on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum StepRuleArg {
+    /// Adapt the LQR step by the residual ratio (the reference's `res_percent`).
+    ResPercent,
+    /// Keep the LQR step (the reference's `const`).
+    Const,
 }
 
 /// The command line's explicit settings, applied over the defaults or the reference's.
@@ -80,6 +90,13 @@ pub(super) fn apply_overrides(
     }
     if let Some(v) = a.lqr_kl {
         c.lqr_kl_step = v;
+    }
+    match a.step_rule {
+        Some(StepRuleArg::ResPercent) => {
+            c.pilqr.step_rule = closedloop_traj::pilqr::StepRule::ResPercent
+        }
+        Some(StepRuleArg::Const) => c.pilqr.step_rule = closedloop_traj::pilqr::StepRule::Const,
+        None => {}
     }
     Ok(())
 }

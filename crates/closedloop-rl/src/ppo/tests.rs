@@ -189,7 +189,8 @@ fn ppo_improves_reacher_within_40k_steps() {
         ..PpoConfig::default()
     };
     let mut envs = envs("reacher_v1", cfg.agents);
-    let mut ppo = Ppo::new(cfg, 8, 2, Backend::Flex).expect("ppo");
+    let dx = closedloop_core::Env::spec(&envs[0]).observation.dim();
+    let mut ppo = Ppo::new(cfg, dx, 2, Backend::Flex).expect("ppo");
     let before = mean_eval(&ppo, &mut envs);
     for _ in 0..20 {
         ppo.iteration(&mut envs).expect("iteration");

@@ -40,7 +40,8 @@ fn trpo_improves_reacher_within_40k_steps() {
         ..TrpoConfig::default()
     };
     let mut envs = envs("reacher_v1", cfg.agents);
-    let mut trpo = Trpo::new(cfg, 8, 2, Backend::Flex).expect("trpo");
+    let dx = closedloop_core::Env::spec(&envs[0]).observation.dim();
+    let mut trpo = Trpo::new(cfg, dx, 2, Backend::Flex).expect("trpo");
     let before = mean_eval(&trpo, &mut envs);
     for _ in 0..20 {
         trpo.iteration(&mut envs).expect("iteration");

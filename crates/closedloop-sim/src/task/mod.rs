@@ -8,6 +8,7 @@ mod arm7_door;
 mod arm7_pickplace;
 mod dls;
 mod door;
+mod door_ref;
 mod drawer;
 mod generic;
 mod gripper_pusher;
@@ -23,6 +24,7 @@ pub use arm7::{ARM7_HOME, ARM7_JOINTS, robot_state_names};
 pub use arm7_door::{Arm7DoorTask, DOOR_SUCCESS_RAD};
 pub use arm7_pickplace::{Arm7PickPlaceTask, PLACE_SUCCESS_M};
 pub use door::DoorTask;
+pub use door_ref::{DOOR_REF_OFFSETS, DOOR_REF_TARGET, DOOR_REF_TOLERANCE, DoorRefTask, PR2_GAINS};
 pub use drawer::{DRAWER_JOINTS, DrawerTask, OPEN_TARGET_M, SUCCESS_OPEN_M};
 pub use generic::GenericTask;
 pub use gripper_pusher::GripperPusherTask;
@@ -92,12 +94,16 @@ pub enum TaskKind {
     PointMass,
     /// `reacher_v1`
     Reacher,
+    /// `reacher_ref_v1` (the reference's reacher with Gym's observation)
+    ReacherRef,
     /// `gripper_pusher_v1`
     GripperPusher,
     /// `gripper_pusher_ref_v1` (the reference implementation's gripper pusher)
     GripperPusherRef,
     /// `door_v1`
     Door,
+    /// `door_ref_v1` (the reference implementation's door opening)
+    DoorRef,
     /// `drawer_v1`
     Drawer,
     /// `swing_peg_v1`
@@ -120,9 +126,11 @@ impl TaskKind {
         match scene_name {
             "point_mass_v1" => TaskKind::PointMass,
             "reacher_v1" => TaskKind::Reacher,
+            "reacher_ref_v1" => TaskKind::ReacherRef,
             "gripper_pusher_v1" => TaskKind::GripperPusher,
             "gripper_pusher_ref_v1" => TaskKind::GripperPusherRef,
             "door_v1" => TaskKind::Door,
+            "door_ref_v1" => TaskKind::DoorRef,
             "drawer_v1" => TaskKind::Drawer,
             "swing_peg_v1" => TaskKind::SwingPeg,
             "arm7_door_v1" => TaskKind::Arm7Door,
@@ -138,9 +146,11 @@ impl TaskKind {
         Ok(match self {
             TaskKind::PointMass => Box::new(PointMassTask::new(model)?),
             TaskKind::Reacher => Box::new(ReacherTask::new(model)?),
+            TaskKind::ReacherRef => Box::new(ReacherTask::gym(model)?),
             TaskKind::GripperPusher => Box::new(GripperPusherTask::new(model)?),
             TaskKind::GripperPusherRef => Box::new(GripperPusherRefTask::new(model)?),
             TaskKind::Door => Box::new(DoorTask::new(model)?),
+            TaskKind::DoorRef => Box::new(DoorRefTask::new(model)?),
             TaskKind::Drawer => Box::new(DrawerTask::new(model)?),
             TaskKind::SwingPeg => Box::new(SwingPegTask::new(model)?),
             TaskKind::Arm7Door => Box::new(Arm7DoorTask::new(model)?),

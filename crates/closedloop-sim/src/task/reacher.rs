@@ -1,7 +1,14 @@
-//! `reacher_v1`: a 2-DoF planar arm reaches a random target (Gymnasium's Reacher; thesis
-//! Sec. 3.6.1 and Appendix A.1.3). Cost: l(z) with z = fingertip − target, α = 0, β = 1
-//! (Eq. A.1), plus a small torque penalty. Reset: joint angles and velocities uniform in
-//! ±0.1, target uniform in the disc of radius 0.2 m. 50 steps of 0.02 s.
+//! `reacher_v1` and `reacher_ref_v1`: a 2-DoF planar arm reaches a random target
+//! (Gymnasium's Reacher; thesis Sec. 3.6.1 and Appendix A.1.3). Cost: l(z) with z =
+//! fingertip − target, α = 0, β = 1 (Eq. A.1), plus a small torque penalty. Reset: joint
+//! angles uniform in ±0.1, target uniform in the disc of radius 0.2 m. 50 steps of 0.02 s.
+//!
+//! - `reacher_v1` (the project's scene, implicit-fast integration): joint angles and
+//!   velocities, fingertip and target positions, and fingertip − target (x, y); joint
+//!   velocities reset uniform in ±0.1.
+//! - `reacher_ref_v1` (the reference's `mjc_models/reacher.xml`, which is Gym's, RK4):
+//!   Gym's observation in Gym's order — cos and sin of both angles, the target's x, y, the
+//!   joint velocities, fingertip − target (x, y, z) — and Gym's ±0.005 velocity reset.
 
 use super::{Data, Task, action_term, dist, norm, state_term};
 use crate::SimError;
@@ -21,11 +28,22 @@ pub struct ReacherTask {
     torque_weight: f64,
     links: [f64; 2],
     gears: [f64; 2],
+    /// Gym's observation and reset (`reacher_ref_v1`).
+    gym: bool,
 }
 
 impl ReacherTask {
-    /// Resolves the scene's names.
+    /// `reacher_v1`, resolving the scene's names.
     pub fn new(model: &MjModel) -> Result<Self, SimError> {
+        Self::build(model, false)
+    }
+
+    /// `reacher_ref_v1`: Gym's observation and reset.
+    pub fn gym(model: &MjModel) -> Result<Self, SimError> {
+        Self::build(model, true)
+    }
+
+    fn build(model: &MjModel, gym: bool) -> Result<Self, SimError> {
         let tip = lookup(model, ObjKind::Site, "fingertip")?;
         let (target_body, target_mocap) = lookup_mocap(model, "target")?;
         let gear =
@@ -42,13 +60,18 @@ impl ReacherTask {
             torque_weight: 1e-3,
             links,
             gears,
+            gym,
         })
     }
 }
 
 impl Task for ReacherTask {
     fn name(&self) -> &str {
-        "reacher_v1"
+        if self.gym {
+            "reacher_ref_v1"
+        } else {
+            "reacher_v1"
+        }
     }
     fn frame_skip(&self) -> usize {
         2
@@ -57,25 +80,43 @@ impl Task for ReacherTask {
         50
     }
     fn observation_names(&self) -> Vec<String> {
-        [
-            "qpos:joint0",
-            "qpos:joint1",
-            "qvel:joint0",
-            "qvel:joint1",
-            "site:fingertip:x",
-            "site:fingertip:y",
-            "body:target:x",
-            "body:target:y",
-        ]
-        .map(String::from)
-        .to_vec()
+        let names: &[&str] = if self.gym {
+            &[
+                "cos:qpos:joint0",
+                "cos:qpos:joint1",
+                "sin:qpos:joint0",
+                "sin:qpos:joint1",
+                "body:target:x",
+                "body:target:y",
+                "qvel:joint0",
+                "qvel:joint1",
+                "rel:site:fingertip:body:target:x",
+                "rel:site:fingertip:body:target:y",
+                "rel:site:fingertip:body:target:z",
+            ]
+        } else {
+            &[
+                "qpos:joint0",
+                "qpos:joint1",
+                "qvel:joint0",
+                "qvel:joint1",
+                "site:fingertip:x",
+                "site:fingertip:y",
+                "body:target:x",
+                "body:target:y",
+                "rel:site:fingertip:body:target:x",
+                "rel:site:fingertip:body:target:y",
+            ]
+        };
+        names.iter().map(|n| n.to_string()).collect()
     }
     fn reset(&self, data: &mut Data, rng: &mut Rng) {
         for q in data.qpos_mut() {
             *q = rng.random_range(-0.1..0.1);
         }
+        let v_max = if self.gym { 0.005 } else { 0.1 };
         for v in data.qvel_mut() {
-            *v = rng.random_range(-0.1..0.1);
+            *v = rng.random_range(-v_max..v_max);
         }
         let goal = loop {
             let g = [rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2)];
@@ -86,14 +127,18 @@ impl Task for ReacherTask {
         data.mocap_pos_mut()[self.target_mocap] = [goal[0], goal[1], 0.01];
     }
     fn cost(&self) -> CostSpec {
+        let z = if self.gym {
+            ["x", "y"]
+                .map(|a| {
+                    Component::minus_const(&format!("rel:site:fingertip:body:target:{a}"), 0.0)
+                })
+                .to_vec()
+        } else {
+            Component::axes("site:fingertip", "body:target", &["x", "y"])
+        };
         CostSpec {
             terms: vec![
-                state_term(
-                    "distance",
-                    1.0,
-                    self.loss,
-                    Component::axes("site:fingertip", "body:target", &["x", "y"]),
-                ),
+                state_term("distance", 1.0, self.loss, z),
                 action_term("torque", self.torque_weight),
             ],
         }
@@ -102,7 +147,7 @@ impl Task for ReacherTask {
         norm(&dist(
             &data.site_xpos()[self.tip][..2],
             &data.xpos()[self.target_body][..2],
-        )) < 0.02
+        )) <= 0.02
     }
     fn scripted_action(&self, data: &Data, _t: usize) -> Vec<f64> {
         // Analytic inverse kinematics of the two links (the elbow branch nearest to the
