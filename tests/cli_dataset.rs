@@ -38,7 +38,7 @@ assert info["codebase_version"] == "v3.0" and info["fps"] == 50 and info["total_
 t = pq.read_table(f"{root}/data/chunk-000/file-000.parquet")
 assert t.num_rows == 150
 s = t.schema
-assert str(s.field("observation.state").type) == "fixed_size_list<item: float>[8]", s
+assert str(s.field("observation.state").type) == "fixed_size_list<item: float>[10]", s
 assert str(s.field("action").type) == "fixed_size_list<item: float>[2]", s
 assert str(s.field("observation.images.top").type) == "struct<bytes: binary, path: string>", s
 for c in ["timestamp", "frame_index", "episode_index", "index", "task_index", "next.reward", "next.success"]:
@@ -55,7 +55,7 @@ assert [e["length"] for e in ep] == [50, 50, 50] and ep[2]["dataset_from_index"]
 tasks = pq.read_table(f"{root}/meta/tasks.parquet").to_pylist()
 assert tasks[0]["task_index"] == 0 and "reacher_v1" in tasks[0]["task"]
 stats = json.load(open(f"{root}/meta/stats.json"))
-assert len(stats["observation.state"]["mean"]) == 8 and stats["observation.images.top"]["mean"][0][0][0] > 0
+assert len(stats["observation.state"]["mean"]) == 10 and stats["observation.images.top"]["mean"][0][0][0] > 0
 print("ok")
 "#;
     run_python_check("pyarrow check", script, &[&ds]);
