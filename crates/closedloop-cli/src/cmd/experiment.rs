@@ -59,13 +59,14 @@ pub fn run(g: Global, a: ExperimentArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| {
-            let suffix = if a.scene == SceneChoice::Reference { "-ref" } else { "" };
-            PathBuf::from("docs/results").join(format!("{}{suffix}", a.name))
-        });
+    let out = a.out.clone().unwrap_or_else(|| {
+        let suffix = if a.scene == SceneChoice::Reference {
+            "-ref"
+        } else {
+            ""
+        };
+        PathBuf::from("docs/results").join(format!("{}{suffix}", a.name))
+    });
     let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
     let start = std::time::Instant::now();
     let progress = |msg: &str| {
