@@ -202,6 +202,15 @@ proptest! {
 }
 
 fn train(algo: Algo, iterations: usize) -> (Trainer, Vec<f64>) {
+    train_with(algo, iterations, |_| {})
+}
+
+/// [`train`] with `edit` applied to its configuration.
+fn train_with(
+    algo: Algo,
+    iterations: usize,
+    edit: impl Fn(&mut TrainConfig),
+) -> (Trainer, Vec<f64>) {
     let cfg = TrainConfig {
         algo,
         samples: 8,
@@ -214,6 +223,7 @@ fn train(algo: Algo, iterations: usize) -> (Trainer, Vec<f64>) {
     // 8 rollouts in it (the reference's 20 leaves the noise-free controller 0.28 % above
     // the optimum after 15 iterations instead of < 0.2 %).
     cfg.prior.max_rollouts = 40;
+    edit(&mut cfg);
     let mut tr = Trainer::new(cfg, vec![Condition::from_seed(0)], T, 2, &[0.0]).expect("valid");
     let mut envs = vec![LinearEnv::new(), LinearEnv::new()];
     let c = cost();
@@ -270,6 +280,24 @@ fn pilqr_on_a_linear_quadratic_problem_has_no_residual_and_matches_lqr_flm() {
             "residual ratio {rho} on an exactly linear-quadratic problem"
         );
     }
+}
+
+/// The residual rule grows the LQR step where the model explains the costs (here: exactly);
+/// the reference door experiment's `const` rule keeps every multiplier at 1.
+#[test]
+fn pilqr_step_rules() {
+    use crate::pilqr::StepRule;
+    let mults = |rule: StepRule| {
+        let (tr, _) = train_with(Algo::Pilqr, 4, |c| c.pilqr.step_rule = rule);
+        tr.history
+            .iter()
+            .map(|s| s.local[0].step_mult)
+            .collect::<Vec<f64>>()
+    };
+    let adaptive = mults(StepRule::ResPercent);
+    assert!(adaptive[3] > 1.5, "{adaptive:?}");
+    let constant = mults(StepRule::Const);
+    assert!(constant.iter().all(|m| *m == 1.0), "{constant:?}");
 }
 
 #[test]
