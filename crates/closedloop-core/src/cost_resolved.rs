@@ -38,16 +38,19 @@ struct ResolvedTerm {
 }
 
 impl ResolvedTerm {
+    /// c_i of an action term: 1 without per-dimension weights, 0 past their end.
+    fn action_coef(&self, i: usize) -> f64 {
+        self.action
+            .as_ref()
+            .map_or(1.0, |c| c.get(i).copied().unwrap_or(0.0))
+    }
+
     /// Σ c_i u_i² of an action term.
     fn action_value(&self, u: &[f64]) -> f64 {
-        match &self.action {
-            None => u.iter().map(|a| a * a).sum(),
-            Some(c) => u
-                .iter()
-                .enumerate()
-                .map(|(i, a)| c.get(i).copied().unwrap_or(0.0) * a * a)
-                .sum(),
-        }
+        u.iter()
+            .enumerate()
+            .map(|(i, a)| self.action_coef(i) * a * a)
+            .sum()
     }
 }
 
@@ -180,10 +183,7 @@ impl ResolvedCost {
         for term in self.terms.iter().filter(|term| term.state.is_none()) {
             let w = term.weight.at(t);
             for (i, di) in d.iter_mut().enumerate() {
-                *di += w * term
-                    .action
-                    .as_ref()
-                    .map_or(1.0, |c| c.get(i).copied().unwrap_or(0.0));
+                *di += w * term.action_coef(i);
             }
         }
         d

@@ -7,8 +7,6 @@
 //! variant yet (the project-scene `fig3.4-door` runs MDGPS).
 
 use crate::ref_tvlg::RefTvlg;
-use crate::report::Report;
-use crate::{Budget, ReproError};
 
 /// The door's reference-scene comparison.
 pub const DOOR_REF: RefTvlg = RefTvlg {
@@ -22,13 +20,3 @@ pub const DOOR_REF: RefTvlg = RefTvlg {
     success: "ends with the door hinge within 0.2 rad of −1.0 rad",
     pi2_10x: false,
 };
-
-/// Runs the experiment; `progress` is told what starts.
-pub fn run(
-    budget: Budget,
-    seed: u64,
-    threads: usize,
-    progress: &dyn Fn(&str),
-) -> Result<Report, ReproError> {
-    crate::ref_tvlg::run(&DOOR_REF, budget, seed, threads, progress)
-}

@@ -119,9 +119,17 @@ pub fn run_experiment(
 ) -> Result<Report, ReproError> {
     if scene == SceneChoice::Reference {
         return match name {
-            "fig3.3-gripper" => crate::gripper_ref::run(budget, seed, threads, progress),
+            "fig3.3-gripper" => crate::ref_tvlg::run(
+                &crate::gripper_ref::GRIPPER_REF,
+                budget,
+                seed,
+                threads,
+                progress,
+            ),
             "fig3.3-reacher" => reacher::run(budget, seed, threads, "reacher_ref_v1", progress),
-            "fig3.4-door" => crate::door_ref::run(budget, seed, threads, progress),
+            "fig3.4-door" => {
+                crate::ref_tvlg::run(&crate::door_ref::DOOR_REF, budget, seed, threads, progress)
+            }
             _ => Err(ReproError::Usage(format!(
                 "experiment '{name}' has no reference scene (--scene ref is available for: {})",
                 REFERENCE_VARIANTS.join(", ")

@@ -120,6 +120,7 @@ pub fn run(
                     "Gripper pusher, condition {c}{}",
                     if c == 0 || c == 2 { " (hard)" } else { "" }
                 ),
+                "avg final block-goal distance (m)",
                 series,
             ),
         ));
@@ -148,13 +149,13 @@ pub fn run(
     })
 }
 
-/// One condition's learning curves: the average final block–goal distance of each
-/// iteration's rollouts against the rollouts used (also the reference-scene variant's).
-pub(crate) fn distance_figure(title: String, series: Vec<Series>) -> crate::Figure {
+/// One condition's learning curves: the average final distance (`y_label`) of each
+/// iteration's rollouts against the rollouts used (also the reference-scene variants').
+pub(crate) fn distance_figure(title: String, y_label: &str, series: Vec<Series>) -> crate::Figure {
     LinePlot {
         title,
         x_label: "# rollouts".into(),
-        y_label: "avg final block-goal distance (m)".into(),
+        y_label: y_label.into(),
         series,
         log_x: false,
     }

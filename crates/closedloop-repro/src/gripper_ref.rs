@@ -4,8 +4,6 @@
 //! within 0.1 of the distance it started at.
 
 use crate::ref_tvlg::RefTvlg;
-use crate::report::Report;
-use crate::{Budget, ReproError};
 
 /// The gripper pusher's reference-scene comparison.
 pub const GRIPPER_REF: RefTvlg = RefTvlg {
@@ -19,13 +17,3 @@ pub const GRIPPER_REF: RefTvlg = RefTvlg {
     success: "ends with the block within 0.1 of its initial distance to the goal (x–z plane)",
     pi2_10x: true,
 };
-
-/// Runs the experiment; `progress` is told what starts.
-pub fn run(
-    budget: Budget,
-    seed: u64,
-    threads: usize,
-    progress: &dyn Fn(&str),
-) -> Result<Report, ReproError> {
-    crate::ref_tvlg::run(&GRIPPER_REF, budget, seed, threads, progress)
-}

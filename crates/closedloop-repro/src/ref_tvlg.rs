@@ -7,7 +7,8 @@
 //! controllers' noise-free episodes with the task's success rule. It trains no global
 //! policy.
 
-use crate::plot::{LinePlot, Series, mean_std};
+use crate::gripper::distance_figure;
+use crate::plot::{Series, mean_std};
 use crate::report::Report;
 use crate::run::{GlobalFamily, RunOptions, make_envs, run_traj, task_cost};
 use crate::{Budget, ReproError};
@@ -168,15 +169,11 @@ pub fn run(
         ));
     }
     for (c, series) in series_per_cond.into_iter().enumerate() {
-        let figure: crate::Figure = LinePlot {
-            title: format!("{}, condition {c}", x.plot_title),
-            x_label: "# rollouts".into(),
-            y_label: x.distance_label.into(),
-            series,
-            log_x: false,
-        }
-        .into();
-        plots.push((format!("{}{c}.png", x.plot_prefix), figure));
+        let title = format!("{}, condition {c}", x.plot_title);
+        plots.push((
+            format!("{}{c}.png", x.plot_prefix),
+            distance_figure(title, x.distance_label, series),
+        ));
     }
     let images: String = plots
         .iter()

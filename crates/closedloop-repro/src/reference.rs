@@ -46,23 +46,17 @@ pub fn apply_reference(env: &MujocoEnv, config: &mut TrainConfig) -> Result<bool
         return Ok(false);
     }
     let (positions, velocities) = actuated_joint_indices(env)?;
-    if name == "door_ref_v1" {
-        door(env, config, positions, velocities);
-        return Ok(true);
-    }
-    // experiments/mjc_gripper_pusher_pilqr/hyperparams.py
-    // init_var 10, init_gains 1 / GP_GAINS = 1, the rest INIT_LG_LQR's defaults.
-    config.init = InitController::Lqr(InitLqr {
+    // init_var 10 in both experiments, the rest INIT_LG_LQR's defaults.
+    let mut init = InitLqr {
         variance: 10.0,
         ..InitLqr::new(env.spec().dt_s, positions, velocities)
-    });
-    config.pilqr.base_kl_start = 0.6;
-    config.pilqr.base_kl_end = 0.2;
-    config.pilqr.ratio_decrease = 0.2;
-    config.pilqr.ratio_increase = 0.05;
-    config.pilqr.min_mult = (0.01, 0.5);
-    config.pilqr.max_mult = (10.0, 5.0);
-    config.pilqr.pi2.kl_step = 1.0;
+    };
+    if name == "door_ref_v1" {
+        door(config, &mut init);
+    } else {
+        gripper_pusher(config);
+    }
+    config.init = InitController::Lqr(init);
     config.pilqr.pi2.covariance = CovarianceUpdate::Damped(10.0);
     config.pilqr.pi2.min_temperature = 1e-3;
     config.dynamics.regularization = 1e-6;
@@ -76,31 +70,30 @@ pub fn apply_reference(env: &MujocoEnv, config: &mut TrainConfig) -> Result<bool
     Ok(true)
 }
 
+/// experiments/mjc_gripper_pusher_pilqr/hyperparams.py: init_gains 1 / GP_GAINS = 1; the
+/// LQR stage's KL step 0.6 → 0.2 under the residual step rule with ALG_PILQR's bounds;
+/// the PI2 stage with kl_threshold 1.
+fn gripper_pusher(config: &mut TrainConfig) {
+    config.pilqr.base_kl_start = 0.6;
+    config.pilqr.base_kl_end = 0.2;
+    config.pilqr.ratio_decrease = 0.2;
+    config.pilqr.ratio_increase = 0.05;
+    config.pilqr.min_mult = (0.01, 0.5);
+    config.pilqr.max_mult = (10.0, 5.0);
+    config.pilqr.pi2.kl_step = 1.0;
+}
+
 /// experiments/mjc_door_opening_pilqr/hyperparams.py with algorithm/config.py's
-/// ALG_MDGPS_PILQR defaults: init_lqr with init_var 10 and init_gains 1 / PR2_GAINS; the
-/// LQR stage's KL step 0.4 → 0.2 per time step under the 'const' step rule (multipliers
-/// stay 1); the PI2 stage (traj_opt PILQR) with kl_threshold 0.5 and covariance_damping 10;
-/// one 20-cluster dynamics prior per condition over its last 20 rollouts.
-fn door(env: &MujocoEnv, config: &mut TrainConfig, positions: Vec<usize>, velocities: Vec<usize>) {
-    config.init = InitController::Lqr(InitLqr {
-        variance: 10.0,
-        gains: closedloop_sim::task::PR2_GAINS
-            .iter()
-            .map(|g| 1.0 / g)
-            .collect(),
-        ..InitLqr::new(env.spec().dt_s, positions, velocities)
-    });
+/// ALG_MDGPS_PILQR defaults: init_gains 1 / PR2_GAINS; the LQR stage's KL step 0.4 → 0.2
+/// per time step under the 'const' step rule (multipliers stay 1); the PI2 stage (traj_opt
+/// PILQR) with kl_threshold 0.5.
+fn door(config: &mut TrainConfig, init: &mut InitLqr) {
+    init.gains = closedloop_sim::task::PR2_GAINS
+        .iter()
+        .map(|g| 1.0 / g)
+        .collect();
     config.pilqr.base_kl_start = 0.4;
     config.pilqr.base_kl_end = 0.2;
     config.pilqr.step_rule = StepRule::Const;
     config.pilqr.pi2.kl_step = 0.5;
-    config.pilqr.pi2.covariance = CovarianceUpdate::Damped(10.0);
-    config.pilqr.pi2.min_temperature = 1e-3;
-    config.dynamics.regularization = 1e-6;
-    config.prior.max_clusters = 20;
-    config.prior.min_points_per_cluster = 40;
-    config.prior.max_rollouts = 20;
-    config.prior.strength = 1.0;
-    config.prior.shared = false;
-    config.dynamics.min_x0_variance = 1e-6;
 }

@@ -47,4 +47,6 @@ pub use samples::{Condition, NoisyPolicy, Samples};
 pub use trainer::{Algo, IterationStats, Linearization, Scheme, TrainConfig, Trainer};
 
 #[cfg(test)]
+mod lq_global_tests;
+#[cfg(test)]
 mod lq_tests;

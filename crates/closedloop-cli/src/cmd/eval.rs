@@ -68,9 +68,7 @@ pub fn run(g: Global, mut a: EvalArgs) -> Result<()> {
     let loaded = load_final(&checkpoint)?;
     let scene = Scene::load(&loaded.task)?;
     let mut envs = make_envs(&scene, a.threads.unwrap_or_else(rayon::current_num_threads))?;
-    let spec = closedloop_core::Env::spec(&envs[0]).clone();
-    let cost = ResolvedCost::resolve(envs[0].cost_spec(), &spec.observation.names)
-        .context("binding the task's cost to its observation")?;
+    let cost = bound_cost(&envs[0])?;
     let mut out: Vec<(&str, EvalSummary, Vec<Episode>)> = Vec::new();
     let locals: Vec<&dyn NoisyPolicy> = loaded
         .locals
@@ -205,11 +203,14 @@ fn eval_ppo(g: Global, a: &EvalArgs, checkpoint: &std::path::Path) -> Result<()>
     Ok(())
 }
 
-/// The task's cost bound to its observation, for the headline distance; None for a scene
-/// whose cost has no state term (a generic MJCF).
+/// The task's cost bound to its observation.
+fn bound_cost(env: &closedloop_sim::MujocoEnv) -> Result<ResolvedCost> {
+    closedloop_repro::run::task_cost(env).context("binding the task's cost to its observation")
+}
+
+/// The task's cost, for the headline distance; None for a scene whose cost has no state
+/// term (a generic MJCF).
 pub(crate) fn task_cost(env: &closedloop_sim::MujocoEnv) -> Result<Option<ResolvedCost>> {
-    let names = &closedloop_core::Env::spec(env).observation.names;
-    let cost = ResolvedCost::resolve(env.cost_spec(), names)
-        .context("binding the task's cost to its observation")?;
+    let cost = bound_cost(env)?;
     Ok(cost.distance_name().is_some().then_some(cost))
 }

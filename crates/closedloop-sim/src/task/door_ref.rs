@@ -20,7 +20,7 @@
 //!
 //! There is no scripted controller (the reference has none): it holds still.
 
-use super::{Data, Task};
+use super::{Data, Task, reference_state_names};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup, lookup_mocap};
 use closedloop_core::seed::Rng;
@@ -109,15 +109,7 @@ impl Task for DoorRefTask {
         self.place(data, DOOR_REF_OFFSETS[index % DOOR_REF_OFFSETS.len()]);
     }
     fn observation_names(&self) -> Vec<String> {
-        let mut n: Vec<String> = JOINTS.iter().map(|j| format!("qpos:{j}")).collect();
-        n.extend(JOINTS.iter().map(|j| format!("qvel:{j}")));
-        for p in POINTS {
-            n.extend(["x", "y", "z"].map(|a| format!("site:{p}:{a}")));
-        }
-        for p in POINTS {
-            n.extend(["x", "y", "z"].map(|a| format!("fd:site:{p}:{a}")));
-        }
-        n
+        reference_state_names(&JOINTS, &POINTS)
     }
     fn reset(&self, data: &mut Data, rng: &mut Rng) {
         self.place(

@@ -22,7 +22,7 @@
 //! goal instead of edited body positions (the same world positions; the block's slide
 //! coordinates then start at the offset instead of 0).
 
-use super::{Data, Task, state_term};
+use super::{Data, Task, reference_state_names, state_term};
 use crate::SimError;
 use crate::probe::{ObjKind, lookup, lookup_mocap};
 use closedloop_core::seed::Rng;
@@ -114,15 +114,7 @@ impl Task for GripperPusherRefTask {
         self.place(data, block, goal);
     }
     fn observation_names(&self) -> Vec<String> {
-        let mut n: Vec<String> = JOINTS.iter().map(|j| format!("qpos:{j}")).collect();
-        n.extend(JOINTS.iter().map(|j| format!("qvel:{j}")));
-        for p in POINTS {
-            n.extend(["x", "y", "z"].map(|a| format!("site:{p}:{a}")));
-        }
-        for p in POINTS {
-            n.extend(["x", "y", "z"].map(|a| format!("fd:site:{p}:{a}")));
-        }
-        n
+        reference_state_names(&JOINTS, &POINTS)
     }
     fn reset(&self, data: &mut Data, rng: &mut Rng) {
         let i = rng.random_range(0..REF_CONDITIONS.len());

@@ -162,6 +162,20 @@ impl TaskKind {
     }
 }
 
+/// The reference implementation's state layout (`agent_mjc.py`): joint positions, joint
+/// velocities, the points' (site) positions, then their velocities as finite differences
+/// over each control step.
+fn reference_state_names(joints: &[&str], points: &[&str]) -> Vec<String> {
+    let mut n: Vec<String> = joints.iter().map(|j| format!("qpos:{j}")).collect();
+    n.extend(joints.iter().map(|j| format!("qvel:{j}")));
+    for prefix in ["site", "fd:site"] {
+        for p in points {
+            n.extend(["x", "y", "z"].map(|a| format!("{prefix}:{p}:{a}")));
+        }
+    }
+    n
+}
+
 fn dist(a: &[f64], b: &[f64]) -> Vec<f64> {
     a.iter().zip(b).map(|(x, y)| x - y).collect()
 }
