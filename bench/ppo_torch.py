@@ -2,7 +2,7 @@
 `mujoco`, for `closedloop bench ppo`: environment steps per second of whole PPO iterations
 (collection + update) with the same agents, steps, epochs, minibatch and network sizes as
 the Rust run. The env mirrors closedloop's reacher_v1 task (frame skip 2, 50-step episodes,
-observation qpos/qvel/fingertip xy/target xy/fingertip − target xy, reward −sqrt(d² + 1e-5) − 1e-3‖u‖²).
+observation cos/sin of the angles, qvel, fingertip xy, target xy, fingertip − target xy, reward −sqrt(d² + 1e-5) − 1e-3‖u‖²).
 
 Usage: python ppo_torch.py ARGS_JSON  ->  {"env_steps_per_s": ..., "seconds": ...}
 """
@@ -28,7 +28,7 @@ class Reacher:
     def obs(self):
         d = self.d
         tip, target = d.site_xpos[self.tip][:2], d.xpos[self.target][:2]
-        return np.concatenate([d.qpos, d.qvel, tip, target, tip - target])
+        return np.concatenate([np.cos(d.qpos), np.sin(d.qpos), d.qvel, tip, target, tip - target])
 
     def reset(self):
         mujoco.mj_resetData(self.m, self.d)
@@ -50,7 +50,7 @@ class Reacher:
             mujoco.mj_step(self.m, self.d)
         self.t += 1
         o = self.obs()
-        dist = np.linalg.norm(o[4:6] - o[6:8])
+        dist = np.linalg.norm(o[10:12])
         r = -np.sqrt(dist**2 + 1e-5) - 1e-3 * float(a @ a)
         return o, r, self.t >= 50
 

@@ -38,12 +38,12 @@ assert info["codebase_version"] == "v3.0" and info["fps"] == 50 and info["total_
 t = pq.read_table(f"{root}/data/chunk-000/file-000.parquet")
 assert t.num_rows == 150
 s = t.schema
-assert str(s.field("observation.state").type) == "fixed_size_list<item: float>[10]", s
+assert str(s.field("observation.state").type) == "fixed_size_list<item: float>[12]", s
 assert str(s.field("action").type) == "fixed_size_list<item: float>[2]", s
 assert str(s.field("observation.images.top").type) == "struct<bytes: binary, path: string>", s
 for c in ["timestamp", "frame_index", "episode_index", "index", "task_index", "next.reward", "next.success"]:
     assert c in t.column_names, c
-assert info["features"]["observation.state"]["names"][:2] == ["qpos:joint0", "qpos:joint1"]
+assert info["features"]["observation.state"]["names"][:2] == ["cos:qpos:joint0", "cos:qpos:joint1"]
 assert info["features"]["action"]["names"] == ["ctrl:joint0", "ctrl:joint1"]
 row = t.slice(60, 1).to_pylist()[0]
 assert row["episode_index"] == 1 and row["frame_index"] == 10 and row["index"] == 60
@@ -55,7 +55,7 @@ assert [e["length"] for e in ep] == [50, 50, 50] and ep[2]["dataset_from_index"]
 tasks = pq.read_table(f"{root}/meta/tasks.parquet").to_pylist()
 assert tasks[0]["task_index"] == 0 and "reacher_v1" in tasks[0]["task"]
 stats = json.load(open(f"{root}/meta/stats.json"))
-assert len(stats["observation.state"]["mean"]) == 10 and stats["observation.images.top"]["mean"][0][0][0] > 0
+assert len(stats["observation.state"]["mean"]) == 12 and stats["observation.images.top"]["mean"][0][0][0] > 0
 print("ok")
 "#;
     run_python_check("pyarrow check", script, &[&ds]);

@@ -277,7 +277,7 @@ fn mdgps_with_an_mlp_global_policy() {
     let ck = root.path().join("lqr-reacher_v1/final");
     let c = closedloop_data::Checkpoint::load(&ck).expect("checkpoint");
     assert_eq!(c.config["policy"], "mlp");
-    assert_eq!(c.tensors["policy.net.layers.0.weight"].0, vec![16, 10]);
+    assert_eq!(c.tensors["policy.net.layers.0.weight"].0, vec![16, 12]);
     closedloop()
         .args(["-q", "eval", "--episodes", "3", "--checkpoint"])
         .arg(&ck)

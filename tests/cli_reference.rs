@@ -135,7 +135,13 @@ fn bad_reference_requests_are_clear_errors() {
     )
     .failure()
     .stderr(contains("at least 2"));
-    for run in ["z", "w", "v"] {
+    train(
+        tmp.path(),
+        &["--task", "reacher_ref_v1", "--on-policy", "--run", "u"],
+    )
+    .failure()
+    .stderr(contains("on-policy sampling is an MDGPS option"));
+    for run in ["z", "w", "v", "u"] {
         assert!(
             !tmp.path().join(run).exists(),
             "run folder {run} left behind"
@@ -206,6 +212,14 @@ fn door_comparison_runs_on_the_reference_door() {
         serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).expect("json"))
             .expect("parse");
     assert_eq!(json["scene"], "door_ref_v1");
+    // The MDGPS-PILQR network's section: on-policy, joint angles and velocities only (7 + 7
+    // of the 38 state values), tested from random positions.
+    assert!(md.contains("MDGPS-PILQR network"), "{md}");
+    let net = &json["network"];
+    assert_eq!(net["inputs"], 14, "{net}");
+    let run = &net["runs"][0];
+    assert_eq!(run["test_episodes"].as_array().expect("tests").len(), 4);
+    assert!(run["test"]["success_rate"].as_f64().is_some(), "{run}");
     for r in json["results"].as_array().expect("results") {
         // |hinge − (−1)| of a door that can swing from 0 to −2 rad.
         for e in r["noise_free"].as_array().expect("episodes") {

@@ -100,7 +100,7 @@ pub fn run(
             } else {
                 GlobalFamily::Linear { memory: 0.0 }
             };
-            let mut pi = family.build(dx, du, cfg.initial_covariance(du)?, cfg.seed);
+            let mut pi = family.build(dx, du, cfg.initial_covariance(du)?, cfg.seed)?;
             let mut tr = Trainer::new(cfg, conds, horizon, dx, &vec![0.0; du])?;
             let mut curve = Vec::with_capacity(iterations);
             for _ in 0..iterations {

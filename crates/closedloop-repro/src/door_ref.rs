@@ -3,8 +3,8 @@
 //! controllers from the four corners of the base square ([`crate::ref_tvlg`]) — the thesis'
 //! Sec. 3.6.1 statement that PILQR's TVLG policies open the door from each of the four
 //! positions while LQR-FLM's reach the handle without opening it. Success: the hinge ends
-//! within 0.2 rad of −1.0 rad. The MDGPS-PILQR network of Fig. 3.4 is not part of this
-//! variant yet (the project-scene `fig3.4-door` runs MDGPS).
+//! within 0.2 rad of −1.0 rad. Then the MDGPS-PILQR network of Fig. 3.4
+//! ([`crate::door_mdgps`]), tested from random positions in the square.
 
 use crate::ref_tvlg::RefTvlg;
 
@@ -19,4 +19,5 @@ pub const DOOR_REF: RefTvlg = RefTvlg {
     distance_column: "final \\|hinge − target\\| (rad)",
     success: "ends with the door hinge within 0.2 rad of −1.0 rad",
     pi2_10x: false,
+    network: true,
 };

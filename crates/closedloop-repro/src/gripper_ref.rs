@@ -16,4 +16,5 @@ pub const GRIPPER_REF: RefTvlg = RefTvlg {
     distance_column: "final distance (m)",
     success: "ends with the block within 0.1 of its initial distance to the goal (x–z plane)",
     pi2_10x: true,
+    network: false,
 };

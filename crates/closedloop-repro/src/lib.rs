@@ -54,6 +54,7 @@ pub mod adaptation;
 pub mod bars;
 pub mod budget;
 pub mod door;
+pub mod door_mdgps;
 pub mod door_ref;
 pub mod drawer_dr;
 pub mod drawer_simopt;

@@ -90,7 +90,7 @@ fn mdgps(
     let mut pi = GlobalFamily::Mlp {
         hidden: vec![32, 32],
     }
-    .build(dx, du, cfg.initial_covariance(du)?, seed);
+    .build(dx, du, cfg.initial_covariance(du)?, seed)?;
     let mut tr = Trainer::new(cfg, conds, horizon, dx, &vec![0.0; du])?;
     let mut curve = Vec::with_capacity(p.iterations);
     for _ in 0..p.iterations {

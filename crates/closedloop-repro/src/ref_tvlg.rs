@@ -4,8 +4,8 @@
 //! each), PI2 vs LQR-FLM vs PILQR at 20 rollouts × 20 iterations (and, where asked, PI2 with
 //! 10× the rollouts). Measures: each iteration's average final headline distance (the task
 //! cost's first term: block–goal, |hinge − target|) over its noisy rollouts, and the final
-//! controllers' noise-free episodes with the task's success rule. It trains no global
-//! policy.
+//! controllers' noise-free episodes with the task's success rule. Where asked (the door) it
+//! also trains the MDGPS-PILQR network ([`crate::door_mdgps`]).
 
 use crate::gripper::distance_figure;
 use crate::plot::{Series, mean_std};
@@ -37,6 +37,8 @@ pub struct RefTvlg {
     pub success: &'static str,
     /// Whether the full budget adds PI2 with 10× the rollouts.
     pub pi2_10x: bool,
+    /// Whether to also train and test the MDGPS-PILQR network (the door's Fig. 3.4).
+    pub network: bool,
 }
 
 /// Runs the experiment; `progress` is told what starts.
@@ -179,6 +181,18 @@ pub fn run(
         .iter()
         .map(|(f, _)| format!("![{f}]({f})\n"))
         .collect();
+    let (network_md, network_json) = if x.network {
+        let tests = budget.pick(4, 20, 100);
+        let (runs, json) = crate::door_mdgps::run(
+            iterations, samples, horizon, tests, seeds, seed, threads, progress,
+        )?;
+        (
+            crate::door_mdgps::section(&runs, tests, iterations, samples),
+            Some(json),
+        )
+    } else {
+        (String::new(), None)
+    };
     let wall = start.elapsed().as_secs_f64();
     let b = format!("{budget:?}").to_lowercase();
     let markdown = format!(
@@ -189,7 +203,7 @@ pub fn run(
          (docs/results/reference_audit.md), its four conditions trained together, {iterations} \
          iterations × {samples} rollouts per condition, horizon {h}, {seeds} seed(s). Curves: mean ± std \
          over seeds of the average final distance of each iteration's (noisy) rollouts \
-         ({label}). Success: the final controller's noise-free episode {success}.\n\n{table}\n{images}",
+         ({label}). Success: the final controller's noise-free episode {success}.\n\n{table}\n{images}\n{network_md}",
         title = x.title,
         name = x.experiment,
         scene = x.scene,
@@ -200,7 +214,8 @@ pub fn run(
     Ok(Report {
         markdown,
         json: json!({"experiment": x.experiment, "scene": x.scene, "budget": budget, "seed": seed,
-            "iterations": iterations, "samples": samples, "wall_s": wall, "results": results}),
+            "iterations": iterations, "samples": samples, "wall_s": wall, "results": results,
+            "network": network_json}),
         plots,
     })
 }

@@ -8,6 +8,7 @@ use closedloop_core::{Env, EnvSpec, ResolvedCost, SeedSeq};
 use closedloop_rl::global_policy::{MlpGlobalConfig, MlpGlobalPolicy};
 use closedloop_sim::{MujocoEnv, Scene};
 use closedloop_traj::policy::{GlobalPolicy, LinearPolicy};
+use closedloop_traj::policy_subset::InputSubset;
 use closedloop_traj::{Condition, IterationStats, TrainConfig, Trainer};
 use nalgebra::DMatrix;
 
@@ -115,18 +116,31 @@ pub enum GlobalFamily {
         /// Hidden widths.
         hidden: Vec<usize>,
     },
+    /// An MLP that reads only the state dimensions `inputs`, fitted for `epochs` passes in
+    /// minibatches of `batch` (the reference's door network: joint angles and velocities,
+    /// 4 000 steps of 25).
+    MlpOn {
+        /// Hidden widths.
+        hidden: Vec<usize>,
+        /// The state dimensions it reads.
+        inputs: Vec<usize>,
+        /// Passes over the samples per fit.
+        epochs: usize,
+        /// Minibatch size.
+        batch: usize,
+    },
 }
 
 impl GlobalFamily {
     /// A policy for `dx` states and `du` actions with Σ_π = `cov`; an MLP's initial weights
-    /// come from `seed`.
+    /// come from `seed`. Fails on inputs outside the state.
     pub fn build(
         &self,
         dx: usize,
         du: usize,
         cov: DMatrix<f64>,
         seed: u64,
-    ) -> Box<dyn GlobalPolicy> {
+    ) -> Result<Box<dyn GlobalPolicy>, ReproError> {
         let mut p: Box<dyn GlobalPolicy> = match self {
             GlobalFamily::Linear { memory } => {
                 let mut p = LinearPolicy::new(dx, du, 1.0);
@@ -141,9 +155,27 @@ impl GlobalFamily {
                 };
                 Box::new(MlpGlobalPolicy::new(net, dx, du, 1.0))
             }
+            GlobalFamily::MlpOn {
+                hidden,
+                inputs,
+                epochs,
+                batch,
+            } => {
+                let net = MlpGlobalConfig {
+                    hidden: hidden.clone(),
+                    epochs: *epochs,
+                    batch: *batch,
+                    seed,
+                    ..MlpGlobalConfig::default()
+                };
+                let inner = Box::new(MlpGlobalPolicy::new(net, inputs.len(), du, 1.0));
+                Box::new(InputSubset::new(inner, inputs.clone(), dx).ok_or_else(|| {
+                    ReproError::Usage(format!("policy inputs {inputs:?} of a {dx}-D state"))
+                })?)
+            }
         };
         p.set_covariance(cov);
-        p
+        Ok(p)
     }
 }
 
@@ -192,10 +224,10 @@ pub fn run_traj(
         .min(spec.max_episode_steps);
     let (dx, du) = (spec.observation.dim(), spec.action.dim());
     let cov = config.initial_covariance(du)?;
-    let mut policy = config
-        .scheme
-        .has_global_policy()
-        .then(|| opts.policy.build(dx, du, cov, config.seed));
+    let mut policy = match config.scheme.has_global_policy() {
+        true => Some(opts.policy.build(dx, du, cov, config.seed)?),
+        false => None,
+    };
     let x0 = initial_states(&mut envs[0], &conds)?;
     let mut trainer = Trainer::with_initial_states(config, conds, t, &x0, du)?;
     let mut history = Vec::with_capacity(iterations);

@@ -147,7 +147,37 @@ impl GlobalPolicy for MlpGlobalPolicy {
         weights: &[f64],
         seed: u64,
     ) -> f64 {
+        let du = self.du;
+        let precisions: Vec<DMatrix<f64>> = weights
+            .iter()
+            .map(|w| DMatrix::identity(du, du) * *w)
+            .collect();
+        self.train(x, targets, &precisions, seed)
+    }
+    fn fit_precision(
+        &mut self,
+        x: &[DVector<f64>],
+        targets: &[DVector<f64>],
+        precisions: &[DMatrix<f64>],
+        seed: u64,
+    ) -> f64 {
+        self.train(x, targets, precisions, seed)
+    }
+}
+
+impl MlpGlobalPolicy {
+    /// Adam on the mean of (π(x_i) − y_i)ᵀ P_i (π(x_i) − y_i) over minibatches, the P_i
+    /// scaled so that their mean tr(P)/du is 1 (the step size then means the same for any
+    /// precision scale); returns that loss over all samples divided by du.
+    fn train(
+        &mut self,
+        x: &[DVector<f64>],
+        targets: &[DVector<f64>],
+        precisions: &[DMatrix<f64>],
+        seed: u64,
+    ) -> f64 {
         let n = x.len();
+        let du = self.du;
         if n == 0 {
             return 0.0;
         }
@@ -162,17 +192,34 @@ impl GlobalPolicy for MlpGlobalPolicy {
         let device = train_device();
         let rows: Vec<Vec<f64>> = x.iter().map(|v| self.standardise(v.as_slice())).collect();
         let ys: Vec<Vec<f64>> = targets.iter().map(|v| v.as_slice().to_vec()).collect();
-        let wsum = weights.iter().sum::<f64>().max(1e-300);
-        let w: Vec<f32> = weights
+        let scale = precisions.iter().map(|p| p.trace()).sum::<f64>() / (n * du) as f64;
+        let scale = if scale.is_finite() && scale > 0.0 {
+            scale
+        } else {
+            1.0
+        };
+        // Row-major P_i[j][k], one du × du block per sample.
+        let p: Vec<f32> = precisions
             .iter()
-            .map(|w| (w * n as f64 / wsum) as f32)
+            .flat_map(|m| {
+                (0..du).flat_map(move |j| (0..du).map(move |k| (m[(j, k)] / scale) as f32))
+            })
             .collect();
-        let (Ok(xt), Ok(yt), Ok(wt)) = (
+        let (Ok(xt), Ok(yt), Ok(pt)) = (
             matrix(&rows, self.dx, &device),
-            matrix(&ys, self.du, &device),
-            tensor(w, [n], &device),
+            matrix(&ys, du, &device),
+            tensor(p, [n, du, du], &device),
         ) else {
             return f64::NAN;
+        };
+        // e [B, du], P [B, du, du] -> eᵀ P e [B].
+        let quad = |e: Tensor<2>, p: Tensor<3>, b: usize| -> Tensor<1> {
+            (e.clone().reshape([b, du, 1]) * p)
+                .sum_dim(1)
+                .reshape([b, du])
+                .mul(e)
+                .sum_dim(1)
+                .reshape([b])
         };
         let mut optim = AdamConfig::new().init();
         let mut rng = rng_from_seed(seed);
@@ -183,23 +230,15 @@ impl GlobalPolicy for MlpGlobalPolicy {
             for chunk in order.chunks(self.config.batch.max(1)) {
                 let idx: Vec<i64> = chunk.iter().map(|&i| i as i64).collect();
                 let idx = Tensor::<1, Int>::from_data(TensorData::new(idx, [chunk.len()]), &device);
-                let err = (net.forward(xt.clone().select(0, idx.clone()))
-                    - yt.clone().select(0, idx.clone()))
-                .square()
-                .sum_dim(1)
-                .reshape([chunk.len()]);
-                let loss = err.mul(wt.clone().select(0, idx)).mean();
+                let e = net.forward(xt.clone().select(0, idx.clone()))
+                    - yt.clone().select(0, idx.clone());
+                let loss = quad(e, pt.clone().select(0, idx), chunk.len()).mean();
                 let grads = GradientsParams::from_grads(loss.backward(), &net);
                 net = optim.step(self.config.learning_rate, net, grads);
             }
         }
-        let final_err = (net.forward(xt) - yt)
-            .square()
-            .sum_dim(1)
-            .reshape([n])
-            .mul(wt)
-            .mean();
-        let mse = values(final_err.detach()).map_or(f64::NAN, |v| f64::from(v[0]) / self.du as f64);
+        let final_err = quad(net.forward(xt) - yt, pt, n).mean();
+        let mse = values(final_err.detach()).map_or(f64::NAN, |v| f64::from(v[0]) / du as f64);
         if mse.is_finite() {
             self.inference = net.valid();
             self.net = net;
@@ -273,5 +312,37 @@ mod tests {
         assert_eq!(p.mean(&[0.3, -0.2]), q.mean(&[0.3, -0.2]));
         let lin = linearize(&q, &[DVector::from_vec(vec![0.3, -0.2])]);
         assert!(lin.horizon() == 1);
+    }
+
+    /// Two targets at the same state with crossed precisions: each output dimension ends
+    /// at the precision-weighted mean of its targets (the full-matrix MDGPS loss), not at
+    /// the plain mean 0.5 the uniform fit gives.
+    #[test]
+    fn the_precision_fit_weights_each_dimension_by_its_precision() {
+        let mut p = MlpGlobalPolicy::new(
+            MlpGlobalConfig {
+                epochs: 400,
+                batch: 2,
+                ..Default::default()
+            },
+            1,
+            2,
+            0.1,
+        );
+        let x = vec![DVector::from_vec(vec![0.5]), DVector::from_vec(vec![0.5])];
+        let y = vec![
+            DVector::from_vec(vec![0.0, 0.0]),
+            DVector::from_vec(vec![1.0, 1.0]),
+        ];
+        let prc = vec![
+            DMatrix::from_diagonal(&DVector::from_vec(vec![9.0, 1.0])),
+            DMatrix::from_diagonal(&DVector::from_vec(vec![1.0, 9.0])),
+        ];
+        p.fit_precision(&x, &y, &prc, 3);
+        let u = p.mean(&[0.5]);
+        assert!(
+            (u[0] - 0.1).abs() < 0.02 && (u[1] - 0.9).abs() < 0.02,
+            "{u:?}"
+        );
     }
 }

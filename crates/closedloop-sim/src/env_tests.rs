@@ -28,7 +28,8 @@ fn every_scene_passes_check_env() {
 #[test]
 fn observation_names_match_the_model() {
     let e = env("reacher_v1");
-    assert_eq!(e.spec().observation.names[0], "qpos:joint0");
+    assert_eq!(e.spec().observation.names[0], "cos:qpos:joint0");
+    assert_eq!(e.spec().observation.names[4], "qvel:joint0");
     assert_eq!(e.spec().action.names, vec!["ctrl:joint0", "ctrl:joint1"]);
     assert!((e.spec().dt_s - 0.02).abs() < 1e-12);
 }
@@ -38,7 +39,7 @@ fn observation_names_match_the_model() {
 #[test]
 fn reachers_observe_the_fingertip_to_target_vector() {
     use closedloop_core::ResolvedCost;
-    for (name, dim) in [("reacher_v1", 10), ("reacher_ref_v1", 11)] {
+    for (name, dim) in [("reacher_v1", 12), ("reacher_ref_v1", 11)] {
         let mut e = env(name);
         let names = e.spec().observation.names.clone();
         assert_eq!(names.len(), dim, "{name}: {names:?}");

@@ -35,6 +35,7 @@ pub mod pi2;
 pub mod pilqr;
 pub mod policy;
 pub mod policy_fit;
+pub mod policy_subset;
 pub mod reps;
 pub mod samples;
 pub mod spd;
@@ -44,8 +45,12 @@ pub use controller::Tvlg;
 pub use error::TrajError;
 pub use init::{InitController, InitLqr};
 pub use samples::{Condition, NoisyPolicy, Samples};
-pub use trainer::{Algo, IterationStats, Linearization, Scheme, TrainConfig, Trainer};
+pub use trainer::{
+    Algo, IterationStats, Linearization, LqrBound, PolicyWeights, Scheme, TrainConfig, Trainer,
+};
 
+#[cfg(test)]
+mod lq_bound_tests;
 #[cfg(test)]
 mod lq_global_tests;
 #[cfg(test)]

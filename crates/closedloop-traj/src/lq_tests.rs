@@ -136,7 +136,7 @@ fn riccati() -> (Vec<DMatrix<f64>>, f64) {
     (gains, 0.5 * (x0.transpose() * v * x0)[(0, 0)])
 }
 
-fn exact_model() -> (LinearDynamics, QuadraticCost) {
+pub(crate) fn exact_model() -> (LinearDynamics, QuadraticCost) {
     let mut fm = DMatrix::zeros(2, 3);
     fm.view_mut((0, 0), (2, 2)).copy_from(&a());
     fm.view_mut((0, 2), (2, 1)).copy_from(&b());
@@ -239,13 +239,24 @@ fn train_with(
 
 #[test]
 fn lqr_flm_converges_to_the_optimal_cost() {
+    use crate::trainer::LqrBound;
+    // The trajectory bound reaches the optimum's sampled cost by iteration 3 (per step: ~8)
+    // and then drifts up slowly (5.888 → 5.911 by iteration 40): like the reference's, the
+    // search spends the whole KL budget even when nothing is left to gain, and the step
+    // rule shrinks it only gradually (multiplier 0.05 by then).
+    for (bound, iterations) in [(LqrBound::PerStep, 15), (LqrBound::Trajectory, 6)] {
+        lqr_flm_converges_with(bound, iterations);
+    }
+}
+
+fn lqr_flm_converges_with(bound: crate::trainer::LqrBound, iterations: usize) {
     let (_, opt) = riccati();
-    let (tr, costs) = train(Algo::Lqr, 15);
+    let (tr, costs) = train_with(Algo::Lqr, iterations, |c| c.lqr_bound = bound);
     let last = *costs.last().expect("ran");
     // The sampled cost includes the exploration noise, which shrinks as C_t does.
     assert!(
         last < opt * 1.05,
-        "LQR-FLM {last} vs optimum {opt}: {costs:?}"
+        "LQR-FLM ({bound:?}) {last} vs optimum {opt}: {costs:?}"
     );
     // The noise-free rollout of the mean controller is optimal: the Riccati controller's
     // cost from x_0 (the direction of the optimum the cost is flat in is left loose).
@@ -260,7 +271,8 @@ fn lqr_flm_converges_to_the_optimal_cost() {
     }
     assert!(
         total < opt * 1.002,
-        "mean controller {total} vs optimum {opt}"
+        "mean controller ({bound:?}) {total} vs optimum {opt}; sampled {costs:?}; mult {:?}",
+        tr.locals[0].step_mult[0]
     );
 }
 

@@ -9,6 +9,9 @@
 //! definite, η_t grows (×10) until it is — as η_t → ∞ the matrix tends to Ĉ_t⁻¹, which is
 //! PD by construction, so the loop ends without panicking or producing NaN.
 //!
+//! [`lqr_flm_trajectory`] is the variant with one bound on the trajectory's total KL and a
+//! single η (the reference implementation's LQR-FLM baseline and MDGPS default).
+//!
 //! [`lqr_flm`] searches the η_t in log space (a per-step secant on log KL_t against
 //! log η_t, at most a decade per pass) until every step's KL, measured under the *new*
 //! controller's state distribution (the thesis' footnote to Eq. 3.6), is within
@@ -224,6 +227,97 @@ pub fn lqr_flm(
     let mut result = best.expect("at least one backward pass").result;
     result.iterations = iterations;
     result
+}
+
+/// LQR-FLM under one KL bound for the whole trajectory, Σ_t KL_t ≤ Σ_t ε_t, with a single
+/// dual variable η (the reference's `TrajOptLQRPython` with `cons_per_step` False): the
+/// budget goes to the steps where changing the controller pays most. The search brackets
+/// log η (from `eta0`'s mean, a decade per step until the total crosses the bound, then
+/// secant steps kept inside the bracket) until |Σ KL − Σ ε| ≤ `tolerance`·Σ ε, or the
+/// bound is not reached even at the smallest η. Steps whose backward pass needs a larger
+/// η for positive definiteness get it (as in [`backward`]).
+pub fn lqr_flm_trajectory(
+    reference: &Tvlg,
+    dynamics: &LinearDynamics,
+    cost: &QuadraticCost,
+    kl_step: &[f64],
+    eta0: &[f64],
+    cfg: &LqrConfig,
+) -> LqrResult {
+    let t_max = reference.horizon();
+    let budget: f64 = kl_step.iter().sum();
+    let start = eta0.iter().map(|e| e.max(cfg.min_eta).ln()).sum::<f64>() / t_max.max(1) as f64;
+    let (mut lo, mut hi): (Option<f64>, Option<f64>) = (None, None);
+    let mut ln_eta = start.clamp(cfg.min_eta.ln(), cfg.max_eta.ln());
+    let mut prev: Option<(f64, f64)> = None;
+    let mut best: Option<(f64, LqrResult)> = None;
+    for iterations in 1..=cfg.max_iterations {
+        let mut e = vec![ln_eta.exp(); t_max];
+        let c = backward(reference, dynamics, cost, &mut e, cfg);
+        let m = forward(&c, dynamics);
+        let kl = kl_per_step(&c, reference, &m.x_mean, &m.x_cov);
+        let total: f64 = kl.iter().sum();
+        let measurable = total.is_finite();
+        let total = if measurable { total } else { f64::INFINITY };
+        let met = (total - budget).abs() <= cfg.tolerance * budget;
+        let inactive = total < budget && ln_eta <= cfg.min_eta.ln() + 1e-9;
+        let result = LqrResult {
+            controller: c,
+            eta: e,
+            kl,
+            iterations,
+            converged: measurable && (met || inactive),
+        };
+        if result.converged {
+            return result;
+        }
+        // Keep the feasible iterate with the largest total KL.
+        if total <= budget && best.as_ref().is_none_or(|(b, _)| total > *b) {
+            best = Some((total, result));
+        } else if best.is_none() && iterations == cfg.max_iterations {
+            best = Some((total, result));
+        }
+        // KL falls as η grows: too much KL → raise η. `lo`/`hi` are the tightest η seen
+        // with too much / too little KL.
+        if total > budget {
+            lo = Some(lo.map_or(ln_eta, |l: f64| l.max(ln_eta)));
+        } else {
+            hi = Some(hi.map_or(ln_eta, |h: f64| h.min(ln_eta)));
+        }
+        let lk = total.ln();
+        let next = if total.is_finite() {
+            secant_ln_eta(ln_eta, lk, budget.ln(), prev)
+        } else {
+            ln_eta + LN_10
+        };
+        prev = total.is_finite().then_some((ln_eta, lk));
+        ln_eta = match (lo, hi) {
+            (Some(l), Some(h)) if next <= l || next >= h => 0.5 * (l + h),
+            _ => next,
+        }
+        .clamp(cfg.min_eta.ln(), cfg.max_eta.ln());
+        if let (Some(l), Some(h)) = (lo, hi)
+            && h - l < 1e-6
+        {
+            break;
+        }
+    }
+    let mut r = best.map(|b| b.1).unwrap_or_else(|| {
+        let mut e = vec![cfg.max_eta; t_max];
+        let c = backward(reference, dynamics, cost, &mut e, cfg);
+        let m = forward(&c, dynamics);
+        let kl = kl_per_step(&c, reference, &m.x_mean, &m.x_cov);
+        LqrResult {
+            controller: c,
+            eta: e,
+            kl,
+            iterations: 0,
+            converged: false,
+        }
+    });
+    r.iterations = cfg.max_iterations;
+    r.converged = false;
+    r
 }
 
 /// The best unconverged iterate so far: feasible ones rank above infeasible ones, then by

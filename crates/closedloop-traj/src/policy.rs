@@ -32,6 +32,24 @@ pub trait GlobalPolicy: Send + Sync {
         weights: &[f64],
         seed: u64,
     ) -> f64;
+    /// Supervised step under per-sample precision matrices P_i (du × du): minimise
+    /// Σ_i (π(x_i) − y_i)ᵀ P_i (π(x_i) − y_i), the reference implementation's MDGPS loss
+    /// (`policy_opt.update(obs, tgt_mu, tgt_prc, tgt_wt)`), which weights each target by how
+    /// sure its local controller is (Q_uu). The default folds P_i into the scalar weight
+    /// tr(P_i)/du — exact for isotropic precisions; the MLP overrides it with the full form.
+    fn fit_precision(
+        &mut self,
+        x: &[DVector<f64>],
+        targets: &[DVector<f64>],
+        precisions: &[DMatrix<f64>],
+        seed: u64,
+    ) -> f64 {
+        let w: Vec<f64> = precisions
+            .iter()
+            .map(|p| p.trace() / p.nrows().max(1) as f64)
+            .collect();
+        self.fit(x, targets, &w, seed)
+    }
 }
 
 /// π linearised along `states` (one per step): K_t = ∂π/∂x, k_t = π(x̄_t) − K_t x̄_t, C_t = Σ_π.

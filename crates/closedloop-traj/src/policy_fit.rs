@@ -16,7 +16,8 @@ use crate::spd::{cholesky_jitter, symmetrize};
 use nalgebra::{DMatrix, DVector};
 
 /// π linearised on the states `x[i][t]` (N rollouts × T steps) with prior weight
-/// `strength` (pseudo-rollouts; the reference implementation's default is 1); C_t = Σ_π.
+/// `strength` (pseudo-rollouts; the reference implementation's default is 1); C_t = Σ_π plus
+/// the regression's residual covariance.
 pub fn linearize_on_samples(pi: &dyn GlobalPolicy, x: &[Vec<DVector<f64>>], strength: f64) -> Tvlg {
     let (dx, du) = (pi.dx(), pi.du());
     let n = x.len();
@@ -41,6 +42,7 @@ pub fn linearize_on_samples(pi: &dyn GlobalPolicy, x: &[Vec<DVector<f64>>], stre
     let all: Vec<&DVector<f64>> = z.iter().flatten().collect();
     let (mu0, phi) = moments(&all);
     let (mut gains, mut offsets) = (Vec::with_capacity(t_max), Vec::with_capacity(t_max));
+    let mut covs = Vec::with_capacity(t_max);
     for t in 0..t_max {
         let pts: Vec<&DVector<f64>> = z.iter().map(|r| &r[t]).collect();
         let (mu, emp) = moments(&pts);
@@ -59,9 +61,14 @@ pub fn linearize_on_samples(pi: &dyn GlobalPolicy, x: &[Vec<DVector<f64>>], stre
         let mx = mu.rows(0, dx).into_owned();
         let mut_u = mu.rows(dx, du).into_owned();
         offsets.push(&mut_u - &k * &mx);
+        // C_t = Σ_π + the regression's conditional covariance Σ_uu − K Σ_xu (the
+        // reference's `pol_S += pol_sig`): where π is not linear along the samples, the
+        // linearisation says so and the KL bound against it loosens.
+        let suu = sigma.view((dx, dx), (du, du)).into_owned();
+        covs.push(symmetrize(&(pi.covariance() + suu - &k * syx.transpose())));
         gains.push(k);
     }
-    Tvlg::new(gains, offsets, vec![pi.covariance().clone(); t_max], 0.0)
+    Tvlg::new(gains, offsets, covs, 0.0)
 }
 
 /// Mean and (1/N-normalised) scatter of `pts`.
@@ -120,7 +127,11 @@ mod tests {
                 assert!((a[0] - b[0]).abs() < 1e-6 && (a[1] - b[1]).abs() < 1e-6);
             }
         }
-        assert_eq!(lin.cov(0), pi.covariance());
+        assert!(
+            (lin.cov(0) - pi.covariance()).amax() < 1e-6,
+            "{}",
+            lin.cov(0)
+        );
     }
 
     #[test]

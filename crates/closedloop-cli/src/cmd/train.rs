@@ -3,7 +3,10 @@
 //! iteration, so a killed run resumes with `--resume`), `history.jsonl`, and on completion
 //! the `final/` checkpoint (local TVLG controllers and the global policy as safetensors).
 
-use super::traj_args::{ActionsArg, InitArg, PriorArg, StepRuleArg, apply_overrides};
+use super::traj_args::{
+    ActionsArg, InitArg, LqrBoundArg, MdgpsStepArg, PolicyWeightsArg, PriorArg, StepRuleArg,
+    apply_overrides,
+};
 use super::traj_run::{PolicyState, RunState, save_final};
 use crate::Global;
 use anyhow::{Context, Result, bail};
@@ -138,6 +141,22 @@ pub struct TrajArgs {
     /// Passes over the samples per fit of the MLP global policy (default 20).
     #[arg(long)]
     pub policy_epochs: Option<usize>,
+    /// LQR-FLM's KL bound: `trajectory` (one on the total, the reference's; the default)
+    /// or `per-step`.
+    #[arg(long, value_enum)]
+    pub lqr_bound: Option<LqrBoundArg>,
+    /// MDGPS-LQR-FLM's step rule: `shared` (one step size for all conditions, the
+    /// reference's; the default) or `per-condition`.
+    #[arg(long, value_enum)]
+    pub mdgps_step: Option<MdgpsStepArg>,
+    /// MDGPS: how the policy fit weights the local controllers' actions: `precision` (by
+    /// C_t⁻¹, the reference's; the default) or `uniform`.
+    #[arg(long, value_enum)]
+    pub policy_weights: Option<PolicyWeightsArg>,
+    /// MDGPS: sample the noisy global policy instead of the local controllers after its
+    /// first fit (the reference's `sample_on_policy`).
+    #[arg(long)]
+    pub on_policy: bool,
     /// MDGPS: how the global policy is linearised for the local steps' KL bound.
     #[arg(long, value_enum, default_value = "regression")]
     pub policy_linearization: LinearizationArg,

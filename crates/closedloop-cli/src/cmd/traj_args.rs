@@ -1,6 +1,6 @@
 //! `train traj`'s settings that override the defaults or the reference implementation's
 //! (`--init`, `--prior`, `--actions`, `--step-rule`, `--init-variance`, `--pi2-kl`,
-//! `--lqr-kl`).
+//! `--lqr-kl`, `--lqr-bound`, `--mdgps-step`, `--policy-weights`, `--on-policy`).
 
 use super::train::TrajArgs;
 use anyhow::{Context, Result};
@@ -41,6 +41,33 @@ pub enum StepRuleArg {
     ResPercent,
     /// Keep the LQR step (the reference's `const`).
     Const,
+}
+
+/// LQR-FLM KL bounds on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum LqrBoundArg {
+    /// One bound on the trajectory's total KL (the reference's, the default).
+    Trajectory,
+    /// One bound per time step.
+    PerStep,
+}
+
+/// MDGPS step rules on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum MdgpsStepArg {
+    /// One step size for all conditions (the reference's, the default).
+    Shared,
+    /// Each condition its own.
+    PerCondition,
+}
+
+/// MDGPS policy-fit weightings on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum PolicyWeightsArg {
+    /// By the local controllers' precisions (the reference's, the default).
+    Precision,
+    /// All samples alike.
+    Uniform,
 }
 
 /// The command line's explicit settings, applied over the defaults or the reference's.
@@ -96,6 +123,28 @@ pub(super) fn apply_overrides(
             c.pilqr.step_rule = closedloop_traj::pilqr::StepRule::ResPercent
         }
         Some(StepRuleArg::Const) => c.pilqr.step_rule = closedloop_traj::pilqr::StepRule::Const,
+        None => {}
+    }
+    match a.policy_weights {
+        Some(PolicyWeightsArg::Precision) => {
+            c.policy_weights = closedloop_traj::PolicyWeights::Precision
+        }
+        Some(PolicyWeightsArg::Uniform) => {
+            c.policy_weights = closedloop_traj::PolicyWeights::Uniform
+        }
+        None => {}
+    }
+    if a.on_policy {
+        c.sample_on_policy = true;
+    }
+    match a.lqr_bound {
+        Some(LqrBoundArg::Trajectory) => c.lqr_bound = closedloop_traj::LqrBound::Trajectory,
+        Some(LqrBoundArg::PerStep) => c.lqr_bound = closedloop_traj::LqrBound::PerStep,
+        None => {}
+    }
+    match a.mdgps_step {
+        Some(MdgpsStepArg::Shared) => c.mdgps_shared_step = true,
+        Some(MdgpsStepArg::PerCondition) => c.mdgps_shared_step = false,
         None => {}
     }
     Ok(())

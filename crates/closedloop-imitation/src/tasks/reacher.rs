@@ -19,8 +19,17 @@ use closedloop_sim::{MujocoEnv, Scene};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
-/// The joints, their velocities and the fingertip of `reacher_v1`'s observation.
-const ARM: usize = 6;
+/// The arm part of the observation: joint angles, joint velocities, fingertip (x, y). It is
+/// read from the simulator, not from `reacher_v1`'s observation, so this task's layout (and
+/// the chapter-6 reports measured on it) does not follow changes of that one.
+const ARM_NAMES: [&str; 6] = [
+    "qpos:joint0",
+    "qpos:joint1",
+    "qvel:joint0",
+    "qvel:joint1",
+    "site:fingertip:x",
+    "site:fingertip:y",
+];
 
 /// Settings of [`MultiReacher`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -63,6 +72,8 @@ pub struct MultiReacher {
     spec: EnvSpec,
     targets: Vec<[f64; 2]>,
     obs: Vec<f64>,
+    /// Index of the fingertip site.
+    tip: usize,
 }
 
 impl MultiReacher {
@@ -80,8 +91,19 @@ impl MultiReacher {
             )));
         }
         let env = MujocoEnv::new(scene, &[]).map_err(|e| ImitationError::Config(e.to_string()))?;
+        let tip = closedloop_sim::probe::lookup(
+            env.model(),
+            closedloop_sim::probe::ObjKind::Site,
+            "fingertip",
+        )
+        .map_err(|e| ImitationError::Config(e.to_string()))?;
+        if env.data().qpos().len() < 2 || env.data().qvel().len() < 2 {
+            return Err(ImitationError::Config(
+                "the reacher scene needs two joints".into(),
+            ));
+        }
         let inner = env.spec().clone();
-        let mut names: Vec<String> = inner.observation.names[..ARM].to_vec();
+        let mut names: Vec<String> = ARM_NAMES.iter().map(|n| n.to_string()).collect();
         for j in 0..config.targets {
             names.push(format!("target{j}:x"));
             names.push(format!("target{j}:y"));
@@ -101,6 +123,7 @@ impl MultiReacher {
             config,
             spec,
             obs: Vec::new(),
+            tip,
         })
     }
 
@@ -139,11 +162,21 @@ impl MultiReacher {
         mocap[0][1] = shown[1];
     }
 
-    fn full(&self, inner: &[f64]) -> Vec<f64> {
-        let mut x = inner[..ARM].to_vec();
+    /// The observation of the simulator's current state.
+    fn full(&self) -> Vec<f64> {
+        let data = self.env.data();
+        let tip = data.site_xpos()[self.tip];
+        let tip = [tip[0], tip[1]];
+        let mut x = vec![
+            data.qpos()[0],
+            data.qpos()[1],
+            data.qvel()[0],
+            data.qvel()[1],
+            tip[0],
+            tip[1],
+        ];
         x.extend(self.targets.iter().flatten());
         if self.config.observe_offsets {
-            let tip = [inner[4], inner[5]];
             x.extend(
                 self.targets
                     .iter()
@@ -172,14 +205,14 @@ impl Env for MultiReacher {
         &self.spec
     }
     fn reset(&mut self, seed: u64) -> Result<Vec<f64>, CoreError> {
-        let inner = self.env.reset(seed)?;
+        self.env.reset(seed)?;
         self.draw_targets(seed);
-        self.obs = self.full(&inner);
+        self.obs = self.full();
         Ok(self.obs.clone())
     }
     fn step(&mut self, action: &[f64]) -> Result<Step, CoreError> {
         let mut step = self.env.step(action)?;
-        self.obs = self.full(&step.obs);
+        self.obs = self.full();
         step.obs = self.obs.clone();
         let (reward, success) = match self.config.skill {
             Some(j) => (
@@ -201,7 +234,7 @@ impl Env for MultiReacher {
     }
     fn set_state(&mut self, state: &EnvState) -> Result<(), CoreError> {
         self.env.set_state(state)?;
-        self.obs = self.full(&self.env.observe());
+        self.obs = self.full();
         Ok(())
     }
     fn observe(&self) -> Vec<f64> {

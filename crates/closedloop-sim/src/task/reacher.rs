@@ -3,9 +3,11 @@
 //! fingertip − target, α = 0, β = 1 (Eq. A.1), plus a small torque penalty. Reset: joint
 //! angles uniform in ±0.1, target uniform in the disc of radius 0.2 m. 50 steps of 0.02 s.
 //!
-//! - `reacher_v1` (the project's scene, implicit-fast integration): joint angles and
-//!   velocities, fingertip and target positions, and fingertip − target (x, y); joint
-//!   velocities reset uniform in ±0.1.
+//! - `reacher_v1` (the project's scene, implicit-fast integration): cos and sin of the
+//!   joint angles, joint velocities, fingertip and target positions, and fingertip − target
+//!   (x, y), 12 values; joint velocities reset uniform in ±0.1. The angles are observed
+//!   through cos/sin, not raw: a policy on the raw, unbounded angles stalled at 0.114 m
+//!   where the same PPO run on cos/sin reached 0.026 m (`traj_reproductions.md`).
 //! - `reacher_ref_v1` (the reference's `mjc_models/reacher.xml`, which is Gym's, RK4):
 //!   Gym's observation in Gym's order — cos and sin of both angles, the target's x, y, the
 //!   joint velocities, fingertip − target (x, y, z) — and Gym's ±0.005 velocity reset.
@@ -96,8 +98,10 @@ impl Task for ReacherTask {
             ]
         } else {
             &[
-                "qpos:joint0",
-                "qpos:joint1",
+                "cos:qpos:joint0",
+                "cos:qpos:joint1",
+                "sin:qpos:joint0",
+                "sin:qpos:joint1",
                 "qvel:joint0",
                 "qvel:joint1",
                 "site:fingertip:x",

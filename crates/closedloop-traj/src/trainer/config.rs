@@ -35,6 +35,31 @@ pub enum Linearization {
     Regression,
 }
 
+/// The KL bound of an LQR-FLM step (`Algo::Lqr`; PILQR's LQR stage is always per step).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, Hash)]
+#[serde(rename_all = "kebab-case")]
+pub enum LqrBound {
+    /// One bound on the trajectory's total KL, Σ_t KL_t ≤ T·ε, with one η (the reference's
+    /// `TrajOptLQRPython`, `cons_per_step` False, which its LQR-FLM baseline and MDGPS use).
+    #[default]
+    Trajectory,
+    /// KL_t ≤ ε at every step, one η_t each (Appendix A.1.1's per-step form).
+    PerStep,
+}
+
+/// How MDGPS weights the local controllers' actions when it fits the global policy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, Hash)]
+#[serde(rename_all = "kebab-case")]
+pub enum PolicyWeights {
+    /// By the local controller's precision C_t⁻¹ (the reference implementation's
+    /// `tgt_prc`), and Σ_π = 1 / mean diag(C_t⁻¹) (its `policy_opt.var`): steps where the
+    /// controller is sure of its action (late, near the goal) weigh most.
+    #[default]
+    Precision,
+    /// Every (state, action) pair alike, and Σ_π = mean C_t (this project's earlier rule).
+    Uniform,
+}
+
 /// How samples are drawn and what (if anything) is trained from them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Hash)]
 #[serde(rename_all = "kebab-case")]
@@ -91,6 +116,9 @@ pub struct TrainConfig {
     pub min_variance: f64,
     /// LQR-FLM base KL step per time step (nats), for `Algo::Lqr`.
     pub lqr_kl_step: f64,
+    /// LQR-FLM's KL bound: on the whole trajectory or per step.
+    #[serde(default)]
+    pub lqr_bound: LqrBound,
     /// LQR-FLM step multiplier bounds.
     pub lqr_step_mult: (f64, f64),
     /// PILQR settings (LQR stage, PI2 stage, step adaptation).
@@ -111,6 +139,21 @@ pub struct TrainConfig {
     /// KL bound (and, in global sampling, into the controller whose new means π is fitted to).
     #[serde(default)]
     pub policy_linearization: Linearization,
+    /// MDGPS: how the supervised step weights the local controllers' actions.
+    #[serde(default)]
+    pub policy_weights: PolicyWeights,
+    /// MDGPS: after the first iteration, roll out the noisy global policy on the training
+    /// conditions instead of the local controllers (the reference's `sample_on_policy`,
+    /// Montgomery & Levine 2016; its door experiment uses it). The local step then starts
+    /// from, and is bounded against, the policy's linearisation on those samples.
+    #[serde(default)]
+    pub sample_on_policy: bool,
+    /// MDGPS-LQR-FLM: adapt the KL step once for all conditions, from the mean over them
+    /// of the predicted and actual improvements of the global policy's linearisation (the
+    /// reference's `_stepadjust`: "the same step size for all conditions"); false adapts
+    /// each condition's step from its own local controller (the local scheme's rule).
+    #[serde(default = "yes")]
+    pub mdgps_shared_step: bool,
     /// Which actions rollouts record for learning (default: the commanded ones, as the
     /// reference implementation).
     #[serde(default)]
@@ -130,6 +173,7 @@ impl Default for TrainConfig {
             init_variance_per_action: None,
             min_variance: 1e-6,
             lqr_kl_step: 0.2,
+            lqr_bound: LqrBound::default(),
             lqr_step_mult: (0.01, 10.0),
             pilqr: PilqrConfig::default(),
             pi2: Pi2Config::default(),
@@ -139,10 +183,17 @@ impl Default for TrainConfig {
             reps: RepsConfig::default(),
             policy_cost_weight: 0.01,
             policy_linearization: Linearization::default(),
+            policy_weights: PolicyWeights::default(),
+            sample_on_policy: false,
+            mdgps_shared_step: true,
             actions: crate::samples::ActionRecord::Commanded,
             seed: 0,
         }
     }
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl TrainConfig {
@@ -176,6 +227,9 @@ impl TrainConfig {
         }
         if !positive(self.lqr_kl_step) || !positive(self.pi2.kl_step) {
             return bad("KL steps must be positive");
+        }
+        if self.sample_on_policy && self.scheme != Scheme::Mdgps {
+            return bad("on-policy sampling is an MDGPS option");
         }
         if self.scheme.samples_globally() && self.algo != Algo::Pi2 {
             return bad("global policy sampling uses PI2 as the local optimiser (Algorithm 1)");

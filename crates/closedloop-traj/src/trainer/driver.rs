@@ -4,15 +4,16 @@
 
 use super::config::{Algo, Linearization, TrainConfig};
 use super::local::{LocalState, LocalStats};
+use super::mdgps::policy_cost;
 use super::{global, local};
 use crate::cost::QuadraticCost;
 use crate::dynamics::{DynamicsPrior, fit_dynamics};
-use crate::policy::{GlobalPolicy, linearize};
+use crate::policy::{GlobalPolicy, NoisyGlobal, linearize};
 use crate::policy_fit::linearize_on_samples;
 use crate::samples::sample_with;
 use crate::{Condition, Samples, TrajError};
 use closedloop_core::{Env, ResolvedCost, SeedSeq};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -209,19 +210,33 @@ impl Trainer {
         mut policy: Option<&mut dyn GlobalPolicy>,
     ) -> Result<IterationStats, TrajError> {
         let n = self.config.samples;
+        let on_policy = self.config.sample_on_policy && self.policy_fitted;
         let mut all = Vec::with_capacity(self.conditions.len());
         for (m, cond) in self.conditions.iter().enumerate() {
             let seed = SeedSeq::new(self.iteration_seed(1)).child(m as u64);
-            all.push(sample_with(
-                envs,
-                &self.locals[m].controller,
-                cond,
-                n,
-                self.horizon,
-                cost,
-                seed,
-                self.config.actions,
-            )?);
+            let sampled = match policy.as_deref() {
+                Some(pi) if on_policy => sample_with(
+                    envs,
+                    &NoisyGlobal::new(pi),
+                    cond,
+                    n,
+                    self.horizon,
+                    cost,
+                    seed,
+                    self.config.actions,
+                ),
+                _ => sample_with(
+                    envs,
+                    &self.locals[m].controller,
+                    cond,
+                    n,
+                    self.horizon,
+                    cost,
+                    seed,
+                    self.config.actions,
+                ),
+            };
+            all.push(sampled?);
         }
         self.samples_total += n * self.conditions.len();
         let needs_model = self.config.algo != Algo::Pi2;
@@ -237,7 +252,9 @@ impl Trainer {
                     .for_each(|(m, (p, s))| p.update(&[s], SeedSeq::new(seed).child(m as u64)));
             }
         }
-        let mut local_stats = Vec::with_capacity(all.len());
+        // Per condition: the fitted model, the cost expansion, and (after the policy's first
+        // fit) its linearisation the step is bounded against.
+        let mut models = Vec::with_capacity(all.len());
         for (m, s) in all.iter().enumerate() {
             let prior = &self.priors[if self.config.prior.shared { 0 } else { m }];
             let d = fit_dynamics(s, needs_model.then_some(prior), &self.config.dynamics);
@@ -262,12 +279,22 @@ impl Trainer {
                 }
                 _ => (None, None),
             };
+            models.push((d, q, reference, extra));
+        }
+        if local::shared_mdgps_step(&self.config) {
+            self.adapt_shared_step(&models);
+        }
+        let mut local_stats = Vec::with_capacity(all.len());
+        for (m, (s, (d, q, reference, extra))) in all.iter().zip(&models).enumerate() {
+            // On-policy, the policy's linearisation on these samples is what drew them.
+            let sampler = reference.as_ref().filter(|_| on_policy);
             local_stats.push(self.locals[m].update(
                 &self.config,
                 s,
-                &d,
-                &q,
+                d,
+                q,
                 reference.as_ref(),
+                sampler,
                 extra.as_deref(),
             ));
         }
@@ -307,33 +334,6 @@ impl Trainer {
             policy_loss,
         }
     }
-
-    /// Supervised MDGPS step: π(x_{i,t}) → the new local mean at x_{i,t}; Σ_π = mean C_t.
-    fn fit_policy_to_locals(&self, pi: &mut dyn GlobalPolicy, all: &[Samples]) -> f64 {
-        let (mut xs, mut ys) = (Vec::new(), Vec::new());
-        let du = pi.du();
-        let mut cov = DMatrix::zeros(du, du);
-        let mut count = 0.0;
-        for (s, l) in all.iter().zip(&self.locals) {
-            for i in 0..s.len() {
-                for t in 0..self.horizon {
-                    xs.push(s.x[i][t].clone());
-                    ys.push(l.controller.mean_action(t, s.x[i][t].as_slice()));
-                }
-            }
-            for c in l.controller.covs() {
-                cov += c;
-                count += 1.0;
-            }
-        }
-        let w = vec![1.0; xs.len()];
-        let loss = pi.fit(&xs, &ys, &w, self.iteration_seed(3));
-        pi.set_covariance(crate::spd::floor_eigenvalues(
-            &(cov / count),
-            self.config.min_variance,
-        ));
-        loss
-    }
 }
 
 /// Mean over rollouts of `cost.distance` at the final state.
@@ -358,23 +358,6 @@ pub(crate) fn mean_states(s: &Samples) -> Vec<DVector<f64>> {
                 m += &s.x[i][t];
             }
             m / s.len().max(1) as f64
-        })
-        .collect()
-}
-
-/// w·(−log π(u_{i,t} | x_{i,t})) up to a constant: ½ w ‖u − π(x)‖²_{Σ_π⁻¹}, [N][T+1].
-fn policy_cost(pi: &dyn GlobalPolicy, s: &Samples, w: f64) -> Vec<Vec<f64>> {
-    let inv = crate::spd::inverse_spd(pi.covariance());
-    (0..s.len())
-        .map(|i| {
-            let mut row: Vec<f64> = (0..s.horizon())
-                .map(|t| {
-                    let d = &s.u[i][t] - DVector::from_vec(pi.mean(s.x[i][t].as_slice()));
-                    0.5 * w * (d.transpose() * &inv * &d)[(0, 0)]
-                })
-                .collect();
-            row.push(0.0);
-            row
         })
         .collect()
 }

@@ -2,11 +2,11 @@
 //! controller (the previous local policy, or the global policy's linearisation under
 //! MDGPS), plus LQR-FLM's step-size rule.
 
-use super::config::{Algo, TrainConfig};
+use super::config::{Algo, LqrBound, Scheme, TrainConfig};
 use crate::cost::QuadraticCost;
 use crate::dynamics::LinearDynamics;
 use crate::forward::{expected_cost, forward};
-use crate::lqr::lqr_flm;
+use crate::lqr::{lqr_flm, lqr_flm_trajectory};
 use crate::pi2::{feedforward, pi2_update};
 use crate::pilqr::pilqr_update;
 use crate::samples::cost_to_go;
@@ -18,6 +18,9 @@ use serde::{Deserialize, Serialize};
 pub struct Previous {
     /// The controller that sampled then.
     pub controller: Tvlg,
+    /// What the step was bounded against then (the controller itself, or under MDGPS the
+    /// global policy's linearisation).
+    pub reference: Tvlg,
     /// The dynamics fitted then.
     pub dynamics: LinearDynamics,
     /// The cost approximation then.
@@ -72,9 +75,11 @@ impl LocalState {
         }
     }
 
-    /// Updates the controller from `s` (sampled by it), with fitted `d` and `q`.
-    /// `reference` is what the KL bound is measured against; `extra_cost` is added to the
-    /// sampled costs for PI2 (MDGPS' −log π term), [N][T+1].
+    /// Updates the controller from `s`, with fitted `d` and `q`. `reference` is what the KL
+    /// bound is measured against; `sampler` is the controller that drew `s` (None: this
+    /// one; on-policy MDGPS: the global policy's linearisation); `extra_cost` is added to
+    /// the sampled costs for PI2 (MDGPS' −log π term), [N][T+1].
+    #[allow(clippy::too_many_arguments)]
     pub fn update(
         &mut self,
         cfg: &TrainConfig,
@@ -82,23 +87,33 @@ impl LocalState {
         d: &LinearDynamics,
         q: &QuadraticCost,
         reference: Option<&Tvlg>,
+        sampler: Option<&Tvlg>,
         extra_cost: Option<&[Vec<f64>]>,
     ) -> LocalStats {
         let t_max = self.controller.horizon();
         let reference = reference.unwrap_or(&self.controller).clone();
+        let sampler = sampler.unwrap_or(&self.controller).clone();
         let mut stats = LocalStats::default();
         let new = match cfg.algo {
             Algo::Lqr => {
-                self.adapt_lqr_step(cfg, d, q);
+                // MDGPS' rule is shared by all conditions and applied by the driver.
+                if !shared_mdgps_step(cfg) {
+                    self.adapt_lqr_step(cfg, &sampler, d, q);
+                }
                 let kl: Vec<f64> = self.step_mult.iter().map(|m| m * cfg.lqr_kl_step).collect();
-                let r = lqr_flm(&reference, d, q, &kl, &self.eta, &cfg.lqr);
+                let r = match cfg.lqr_bound {
+                    LqrBound::Trajectory => {
+                        lqr_flm_trajectory(&reference, d, q, &kl, &self.eta, &cfg.lqr)
+                    }
+                    LqrBound::PerStep => lqr_flm(&reference, d, q, &kl, &self.eta, &cfg.lqr),
+                };
                 stats.lqr_kl = Some(mean(&r.kl));
                 stats.lqr_converged = Some(r.converged);
                 self.eta = r.eta;
                 r.controller
             }
             Algo::Pi2 => {
-                let ffw = feedforward(&self.controller, &s.x, &s.u);
+                let ffw = feedforward(&sampler, &s.x, &s.u);
                 let mut cost = s.cost.clone();
                 if let Some(extra) = extra_cost {
                     for (c, e) in cost.iter_mut().zip(extra) {
@@ -109,14 +124,14 @@ impl LocalState {
                 }
                 let mut pi2 = cfg.pi2;
                 pi2.min_variance = cfg.min_variance;
-                pi2_update(&self.controller, &ffw, &cost_to_go(&cost), None, &pi2).controller
+                pi2_update(&sampler, &ffw, &cost_to_go(&cost), None, &pi2).controller
             }
             Algo::Pilqr => {
                 let mut pc = cfg.pilqr;
                 pc.lqr.min_variance = cfg.min_variance;
                 pc.pi2.min_variance = cfg.min_variance;
                 let r = pilqr_update(
-                    &self.controller,
+                    &sampler,
                     &reference,
                     s,
                     d,
@@ -135,7 +150,8 @@ impl LocalState {
             }
         };
         self.previous = Some(Previous {
-            controller: self.controller.clone(),
+            controller: sampler,
+            reference,
             dynamics: d.clone(),
             cost: q.clone(),
         });
@@ -163,14 +179,27 @@ impl LocalState {
     /// The reference implementation's rule for LQR-FLM: compare the improvement the last
     /// model predicted with the one the new samples show (both under the Laplace cost
     /// estimate) and scale the step by predicted / (2·(predicted − actual)), in [0.1, 5].
-    fn adapt_lqr_step(&mut self, cfg: &TrainConfig, d: &LinearDynamics, q: &QuadraticCost) {
+    /// Predicted: the last sampler against the controller the last step made, both under
+    /// the last model; actual: the last sampler under the last model against `sampler`
+    /// (the one that drew the new samples: this controller, or on-policy the global
+    /// policy's linearisation, as the reference's MDGPS `_stepadjust`) under the new one.
+    fn adapt_lqr_step(
+        &mut self,
+        cfg: &TrainConfig,
+        sampler: &Tvlg,
+        d: &LinearDynamics,
+        q: &QuadraticCost,
+    ) {
         let Some(prev) = &self.previous else { return };
-        let laplace = |c: &Tvlg, d: &LinearDynamics, q: &QuadraticCost| -> f64 {
-            expected_cost(&forward(c, d), q).iter().sum()
-        };
         let before = laplace(&prev.controller, &prev.dynamics, &prev.cost);
         let predicted = before - laplace(&self.controller, &prev.dynamics, &prev.cost);
-        let actual = before - laplace(&self.controller, d, q);
+        let actual = before - laplace(sampler, d, q);
+        self.scale_step(cfg, predicted, actual);
+    }
+
+    /// Scales the KL step by predicted / (2·(predicted − actual)) ∈ [0.1, 5], within the
+    /// configured bounds (the reference's `_set_new_mult`).
+    pub(super) fn scale_step(&mut self, cfg: &TrainConfig, predicted: f64, actual: f64) {
         let mult = (predicted / (2.0 * (predicted - actual).max(1e-4))).clamp(0.1, 5.0);
         let mult = if mult.is_finite() { mult } else { 1.0 };
         let (lo, hi) = cfg.lqr_step_mult;
@@ -178,6 +207,17 @@ impl LocalState {
             *m = (*m * mult).clamp(lo, hi);
         }
     }
+}
+
+/// Whether LQR-FLM's step is adapted once for all conditions (MDGPS with
+/// `mdgps_shared_step`, the reference's `AlgorithmMDGPS._stepadjust`).
+pub(super) fn shared_mdgps_step(cfg: &TrainConfig) -> bool {
+    cfg.scheme == Scheme::Mdgps && cfg.algo == Algo::Lqr && cfg.mdgps_shared_step
+}
+
+/// Σ_t of the expected cost of `c` under `d`, with `q` (the Laplace estimate).
+pub(super) fn laplace(c: &Tvlg, d: &LinearDynamics, q: &QuadraticCost) -> f64 {
+    expected_cost(&forward(c, d), q).iter().sum()
 }
 
 /// Whether `c` is finite and its mean actions on the sampled states stay within a million
