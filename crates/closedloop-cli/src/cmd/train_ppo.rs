@@ -30,9 +30,10 @@ pub struct PpoArgs {
     /// Settings preset: `default`, `drawer` (thesis Table A.3) or `peg` (Table A.4).
     #[arg(long, default_value = "default")]
     pub preset: String,
-    /// Iterations (each: every agent collects `--steps` steps, then the update).
-    #[arg(long, default_value_t = 50)]
-    pub iterations: usize,
+    /// Iterations (each: every agent collects `--steps` steps, then the update; default:
+    /// 500 on the reacher scenes, 50 elsewhere).
+    #[arg(long)]
+    pub iterations: Option<usize>,
     /// Parallel agents (default: the preset's).
     #[arg(long)]
     pub agents: Option<usize>,
@@ -188,10 +189,13 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
             m,
         )
     };
-    let pb = crate::progress::bar(a.iterations as u64, "iterations", g.quiet);
+    let iterations = a
+        .iterations
+        .unwrap_or_else(|| default_iterations(&scene.name));
+    let pb = crate::progress::bar(iterations as u64, "iterations", g.quiet);
     let (mut xs, mut returns) = (Vec::new(), Vec::new());
     let mut last = serde_json::Value::Null;
-    for i in 0..a.iterations {
+    for i in 0..iterations {
         let stats = match learner.iteration(&mut envs) {
             Ok(s) => s,
             Err(e @ RlError::NonFinite { .. }) => {
@@ -271,4 +275,15 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
         println!("saved {}", dir.display());
     }
     Ok(())
+}
+
+/// Iterations when `--iterations` is not given: the reachers need about 500 of the default
+/// batches (8 agents × 256 steps; `reacher_v1`, 300 test episodes: TRPO 0.007 m, PPO
+/// 0.026 m after 500, 0.131 / 0.130 m after 50), the other tasks' quick runs 50.
+fn default_iterations(scene: &str) -> usize {
+    if scene.starts_with("reacher") {
+        500
+    } else {
+        50
+    }
 }
