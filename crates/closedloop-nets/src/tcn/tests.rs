@@ -177,9 +177,13 @@ fn batch_norm_adaptation_fixes_the_statistics_of_its_images() {
         diff(&all[..32], &one) < 1e-4,
         "a frame's embedding does not depend on its batch"
     );
+    // Relative, like the first check: the change is 0.006–0.02 of outputs ~0.37 (the net's
+    // init varies a little when other tests initialise nets beside this one), against
+    // ~3e-8 between the batch and the adapted statistics; an absolute 1e-2 failed 1 in 6.
     assert!(
-        diff(&plain, &all) > 1e-2,
-        "the running statistics did change"
+        diff(&plain, &all) > 1e-3 * scale,
+        "the running statistics did not change: {} (scale {scale})",
+        diff(&plain, &all)
     );
     assert!(!adapted.embedding.weight.val().device().is_autodiff());
 }
