@@ -156,13 +156,10 @@ pub fn lqr_flm(
     let mut pinned = vec![false; t_max];
     for _ in 0..cfg.max_iterations {
         iterations += 1;
-        let mut e = eta.clone();
-        let c = backward(reference, dynamics, cost, &mut e, cfg);
+        let (c, e, kl) = pass(reference, dynamics, cost, eta.clone(), cfg);
         for ((p, forced), asked) in pinned.iter_mut().zip(&e).zip(&eta) {
             *p |= *forced >= cfg.max_eta && *asked < cfg.max_eta;
         }
-        let m = forward(&c, dynamics);
-        let kl = kl_per_step(&c, reference, &m.x_mean, &m.x_cov);
         let mut done = true;
         let mut violation = 0.0f64;
         for t in 0..t_max {
@@ -252,10 +249,7 @@ pub fn lqr_flm_trajectory(
     let mut prev: Option<(f64, f64)> = None;
     let mut best: Option<(f64, LqrResult)> = None;
     for iterations in 1..=cfg.max_iterations {
-        let mut e = vec![ln_eta.exp(); t_max];
-        let c = backward(reference, dynamics, cost, &mut e, cfg);
-        let m = forward(&c, dynamics);
-        let kl = kl_per_step(&c, reference, &m.x_mean, &m.x_cov);
+        let (c, e, kl) = pass(reference, dynamics, cost, vec![ln_eta.exp(); t_max], cfg);
         let total: f64 = kl.iter().sum();
         let measurable = total.is_finite();
         let total = if measurable { total } else { f64::INFINITY };
@@ -271,10 +265,9 @@ pub fn lqr_flm_trajectory(
         if result.converged {
             return result;
         }
-        // Keep the feasible iterate with the largest total KL.
-        if total <= budget && best.as_ref().is_none_or(|(b, _)| total > *b) {
-            best = Some((total, result));
-        } else if best.is_none() && iterations == cfg.max_iterations {
+        // Keep the feasible iterate with the largest total KL (the last one if none is).
+        let better_feasible = total <= budget && best.as_ref().is_none_or(|(b, _)| total > *b);
+        if better_feasible || (best.is_none() && iterations == cfg.max_iterations) {
             best = Some((total, result));
         }
         // KL falls as η grows: too much KL → raise η. `lo`/`hi` are the tightest η seen
@@ -303,10 +296,7 @@ pub fn lqr_flm_trajectory(
         }
     }
     let mut r = best.map(|b| b.1).unwrap_or_else(|| {
-        let mut e = vec![cfg.max_eta; t_max];
-        let c = backward(reference, dynamics, cost, &mut e, cfg);
-        let m = forward(&c, dynamics);
-        let kl = kl_per_step(&c, reference, &m.x_mean, &m.x_cov);
+        let (c, e, kl) = pass(reference, dynamics, cost, vec![cfg.max_eta; t_max], cfg);
         LqrResult {
             controller: c,
             eta: e,
@@ -318,6 +308,21 @@ pub fn lqr_flm_trajectory(
     r.iterations = cfg.max_iterations;
     r.converged = false;
     r
+}
+
+/// One backward pass with duals `eta` (raised where positive definiteness needs it), and
+/// the new controller's per-step KL against `reference` under its own state marginals.
+fn pass(
+    reference: &Tvlg,
+    dynamics: &LinearDynamics,
+    cost: &QuadraticCost,
+    mut eta: Vec<f64>,
+    cfg: &LqrConfig,
+) -> (Tvlg, Vec<f64>, Vec<f64>) {
+    let c = backward(reference, dynamics, cost, &mut eta, cfg);
+    let m = forward(&c, dynamics);
+    let kl = kl_per_step(&c, reference, &m.x_mean, &m.x_cov);
+    (c, eta, kl)
 }
 
 /// The best unconverged iterate so far: feasible ones rank above infeasible ones, then by

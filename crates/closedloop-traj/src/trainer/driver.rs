@@ -11,7 +11,7 @@ use crate::dynamics::{DynamicsPrior, fit_dynamics};
 use crate::policy::{GlobalPolicy, NoisyGlobal, linearize};
 use crate::policy_fit::linearize_on_samples;
 use crate::samples::sample_with;
-use crate::{Condition, Samples, TrajError};
+use crate::{Condition, NoisyPolicy, Samples, TrajError};
 use closedloop_core::{Env, ResolvedCost, SeedSeq};
 use nalgebra::DVector;
 use rayon::prelude::*;
@@ -214,29 +214,24 @@ impl Trainer {
         let mut all = Vec::with_capacity(self.conditions.len());
         for (m, cond) in self.conditions.iter().enumerate() {
             let seed = SeedSeq::new(self.iteration_seed(1)).child(m as u64);
-            let sampled = match policy.as_deref() {
-                Some(pi) if on_policy => sample_with(
-                    envs,
-                    &NoisyGlobal::new(pi),
-                    cond,
-                    n,
-                    self.horizon,
-                    cost,
-                    seed,
-                    self.config.actions,
-                ),
-                _ => sample_with(
-                    envs,
-                    &self.locals[m].controller,
-                    cond,
-                    n,
-                    self.horizon,
-                    cost,
-                    seed,
-                    self.config.actions,
-                ),
+            let global;
+            let sampler: &dyn NoisyPolicy = match policy.as_deref() {
+                Some(pi) if on_policy => {
+                    global = NoisyGlobal::new(pi);
+                    &global
+                }
+                _ => &self.locals[m].controller,
             };
-            all.push(sampled?);
+            all.push(sample_with(
+                envs,
+                sampler,
+                cond,
+                n,
+                self.horizon,
+                cost,
+                seed,
+                self.config.actions,
+            )?);
         }
         self.samples_total += n * self.conditions.len();
         let needs_model = self.config.algo != Algo::Pi2;
