@@ -74,6 +74,51 @@ impl Shooter {
         self.data.forward();
     }
 
+    /// Per probe: the dof of a `qpos:` probe on a hinge or slide joint (whose velocity a
+    /// caller may estimate from positions when no `qvel:` probe reads it).
+    pub fn position_dofs(&self) -> Vec<Option<usize>> {
+        let m = self.data.model();
+        let (types, qadr, dadr) = (m.jnt_type(), m.jnt_qposadr(), m.jnt_dofadr());
+        self.probes
+            .iter()
+            .map(|p| {
+                let a = p.qpos_address()?;
+                (0..types.len())
+                    .find(|&j| {
+                        qadr[j] as usize == a
+                            && matches!(
+                                types[j],
+                                mujoco_rs::mujoco_c::mjtJoint::mjJNT_HINGE
+                                    | mujoco_rs::mujoco_c::mjtJoint::mjJNT_SLIDE
+                            )
+                    })
+                    .map(|j| dadr[j] as usize)
+            })
+            .collect()
+    }
+
+    /// Sets the given `(dof, velocity)` pairs and runs `mj_forward`.
+    pub fn set_velocities(&mut self, pairs: &[(usize, f64)]) {
+        if pairs.is_empty() {
+            return;
+        }
+        for &(d, v) in pairs {
+            self.data.qvel_mut()[d] = v;
+        }
+        self.data.forward();
+    }
+
+    /// Number of degrees of freedom (velocity coordinates).
+    pub fn nv(&self) -> usize {
+        self.data.model().ffi().nv as usize
+    }
+
+    /// Sets the applied generalised force (`qfrc_applied`, nv values) that acts from the
+    /// next step on, until set again — e.g. a disturbance drawn per frame.
+    pub fn set_applied(&mut self, qfrc: &[f64]) {
+        self.data.qfrc_applied_mut().copy_from_slice(qfrc);
+    }
+
     /// One simulator step with `ctrl` (actuator order); a non-finite or exploding state is
     /// [`SimError::Diverged`].
     pub fn step(&mut self, ctrl: &[f64]) -> Result<(), SimError> {

@@ -29,6 +29,11 @@ pub struct RealEpisode {
     pub initial_qpos: Option<Vec<f64>>,
     /// The full initial joint velocities, if the dataset gives them.
     pub initial_qvel: Option<Vec<f64>>,
+    /// Where the re-simulation's anchors are read from instead of `obs` (same shape): a
+    /// bootstrap recording scores synthetic frames while anchoring on the real ones plus
+    /// fresh noise, so that anchors built from past frames (position-only velocities,
+    /// delayed sensors) see no seams between synthetic segments. `None` for real data.
+    pub anchor_obs: Option<Vec<Vec<f64>>>,
 }
 
 /// A checked dataset.
@@ -187,6 +192,7 @@ impl RealData {
                 actions,
                 initial_qpos: full("initial_qpos", nq)?,
                 initial_qvel: full("initial_qvel", nv)?,
+                anchor_obs: None,
             });
         }
         Ok(Self {

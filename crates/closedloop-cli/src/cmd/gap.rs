@@ -7,7 +7,7 @@ use super::gap_report::{corrected, report};
 use crate::Global;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
-use closedloop_data::atomic::write_file;
+use closedloop_data::atomic::{AtomicDir, write_file};
 use closedloop_sim::Scene;
 use closedloop_sim2real::gap::{Commands, Corrected, DiagnoseConfig, RealData, diagnose};
 use std::path::PathBuf;
@@ -55,9 +55,13 @@ pub struct DiagnoseArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Report folder.
+    /// Report folder (written whole at the end: a run that fails or is killed leaves
+    /// none).
     #[arg(long, default_value = "gap-report")]
     pub out: PathBuf,
+    /// Replace an existing, non-empty report folder.
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 /// Runs a gap subcommand.
@@ -71,6 +75,16 @@ pub fn run(g: Global, c: GapCmd) -> Result<()> {
 fn run_diagnose(g: Global, a: DiagnoseArgs) -> Result<()> {
     if !(a.holdout > 0.0 && a.holdout < 1.0) {
         bail!("--holdout must be in (0, 1), got {}", a.holdout);
+    }
+    let occupied = std::fs::read_dir(&a.out).is_ok_and(|mut d| d.next().is_some());
+    if a.out.exists() && !a.out.is_dir() {
+        bail!("--out {} exists and is not a folder", a.out.display());
+    }
+    if occupied && !a.overwrite {
+        bail!(
+            "--out {} exists and is not empty (pass --overwrite to replace it)",
+            a.out.display()
+        );
     }
     let started = Instant::now();
     let scene = Scene::load(&a.scene)?;
@@ -106,11 +120,13 @@ fn run_diagnose(g: Global, a: DiagnoseArgs) -> Result<()> {
     let d = pool.install(|| diagnose(&scene, &data, commands, &cfg, &progress))?;
     let fixed = corrected(&a.scene, &d);
     let rep = report(&d, &a.scene)?;
-    rep.write_as(&a.out, "report.json")?;
+    let dir = AtomicDir::create(&a.out, true)?;
+    rep.write_as(dir.path(), "report.json")?;
     write_file(
-        &a.out.join("corrected.json"),
+        &dir.path().join("corrected.json"),
         serde_json::to_string_pretty(&fixed)?.as_bytes(),
     )?;
+    dir.commit()?;
     if !g.quiet {
         println!("{}", d.verdict.summary);
         if let Some(top) = d.location.dims.first() {

@@ -50,13 +50,66 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
     }
     writeln!(
         md,
-        "| held-out discrepancy | nominal | corrected | noise floor | shrink | shrink above noise |\n|---|---|---|---|---|---|\n| mean (residual/σ)² | {:.3} | {:.3} | {:.3} | {:.1}% | {:.1}% |\n",
+        "| held-out discrepancy | nominal | corrected | corrected model's bootstrap mean | shrink | shrink above noise |\n|---|---|---|---|---|---|\n| mean (residual/σ)² | {:.3} | {:.3} | {:.3} | {:.1}% | {:.1}% |\n",
         d.discrepancy.baseline_heldout,
         d.discrepancy.corrected_heldout,
         d.discrepancy.noise_floor,
         100.0 * v.heldout_shrink,
         100.0 * v.excess_shrink
     )?;
+    writeln!(
+        md,
+        "## The test\n\n{}; α = {}.\n",
+        v.test.method, v.test.alpha
+    )?;
+    writeln!(
+        md,
+        "| model | held-out discrepancy | bootstrap mean | sd | z | p | p (empirical) | draws | re-fit |\n|---|---|---|---|---|---|---|---|---|"
+    )?;
+    for t in [&v.test.nominal, &v.test.corrected].into_iter().flatten() {
+        writeln!(
+            md,
+            "| {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.4} | {:.3} | {} | {} |",
+            t.model,
+            t.statistic,
+            t.null_mean,
+            t.null_sd,
+            t.z,
+            t.p_value,
+            t.p_empirical,
+            t.draws,
+            t.refit
+        )?;
+    }
+    let noise: Vec<String> = d
+        .noise
+        .iter()
+        .zip(&d.noise_model.measurement)
+        .map(|((n, _), m)| format!("{n} {m:.2e}"))
+        .collect();
+    let process: Vec<String> = d
+        .noise_model
+        .process
+        .iter()
+        .map(|p| format!("{p:.2e}"))
+        .collect();
+    writeln!(
+        md,
+        "\nFitted noise: measurement {}; process (generalised force per dof, per frame) [{}].\n\nHistory before the recording: {}.\n",
+        noise.join(", "),
+        process.join(", "),
+        d.history.method
+    )?;
+    if !d.estimated_velocities.is_empty() {
+        writeln!(
+            md,
+            "Observed by position only (anchor velocities estimated from past positions): {}.\n",
+            d.estimated_velocities.join(", ")
+        )?;
+    }
+    if let Some(s) = &v.separate_by {
+        writeln!(md, "To tell the alternatives apart: {s}.\n")?;
+    }
     writeln!(md, "## Where\n")?;
     match d.location.onset_s {
         Some(t) => writeln!(

@@ -9,15 +9,19 @@
 //! discrepancy within `explained_ratio` of the floor, *no gap* when the nominal model is
 //! already there, and *unexplained* otherwise (the localisation is given either way).
 
-use super::effects::{Candidate, catalog, find};
+use super::bootstrap;
+use super::effects::{Candidate, Effect, catalog, find};
 use super::evaluate::Evaluator;
 use super::fit::{FitConfig, Job, refine, screen};
 use super::locate::{locate, profile};
-use super::report::{CandidateResult, Diagnosis, Discrepancies, Profiles, Verdict};
+use super::noise_model::{self, NoiseModel};
+use super::report::{CandidateResult, Diagnosis, Discrepancies, History, Profiles, VerdictTest};
 use super::scales::DataScales;
 use super::score::noise_levels;
 use super::select::{Selected, forward_select, horizon_choice};
 use super::shoot::{Commands, ShootConfig};
+use super::velocity::VELOCITY_WINDOW;
+use super::velocity::position_only;
 use crate::Sim2RealError;
 use crate::recorded::RealData;
 use closedloop_sim::Scene;
@@ -39,15 +43,23 @@ pub struct DiagnoseConfig {
     pub penalty: f64,
     /// Share of the remaining gap above noise a further effect must remove.
     pub min_gain: f64,
-    /// Explained when held-out discrepancy ≤ this × the noise floor.
-    pub explained_ratio: f64,
+    /// Level of the verdict's test ([`super::bootstrap`]): a model stands while its
+    /// held-out discrepancy's one-sided p-value under its own bootstrap is at least this.
+    pub alpha: f64,
+    /// Bootstrap draws of the verdict's tests.
+    pub test_draws: usize,
+    /// Bootstrap draws of the cheap tests that decide whether forward selection goes on.
+    pub selection_draws: usize,
+    /// Golden-section evaluations per effect when a bootstrap draw re-fits the magnitudes.
+    pub test_polish: usize,
     /// Noise-level floor as a share of each dimension's spread.
     pub noise_floor_share: f64,
     /// Bootstrap draws of the noise floor.
     pub floor_draws: usize,
-    /// Candidates whose held-out discrepancy is within this share of the best one's are
-    /// reported as indistinguishable alternatives.
-    pub tie: f64,
+    /// Candidates whose held-out discrepancy is not above the best one's by this many
+    /// standard errors of the paired per-segment difference are reported as
+    /// indistinguishable alternatives.
+    pub tie_z: f64,
     /// Best singles from which the first addition of forward selection is searched.
     pub beam: usize,
     /// Best singles that forward selection considers as additions.
@@ -69,10 +81,13 @@ impl Default for DiagnoseConfig {
             max_effects: 2,
             penalty: 0.02,
             min_gain: 0.3,
-            explained_ratio: 2.0,
+            alpha: 0.01,
+            test_draws: 10,
+            selection_draws: 4,
+            test_polish: 6,
             noise_floor_share: 1e-6,
             floor_draws: 2,
-            tie: 0.05,
+            tie_z: 2.0,
             beam: 3,
             addition_pool: 15,
             pair_jobs: 2,
@@ -107,6 +122,49 @@ pub fn split(n: usize, share: f64, seed: u64) -> Result<(Vec<usize>, Vec<usize>)
     Ok((train, heldout))
 }
 
+/// The burn-in (frames) that keeps unknown pre-recording history out of the fit and the
+/// score: as long as the longest delay any candidate may take, and the velocity window
+/// where joints are observed by position only.
+pub fn burn_in(cands: &[Candidate], data: &RealData) -> usize {
+    let frame_s = 1.0 / data.fps;
+    let delay = cands
+        .iter()
+        .filter(|c| matches!(c.effect, Effect::ActuatorDelay | Effect::SensorDelay))
+        .map(|c| c.bounds.1)
+        .fold(0.0f64, f64::max);
+    let mut frames = (delay / frame_s - 1e-9).ceil().max(0.0) as usize;
+    if !position_only(&data.names).is_empty() {
+        frames = frames.max(VELOCITY_WINDOW - 1);
+    }
+    frames
+}
+
+/// Every actuated hinge/slide joint must be observed, by position or velocity: the
+/// re-simulation cannot otherwise set (or estimate) its state at an anchor.
+fn check_observed(scene: &Scene, data: &RealData) -> Result<(), Sim2RealError> {
+    let driven: Vec<usize> = closedloop_sim::elements::actuators(&scene.model)
+        .iter()
+        .filter_map(|a| a.joint)
+        .collect();
+    let joints = closedloop_sim::elements::joints(&scene.model);
+    for j in joints
+        .iter()
+        .filter(|j| driven.contains(&j.id))
+        .map(|j| &j.name)
+    {
+        let seen = |k: &str| data.names.iter().any(|n| *n == format!("{k}:{j}"));
+        if !seen("qpos") && !seen("qvel") {
+            return Err(Sim2RealError::Reality {
+                reality: data.label.clone(),
+                reason: format!(
+                    "actuated joint '{j}' is observed neither by position (qpos:{j}) nor by velocity (qvel:{j}); the re-simulation needs at least its position to set or estimate its state"
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Diagnoses the gap between `scene` and `data`. `progress` receives one line per stage.
 pub fn diagnose(
     scene: &Scene,
@@ -116,22 +174,40 @@ pub fn diagnose(
     progress: &dyn Fn(&str),
 ) -> Result<Diagnosis, Sim2RealError> {
     let started = Instant::now();
+    check_observed(scene, data)?;
     let (train, held) = split(data.episodes.len(), cfg.holdout, cfg.seed)?;
     let sigma = noise_levels(data, cfg.noise_floor_share);
     let shortest = data.episodes.iter().map(|e| e.obs.len()).min().unwrap_or(0);
-    progress("choosing the shooting horizon");
-    let horizon = horizon_choice(scene, data, &sigma, commands, cfg, &train, shortest)?;
-    let ev = Evaluator::new(
-        scene,
-        data,
-        sigma.clone(),
-        ShootConfig {
-            horizon: horizon.frames,
-        },
-        commands,
-    );
     let scales = DataScales::measure(scene, data);
     let cands = catalog(scene, &data.names, &scales);
+    let burn = burn_in(&cands, data);
+    let min_h = cfg
+        .horizons
+        .iter()
+        .copied()
+        .filter(|&h| h >= 2)
+        .min()
+        .unwrap_or(2);
+    if shortest <= burn + min_h {
+        return Err(Sim2RealError::Reality {
+            reality: data.label.clone(),
+            reason: format!(
+                "the shortest episode has {shortest} frames; the diagnosis needs more than the {burn}-frame burn-in (the longest candidate delay{}) plus one {min_h}-frame segment",
+                if position_only(&data.names).is_empty() {
+                    ""
+                } else {
+                    " or the velocity window"
+                }
+            ),
+        });
+    }
+    progress("choosing the shooting horizon");
+    let horizon = horizon_choice(scene, data, &sigma, commands, cfg, &train, shortest, burn)?;
+    let shoot = ShootConfig {
+        horizon: horizon.frames,
+        burn_in: burn,
+    };
+    let ev = Evaluator::new(scene, data, sigma.clone(), shoot, commands);
     let all: Vec<&Candidate> = cands.iter().collect();
     let screen_eps = &train[..cfg.fit.screen_episodes.clamp(1, train.len())];
     progress(&format!(
@@ -200,44 +276,108 @@ pub fn diagnose(
             .map_or(f64::INFINITY, |h| h * (1.0 + cfg.penalty * r.params as f64))
     };
     results.sort_by(|a, b| rank(a).total_cmp(&rank(b)));
-    progress("greedy forward selection");
-    let floor0 = ev
-        .floor(&nominal, &held, cfg.floor_draws, cfg.seed)
-        .unwrap_or(0.0);
+    let everyone: Vec<usize> = (0..data.episodes.len()).collect();
+    let nv = scene.model.ffi().nv as usize;
+    // The selection's noise model: under the best single effect (the nominal model's
+    // errors would count the gap itself as noise).
+    progress("fitting the noise model; greedy forward selection");
+    let best_single: Vec<(&Candidate, f64)> = results
+        .first()
+        .filter(|r| r.heldout.is_some_and(|h| h < base_held))
+        .and_then(|r| Some((find(&cands, r.effect, &r.target)?, r.value)))
+        .into_iter()
+        .collect();
+    let noise_sel = noise_model::fit(&ev, &ev.scene_hypothesis(&best_single), &everyone, cfg.seed)
+        .unwrap_or_else(|| NoiseModel::measurement_only(&sigma, nv));
+    let null0 = bootstrap::test(
+        &ev,
+        &[],
+        &[],
+        base_held,
+        &noise_sel,
+        &train,
+        &held,
+        cfg.selection_draws,
+        0,
+        cfg.seed,
+    );
+    let floor0 = null0.as_ref().map_or(0.0, |t| t.null_mean);
+    let explained = |terms: &[&Candidate], values: &[f64], heldout: f64| -> bool {
+        bootstrap::test(
+            &ev,
+            terms,
+            values,
+            heldout,
+            &noise_sel,
+            &train,
+            &held,
+            cfg.selection_draws,
+            0,
+            cfg.seed,
+        )
+        .is_some_and(|t| t.accepts(cfg.alpha))
+    };
     let base_held_fit = base_held;
     let Selected {
         effects,
         heldout: _,
         steps,
-    } = forward_select(&ev, &cands, &results, base_held, floor0, &train, &held, cfg);
+    } = forward_select(
+        &ev, &cands, &results, base_held, floor0, &train, &held, cfg, &explained,
+    );
     let chosen: Vec<(&Candidate, f64)> = effects
         .iter()
         .filter_map(|e| find(&cands, e.effect, &e.target).map(|c| (c, e.value)))
         .collect();
-    progress("noise floor and localisation");
+    progress("the verdict's bootstrap tests and localisation");
     let (diverged0, evaluated0) = ev.counts();
     let corrected = ev.scene_hypothesis(&chosen);
-    let everyone: Vec<usize> = (0..data.episodes.len()).collect();
     // Refine the noise levels with the corrected model's one-frame predictions: the
     // model-free estimate also counts the commands' frame-to-frame jitter (the feedback
     // acting on noisy readings), which the replayed commands reproduce.
     let sigma1 = ev
         .one_step_sigma(&corrected, &everyone, &sigma)
         .unwrap_or_else(|| sigma.clone());
-    let ev = Evaluator::new(
-        scene,
-        data,
-        sigma1.clone(),
-        ShootConfig {
-            horizon: horizon.frames,
-        },
-        commands,
-    );
+    let ev = Evaluator::new(scene, data, sigma1.clone(), shoot, commands);
     let base_held = ev.batch(std::slice::from_ref(&nominal), &held)[0].unwrap_or(base_held);
     let after = ev.batch(std::slice::from_ref(&corrected), &held)[0].unwrap_or(f64::NAN);
-    let floor = ev
-        .floor(&corrected, &held, cfg.floor_draws, cfg.seed)
-        .unwrap_or(f64::NAN);
+    let noise = noise_model::fit(&ev, &corrected, &everyone, cfg.seed)
+        .unwrap_or_else(|| NoiseModel::measurement_only(&sigma1, nv));
+    let terms: Vec<&Candidate> = chosen.iter().map(|c| c.0).collect();
+    let values: Vec<f64> = chosen.iter().map(|c| c.1).collect();
+    let draws = cfg.test_draws;
+    let nominal_test = bootstrap::test(
+        &ev,
+        &[],
+        &[],
+        base_held,
+        &noise,
+        &train,
+        &held,
+        draws,
+        0,
+        cfg.seed,
+    );
+    let corrected_test = (!terms.is_empty())
+        .then(|| {
+            bootstrap::test(
+                &ev,
+                &terms,
+                &values,
+                after,
+                &noise,
+                &train,
+                &held,
+                draws,
+                cfg.test_polish,
+                cfg.seed ^ 0xC0,
+            )
+        })
+        .flatten();
+    let floor = corrected_test
+        .as_ref()
+        .or(nominal_test.as_ref())
+        .map_or(f64::NAN, |t| t.null_mean);
     let (tables, contact) = ev.tables(&nominal, &everyone)?;
     let floor_all = ev
         .floor(&nominal, &everyone, 1, cfg.seed + 1)
@@ -250,7 +390,14 @@ pub fn diagnose(
         floor_all,
         horizon.frames,
     );
-    location.joints = super::forces::force_shares(scene, data, &sigma1, &everyone);
+    let estimated = position_only(&data.names);
+    location.joints = if estimated.is_empty() {
+        super::forces::force_shares(scene, data, &sigma1, &everyone)
+    } else {
+        let aug = super::velocity::with_differenced_velocities(data);
+        let s = noise_levels(&aug, cfg.noise_floor_share);
+        super::forces::force_shares(scene, &aug, &s, &everyone)
+    };
     let before_held: Vec<_> = held.iter().map(|&e| tables[e].clone()).collect();
     let (after_tables, _) = ev.tables(&corrected, &held)?;
     let profiles = Profiles {
@@ -259,19 +406,17 @@ pub fn diagnose(
         before: profile(&before_held),
         after: profile(&after_tables),
     };
-    let mut verdict = verdict(base_held, after, floor, &effects, cfg);
-    if let Some(best) = results.first().and_then(|r| r.heldout) {
-        verdict.alternatives = results
-            .iter()
-            .skip(1)
-            .filter(|r| r.heldout.is_some_and(|h| h <= best * (1.0 + cfg.tie)))
-            .map(|r| super::report::ChosenEffect {
-                effect: r.effect,
-                target: r.target.clone(),
-                value: r.value,
-            })
-            .collect();
-    }
+    let test = VerdictTest {
+        method: format!(
+            "parametric bootstrap under the model judged: {draws} synthetic recordings from the recorded anchors and commands with the fitted noise (measurement per dimension, process per dof), the effect magnitudes re-fitted on each (golden section, {} evaluations per effect), scored on the held-out episodes; one-sided normal p-value of the real held-out discrepancy",
+            cfg.test_polish
+        ),
+        alpha: cfg.alpha,
+        corrected: corrected_test,
+        nominal: nominal_test,
+    };
+    let mut verdict = super::verdict::verdict(base_held, after, floor, &effects, test, cfg);
+    super::verdict::alternatives(&ev, &cands, &results, &held, cfg, &mut verdict);
     let (d1, e1) = ev.counts();
     let (diverged, evaluated) = (diverged0 + d1, evaluated0 + e1);
     let mut warnings = Vec::new();
@@ -291,6 +436,21 @@ pub fn diagnose(
         heldout_episodes: held.iter().map(|&e| data.episodes[e].index).collect(),
         noise: data.names.iter().cloned().zip(sigma1).collect(),
         noise_model_free: data.names.iter().cloned().zip(sigma).collect(),
+        noise_model: noise,
+        history: History {
+            burn_in_frames: burn,
+            burn_in_s: burn as f64 / data.fps,
+            method: format!(
+                "burn-in: the first {burn} frames of every episode are simulated from frame 0 but neither anchored nor scored, as long as the longest candidate delay ({:.3} s){} — what the actuators received or the sensors read before the recording began is not assumed",
+                burn as f64 / data.fps,
+                if estimated.is_empty() {
+                    ""
+                } else {
+                    " and the velocity window of the position-only joints"
+                }
+            ),
+        },
+        estimated_velocities: estimated,
         horizon,
         discrepancy: Discrepancies {
             baseline_train: base,
@@ -314,46 +474,4 @@ pub fn diagnose(
         warnings,
         elapsed_s: started.elapsed().as_secs_f64(),
     })
-}
-
-fn verdict(
-    before: f64,
-    after: f64,
-    floor: f64,
-    effects: &[super::report::ChosenEffect],
-    cfg: &DiagnoseConfig,
-) -> Verdict {
-    let ratio = after / floor;
-    let no_gap = before <= cfg.explained_ratio * floor;
-    let explained = ratio <= cfg.explained_ratio && !no_gap;
-    let names: Vec<String> = effects
-        .iter()
-        .map(|e| format!("{} on {} = {:.4}", e.effect.name(), e.target, e.value))
-        .collect();
-    let summary = if no_gap {
-        format!(
-            "no gap: the nominal model is within {:.2}× the noise floor",
-            before / floor
-        )
-    } else if explained {
-        format!(
-            "explained by {}: held-out discrepancy {before:.2} → {after:.2} (noise floor {floor:.2})",
-            names.join(" + ")
-        )
-    } else {
-        format!(
-            "unexplained: the closest effects ({}) leave {ratio:.2}× the noise floor",
-            names.join(" + ")
-        )
-    };
-    Verdict {
-        explained: explained || no_gap,
-        effects: if explained { effects.to_vec() } else { vec![] },
-        closest: effects.to_vec(),
-        alternatives: vec![],
-        heldout_shrink: 1.0 - after / before,
-        excess_shrink: 1.0 - (after - floor) / (before - floor),
-        residual_over_noise: ratio,
-        summary,
-    }
 }

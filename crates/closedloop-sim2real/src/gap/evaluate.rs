@@ -25,10 +25,15 @@ use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// (sum, count) of the finite entries of a residual table per shooting segment.
-fn per_segment(r: &[Vec<f64>], horizon: usize) -> Vec<(f64, usize)> {
-    r.chunks(horizon.max(1))
-        .map(|seg| {
-            seg.iter()
+fn per_segment(r: &[Vec<f64>], shoot: ShootConfig) -> Vec<(f64, usize)> {
+    let anchors = shoot.anchors(r.len());
+    anchors
+        .iter()
+        .enumerate()
+        .map(|(i, &a)| {
+            let end = anchors.get(i + 1).copied().unwrap_or(r.len());
+            r[a..end]
+                .iter()
                 .flatten()
                 .filter(|v| !v.is_nan())
                 .fold((0.0, 0usize), |(s, n), v| (s + v, n + 1))
@@ -126,8 +131,8 @@ impl<'a> Evaluator<'a> {
     /// residuals; `None` if the scene diverged.
     fn segments(&self, h: &Realized, ep: &RealEpisode) -> Option<Vec<(f64, usize)>> {
         let p = self.predict_episode(h, ep).ok()?;
-        let r = residuals(&p.obs, &ep.obs, &self.sigma, self.shoot.horizon);
-        let segs = per_segment(&r, self.shoot.horizon);
+        let r = residuals(&p.obs, &ep.obs, &self.sigma, self.shoot);
+        let segs = per_segment(&r, self.shoot);
         segs.iter().all(|(s, _)| s.is_finite()).then_some(segs)
     }
 
@@ -159,6 +164,21 @@ impl<'a> Evaluator<'a> {
         out
     }
 
+    /// Per shooting segment of `episodes` (in order): the segment's mean normalised
+    /// squared residual, for paired comparisons of two hypotheses; `None` if the scene
+    /// diverged.
+    pub fn segment_means(&self, h: &Realized, episodes: &[usize]) -> Option<Vec<f64>> {
+        let parts: Vec<Option<Vec<(f64, usize)>>> = episodes
+            .par_iter()
+            .map(|&e| self.segments(h, &self.data.episodes[e]))
+            .collect();
+        let mut out = Vec::new();
+        for p in parts {
+            out.extend(p?.into_iter().map(|(s, n)| s / n as f64));
+        }
+        Some(out)
+    }
+
     /// Normalised squared residual tables (frame × dimension, anchors NaN) and per-frame
     /// contact flags of one hypothesis on `episodes`.
     pub fn tables(
@@ -175,7 +195,7 @@ impl<'a> Evaluator<'a> {
         for (p, &e) in preds.into_iter().zip(episodes) {
             let p = p?;
             let obs = &self.data.episodes[e].obs;
-            tables.push(residuals(&p.obs, obs, &self.sigma, self.shoot.horizon));
+            tables.push(residuals(&p.obs, obs, &self.sigma, self.shoot));
             contact.push(p.contact);
         }
         Ok((tables, contact))
@@ -194,7 +214,10 @@ impl<'a> Evaluator<'a> {
         episodes: &[usize],
         ceiling: &[f64],
     ) -> Option<Vec<f64>> {
-        let cfg = ShootConfig { horizon: 2 };
+        let cfg = ShootConfig {
+            horizon: 2,
+            burn_in: self.shoot.burn_in,
+        };
         let n = self.data.names.len();
         let run = |ep: &RealEpisode| {
             predict(self.scene, &h.0, &h.1, self.data, ep, cfg, self.commands).ok()
@@ -207,7 +230,7 @@ impl<'a> Evaluator<'a> {
         let mut err: Vec<Vec<f64>> = vec![Vec::new(); n];
         for (p, &e) in base.iter().zip(episodes) {
             let (p, obs) = (p.as_ref()?, &self.data.episodes[e].obs);
-            for f in (1..obs.len()).step_by(2) {
+            for f in (0..obs.len()).filter(|&f| cfg.is_scored(f)) {
                 for (k, v) in err.iter_mut().enumerate() {
                     v.push((p.obs[f][k] - obs[f][k]).abs());
                 }
@@ -237,7 +260,7 @@ impl<'a> Evaluator<'a> {
                     let (moved, b) = (run(&noisy)?, b.as_ref()?);
                     let mut acc = vec![0.0; n];
                     let mut count = 0.0f64;
-                    for f in (1..ep.obs.len()).step_by(2) {
+                    for f in (0..ep.obs.len()).filter(|&f| cfg.is_scored(f)) {
                         for (k, a) in acc.iter_mut().enumerate() {
                             *a += (moved.obs[f][k] - b.obs[f][k]).powi(2);
                         }
@@ -264,7 +287,6 @@ impl<'a> Evaluator<'a> {
     /// The noise floor of hypothesis `h` on `episodes` (see the module docs), from
     /// `draws` bootstrap draws seeded by `seed`; `None` if the scene diverged.
     pub fn floor(&self, h: &Realized, episodes: &[usize], draws: usize, seed: u64) -> Option<f64> {
-        let hz = self.shoot.horizon.max(1);
         let jobs: Vec<(usize, usize)> = (0..draws.max(1))
             .flat_map(|d| episodes.iter().map(move |&e| (d, e)))
             .collect();
@@ -281,13 +303,13 @@ impl<'a> Evaluator<'a> {
                     }
                 }
                 let moved = self.predict_episode(h, &noisy).ok()?;
-                Some(residuals(&moved.obs, &base.obs, &self.sigma, hz))
+                Some(residuals(&moved.obs, &base.obs, &self.sigma, self.shoot))
             })
             .collect();
         let tables: Option<Vec<Vec<Vec<f64>>>> = spreads.into_iter().collect();
         let segs: Vec<(f64, usize)> = tables?
             .iter()
-            .flat_map(|t| per_segment(t, hz))
+            .flat_map(|t| per_segment(t, self.shoot))
             // One more per compared entry: the noise on the compared frame itself.
             .map(|(s, n)| (s + n as f64, n))
             .collect();

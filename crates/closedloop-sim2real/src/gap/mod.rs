@@ -13,6 +13,10 @@
 //!   effects.
 //! - [`evaluate`]: parallel scoring of hypotheses, the bootstrap noise floor and the
 //!   model-based noise refinement; [`fit`]: grid screening, CEM, golden-section polish.
+//! - [`noise_model`]: measurement and process noise from the lag profile of a model's
+//!   errors; [`bootstrap`]: the verdict's parametric-bootstrap test with re-fitting;
+//!   [`identify`]: ties between effects and the excitation that would separate them;
+//!   [`velocity`]: velocities of position-only joints for the force localisation.
 //! - [`select`]: the shooting horizon and greedy forward selection; [`locate`]: shares per
 //!   dimension and phase, onset; [`forces`]: the joints where the missing generalised
 //!   force acts; [`diagnose`]: the pipeline; [`report`]: its result types.
@@ -20,18 +24,23 @@
 //! It does not write files or plots (the CLI's `gap` command does) nor simulate runtime
 //! effects in training envs (`corrected.json` names them).
 
+pub mod bootstrap;
 pub mod diagnose;
 pub mod effects;
 pub mod evaluate;
 pub mod fit;
 pub mod forces;
 pub mod hypothesis;
+pub mod identify;
 pub mod locate;
+pub mod noise_model;
 pub mod report;
 pub mod scales;
 pub mod score;
 pub mod select;
 pub mod shoot;
+pub mod velocity;
+pub mod verdict;
 
 pub use crate::recorded::{RealData, RealEpisode, frame_skip};
 pub use diagnose::{DiagnoseConfig, diagnose};

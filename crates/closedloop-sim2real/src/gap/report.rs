@@ -1,8 +1,10 @@
 //! The diagnosis' machine-readable result (`report.json`) and its corrected-effects file
 //! (`corrected.json`). Field names are the contract; everything else is extra.
 
+use super::bootstrap::TestResult;
 use super::effects::Effect;
 use super::locate::Where;
+use super::noise_model::NoiseModel;
 use closedloop_sim::Override;
 use serde::{Deserialize, Serialize};
 
@@ -52,27 +54,62 @@ impl std::fmt::Display for ChosenEffect {
     }
 }
 
+/// The verdict's tests (see [`super::bootstrap`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VerdictTest {
+    /// How the null distribution is made.
+    pub method: String,
+    /// Level: a model stands while its p-value is at least this.
+    pub alpha: f64,
+    /// The corrected model's test (the closest effects); `None` when no effect was kept.
+    pub corrected: Option<TestResult>,
+    /// The nominal model's test: "no gap" when it stands.
+    pub nominal: Option<TestResult>,
+}
+
 /// The answer.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Verdict {
-    /// Whether the chosen effects bring the held-out discrepancy near the noise floor.
+    /// Whether the chosen effects (or the nominal model, for "no gap") stand the test.
     pub explained: bool,
+    /// `explained`, `unexplained` or `no gap`.
+    pub kind: String,
+    /// The statistical test behind it.
+    pub test: VerdictTest,
+    /// Whether the data single the effects out; `false` when `alternatives` fit the
+    /// held-out episodes as well (then `separate_by` says what would tell them apart).
+    pub identified: bool,
+    /// What excitation would separate the chosen effect from its alternatives.
+    pub separate_by: Option<String>,
     /// The chosen effects (empty when unexplained or when there is no gap).
     pub effects: Vec<ChosenEffect>,
     /// The best effects found even when they do not explain the gap.
     pub closest: Vec<ChosenEffect>,
-    /// Single effects that fit the held-out episodes about as well as the first one
-    /// (within [`super::DiagnoseConfig::tie`]): the data cannot tell them apart — e.g. a
-    /// delay of every sensor and of every actuator look the same under replayed commands.
+    /// Single effects that fit the held-out episodes as well as the first one (the paired
+    /// per-segment difference within [`super::DiagnoseConfig::tie_z`] standard errors):
+    /// the data cannot tell them apart — e.g. a delay of every sensor and of every
+    /// actuator look the same under replayed commands.
     pub alternatives: Vec<ChosenEffect>,
     /// 1 − after / before on the held-out episodes (for `closest`).
     pub heldout_shrink: f64,
     /// 1 − (after − floor) / (before − floor): the share of the gap above noise removed.
     pub excess_shrink: f64,
-    /// Held-out discrepancy after the effects over the noise floor.
+    /// Held-out discrepancy after the effects over what the corrected model scores on its
+    /// own bootstrap recordings (the test's null mean).
     pub residual_over_noise: f64,
     /// One line for people.
     pub summary: String,
+}
+
+/// The unknown history before the recording.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct History {
+    /// Frames neither anchored nor scored at each episode's start.
+    pub burn_in_frames: usize,
+    /// The same in seconds.
+    pub burn_in_s: f64,
+    /// How.
+    pub method: String,
 }
 
 /// The shooting horizon tried and chosen.
@@ -111,7 +148,8 @@ pub struct Discrepancies {
     pub baseline_heldout: f64,
     /// Corrected (closest effects), held-out.
     pub corrected_heldout: f64,
-    /// Noise floor on held-out episodes (of the corrected model).
+    /// What the corrected model scores on its own bootstrap recordings (held-out; the
+    /// verdict test's null mean).
     pub noise_floor: f64,
 }
 
@@ -157,6 +195,13 @@ pub struct Diagnosis {
     pub noise: Vec<(String, f64)>,
     /// The model-free (difference-based) estimate the fitting was normalised with.
     pub noise_model_free: Vec<(String, f64)>,
+    /// The fitted noise model (measurement per dimension, process per dof) of the
+    /// verdict's bootstrap.
+    pub noise_model: NoiseModel,
+    /// How the unknown history before the first frame is handled.
+    pub history: History,
+    /// Joints observed by position only, whose anchor velocities are estimated.
+    pub estimated_velocities: Vec<String>,
     /// The multiple-shooting horizon.
     pub horizon: HorizonChoice,
     /// Discrepancies.

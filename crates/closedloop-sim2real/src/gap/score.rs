@@ -9,6 +9,7 @@
 //! kept: low orders are inflated by the signal's curvature, high orders are not, and the
 //! median ignores the occasional jump at a contact. It does not localise phases or onsets.
 
+use super::shoot::ShootConfig;
 use crate::recorded::RealData;
 
 /// Per-dimension noise levels (σ in the dimension's unit), floored at `floor` times the
@@ -82,19 +83,19 @@ fn std_dev(v: &[f64]) -> f64 {
 }
 
 /// Squared, noise-normalised residuals of one episode: `r[f][k] = ((pred − obs) / σ_k)²`,
-/// with segment-start frames (every `horizon`-th, where the prediction is the observation
-/// by construction) set to NaN so that callers skip them.
+/// with the frames `shoot` does not score (segment starts, where the prediction is the
+/// observation by construction, and the burn-in) set to NaN so that callers skip them.
 pub fn residuals(
     pred: &[Vec<f64>],
     obs: &[Vec<f64>],
     sigma: &[f64],
-    horizon: usize,
+    shoot: ShootConfig,
 ) -> Vec<Vec<f64>> {
     pred.iter()
         .zip(obs)
         .enumerate()
         .map(|(f, (p, o))| {
-            if f % horizon.max(1) == 0 {
+            if !shoot.is_scored(f) {
                 vec![f64::NAN; o.len()]
             } else {
                 p.iter()
@@ -171,6 +172,7 @@ mod tests {
                 obs,
                 initial_qpos: None,
                 initial_qvel: None,
+                anchor_obs: None,
             }],
         };
         let est = noise_levels(&data, 1e-9);
@@ -183,7 +185,15 @@ mod tests {
     fn residuals_skip_anchors_and_shares_point_at_the_wrong_dimension() {
         let obs = vec![vec![0.0, 0.0]; 6];
         let pred: Vec<Vec<f64>> = (0..6).map(|f| vec![0.1, 0.01 * f as f64]).collect();
-        let r = residuals(&pred, &obs, &[0.1, 0.01], 3);
+        let r = residuals(
+            &pred,
+            &obs,
+            &[0.1, 0.01],
+            ShootConfig {
+                horizon: 3,
+                burn_in: 0,
+            },
+        );
         assert!(r[0][0].is_nan() && r[3][1].is_nan());
         assert!((r[1][0] - 1.0).abs() < 1e-12 && (r[2][1] - 4.0).abs() < 1e-12);
         let shares = dimension_shares(std::slice::from_ref(&r), 2);

@@ -23,14 +23,22 @@ pub fn horizon_choice(
     cfg: &DiagnoseConfig,
     train: &[usize],
     shortest: usize,
+    burn_in: usize,
 ) -> Result<HorizonChoice, Sim2RealError> {
     let mut tried = Vec::new();
-    for &h in cfg.horizons.iter().filter(|&&h| h >= 2 && h < shortest) {
+    for &h in cfg
+        .horizons
+        .iter()
+        .filter(|&&h| h >= 2 && burn_in + h < shortest)
+    {
         let ev = Evaluator::new(
             scene,
             data,
             sigma.to_vec(),
-            ShootConfig { horizon: h },
+            ShootConfig {
+                horizon: h,
+                burn_in,
+            },
             commands,
         );
         let nominal = ev.scene_hypothesis(&[]);
@@ -122,8 +130,8 @@ fn additions<'c>(
         .collect()
 }
 
-/// Starts from the best-ranked candidate and adds effects while the held-out discrepancy
-/// stands above `cfg.explained_ratio` × `floor` and each addition removes at least
+/// Starts from the best-ranked candidate and adds effects while `explained` (the
+/// verdict's test, cheaply) rejects the current set and each addition removes at least
 /// `cfg.min_gain` of the gap above `floor` (the first effect must do so against the
 /// nominal model's `base_held`). The first addition is searched from the `cfg.beam` best
 /// singles (additions to the runners-up among the `cfg.addition_pool` best singles), (a pair's best single is often a compromise that neither of its effects is);
@@ -138,6 +146,7 @@ pub fn forward_select<'c>(
     train: &[usize],
     held: &[usize],
     cfg: &DiagnoseConfig,
+    explained: &dyn Fn(&[&Candidate], &[f64], f64) -> bool,
 ) -> Selected {
     let mut steps = Vec::new();
     let none = |steps| Selected {
@@ -184,7 +193,7 @@ pub fn forward_select<'c>(
         .take(cfg.addition_pool)
         .filter_map(lookup)
         .collect();
-    while terms.len() < cfg.max_effects && current > cfg.explained_ratio * floor {
+    while terms.len() < cfg.max_effects && !explained(&terms, &values, current) {
         // Per base set, its `cfg.pair_jobs` best additions by screening.
         let best_of = |mut s: Vec<(f64, Job<'c>)>| -> Vec<Job<'c>> {
             s.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -200,6 +209,34 @@ pub fn forward_select<'c>(
                     (r.value, &pool)
                 };
                 jobs.extend(best_of(additions(ev, from, &[c], &[v], screen_eps)));
+            }
+            // The best singles also in pairs, both fitted from their single values at
+            // once: two effects on one joint (a gain and a friction) compensate each other,
+            // so neither shows as an addition with the other held at its single fit.
+            let singles: Vec<(&Candidate, f64)> = ranked
+                .iter()
+                .take(cfg.beam.max(2))
+                .filter_map(|r| Some((lookup(r)?, r.value)))
+                .collect();
+            for (i, a) in singles.iter().enumerate() {
+                for b in &singles[i + 1..] {
+                    let dup = jobs.iter().any(|j| {
+                        j.terms.len() == 2
+                            && j.terms.iter().any(|t| std::ptr::eq(*t, a.0))
+                            && j.terms.iter().any(|t| std::ptr::eq(*t, b.0))
+                    });
+                    if !dup {
+                        let first = if std::ptr::eq(a.0, c1) {
+                            values[0]
+                        } else {
+                            a.1
+                        };
+                        jobs.push(Job {
+                            terms: vec![a.0, b.0],
+                            init: vec![first, b.1],
+                        });
+                    }
+                }
             }
         } else {
             jobs = best_of(additions(ev, &everything, &terms, &values, screen_eps));

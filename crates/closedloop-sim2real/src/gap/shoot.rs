@@ -12,10 +12,21 @@
 //!
 //! Commands come from the recording ([`Commands::Replay`], open loop within a segment) or
 //! from a policy run on the predicted observations ([`Commands::Policy`], closed loop;
-//! Sec. 7.4.5: a gap can hide in how the policy reacts to the simulated state). Commands
-//! before the first frame are taken as the first frame's (the robot held its first command
-//! while at rest). It does not score predictions; see the callers.
+//! Sec. 7.4.5: a gap can hide in how the policy reacts to the simulated state).
+//!
+//! Unknown history: what an actuator received, or a sensor read, before the first frame
+//! is not in the recording. The first [`ShootConfig::burn_in`] frames (as long as the
+//! longest candidate delay, and the velocity window below) are simulated from frame 0
+//! with the first frame's command standing in for the unknown ones, but neither anchored
+//! nor scored; the first scored segment starts at the burn-in frame, by which time every
+//! applied command and every reading comes from the recording.
+//!
+//! Position-only joints: where a joint's position is observed and its velocity is not,
+//! the anchor's velocity is the slope of a least-squares quadratic through the last
+//! [`VELOCITY_WINDOW`] (bias- and delay-corrected) positions — past frames only.
+//! It does not score predictions; see the callers.
 
+use super::velocity::{VELOCITY_WINDOW, slope_weights};
 use crate::Sim2RealError;
 use crate::recorded::{RealData, RealEpisode};
 use closedloop_sim::{Override, Scene, Shooter};
@@ -50,13 +61,38 @@ impl Runtime {
 pub struct ShootConfig {
     /// Frames per segment (re-anchoring period).
     pub horizon: usize,
+    /// Frames at the episode's start that are neither anchors (after frame 0) nor scored:
+    /// what an actuator received or a sensor read before the recording began is unknown,
+    /// so a delay or a velocity estimate from past positions cannot be judged there. The
+    /// first scored segment is anchored at this frame.
+    pub burn_in: usize,
+}
+
+impl ShootConfig {
+    /// Whether frame `f` is a segment start (where the prediction is the observation).
+    pub fn is_anchor(&self, f: usize) -> bool {
+        f == 0 || (f >= self.burn_in && (f - self.burn_in) % self.horizon.max(1) == 0)
+    }
+
+    /// Whether frame `f`'s prediction is scored.
+    pub fn is_scored(&self, f: usize) -> bool {
+        f >= self.burn_in && !self.is_anchor(f)
+    }
+
+    /// The segment starts of an episode of `frames` frames, in order.
+    pub fn anchors(&self, frames: usize) -> Vec<usize> {
+        (0..frames).filter(|&f| self.is_anchor(f)).collect()
+    }
 }
 
 impl Default for ShootConfig {
     /// 10 frames: 0.2 s at 50 Hz — long enough for friction, damping and delays to show,
-    /// short enough that a correct model's prediction does not drift.
+    /// short enough that a correct model's prediction does not drift; no burn-in.
     fn default() -> Self {
-        Self { horizon: 10 }
+        Self {
+            horizon: 10,
+            burn_in: 0,
+        }
     }
 }
 
@@ -172,6 +208,22 @@ pub fn predict(
     cfg: ShootConfig,
     commands: Commands<'_>,
 ) -> Result<Prediction, Sim2RealError> {
+    predict_disturbed(scene, overrides, rt, data, ep, cfg, commands, None)
+}
+
+/// [`predict`] with a generalised force `forces[f]` (nv values) acting during frame `f`
+/// — process noise for the parametric bootstrap of [`super::noise_model`].
+#[allow(clippy::too_many_arguments)]
+pub fn predict_disturbed(
+    scene: &Scene,
+    overrides: &[Override],
+    rt: &Runtime,
+    data: &RealData,
+    ep: &RealEpisode,
+    cfg: ShootConfig,
+    commands: Commands<'_>,
+    forces: Option<&[Vec<f64>]>,
+) -> Result<Prediction, Sim2RealError> {
     let mut sim = Shooter::new(scene, overrides, &data.names)?;
     let (nu, nobs, frames) = (sim.nu(), data.names.len(), ep.obs.len());
     if rt.actuator_delay_s.len() != nu
@@ -197,7 +249,17 @@ pub fn predict(
     let common = common_delay(rt);
     let common_steps = (common / dt).round() as usize;
     let rate_of = rate_columns(&data.names);
-    // The frame whose command is applied at simulator step s (from the episode's start).
+    // Joints observed by position only: their velocity at an anchor is estimated from
+    // the past positions (never from the frames the prediction is scored on).
+    let estimated: Vec<(usize, usize)> = sim
+        .position_dofs()
+        .into_iter()
+        .enumerate()
+        .filter_map(|(k, d)| Some((k, d?)))
+        .filter(|&(k, _)| rate_of[k].is_none())
+        .collect();
+    // The frame whose command is applied at simulator step s (from the episode's start);
+    // before the recording, the first frame's (only burn-in frames, unscored, see it).
     let issued = |s: usize, a: usize| -> usize {
         (s.saturating_sub(delay_steps[a] + common_steps) / data.frame_skip).min(frames - 1)
     };
@@ -207,14 +269,17 @@ pub fn predict(
         .map(|d| ((d.max(0.0) - common).max(0.0) / dt).round() as usize)
         .collect();
     let max_lag = sensor_delay_steps.iter().copied().max().unwrap_or(0);
-    let horizon = cfg.horizon.max(1);
+    let anchors = cfg.anchors(frames);
+    // Anchors (and the past frames they are built from) come from `anchor_obs` when given.
+    let src: &[Vec<f64>] = ep.anchor_obs.as_deref().unwrap_or(&ep.obs);
     let mut pred = vec![vec![0.0; nobs]; frames];
     let mut contact = vec![false; frames];
     let mut ctrl = vec![0.0; nu];
+    let zero = vec![0.0; sim.nv()];
     // Closed loop: the policy's commands of the current segment, from its start frame on.
-    let mut own: Vec<Vec<f64>> = Vec::with_capacity(horizon);
-    for start in (0..frames).step_by(horizon) {
-        let anchor = corrected(&ep.obs, start, rt, common, frame_s, &rate_of);
+    let mut own: Vec<Vec<f64>> = Vec::with_capacity(cfg.horizon.max(cfg.burn_in));
+    for (i, &start) in anchors.iter().enumerate() {
+        let anchor = corrected(src, start, rt, common, frame_s, &rate_of);
         if start == 0 {
             sim.start(
                 ep.initial_qpos.as_deref(),
@@ -223,6 +288,21 @@ pub fn predict(
             )?;
         } else {
             sim.anchor(&anchor, true);
+            let n = (start + 1).min(VELOCITY_WINDOW);
+            let w = slope_weights(n);
+            let velocities: Vec<(usize, f64)> = estimated
+                .iter()
+                .map(|&(k, dof)| {
+                    let v: f64 = (0..n)
+                        .map(|j| {
+                            w[j] * corrected(src, start + 1 + j - n, rt, common, frame_s, &rate_of)
+                                [k]
+                        })
+                        .sum();
+                    (dof, v / frame_s)
+                })
+                .collect();
+            sim.set_velocities(&velocities);
         }
         // True values per simulator step, for delayed sensors: before the anchor, a ramp
         // from the reading (the value one delay ago) to the anchor's hypothesised value.
@@ -235,7 +315,7 @@ pub fn predict(
                         if own == 0.0 {
                             return anchor[k];
                         }
-                        let reading = ep.obs[start][k] - rt.sensor_bias[k];
+                        let reading = src[start][k] - rt.sensor_bias[k];
                         anchor[k] - back / own * (anchor[k] - reading)
                     })
                     .collect()
@@ -250,10 +330,10 @@ pub fn predict(
                 .collect()
         };
         // At the anchor the reported value is the observation itself.
-        pred[start] = ep.obs[start].clone();
+        pred[start] = src[start].clone();
         own.clear();
-        let end = (start + horizon).min(frames);
-        for f in start..end.saturating_sub(1) {
+        let end = anchors.get(i + 1).copied().unwrap_or(frames);
+        for f in start..end - 1 {
             if let Commands::Policy(policy) = commands {
                 let u = policy(&pred[f]);
                 if u.len() != nu {
@@ -264,6 +344,7 @@ pub fn predict(
                 }
                 own.push(u);
             }
+            sim.set_applied(forces.and_then(|x| x.get(f)).unwrap_or(&zero));
             for sub in 0..data.frame_skip {
                 let s = f * data.frame_skip + sub;
                 for (a, c) in ctrl.iter_mut().enumerate() {

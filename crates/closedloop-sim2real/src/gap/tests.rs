@@ -146,6 +146,7 @@ mod shooting {
                 actions,
                 initial_qpos: None,
                 initial_qvel: None,
+                anchor_obs: None,
             }],
         }
     }
@@ -161,7 +162,10 @@ mod shooting {
     fn the_true_hypothesis_reproduces_the_data_and_a_wrong_one_does_not() {
         let scene = Scene::load("gap_arm_v1").expect("scene");
         let none = Runtime::none(3, 6);
-        let cfg = ShootConfig { horizon: 10 };
+        let cfg = ShootConfig {
+            horizon: 10,
+            burn_in: 0,
+        };
         // Nominal data, nominal model: exact at every horizon.
         let d = record(&scene, &[], 0);
         let ep = &d.episodes[0];
@@ -172,7 +176,10 @@ mod shooting {
                 &none,
                 &d,
                 ep,
-                ShootConfig { horizon: h },
+                ShootConfig {
+                    horizon: h,
+                    burn_in: 0,
+                },
                 Commands::Replay,
             )
             .expect("p")

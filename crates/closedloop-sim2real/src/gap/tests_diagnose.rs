@@ -67,6 +67,7 @@ fn record(scene: &Scene, overrides: &[Override], episodes: usize, frames: usize)
             actions,
             initial_qpos: None,
             initial_qvel: None,
+            anchor_obs: None,
         });
     }
     RealData {
@@ -158,6 +159,7 @@ fn effects_become_the_documented_overrides_and_runtime_effects() {
             actions: vec![vec![1.0, -0.5]; 3],
             initial_qpos: None,
             initial_qvel: None,
+            anchor_obs: None,
         }],
     };
     let cands = catalog(&scene, &names, &DataScales::measure(&scene, &data));

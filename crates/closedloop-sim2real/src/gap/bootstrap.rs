@@ -1,0 +1,224 @@
+//! The verdict's statistical test: a parametric bootstrap under the model being judged.
+//!
+//! H0: the recording is the model (nominal or corrected) plus the fitted noise
+//! ([`super::noise_model`]: measurement noise per dimension, process noise per dof). Each
+//! draw simulates a synthetic recording from H0 — every shooting segment from the
+//! recorded anchor, the recorded (or policy) commands, fresh process noise, then fresh
+//! measurement noise on every frame; its anchors are read from the recording plus fresh
+//! noise (an anchor built from past frames would otherwise straddle the seam between two
+//! synthetic segments, which a real recording does not have) — *re-fits* the model's effect magnitudes on the
+//! synthetic training episodes (golden-section polish from the fitted values, as the
+//! diagnosis does) and scores the re-fitted model on the synthetic held-out episodes
+//! exactly as the real ones are scored. The real held-out discrepancy is compared with
+//! those draws: `z = (D − mean) / sd` with the spread inflated by √(1 + 1/B) for the
+//! estimated moments, one-sided `p = 1 − Φ(z)`, and the empirical share of draws at or
+//! above `D`. Because the null distribution comes from the fitted noise model rather
+//! than from a threshold tuned on one generator, it carries over to other noise levels
+//! and kinds (per-dimension levels, noise that enters the loop).
+//!
+//! It does not choose effects; [`super::diagnose`] does and calls this for the verdict.
+
+use super::effects::Candidate;
+use super::evaluate::Evaluator;
+use super::fit::polish;
+use super::noise_model::NoiseModel;
+use super::shoot::predict_disturbed;
+use crate::recorded::RealData;
+use closedloop_core::seed::{rng_from_seed, standard_normal};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// The outcome of one test.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TestResult {
+    /// What was tested (`nominal` or the corrected model's effects).
+    pub model: String,
+    /// The real held-out discrepancy.
+    pub statistic: f64,
+    /// Mean of the bootstrap draws' held-out discrepancies.
+    pub null_mean: f64,
+    /// Their standard deviation.
+    pub null_sd: f64,
+    /// (statistic − mean) / (sd · √(1 + 1/draws)).
+    pub z: f64,
+    /// One-sided p-value of the normal approximation.
+    pub p_value: f64,
+    /// Share of the draws at or above the statistic ((1 + count) / (1 + draws)).
+    pub p_empirical: f64,
+    /// Bootstrap draws.
+    pub draws: usize,
+    /// Whether the draws re-fitted the effect magnitudes.
+    pub refit: bool,
+}
+
+impl TestResult {
+    /// Whether H0 stands at level `alpha`.
+    pub fn accepts(&self, alpha: f64) -> bool {
+        self.p_value >= alpha
+    }
+}
+
+/// Standard normal upper tail, 1 − Φ(z) (Abramowitz–Stegun 7.1.26 on erfc; |error| < 2e-7).
+pub fn upper_tail(z: f64) -> f64 {
+    let x = z.abs() / std::f64::consts::SQRT_2;
+    let t = 1.0 / (1.0 + 0.327_591_1 * x);
+    let poly = t
+        * (0.254_829_592
+            + t * (-0.284_496_736
+                + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
+    let erfc = poly * (-x * x).exp();
+    if z >= 0.0 {
+        0.5 * erfc
+    } else {
+        1.0 - 0.5 * erfc
+    }
+}
+
+/// One synthetic recording of `episodes` under `terms` at `values` with `noise`; the
+/// other episodes are copied. `None` if the scene diverged.
+fn synthetic(
+    ev: &Evaluator<'_>,
+    terms: &[&Candidate],
+    values: &[f64],
+    noise: &NoiseModel,
+    episodes: &[usize],
+    seed: u64,
+) -> Option<RealData> {
+    let h: Vec<(&Candidate, f64)> = terms.iter().copied().zip(values.iter().copied()).collect();
+    let (ov, rt) = ev.scene_hypothesis(&h);
+    let data = ev.data;
+    let made: Vec<Option<(usize, Vec<Vec<f64>>, Vec<Vec<f64>>)>> = episodes
+        .par_iter()
+        .map(|&e| {
+            let ep = &data.episodes[e];
+            let mut rng = rng_from_seed(seed ^ (e as u64).wrapping_mul(0x9E37_79B9));
+            let forces: Vec<Vec<f64>> = (0..ep.obs.len())
+                .map(|_| {
+                    noise
+                        .process
+                        .iter()
+                        .map(|p| p * standard_normal(&mut rng))
+                        .collect()
+                })
+                .collect();
+            let truth = predict_disturbed(
+                ev.scene,
+                &ov,
+                &rt,
+                data,
+                ep,
+                ev.shoot,
+                ev.commands,
+                Some(&forces),
+            )
+            .ok()?;
+            let mut noisy = |rows: &[Vec<f64>]| -> Vec<Vec<f64>> {
+                rows.iter()
+                    .map(|row| {
+                        row.iter()
+                            .zip(&noise.measurement)
+                            .map(|(v, s)| v + s * standard_normal(&mut rng))
+                            .collect()
+                    })
+                    .collect()
+            };
+            let obs = noisy(&truth.obs);
+            // Anchors from the real frames plus fresh noise: the synthetic world's state at
+            // an anchor is the recorded one, and anchors built from past frames then see
+            // the recording's continuity rather than the seams between synthetic segments.
+            let anchors = noisy(&ep.obs);
+            Some((e, obs, anchors))
+        })
+        .collect();
+    let mut out = data.clone();
+    for m in made {
+        let (e, obs, anchors) = m?;
+        out.episodes[e].obs = obs;
+        out.episodes[e].anchor_obs = Some(anchors);
+    }
+    Some(out)
+}
+
+/// Tests `terms` at `values` (none: the nominal model) on the real held-out discrepancy
+/// `statistic`, with `draws` bootstrap draws under `noise`; the draws re-fit the values
+/// on `train` with `polish_steps` golden-section evaluations per effect (0: no re-fit).
+/// `None` if every draw diverged.
+#[allow(clippy::too_many_arguments)]
+pub fn test(
+    ev: &Evaluator<'_>,
+    terms: &[&Candidate],
+    values: &[f64],
+    statistic: f64,
+    noise: &NoiseModel,
+    train: &[usize],
+    held: &[usize],
+    draws: usize,
+    polish_steps: usize,
+    seed: u64,
+) -> Option<TestResult> {
+    let everyone: Vec<usize> = train.iter().chain(held).copied().collect();
+    let refit = !terms.is_empty() && polish_steps > 0;
+    let mut scores = Vec::with_capacity(draws);
+    for d in 0..draws.max(2) {
+        let seed_d = seed ^ ((d as u64 + 1) << 40);
+        let Some(fake) = synthetic(ev, terms, values, noise, &everyone, seed_d) else {
+            continue;
+        };
+        let ev_d = Evaluator::new(ev.scene, &fake, ev.sigma.clone(), ev.shoot, ev.commands);
+        let vals = if refit {
+            polish(&ev_d, terms, values, train, polish_steps).0
+        } else {
+            values.to_vec()
+        };
+        let h: Vec<(&Candidate, f64)> = terms.iter().copied().zip(vals).collect();
+        if let Some(s) = ev_d.batch(&[ev_d.scene_hypothesis(&h)], held)[0] {
+            scores.push(s);
+        }
+    }
+    if scores.len() < 2 {
+        return None;
+    }
+    let b = scores.len() as f64;
+    let mean = scores.iter().sum::<f64>() / b;
+    let sd = (scores.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / (b - 1.0)).sqrt();
+    let z = (statistic - mean) / (sd * (1.0 + 1.0 / b).sqrt()).max(1e-12 * mean.abs().max(1.0));
+    let above = scores.iter().filter(|&&s| s >= statistic).count();
+    let model = if terms.is_empty() {
+        "nominal".to_string()
+    } else {
+        terms
+            .iter()
+            .zip(values)
+            .map(|(c, v)| format!("{}:{}={v:.4}", c.effect.name(), c.target))
+            .collect::<Vec<_>>()
+            .join(" + ")
+    };
+    Some(TestResult {
+        model,
+        statistic,
+        null_mean: mean,
+        null_sd: sd,
+        z,
+        p_value: upper_tail(z),
+        p_empirical: (1.0 + above as f64) / (1.0 + b),
+        draws: scores.len(),
+        refit,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::upper_tail;
+
+    #[test]
+    fn the_normal_tail_matches_known_values() {
+        for (z, p) in [
+            (0.0, 0.5),
+            (1.0, 0.158_655_3),
+            (2.326_35, 0.01),
+            (-1.0, 0.841_344_7),
+        ] {
+            assert!((upper_tail(z) - p).abs() < 1e-6, "z {z}: {}", upper_tail(z));
+        }
+    }
+}
