@@ -22,6 +22,7 @@ use super::effects::Candidate;
 use super::evaluate::Evaluator;
 use super::fit::polish;
 use super::noise_model::NoiseModel;
+use super::score::add_noise;
 use super::shoot::predict_disturbed;
 use crate::recorded::RealData;
 use closedloop_core::seed::{rng_from_seed, standard_normal};
@@ -113,14 +114,9 @@ fn synthetic(
             )
             .ok()?;
             let mut noisy = |rows: &[Vec<f64>]| -> Vec<Vec<f64>> {
-                rows.iter()
-                    .map(|row| {
-                        row.iter()
-                            .zip(&noise.measurement)
-                            .map(|(v, s)| v + s * standard_normal(&mut rng))
-                            .collect()
-                    })
-                    .collect()
+                let mut rows = rows.to_vec();
+                add_noise(&mut rows, &noise.measurement, &mut rng);
+                rows
             };
             let obs = noisy(&truth.obs);
             // Anchors from the real frames plus fresh noise: the synthetic world's state at

@@ -15,11 +15,11 @@
 //! true model (an impact that a noisy anchor shifts) must not outweigh the rest.
 
 use super::hypothesis::{Hypothesis, realize};
-use super::score::residuals;
+use super::score::{add_noise, residuals};
 use super::shoot::{Commands, Prediction, Runtime, ShootConfig, predict};
 use crate::Sim2RealError;
 use crate::recorded::{RealData, RealEpisode};
-use closedloop_core::seed::{rng_from_seed, standard_normal};
+use closedloop_core::seed::rng_from_seed;
 use closedloop_sim::{Override, Scene};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -252,11 +252,7 @@ impl<'a> Evaluator<'a> {
                     let ep = &self.data.episodes[e];
                     let mut rng = rng_from_seed(0x5EED ^ (round << 40) ^ e as u64);
                     let mut noisy = ep.clone();
-                    for row in &mut noisy.obs {
-                        for (v, s) in row.iter_mut().zip(&sigma) {
-                            *v += s * standard_normal(&mut rng);
-                        }
-                    }
+                    add_noise(&mut noisy.obs, &sigma, &mut rng);
                     let (moved, b) = (run(&noisy)?, b.as_ref()?);
                     let mut acc = vec![0.0; n];
                     let mut count = 0.0f64;
@@ -297,11 +293,7 @@ impl<'a> Evaluator<'a> {
                 let base = self.predict_episode(h, ep).ok()?;
                 let mut rng = rng_from_seed(seed ^ ((d as u64) << 32) ^ e as u64);
                 let mut noisy = ep.clone();
-                for row in &mut noisy.obs {
-                    for (v, s) in row.iter_mut().zip(&self.sigma) {
-                        *v += s * standard_normal(&mut rng);
-                    }
-                }
+                add_noise(&mut noisy.obs, &self.sigma, &mut rng);
                 let moved = self.predict_episode(h, &noisy).ok()?;
                 Some(residuals(&moved.obs, &base.obs, &self.sigma, self.shoot))
             })

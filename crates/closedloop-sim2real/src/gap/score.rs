@@ -108,6 +108,16 @@ pub fn residuals(
         .collect()
 }
 
+/// Adds white noise of standard deviation `sigma[k]` to column `k` of every row, drawn
+/// row by row from `rng` (a bootstrap's fresh measurement noise).
+pub fn add_noise(rows: &mut [Vec<f64>], sigma: &[f64], rng: &mut closedloop_core::seed::Rng) {
+    for row in rows {
+        for (v, s) in row.iter_mut().zip(sigma) {
+            *v += s * closedloop_core::seed::standard_normal(rng);
+        }
+    }
+}
+
 /// Mean of the finite values (NaN when there are none): residual tables mark anchors and
 /// missing frames with NaN.
 pub fn finite_mean(values: impl IntoIterator<Item = f64>) -> f64 {
