@@ -175,4 +175,31 @@ fn bad_gap_input_fails_with_one_line_and_no_report() {
         &["--holdout", "1.5"],
         "--holdout must be in (0, 1)",
     );
+    // Episodes shorter than the burn-in (the longest candidate delay) plus one segment.
+    let short = tmp.path().join("short");
+    generate(&short, None, 2, 15, 2);
+    closedloop()
+        .args(["gap", "diagnose", "--scene", "gap_arm_v1", "--real"])
+        .arg(&short)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .failure()
+        .stderr(contains("the shortest episode has 15 frames"));
+    assert!(!out.exists(), "a failed diagnosis left {:?}", entries(&out));
+    // A non-empty --out is kept as it is unless --overwrite is given.
+    std::fs::create_dir_all(&out).expect("mkdir");
+    std::fs::write(out.join("notes.txt"), "mine").expect("write");
+    closedloop()
+        .args(["gap", "diagnose", "--scene", "gap_arm_v1", "--real"])
+        .arg(&data)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .failure()
+        .stderr(contains("pass --overwrite"));
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).expect("kept"),
+        "mine"
+    );
 }

@@ -81,11 +81,22 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
             t.refit
         )?;
     }
+    if let Some(z) = v.test.improvement_z {
+        writeln!(
+            md,
+            "The corrected model fits the held-out segments better than the nominal one by a paired z of {z:.2} (at {} or more there is a gap, whatever the nominal test says).\n",
+            closedloop_sim2real::gap::DiagnoseConfig::default().tie_z
+        )?;
+    }
     let noise: Vec<String> = d
         .noise
         .iter()
         .zip(&d.noise_model.measurement)
-        .map(|((n, _), m)| format!("{n} {m:.2e}"))
+        .zip(&d.noise_model.grid)
+        .map(|(((n, _), m), g)| match g {
+            Some(g) => format!("{n} {m:.2e} (on a {:.2e} grid)", g.step),
+            None => format!("{n} {m:.2e}"),
+        })
         .collect();
     let process: Vec<String> = d
         .noise_model

@@ -4,10 +4,14 @@
 //! ([`super::noise_model`]: measurement noise per dimension, process noise per dof). Each
 //! draw simulates a synthetic recording from H0 — every shooting segment from the
 //! recorded anchor, the recorded (or policy) commands, fresh process noise, then fresh
-//! measurement noise on every frame; its anchors are read from the recording plus fresh
+//! measurement noise on every frame. Its anchors are read from the recording plus fresh
 //! noise (an anchor built from past frames would otherwise straddle the seam between two
-//! synthetic segments, which a real recording does not have) — *re-fits* the model's effect magnitudes on the
-//! synthetic training episodes (golden-section polish from the fitted values, as the
+//! synthetic segments, which a real recording does not have). Where an anchor is built
+//! from earlier frames — joints observed by position only, or a hypothesised sensor
+//! delay — each segment is instead simulated from that window's start
+//! ([`super::shoot::Disturbance::lead_in`]) so that the synthetic past readings, and the
+//! state estimated from them, are consistent with the synthetic state. Each draw then
+//! *re-fits* the model's effect magnitudes on the synthetic training episodes (golden-section polish from the fitted values, as the
 //! diagnosis does) and scores the re-fitted model on the synthetic held-out episodes
 //! exactly as the real ones are scored. The real held-out discrepancy is compared with
 //! those draws: `z = (D − mean) / sd` with the spread inflated by √(1 + 1/B) for the
@@ -18,12 +22,12 @@
 //!
 //! It does not choose effects; [`super::diagnose`] does and calls this for the verdict.
 
-use super::effects::Candidate;
+use super::effects::{Candidate, Effect};
 use super::evaluate::Evaluator;
 use super::fit::polish;
 use super::noise_model::NoiseModel;
-use super::score::add_noise;
-use super::shoot::predict_disturbed;
+use super::shoot::{Disturbance, predict_disturbed};
+use super::velocity::{VELOCITY_WINDOW, position_only};
 use crate::recorded::RealData;
 use closedloop_core::seed::{rng_from_seed, standard_normal};
 use rayon::prelude::*;
@@ -75,6 +79,24 @@ pub fn upper_tail(z: f64) -> f64 {
     }
 }
 
+/// Frames of simulated past each synthetic segment needs before its anchor: the anchor
+/// is built from earlier frames where joints are observed by position only (the velocity
+/// window) or a sensor delay is hypothesised (the readings one delay back, and one more
+/// for the rate); 0 where the anchor is read off its own frame.
+fn lead_in(terms: &[&Candidate], values: &[f64], data: &RealData) -> usize {
+    let mut frames = if position_only(&data.names).is_empty() {
+        0
+    } else {
+        VELOCITY_WINDOW - 1
+    };
+    for (c, v) in terms.iter().zip(values) {
+        if c.effect == Effect::SensorDelay && *v > 0.0 {
+            frames = frames.max((v * data.fps).ceil() as usize + 1);
+        }
+    }
+    frames
+}
+
 /// One synthetic recording of `episodes` under `terms` at `values` with `noise`; the
 /// other episodes are copied. `None` if the scene diverged.
 fn synthetic(
@@ -88,6 +110,7 @@ fn synthetic(
     let h: Vec<(&Candidate, f64)> = terms.iter().copied().zip(values.iter().copied()).collect();
     let (ov, rt) = ev.scene_hypothesis(&h);
     let data = ev.data;
+    let lead_in = lead_in(terms, values, data);
     let made: Vec<Option<(usize, Vec<Vec<f64>>, Vec<Vec<f64>>)>> = episodes
         .par_iter()
         .map(|&e| {
@@ -110,19 +133,32 @@ fn synthetic(
                 ep,
                 ev.shoot,
                 ev.commands,
-                Some(&forces),
+                Disturbance {
+                    forces: Some(&forces),
+                    lead_in,
+                },
             )
             .ok()?;
-            let mut noisy = |rows: &[Vec<f64>]| -> Vec<Vec<f64>> {
-                let mut rows = rows.to_vec();
-                add_noise(&mut rows, &noise.measurement, &mut rng);
+            let mut obs = truth.obs;
+            let mut after_obs = rng.clone();
+            noise.measure(&mut obs, &mut after_obs);
+            let anchors = if lead_in > 0 {
+                // Each segment's past simulated from `lead_in` frames before its anchor,
+                // with the same measurement noise as the frames it shares with `obs`: the
+                // anchor's estimated velocities then err as a real recording's do
+                // (measurement noise, process noise and curvature within the window).
+                let mut lead = truth.lead;
+                noise.measure(&mut lead, &mut rng);
+                lead
+            } else {
+                // Anchors from the real frames plus fresh noise: the synthetic world's
+                // state at an anchor is the recorded one, and anchors built from past
+                // frames then see the recording's continuity rather than the seams
+                // between synthetic segments.
+                let mut rows = ep.obs.clone();
+                noise.measure(&mut rows, &mut after_obs);
                 rows
             };
-            let obs = noisy(&truth.obs);
-            // Anchors from the real frames plus fresh noise: the synthetic world's state at
-            // an anchor is the recorded one, and anchors built from past frames then see
-            // the recording's continuity rather than the seams between synthetic segments.
-            let anchors = noisy(&ep.obs);
             Some((e, obs, anchors))
         })
         .collect();

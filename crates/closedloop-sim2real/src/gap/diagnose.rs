@@ -1,26 +1,30 @@
-//! The diagnosis pipeline: split the episodes, estimate the noise, choose the shooting
-//! horizon, screen and fit every candidate of the effect library on the training
-//! episodes, rank them on the held-out ones with a penalty per parameter, add effects by
-//! greedy forward selection, and give the verdict against the noise floor.
+//! The diagnosis pipeline: check the data ([`super::contract`]), split the episodes,
+//! estimate the noise, choose the shooting horizon, fit and rank every single candidate
+//! of the effect library ([`super::singles`]), add effects by greedy forward selection
+//! while the current model fails a cheap bootstrap test, and give the verdict from the
+//! final parametric-bootstrap tests ([`super::bootstrap`], [`super::verdict`]).
 //!
-//! Ranking score: held-out discrepancy × (1 + `penalty` × parameters). A further effect is
-//! kept only if it removes at least `min_gain` of the remaining held-out discrepancy above
-//! the noise floor. The verdict is *explained* when the chosen effects bring the held-out
-//! discrepancy within `explained_ratio` of the floor, *no gap* when the nominal model is
-//! already there, and *unexplained* otherwise (the localisation is given either way).
+//! A further effect is kept only if it removes at least `min_gain` of the remaining
+//! held-out discrepancy above the floor. The verdict is *no gap* when the nominal model
+//! passes its test at level `alpha`, *explained* when the corrected model does, and
+//! *unexplained* otherwise (the localisation is given either way). It does not write
+//! files (the CLI's `gap` command does).
 
 use super::bootstrap;
-use super::effects::{Candidate, Effect, catalog, find};
+use super::contract::{burn_in, check_length, check_observed, split};
+use super::effects::{Candidate, catalog, find};
 use super::evaluate::Evaluator;
-use super::fit::{FitConfig, Job, refine, screen};
+use super::fit::FitConfig;
+use super::identify;
 use super::locate::{locate, profile};
+use super::noise_bounds;
 use super::noise_model::{self, NoiseModel};
-use super::report::{CandidateResult, Diagnosis, Discrepancies, History, Profiles, VerdictTest};
+use super::report::{Diagnosis, Discrepancies, History, Profiles, VerdictTest};
 use super::scales::DataScales;
 use super::score::noise_levels;
 use super::select::{Selected, forward_select, horizon_choice};
 use super::shoot::{Commands, ShootConfig};
-use super::velocity::VELOCITY_WINDOW;
+use super::singles::{Singles, rank_singles};
 use super::velocity::position_only;
 use crate::Sim2RealError;
 use crate::recorded::RealData;
@@ -97,74 +101,6 @@ impl Default for DiagnoseConfig {
     }
 }
 
-/// Splits episode positions `0..n` into (train, held-out), held-out ≈ `share` of them,
-/// by a seeded shuffle.
-pub fn split(n: usize, share: f64, seed: u64) -> Result<(Vec<usize>, Vec<usize>), Sim2RealError> {
-    let held = (share * n as f64).round() as usize;
-    if held == 0 {
-        return Err(Sim2RealError::Config(format!(
-            "the held-out split is empty: {n} episode(s) × holdout {share} rounds to 0; record more episodes or raise --holdout"
-        )));
-    }
-    if held >= n {
-        return Err(Sim2RealError::Config(format!(
-            "no training episodes: holdout {share} of {n} episode(s) leaves none to fit on"
-        )));
-    }
-    let mut order: Vec<usize> = (0..n).collect();
-    let mut rng = closedloop_core::seed::rng_from_seed(seed);
-    use rand::seq::SliceRandom;
-    order.shuffle(&mut rng);
-    let mut heldout = order[..held].to_vec();
-    let mut train = order[held..].to_vec();
-    heldout.sort_unstable();
-    train.sort_unstable();
-    Ok((train, heldout))
-}
-
-/// The burn-in (frames) that keeps unknown pre-recording history out of the fit and the
-/// score: as long as the longest delay any candidate may take, and the velocity window
-/// where joints are observed by position only.
-pub fn burn_in(cands: &[Candidate], data: &RealData) -> usize {
-    let frame_s = 1.0 / data.fps;
-    let delay = cands
-        .iter()
-        .filter(|c| matches!(c.effect, Effect::ActuatorDelay | Effect::SensorDelay))
-        .map(|c| c.bounds.1)
-        .fold(0.0f64, f64::max);
-    let mut frames = (delay / frame_s - 1e-9).ceil().max(0.0) as usize;
-    if !position_only(&data.names).is_empty() {
-        frames = frames.max(VELOCITY_WINDOW - 1);
-    }
-    frames
-}
-
-/// Every actuated hinge/slide joint must be observed, by position or velocity: the
-/// re-simulation cannot otherwise set (or estimate) its state at an anchor.
-fn check_observed(scene: &Scene, data: &RealData) -> Result<(), Sim2RealError> {
-    let driven: Vec<usize> = closedloop_sim::elements::actuators(&scene.model)
-        .iter()
-        .filter_map(|a| a.joint)
-        .collect();
-    let joints = closedloop_sim::elements::joints(&scene.model);
-    for j in joints
-        .iter()
-        .filter(|j| driven.contains(&j.id))
-        .map(|j| &j.name)
-    {
-        let seen = |k: &str| data.names.iter().any(|n| *n == format!("{k}:{j}"));
-        if !seen("qpos") && !seen("qvel") {
-            return Err(Sim2RealError::Reality {
-                reality: data.label.clone(),
-                reason: format!(
-                    "actuated joint '{j}' is observed neither by position (qpos:{j}) nor by velocity (qvel:{j}); the re-simulation needs at least its position to set or estimate its state"
-                ),
-            });
-        }
-    }
-    Ok(())
-}
-
 /// Diagnoses the gap between `scene` and `data`. `progress` receives one line per stage.
 pub fn diagnose(
     scene: &Scene,
@@ -177,7 +113,6 @@ pub fn diagnose(
     check_observed(scene, data)?;
     let (train, held) = split(data.episodes.len(), cfg.holdout, cfg.seed)?;
     let sigma = noise_levels(data, cfg.noise_floor_share);
-    let shortest = data.episodes.iter().map(|e| e.obs.len()).min().unwrap_or(0);
     let scales = DataScales::measure(scene, data);
     let cands = catalog(scene, &data.names, &scales);
     let burn = burn_in(&cands, data);
@@ -188,19 +123,7 @@ pub fn diagnose(
         .filter(|&h| h >= 2)
         .min()
         .unwrap_or(2);
-    if shortest <= burn + min_h {
-        return Err(Sim2RealError::Reality {
-            reality: data.label.clone(),
-            reason: format!(
-                "the shortest episode has {shortest} frames; the diagnosis needs more than the {burn}-frame burn-in (the longest candidate delay{}) plus one {min_h}-frame segment",
-                if position_only(&data.names).is_empty() {
-                    ""
-                } else {
-                    " or the velocity window"
-                }
-            ),
-        });
-    }
+    let shortest = check_length(data, burn, min_h)?;
     progress("choosing the shooting horizon");
     let horizon = horizon_choice(scene, data, &sigma, commands, cfg, &train, shortest, burn)?;
     let shoot = ShootConfig {
@@ -208,74 +131,12 @@ pub fn diagnose(
         burn_in: burn,
     };
     let ev = Evaluator::new(scene, data, sigma.clone(), shoot, commands);
-    let all: Vec<&Candidate> = cands.iter().collect();
-    let screen_eps = &train[..cfg.fit.screen_episodes.clamp(1, train.len())];
-    progress(&format!(
-        "screening {} candidates on {} episodes",
-        cands.len(),
-        screen_eps.len()
-    ));
-    let screened = screen(&ev, &all, &[], screen_eps);
-    let mut order: Vec<usize> = (0..cands.len())
-        .filter(|&i| screened[i].is_some())
-        .collect();
-    order.sort_by(|&a, &b| {
-        let (sa, sb) = (screened[a].map(|s| s.1), screened[b].map(|s| s.1));
-        sa.unwrap_or(f64::INFINITY)
-            .total_cmp(&sb.unwrap_or(f64::INFINITY))
-    });
-    let top: Vec<usize> = order.iter().copied().take(cfg.fit.refine_top).collect();
-    progress(&format!("refining the best {} with CEM", top.len()));
-    let jobs: Vec<Job<'_>> = top
-        .iter()
-        .map(|&i| Job {
-            terms: vec![&cands[i]],
-            init: vec![screened[i].map_or(cands[i].nominal, |s| s.0)],
-        })
-        .collect();
-    let refined = refine(&ev, &jobs, &[], &train, &cfg.fit);
-    let mut value: Vec<Option<f64>> = screened.iter().map(|s| s.map(|s| s.0)).collect();
-    let mut train_score: Vec<Option<f64>> = vec![None; cands.len()];
-    for (&i, r) in top.iter().zip(&refined) {
-        if let Some((v, s)) = r {
-            value[i] = Some(v[0]);
-            train_score[i] = Some(*s);
-        }
-    }
-    progress("ranking on the held-out episodes");
+    let Singles {
+        results,
+        base_train: base,
+        base_held,
+    } = rank_singles(&ev, &cands, &train, &held, cfg, progress)?;
     let nominal = ev.scene_hypothesis(&[]);
-    let base = ev.batch(std::slice::from_ref(&nominal), &train)[0].ok_or_else(|| {
-        Sim2RealError::Config("the nominal scene diverges on the recorded episodes".into())
-    })?;
-    let base_held = ev.batch(std::slice::from_ref(&nominal), &held)[0].ok_or_else(|| {
-        Sim2RealError::Config("the nominal scene diverges on the held-out episodes".into())
-    })?;
-    let scored: Vec<usize> = (0..cands.len()).filter(|&i| value[i].is_some()).collect();
-    let hyps: Vec<_> = scored
-        .iter()
-        .map(|&i| ev.scene_hypothesis(&[(&cands[i], value[i].unwrap_or(0.0))]))
-        .collect();
-    let held_scores = ev.batch(&hyps, &held);
-    let mut results: Vec<CandidateResult> = scored
-        .iter()
-        .zip(&held_scores)
-        .map(|(&i, h)| CandidateResult {
-            effect: cands[i].effect,
-            target: cands[i].target.clone(),
-            value: value[i].unwrap_or(f64::NAN),
-            nominal: cands[i].nominal,
-            train: train_score[i].or(screened[i].map(|s| s.1)),
-            heldout: *h,
-            heldout_shrink: h.map(|h| 1.0 - h / base_held),
-            refined: top.contains(&i),
-            params: 1,
-        })
-        .collect();
-    let rank = |r: &CandidateResult| {
-        r.heldout
-            .map_or(f64::INFINITY, |h| h * (1.0 + cfg.penalty * r.params as f64))
-    };
-    results.sort_by(|a, b| rank(a).total_cmp(&rank(b)));
     let everyone: Vec<usize> = (0..data.episodes.len()).collect();
     let nv = scene.model.ffi().nv as usize;
     // The selection's noise model: under the best single effect (the nominal model's
@@ -287,8 +148,13 @@ pub fn diagnose(
         .and_then(|r| Some((find(&cands, r.effect, &r.target)?, r.value)))
         .into_iter()
         .collect();
-    let noise_sel = noise_model::fit(&ev, &ev.scene_hypothesis(&best_single), &everyone, cfg.seed)
-        .unwrap_or_else(|| NoiseModel::measurement_only(&sigma, nv));
+    let best_hyp = ev.scene_hypothesis(&best_single);
+    let sigma_sel = ev
+        .one_step_sigma(&best_hyp, &everyone, &sigma)
+        .unwrap_or_else(|| sigma.clone());
+    let noise_sel = noise_bounds::bounds(&ev, &sigma, &sigma_sel)
+        .and_then(|b| noise_model::fit(&ev, &best_hyp, &everyone, &b, cfg.seed))
+        .unwrap_or_else(|| NoiseModel::measurement_only(&sigma, nv, data));
     let null0 = bootstrap::test(
         &ev,
         &[],
@@ -341,8 +207,9 @@ pub fn diagnose(
     let ev = Evaluator::new(scene, data, sigma1.clone(), shoot, commands);
     let base_held = ev.batch(std::slice::from_ref(&nominal), &held)[0].unwrap_or(base_held);
     let after = ev.batch(std::slice::from_ref(&corrected), &held)[0].unwrap_or(f64::NAN);
-    let noise = noise_model::fit(&ev, &corrected, &everyone, cfg.seed)
-        .unwrap_or_else(|| NoiseModel::measurement_only(&sigma1, nv));
+    let noise = noise_bounds::bounds(&ev, &sigma, &sigma1)
+        .and_then(|b| noise_model::fit(&ev, &corrected, &everyone, &b, cfg.seed))
+        .unwrap_or_else(|| NoiseModel::measurement_only(&sigma1, nv, data));
     let terms: Vec<&Candidate> = chosen.iter().map(|c| c.0).collect();
     let values: Vec<f64> = chosen.iter().map(|c| c.1).collect();
     let draws = cfg.test_draws;
@@ -406,6 +273,12 @@ pub fn diagnose(
         before: profile(&before_held),
         after: profile(&after_tables),
     };
+    let improvement_z = (!terms.is_empty())
+        .then(|| {
+            let segs = |h| ev.segment_means(h, &held);
+            identify::paired_z(&segs(&corrected)?, &segs(&nominal)?)
+        })
+        .flatten();
     let test = VerdictTest {
         method: format!(
             "parametric bootstrap under the model judged: {draws} synthetic recordings from the recorded anchors and commands with the fitted noise (measurement per dimension, process per dof), the effect magnitudes re-fitted on each (golden section, {} evaluations per effect), scored on the held-out episodes; one-sided normal p-value of the real held-out discrepancy",
@@ -414,6 +287,7 @@ pub fn diagnose(
         alpha: cfg.alpha,
         corrected: corrected_test,
         nominal: nominal_test,
+        improvement_z,
     };
     let mut verdict = super::verdict::verdict(base_held, after, floor, &effects, test, cfg);
     super::verdict::alternatives(&ev, &cands, &results, &held, cfg, &mut verdict);

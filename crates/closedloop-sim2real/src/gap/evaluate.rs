@@ -245,7 +245,7 @@ impl<'a> Evaluator<'a> {
             .collect();
         let mut sigma: Vec<f64> = ceiling.to_vec();
         for round in 0..4u64 {
-            let carried: Vec<Option<Vec<f64>>> = episodes
+            let carried: Vec<Option<Vec<Vec<f64>>>> = episodes
                 .par_iter()
                 .zip(&base)
                 .map(|(&e, b)| {
@@ -254,21 +254,27 @@ impl<'a> Evaluator<'a> {
                     let mut noisy = ep.clone();
                     add_noise(&mut noisy.obs, &sigma, &mut rng);
                     let (moved, b) = (run(&noisy)?, b.as_ref()?);
-                    let mut acc = vec![0.0; n];
-                    let mut count = 0.0f64;
-                    for f in (0..ep.obs.len()).filter(|&f| cfg.is_scored(f)) {
-                        for (k, a) in acc.iter_mut().enumerate() {
-                            *a += (moved.obs[f][k] - b.obs[f][k]).powi(2);
-                        }
-                        count += 1.0;
-                    }
-                    Some(acc.into_iter().map(|a| a / count.max(1.0)).collect())
+                    let frames = (0..ep.obs.len()).filter(|&f| cfg.is_scored(f));
+                    Some(
+                        frames
+                            .map(|f| {
+                                (0..n)
+                                    .map(|k| (moved.obs[f][k] - b.obs[f][k]).abs())
+                                    .collect::<Vec<f64>>()
+                            })
+                            .collect::<Vec<_>>(),
+                    )
                 })
                 .collect();
-            let carried: Vec<Vec<f64>> = carried.into_iter().collect::<Option<_>>()?;
+            let carried: Vec<Vec<Vec<f64>>> = carried.into_iter().collect::<Option<_>>()?;
             sigma = (0..n)
                 .map(|k| {
-                    let c = carried.iter().map(|v| v[k]).sum::<f64>() / carried.len().max(1) as f64;
+                    // The carried share by the same robust estimator as `var1`: under
+                    // contact a perturbed anchor gives a few large errors whose mean
+                    // square would exceed the typical one.
+                    let mut all: Vec<f64> = carried.iter().flatten().map(|row| row[k]).collect();
+                    all.sort_by(f64::total_cmp);
+                    let c = (all.get(all.len() / 2).copied().unwrap_or(0.0) / 0.6745).powi(2);
                     // var1 = σ² + carried(σ): a damped fixed-point step (carried noise can
                     // come from other dimensions, e.g. a contact turning position noise
                     // into velocity).

@@ -5,7 +5,8 @@
 //! - the input contract, a LeRobot dataset checked against any MJCF scene, is
 //!   [`crate::recorded`] (shared with SimOpt's dataset reality).
 //! - [`shoot`]: multiple-shooting prediction of an episode under a hypothesis (model
-//!   overrides plus command delay/deadzone and sensor bias/delay).
+//!   overrides plus command delay/deadzone and sensor bias/delay), with [`reading`] for
+//!   what a biased or delayed sensor reported at an anchor.
 //! - [`score`]: noise levels estimated from the data, noise-normalised residuals, each
 //!   dimension's share of them.
 //! - [`effects`]: the 11-effect library, its candidates per element (and `all`) with
@@ -14,9 +15,12 @@
 //! - [`evaluate`]: parallel scoring of hypotheses, the bootstrap noise floor and the
 //!   model-based noise refinement; [`fit`]: grid screening, CEM, golden-section polish.
 //! - [`noise_model`]: measurement and process noise from the lag profile of a model's
-//!   errors; [`bootstrap`]: the verdict's parametric-bootstrap test with re-fitting;
-//!   [`identify`]: ties between effects and the excitation that would separate them;
+//!   errors within what the data allow ([`noise_bounds`]), with [`quantise`] for
+//!   readings on an encoder's grid; [`bootstrap`]: the
+//!   verdict's parametric-bootstrap test with re-fitting; [`identify`]: ties between effects and the excitation that would separate them;
 //!   [`velocity`]: velocities of position-only joints for the force localisation.
+//! - [`contract`]: the split, the burn-in and what the data must hold; [`singles`]: every
+//!   candidate fitted alone and ranked on the held-out episodes.
 //! - [`select`]: the shooting horizon and greedy forward selection; [`locate`]: shares per
 //!   dimension and phase, onset; [`forces`]: the joints where the missing generalised
 //!   force acts; [`diagnose`]: the pipeline; [`report`]: its result types.
@@ -25,6 +29,7 @@
 //! effects in training envs (`corrected.json` names them).
 
 pub mod bootstrap;
+pub mod contract;
 pub mod diagnose;
 pub mod effects;
 pub mod evaluate;
@@ -33,12 +38,16 @@ pub mod forces;
 pub mod hypothesis;
 pub mod identify;
 pub mod locate;
+pub mod noise_bounds;
 pub mod noise_model;
+pub mod quantise;
+pub mod reading;
 pub mod report;
 pub mod scales;
 pub mod score;
 pub mod select;
 pub mod shoot;
+pub mod singles;
 pub mod velocity;
 pub mod verdict;
 

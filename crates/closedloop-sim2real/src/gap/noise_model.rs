@@ -7,30 +7,41 @@
 //! walk in velocity). So the lag profile of the error variance over the first
 //! [`LAGS`] frames after each anchor identifies both, per dimension and per dof.
 //!
-//! Method: the corrected model predicts every episode in segments of `LAGS + 1` frames;
-//! the robust (median-based) error variance `v[k][lag]` of each dimension at each lag is
-//! the data. Each noise source alone — measurement noise on one dimension at its current
-//! level, process noise on one dof at a unit scale — is simulated once over the same
-//! segments, giving its variance response; non-negative least squares (relative
-//! residuals) of `v` on these responses gives each source's variance multiplier. It is a
+//! Method: the corrected model predicts every episode in segments as long as the test's
+//! (at least `LAGS + 1` frames); the robust (median-based) error variance `v[k][lag]` of
+//! each dimension at each lag is the data. Each noise source alone — measurement noise on
+//! one dimension at its current level, process noise on one dof at a unit scale — is
+//! simulated once over the same segments, giving its variance response by the same
+//! robust estimator (under contact a perturbed anchor gives a few large errors that a
+//! mean square would count and the data's median does not). Bounded least squares
+//! (relative residuals, the bounds of [`super::noise_bounds`]) of `v` over the first
+//! [`LAGS`] lags on these responses gives each source's variance multiplier. It is a
 //! linearisation (small noise), and at short lags a model error looks like noise: the
-//! verdict's test then judges the longer shooting horizon, where the two part. Where the
-//! lag shapes are nearly collinear (joints observed by position only, whose anchor
-//! velocities come from differences) the fit can put too much into process noise; the
+//! verdict's test then judges the longer shooting horizon, where the two part. The
 //! process part is then scaled down until, at the test's horizon, noise alone predicts
-//! no more error than the data show — a null that errs towards rejecting, never
-//! towards accepting any model.
+//! no more error than the data show (within [`CAP_TOLERANCE`]) — a null that errs
+//! towards rejecting rather than towards accepting a model.
 //! It does not decide anything; see [`super::bootstrap`].
 
 use super::evaluate::{Evaluator, Realized};
-use super::shoot::{ShootConfig, predict_disturbed};
+use super::noise_bounds::NoiseBounds;
+use super::quantise::{self, Grid};
+use super::score::add_noise;
+use super::shoot::{Disturbance, ShootConfig, predict_disturbed};
+use crate::recorded::RealData;
 use closedloop_core::seed::{rng_from_seed, standard_normal};
 use closedloop_sim::Shooter;
 use rayon::prelude::*;
 use serde::Serialize;
 
 /// Frames after an anchor whose errors calibrate the noise model.
-pub const LAGS: usize = 3;
+pub const LAGS: usize = 6;
+/// How far (relative) the noise alone may predict above the observed error variance at
+/// the test's horizon: a robust variance from a few hundred segments is good to ~10 %.
+pub const CAP_TOLERANCE: f64 = 0.25;
+/// Share of a dimension's observed variance the process part must reach there for that
+/// dimension to cap it.
+pub const CAP_REACH: f64 = 0.05;
 
 /// Measurement and process noise levels.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -40,14 +51,38 @@ pub struct NoiseModel {
     /// Per dof: process noise, the standard deviation of a generalised force held over
     /// one frame (N or N·m).
     pub process: Vec<f64>,
+    /// Per observed dimension: the grid its readings sit on, if any ([`super::quantise`]);
+    /// its rounding error is part of `measurement`.
+    pub grid: Vec<Option<Grid>>,
 }
 
 impl NoiseModel {
-    /// Measurement noise only.
-    pub fn measurement_only(sigma: &[f64], nv: usize) -> Self {
+    /// Measurement noise only, with `data`'s reading grids.
+    pub fn measurement_only(sigma: &[f64], nv: usize, data: &RealData) -> Self {
         Self {
             measurement: sigma.to_vec(),
             process: vec![0.0; nv],
+            grid: quantise::detect(data),
+        }
+    }
+
+    /// Adds fresh measurement noise to `rows` (one per frame), drawn row by row from
+    /// `rng`: white noise, then each gridded dimension snapped to its grid with the white
+    /// part reduced by the rounding's own variance.
+    pub fn measure(&self, rows: &mut [Vec<f64>], rng: &mut closedloop_core::seed::Rng) {
+        let white: Vec<f64> = self
+            .measurement
+            .iter()
+            .zip(&self.grid)
+            .map(|(s, g)| g.map_or(*s, |g| (s * s - g.variance()).max(0.0).sqrt()))
+            .collect();
+        add_noise(rows, &white, rng);
+        for row in rows {
+            for (v, g) in row.iter_mut().zip(&self.grid) {
+                if let Some(g) = g {
+                    *v = g.snap(*v);
+                }
+            }
         }
     }
 }
@@ -57,7 +92,13 @@ type Profile = Vec<Vec<f64>>;
 
 /// Fits the noise model of hypothesis `h` on `episodes`, starting from the measurement
 /// levels of `ev.sigma`; `None` if the scene diverged.
-pub fn fit(ev: &Evaluator<'_>, h: &Realized, episodes: &[usize], seed: u64) -> Option<NoiseModel> {
+pub fn fit(
+    ev: &Evaluator<'_>,
+    h: &Realized,
+    episodes: &[usize],
+    bounds: &NoiseBounds,
+    seed: u64,
+) -> Option<NoiseModel> {
     let data = ev.data;
     let n = data.names.len();
     // Segments as long as the test's: the first LAGS lags calibrate, the last one caps.
@@ -78,7 +119,8 @@ pub fn fit(ev: &Evaluator<'_>, h: &Realized, episodes: &[usize], seed: u64) -> O
         if let Some(o) = obs {
             ep.obs = o.to_vec();
         }
-        predict_disturbed(ev.scene, &h.0, &h.1, data, &ep, cfg, ev.commands, forces).ok()
+        let d = Disturbance { forces, lead_in: 0 };
+        predict_disturbed(ev.scene, &h.0, &h.1, data, &ep, cfg, ev.commands, d).ok()
     };
     let base: Vec<Vec<Vec<f64>>> = episodes
         .par_iter()
@@ -98,34 +140,26 @@ pub fn fit(ev: &Evaluator<'_>, h: &Realized, episodes: &[usize], seed: u64) -> O
     }
     let observed: Profile = observed
         .into_iter()
-        .map(|per| {
-            per.into_iter()
-                .map(|mut v| {
-                    v.sort_by(f64::total_cmp);
-                    (v.get(v.len() / 2).copied().unwrap_or(0.0) / 0.6745).powi(2)
-                })
-                .collect()
-        })
+        .map(|per| per.into_iter().map(robust_variance).collect())
         .collect();
+    // Each source's response by the same robust estimator as the data's: under contact a
+    // perturbed anchor (an object set into the table, a finger off the object) gives a
+    // few large errors whose mean square would dwarf the typical one the data's median
+    // measures, and the fit would then set that source's noise to zero.
     let profile = |moved: Vec<Vec<Vec<f64>>>| -> Profile {
-        let mut acc = vec![vec![0.0; lags]; n];
-        let mut count = vec![0usize; lags];
+        let mut acc: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); lags]; n];
         for (m, b) in moved.iter().zip(&base) {
             for (f, (mf, bf)) in m.iter().zip(b).enumerate() {
                 if let Some(l) = lag(f) {
-                    count[l] += 1;
                     for k in 0..n {
-                        acc[k][l] += (mf[k] - bf[k]).powi(2);
+                        acc[k][l].push((mf[k] - bf[k]).abs());
                     }
                 }
             }
         }
-        for a in &mut acc {
-            for l in 0..lags {
-                a[l] /= count[l].max(1) as f64;
-            }
-        }
-        acc
+        acc.into_iter()
+            .map(|per| per.into_iter().map(robust_variance).collect())
+            .collect()
     };
     // Responses to measurement noise on each dimension (anchor noise carried on, plus
     // the compared frame's own noise).
@@ -174,20 +208,31 @@ pub fn fit(ev: &Evaluator<'_>, h: &Realized, episodes: &[usize], seed: u64) -> O
         .map(|c| c.iter().map(|r| r[..LAGS].to_vec()).collect())
         .collect();
     let short_obs: Profile = observed.iter().map(|r| r[..LAGS].to_vec()).collect();
-    let mut coef = nnls_relative(&short, &short_obs);
+    // The bounds in multiplier units: measurement columns were simulated at `sigma`,
+    // process columns at `scales`.
+    let limits: Vec<(f64, f64)> = (0..n)
+        .map(|i| {
+            let (lo, hi) = bounds.measurement[i];
+            ((lo / sigma[i]).powi(2), (hi / sigma[i]).powi(2))
+        })
+        .chain((0..nv).map(|j| {
+            let hi = bounds.process.get(j).copied().unwrap_or(f64::INFINITY);
+            (0.0, (hi / scales[j].max(1e-300)).powi(2))
+        }))
+        .collect();
+    let mut coef = nnls_bounded(&short, &short_obs, &limits);
     // At the test's horizon the noise alone must not predict more error than the data
     // show (a model error only adds to it): scale the process part down until it fits
-    // under every dimension's observed variance at the last lag.
+    // under every dimension's observed variance at the last lag, within the robust
+    // estimates' sampling error ([`CAP_TOLERANCE`]); dimensions the process part barely
+    // reaches cannot bind (their measurement part alone may sit a little above the data).
     let last = lags - 1;
     let cap = (0..n)
-        .map(|k| {
+        .filter_map(|k| {
             let meas: f64 = (0..n).map(|i| coef[i] * columns[i][k][last]).sum();
             let proc: f64 = (0..nv).map(|j| coef[n + j] * columns[n + j][k][last]).sum();
-            if proc > 0.0 {
-                ((observed[k][last] - meas).max(0.0) / proc).min(1.0)
-            } else {
-                1.0
-            }
+            let room = observed[k][last] * (1.0 + CAP_TOLERANCE) - meas;
+            (proc > CAP_REACH * observed[k][last]).then(|| (room.max(0.0) / proc).min(1.0))
         })
         .fold(1.0f64, f64::min);
     for c in coef.iter_mut().skip(n) {
@@ -200,7 +245,14 @@ pub fn fit(ev: &Evaluator<'_>, h: &Realized, episodes: &[usize], seed: u64) -> O
     Some(NoiseModel {
         measurement,
         process,
+        grid: quantise::detect(data),
     })
+}
+
+/// Variance of a zero-mean normal from its absolute values' median, (median / 0.6745)².
+fn robust_variance(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    (v.get(v.len() / 2).copied().unwrap_or(0.0) / 0.6745).powi(2)
 }
 
 /// Per dof: M_jj × (a velocity-noise level) / frame time — a generalised force that
@@ -243,9 +295,10 @@ fn unit_forces(ev: &Evaluator<'_>, e: usize) -> Option<Vec<f64>> {
     )
 }
 
-/// Non-negative least squares of `target` on `columns` with each equation divided by its
-/// target (relative residuals), by cyclic coordinate descent (small problems).
-fn nnls_relative(columns: &[Profile], target: &[Vec<f64>]) -> Vec<f64> {
+/// Least squares of `target` on `columns` with each equation divided by its target
+/// (relative residuals) and each coefficient within `limits` (lowest, highest), by cyclic
+/// coordinate descent (small problems).
+fn nnls_bounded(columns: &[Profile], target: &[Vec<f64>], limits: &[(f64, f64)]) -> Vec<f64> {
     let rows: Vec<(usize, usize)> = (0..target.len())
         .flat_map(|k| (0..target[k].len()).map(move |l| (k, l)))
         .filter(|&(k, l)| target[k][l] > 0.0)
@@ -258,15 +311,15 @@ fn nnls_relative(columns: &[Profile], target: &[Vec<f64>]) -> Vec<f64> {
     let mut x = vec![0.0; columns.len()];
     // Measurement columns start at their current level (multiplier 1).
     let n = target.len();
-    for v in x.iter_mut().take(n) {
-        *v = 1.0;
+    for (v, (lo, hi)) in x.iter_mut().zip(limits).take(n) {
+        *v = 1.0f64.clamp(*lo, hi.max(*lo));
     }
     let mut r: Vec<f64> = b
         .iter()
         .enumerate()
         .map(|(i, bi)| bi - a.iter().zip(&x).map(|(c, xj)| c[i] * xj).sum::<f64>())
         .collect();
-    for _ in 0..400 {
+    for _ in 0..20000 {
         let mut moved = 0.0f64;
         for j in 0..x.len() {
             let aa: f64 = a[j].iter().map(|v| v * v).sum();
@@ -274,7 +327,8 @@ fn nnls_relative(columns: &[Profile], target: &[Vec<f64>]) -> Vec<f64> {
                 continue;
             }
             let step = a[j].iter().zip(&r).map(|(v, ri)| v * ri).sum::<f64>() / aa;
-            let next = (x[j] + step).max(0.0);
+            let (lo, hi) = limits[j];
+            let next = (x[j] + step).clamp(lo, hi.max(lo));
             let d = next - x[j];
             if d != 0.0 {
                 for (ri, v) in r.iter_mut().zip(&a[j]) {
@@ -284,7 +338,7 @@ fn nnls_relative(columns: &[Profile], target: &[Vec<f64>]) -> Vec<f64> {
                 moved = moved.max(d.abs());
             }
         }
-        if moved < 1e-10 {
+        if moved < 1e-13 {
             break;
         }
     }
@@ -305,11 +359,21 @@ mod tests {
         let target: Vec<Vec<f64>> = (0..2)
             .map(|k| (0..3).map(|l| 2.0 * c1[k][l] + 0.5 * c2[k][l]).collect())
             .collect();
-        let x = nnls_relative(&[c1, c2, c3], &target);
+        let free = [(0.0, f64::INFINITY); 3];
+        let x = nnls_bounded(&[c1, c2, c3], &target, &free);
         assert!(
             (x[0] - 2.0).abs() < 1e-6 && (x[1] - 0.5).abs() < 1e-6,
             "{x:?}"
         );
         assert!(x[2].abs() < 1e-9, "{x:?}");
+        // An upper bound on the second holds; the first takes up what it can.
+        let capped = [(0.0, f64::INFINITY), (0.0, 0.25), (0.0, f64::INFINITY)];
+        let c = [
+            vec![vec![1.0, 1.0, 1.0], vec![0.1, 0.1, 0.1]],
+            vec![vec![0.0, 1.0, 2.0], vec![1.0, 2.0, 4.0]],
+            vec![vec![1.0, 0.0, 0.0], vec![0.0, 0.0, 1.0]],
+        ];
+        let y = nnls_bounded(&c, &target, &capped);
+        assert!((y[1] - 0.25).abs() < 1e-12 && y[0] > 2.0, "{y:?}");
     }
 }

@@ -63,8 +63,14 @@ pub struct VerdictTest {
     pub alpha: f64,
     /// The corrected model's test (the closest effects); `None` when no effect was kept.
     pub corrected: Option<TestResult>,
-    /// The nominal model's test: "no gap" when it stands.
+    /// The nominal model's test: "no gap" when it stands and the corrected model is no
+    /// clearly better.
     pub nominal: Option<TestResult>,
+    /// Paired per-segment z that the corrected model fits the held-out episodes better
+    /// than the nominal one (`None` when no effect was kept). At `tie_z` or more there
+    /// is a gap whatever the nominal test says: its noise model, fitted under the
+    /// corrected model, may then hold a missed effect as noise.
+    pub improvement_z: Option<f64>,
 }
 
 /// The answer.

@@ -134,7 +134,8 @@ fn additions<'c>(
 /// verdict's test, cheaply) rejects the current set and each addition removes at least
 /// `cfg.min_gain` of the gap above `floor` (the first effect must do so against the
 /// nominal model's `base_held`). The first addition is searched from the `cfg.beam` best
-/// singles (additions to the runners-up among the `cfg.addition_pool` best singles), (a pair's best single is often a compromise that neither of its effects is);
+/// singles (additions to the runners-up among the `cfg.addition_pool` best singles: a
+/// pair's best single is often a compromise that neither of its effects is);
 /// later ones from the current set. Every kept set is refitted jointly (CEM) and polished.
 #[allow(clippy::too_many_arguments)]
 pub fn forward_select<'c>(

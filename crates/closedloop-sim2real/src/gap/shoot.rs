@@ -26,6 +26,7 @@
 //! [`VELOCITY_WINDOW`] (bias- and delay-corrected) positions — past frames only.
 //! It does not score predictions; see the callers.
 
+use super::reading::{common_delay, corrected, own_delay, rate_columns};
 use super::velocity::{VELOCITY_WINDOW, slope_weights};
 use crate::Sim2RealError;
 use crate::recorded::{RealData, RealEpisode};
@@ -113,79 +114,9 @@ pub struct Prediction {
     pub obs: Vec<Vec<f64>>,
     /// Per frame: whether the simulation had an active contact during the frame before it.
     pub contact: Vec<bool>,
-}
-
-/// The sensor delay every observed dimension shares, if they all have the same one (s).
-fn common_delay(rt: &Runtime) -> f64 {
-    let first = rt.sensor_delay_s.first().copied().unwrap_or(0.0).max(0.0);
-    if rt
-        .sensor_delay_s
-        .iter()
-        .all(|d| (d.max(0.0) - first).abs() < 1e-12)
-    {
-        first
-    } else {
-        0.0
-    }
-}
-
-/// For each observed dimension, the dimension holding its rate: a `qpos:<joint>`
-/// dimension's `qvel:<joint>`, if observed.
-fn rate_columns(names: &[String]) -> Vec<Option<usize>> {
-    names
-        .iter()
-        .map(|n| {
-            n.strip_prefix("qpos:")
-                .and_then(|j| names.iter().position(|m| *m == format!("qvel:{j}")))
-        })
-        .collect()
-}
-
-/// Column `k` of `obs` at fractional frame `x` (linear interpolation, clamped to frames
-/// `0..=last`, so that callers can keep to the past).
-fn at_frame(obs: &[Vec<f64>], k: usize, x: f64, last: usize) -> f64 {
-    let x = x.clamp(0.0, last as f64);
-    let i = x.floor() as usize;
-    let j = (i + 1).min(last);
-    let w = x - i as f64;
-    obs[i][k] * (1.0 - w) + obs[j][k] * w
-}
-
-/// The hypothesised value of every observed dimension at frame `f` on the simulation's
-/// clock (which runs `common` s behind the frames), from frames ≤ f only — never a later
-/// observation, which the prediction is scored against: the observation minus the bias,
-/// moved on by the dimension's own delay beyond the common one — along its joint's
-/// observed velocity (trapezoid between now and one delay ago), else along its backward
-/// difference.
-fn corrected(
-    obs: &[Vec<f64>],
-    f: usize,
-    rt: &Runtime,
-    common: f64,
-    frame_s: f64,
-    rate_of: &[Option<usize>],
-) -> Vec<f64> {
-    (0..obs[f].len())
-        .map(|k| {
-            let own = own_delay(rt, k, common);
-            let step = match rate_of[k] {
-                _ if own == 0.0 => 0.0,
-                Some(v) => {
-                    let now = obs[f][v] - rt.sensor_bias[v];
-                    let then = at_frame(obs, v, f as f64 - own / frame_s, f) - rt.sensor_bias[v];
-                    0.5 * own * (now + then)
-                }
-                None if f > 0 => own * (obs[f][k] - obs[f - 1][k]) / frame_s,
-                None => 0.0,
-            };
-            obs[f][k] - rt.sensor_bias[k] + step
-        })
-        .collect()
-}
-
-/// Dimension `k`'s sensor delay beyond the common one (s).
-fn own_delay(rt: &Runtime, k: usize, common: f64) -> f64 {
-    (rt.sensor_delay_s[k].max(0.0) - common).max(0.0)
+    /// With a [`Disturbance::lead_in`]: per frame, the lead-in's prediction where the frame
+    /// lies in a segment's lead-in, else the row of `obs`. Empty without one.
+    pub lead: Vec<Vec<f64>>,
 }
 
 fn deadzone(u: f64, d: f64) -> f64 {
@@ -208,11 +139,33 @@ pub fn predict(
     cfg: ShootConfig,
     commands: Commands<'_>,
 ) -> Result<Prediction, Sim2RealError> {
-    predict_disturbed(scene, overrides, rt, data, ep, cfg, commands, None)
+    predict_disturbed(
+        scene,
+        overrides,
+        rt,
+        data,
+        ep,
+        cfg,
+        commands,
+        Disturbance::default(),
+    )
 }
 
-/// [`predict`] with a generalised force `forces[f]` (nv values) acting during frame `f`
-/// — process noise for the parametric bootstrap of [`super::noise_model`].
+/// What a synthetic recording adds to a prediction ([`super::bootstrap`],
+/// [`super::noise_model`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Disturbance<'a> {
+    /// A generalised force `forces[f]` (nv values) acting during frame `f`: process noise.
+    pub forces: Option<&'a [Vec<f64>]>,
+    /// Frames each segment after the burn-in is started before its anchor (at most the
+    /// burn-in): the simulated frames between are returned in [`Prediction::lead`], so a
+    /// synthetic recording has a past consistent with its state at the anchor — what an
+    /// anchor estimated from past positions reads. The anchor frame's own prediction is
+    /// then the simulated value, not the observation.
+    pub lead_in: usize,
+}
+
+/// [`predict`] under a [`Disturbance`].
 #[allow(clippy::too_many_arguments)]
 pub fn predict_disturbed(
     scene: &Scene,
@@ -222,8 +175,9 @@ pub fn predict_disturbed(
     ep: &RealEpisode,
     cfg: ShootConfig,
     commands: Commands<'_>,
-    forces: Option<&[Vec<f64>]>,
+    disturbance: Disturbance<'_>,
 ) -> Result<Prediction, Sim2RealError> {
+    let forces = disturbance.forces;
     let mut sim = Shooter::new(scene, overrides, &data.names)?;
     let (nu, nobs, frames) = (sim.nu(), data.names.len(), ep.obs.len());
     if rt.actuator_delay_s.len() != nu
@@ -278,7 +232,15 @@ pub fn predict_disturbed(
     let zero = vec![0.0; sim.nv()];
     // Closed loop: the policy's commands of the current segment, from its start frame on.
     let mut own: Vec<Vec<f64>> = Vec::with_capacity(cfg.horizon.max(cfg.burn_in));
-    for (i, &start) in anchors.iter().enumerate() {
+    let lead_in = disturbance.lead_in.min(cfg.burn_in);
+    let mut lead_rows: Vec<(usize, Vec<f64>)> = Vec::new();
+    for (i, &anchor_frame) in anchors.iter().enumerate() {
+        // The simulation of this segment starts `lead_in` frames before its anchor.
+        let start = if anchor_frame == 0 {
+            0
+        } else {
+            anchor_frame - lead_in
+        };
         let anchor = corrected(src, start, rt, common, frame_s, &rate_of);
         if start == 0 {
             sim.start(
@@ -329,13 +291,14 @@ pub fn predict_disturbed(
                 })
                 .collect()
         };
-        // At the anchor the reported value is the observation itself.
-        pred[start] = src[start].clone();
-        own.clear();
+        // At the (simulation's) start the reported value is the observation itself.
         let end = anchors.get(i + 1).copied().unwrap_or(frames);
+        let mut seg: Vec<Vec<f64>> = Vec::with_capacity(end - start);
+        seg.push(src[start].clone());
+        own.clear();
         for f in start..end - 1 {
             if let Commands::Policy(policy) = commands {
-                let u = policy(&pred[f]);
+                let u = policy(&seg[f - start]);
                 if u.len() != nu {
                     return Err(Sim2RealError::Config(format!(
                         "the policy gives {} commands; the scene has {nu} actuators",
@@ -345,6 +308,7 @@ pub fn predict_disturbed(
                 own.push(u);
             }
             sim.set_applied(forces.and_then(|x| x.get(f)).unwrap_or(&zero));
+            let mut touched = false;
             for sub in 0..data.frame_skip {
                 let s = f * data.frame_skip + sub;
                 for (a, c) in ctrl.iter_mut().enumerate() {
@@ -356,14 +320,38 @@ pub fn predict_disturbed(
                     *c = deadzone(u, rt.deadzone[a]);
                 }
                 sim.step(&ctrl)?;
-                contact[f + 1] |= sim.contacts() > 0;
+                touched |= sim.contacts() > 0;
                 history.push(sim.read());
                 if history.len() > max_lag + 1 {
                     history.remove(0);
                 }
             }
-            pred[f + 1] = reported(&history);
+            if f + 1 >= anchor_frame {
+                contact[f + 1] |= touched;
+            }
+            seg.push(reported(&history));
+        }
+        for (j, row) in seg.into_iter().enumerate() {
+            let f = start + j;
+            if f < anchor_frame {
+                lead_rows.push((f, row));
+            } else {
+                pred[f] = row;
+            }
         }
     }
-    Ok(Prediction { obs: pred, contact })
+    let lead = if lead_in == 0 {
+        Vec::new()
+    } else {
+        let mut lead = pred.clone();
+        for (f, row) in lead_rows {
+            lead[f] = row;
+        }
+        lead
+    };
+    Ok(Prediction {
+        obs: pred,
+        contact,
+        lead,
+    })
 }

@@ -2,7 +2,8 @@
 //! measurement noise), the effect-to-override mapping and the split's errors. The
 //! benchmark in bench/gap checks the same on data made without any shared code.
 
-use super::diagnose::{DiagnoseConfig, diagnose, split};
+use super::contract::split;
+use super::diagnose::{DiagnoseConfig, diagnose};
 use super::effects::{Effect, catalog};
 use super::fit::FitConfig;
 use super::hypothesis::realize;
@@ -117,7 +118,8 @@ fn a_hidden_damping_is_named_fitted_and_shrinks_the_heldout_gap() {
 #[test]
 fn nominal_data_has_no_gap() {
     let scene = Scene::load("gap_arm_v1").expect("scene");
-    let data = record(&scene, &[], 6, 50);
+    // Enough scored frames after the 13-frame burn-in for the noise model's lag fit.
+    let data = record(&scene, &[], 8, 80);
     let cfg = DiagnoseConfig {
         horizons: vec![10],
         fit: FitConfig {

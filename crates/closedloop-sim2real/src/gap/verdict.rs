@@ -71,7 +71,8 @@ pub fn verdict(
     let ratio = after / floor;
     let stands =
         |t: &Option<super::bootstrap::TestResult>| t.as_ref().is_some_and(|t| t.accepts(cfg.alpha));
-    let no_gap = stands(&test.nominal);
+    let improves = test.improvement_z.is_some_and(|z| z >= cfg.tie_z);
+    let no_gap = stands(&test.nominal) && !improves;
     let explained = !no_gap && !effects.is_empty() && stands(&test.corrected);
     let names: Vec<String> = effects
         .iter()
