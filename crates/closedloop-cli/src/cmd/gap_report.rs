@@ -84,7 +84,7 @@ pub fn report(d: &Diagnosis, scene_arg: &str) -> anyhow::Result<Report> {
     if let Some(z) = v.test.improvement_z {
         writeln!(
             md,
-            "The corrected model fits the held-out segments better than the nominal one by a paired z of {z:.2} (at {} or more there is a gap, whatever the nominal test says).\n",
+            "The corrected model fits the held-out segments better than the nominal one by a paired z of {z:.2} (at {} or more, with a total improvement above √2 of that many nominal bootstrap spreads, there is a gap whatever the nominal test says).\n",
             closedloop_sim2real::gap::DiagnoseConfig::default().tie_z
         )?;
     }

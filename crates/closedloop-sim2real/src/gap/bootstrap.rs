@@ -11,13 +11,15 @@
 //! delay — each segment is instead simulated from that window's start
 //! ([`super::shoot::Disturbance::lead_in`]) so that the synthetic past readings, and the
 //! state estimated from them, are consistent with the synthetic state. Each draw then
-//! *re-fits* the model's effect magnitudes on the synthetic training episodes (golden-section polish from the fitted values, as the
-//! diagnosis does) and scores the re-fitted model on the synthetic held-out episodes
+//! *re-fits* the model's effect magnitudes on the synthetic training episodes
+//! (golden-section polish from the fitted values, as the diagnosis does) and scores the re-fitted model on the synthetic held-out episodes
 //! exactly as the real ones are scored. The real held-out discrepancy is compared with
 //! those draws: `z = (D − mean) / sd` with the spread inflated by √(1 + 1/B) for the
-//! estimated moments, one-sided `p = 1 − Φ(z)`, and the empirical share of draws at or
-//! above `D`. Because the null distribution comes from the fitted noise model rather
-//! than from a threshold tuned on one generator, it carries over to other noise levels
+//! estimated moments, one-sided `p` from Student's t with `B − 1` degrees of freedom (the
+//! predictive distribution of one more draw when mean and spread are estimated from `B`;
+//! [`super::tails`]), and the empirical share of draws at or above `D`. Because the null
+//! distribution comes from the fitted noise model rather than from a threshold tuned on
+//! one generator, it carries over to other noise levels
 //! and kinds (per-dimension levels, noise that enters the loop).
 //!
 //! It does not choose effects; [`super::diagnose`] does and calls this for the verdict.
@@ -27,6 +29,7 @@ use super::evaluate::Evaluator;
 use super::fit::polish;
 use super::noise_model::NoiseModel;
 use super::shoot::{Disturbance, predict_disturbed};
+use super::tails::student_upper;
 use super::velocity::{VELOCITY_WINDOW, position_only};
 use crate::recorded::RealData;
 use closedloop_core::seed::{rng_from_seed, standard_normal};
@@ -46,7 +49,8 @@ pub struct TestResult {
     pub null_sd: f64,
     /// (statistic − mean) / (sd · √(1 + 1/draws)).
     pub z: f64,
-    /// One-sided p-value of the normal approximation.
+    /// One-sided p-value: Student's t with `draws − 1` degrees of freedom at `z` (the
+    /// predictive distribution of one more draw, [`super::tails`]).
     pub p_value: f64,
     /// Share of the draws at or above the statistic ((1 + count) / (1 + draws)).
     pub p_empirical: f64,
@@ -60,22 +64,6 @@ impl TestResult {
     /// Whether H0 stands at level `alpha`.
     pub fn accepts(&self, alpha: f64) -> bool {
         self.p_value >= alpha
-    }
-}
-
-/// Standard normal upper tail, 1 − Φ(z) (Abramowitz–Stegun 7.1.26 on erfc; |error| < 2e-7).
-pub fn upper_tail(z: f64) -> f64 {
-    let x = z.abs() / std::f64::consts::SQRT_2;
-    let t = 1.0 / (1.0 + 0.327_591_1 * x);
-    let poly = t
-        * (0.254_829_592
-            + t * (-0.284_496_736
-                + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
-    let erfc = poly * (-x * x).exp();
-    if z >= 0.0 {
-        0.5 * erfc
-    } else {
-        1.0 - 0.5 * erfc
     }
 }
 
@@ -97,6 +85,9 @@ fn lead_in(terms: &[&Candidate], values: &[f64], data: &RealData) -> usize {
     frames
 }
 
+/// One synthetic episode: its position, its frames and the frames its anchors read.
+type Synthetic = (usize, Vec<Vec<f64>>, Vec<Vec<f64>>);
+
 /// One synthetic recording of `episodes` under `terms` at `values` with `noise`; the
 /// other episodes are copied. `None` if the scene diverged.
 fn synthetic(
@@ -111,7 +102,7 @@ fn synthetic(
     let (ov, rt) = ev.scene_hypothesis(&h);
     let data = ev.data;
     let lead_in = lead_in(terms, values, data);
-    let made: Vec<Option<(usize, Vec<Vec<f64>>, Vec<Vec<f64>>)>> = episodes
+    let made: Vec<Option<Synthetic>> = episodes
         .par_iter()
         .map(|&e| {
             let ep = &data.episodes[e];
@@ -231,26 +222,9 @@ pub fn test(
         null_mean: mean,
         null_sd: sd,
         z,
-        p_value: upper_tail(z),
+        p_value: student_upper(z, b - 1.0),
         p_empirical: (1.0 + above as f64) / (1.0 + b),
         draws: scores.len(),
         refit,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::upper_tail;
-
-    #[test]
-    fn the_normal_tail_matches_known_values() {
-        for (z, p) in [
-            (0.0, 0.5),
-            (1.0, 0.158_655_3),
-            (2.326_35, 0.01),
-            (-1.0, 0.841_344_7),
-        ] {
-            assert!((upper_tail(z) - p).abs() < 1e-6, "z {z}: {}", upper_tail(z));
-        }
-    }
 }

@@ -281,7 +281,7 @@ pub fn diagnose(
         .flatten();
     let test = VerdictTest {
         method: format!(
-            "parametric bootstrap under the model judged: {draws} synthetic recordings from the recorded anchors and commands with the fitted noise (measurement per dimension, process per dof), the effect magnitudes re-fitted on each (golden section, {} evaluations per effect), scored on the held-out episodes; one-sided normal p-value of the real held-out discrepancy",
+            "parametric bootstrap under the model judged: {draws} synthetic recordings from the recorded anchors and commands with the fitted noise (measurement per dimension, process per dof), the effect magnitudes re-fitted on each (golden section, {} evaluations per effect), scored on the held-out episodes; one-sided p-value of the real held-out discrepancy from Student's t with draws − 1 degrees of freedom (the predictive distribution of one more draw)",
             cfg.test_polish
         ),
         alpha: cfg.alpha,

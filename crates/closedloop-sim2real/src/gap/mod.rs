@@ -17,7 +17,8 @@
 //! - [`noise_model`]: measurement and process noise from the lag profile of a model's
 //!   errors within what the data allow ([`noise_bounds`]), with [`quantise`] for
 //!   readings on an encoder's grid; [`bootstrap`]: the
-//!   verdict's parametric-bootstrap test with re-fitting; [`identify`]: ties between effects and the excitation that would separate them;
+//!   verdict's parametric-bootstrap test with re-fitting ([`tails`]: its p-values);
+//!   [`identify`]: ties between effects and the excitation that would separate them;
 //!   [`velocity`]: velocities of position-only joints for the force localisation.
 //! - [`contract`]: the split, the burn-in and what the data must hold; [`singles`]: every
 //!   candidate fitted alone and ranked on the held-out episodes.
@@ -48,6 +49,7 @@ pub mod score;
 pub mod select;
 pub mod shoot;
 pub mod singles;
+pub mod tails;
 pub mod velocity;
 pub mod verdict;
 

@@ -67,9 +67,10 @@ pub struct VerdictTest {
     /// clearly better.
     pub nominal: Option<TestResult>,
     /// Paired per-segment z that the corrected model fits the held-out episodes better
-    /// than the nominal one (`None` when no effect was kept). At `tie_z` or more there
-    /// is a gap whatever the nominal test says: its noise model, fitted under the
-    /// corrected model, may then hold a missed effect as noise.
+    /// than the nominal one (`None` when no effect was kept). At `tie_z` or more, with a
+    /// held-out improvement above `tie_z`·√2 nominal bootstrap spreads, there is a gap
+    /// whatever the nominal test says: its noise model, fitted under the corrected model,
+    /// may then hold a missed effect as noise.
     pub improvement_z: Option<f64>,
 }
 

@@ -15,6 +15,7 @@ use crate::recorded::RealData;
 use closedloop_sim::Scene;
 
 /// Tries `cfg.horizons` (those shorter than the shortest episode) on `train`.
+#[allow(clippy::too_many_arguments)]
 pub fn horizon_choice(
     scene: &Scene,
     data: &RealData,
@@ -130,6 +131,9 @@ fn additions<'c>(
         .collect()
 }
 
+/// Whether effects at values, with this held-out discrepancy, stand the cheap test.
+pub type Explained<'a> = dyn Fn(&[&Candidate], &[f64], f64) -> bool + 'a;
+
 /// Starts from the best-ranked candidate and adds effects while `explained` (the
 /// verdict's test, cheaply) rejects the current set and each addition removes at least
 /// `cfg.min_gain` of the gap above `floor` (the first effect must do so against the
@@ -147,7 +151,7 @@ pub fn forward_select<'c>(
     train: &[usize],
     held: &[usize],
     cfg: &DiagnoseConfig,
-    explained: &dyn Fn(&[&Candidate], &[f64], f64) -> bool,
+    explained: &Explained<'_>,
 ) -> Selected {
     let mut steps = Vec::new();
     let none = |steps| Selected {

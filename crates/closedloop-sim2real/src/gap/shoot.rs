@@ -72,7 +72,7 @@ pub struct ShootConfig {
 impl ShootConfig {
     /// Whether frame `f` is a segment start (where the prediction is the observation).
     pub fn is_anchor(&self, f: usize) -> bool {
-        f == 0 || (f >= self.burn_in && (f - self.burn_in) % self.horizon.max(1) == 0)
+        f == 0 || (f >= self.burn_in && (f - self.burn_in).is_multiple_of(self.horizon.max(1)))
     }
 
     /// Whether frame `f`'s prediction is scored.

@@ -20,6 +20,10 @@ pub fn alternatives(
     cfg: &DiagnoseConfig,
     verdict: &mut Verdict,
 ) {
+    // "No gap" names nothing, so nothing is to be told apart.
+    if verdict.kind == "no gap" {
+        return;
+    }
     let Some(first) = results.first() else { return };
     let segs = |r: &CandidateResult| {
         let c = find(cands, r.effect, &r.target)?;
@@ -27,12 +31,28 @@ pub fn alternatives(
     };
     let Some(best) = segs(first) else { return };
     let shortlist: Vec<&CandidateResult> = results.iter().skip(1).take(cfg.addition_pool).collect();
+    // The best fit's held-out discrepancy varies by its bootstrap spread from one
+    // recording to the next; a fit further above it than `tie_z` such spreads (of a
+    // difference of two) is told apart in total even where the segments, most of them
+    // uninformative under contact, do not tell it.
+    let spread = verdict
+        .test
+        .corrected
+        .as_ref()
+        .or(verdict.test.nominal.as_ref())
+        .map(|t| t.null_sd);
+    let best_held = first.heldout.unwrap_or(f64::INFINITY);
     verdict.alternatives = shortlist
         .into_iter()
         .filter(|r| {
-            segs(r)
-                .and_then(|s| identify::paired_z(&best, &s))
-                .is_some_and(|z| z < cfg.tie_z)
+            let close = spread.is_none_or(|s| {
+                r.heldout
+                    .is_some_and(|h| h - best_held < cfg.tie_z * s * std::f64::consts::SQRT_2)
+            });
+            close
+                && segs(r)
+                    .and_then(|s| identify::paired_z(&best, &s))
+                    .is_some_and(|z| z < cfg.tie_z)
         })
         .map(|r| ChosenEffect {
             effect: r.effect,
@@ -71,7 +91,12 @@ pub fn verdict(
     let ratio = after / floor;
     let stands =
         |t: &Option<super::bootstrap::TestResult>| t.as_ref().is_some_and(|t| t.accepts(cfg.alpha));
-    let improves = test.improvement_z.is_some_and(|z| z >= cfg.tie_z);
+    // Clearly better: by the paired segments, and in total by more than `tie_z` bootstrap
+    // spreads of a difference of two (a consistent but negligible change — a 30 µm offset
+    // of a resting puck — passes the first alone on thousands of frames).
+    let spread = test.nominal.as_ref().map_or(0.0, |t| t.null_sd);
+    let improves = test.improvement_z.is_some_and(|z| z >= cfg.tie_z)
+        && before - after > cfg.tie_z * std::f64::consts::SQRT_2 * spread;
     let no_gap = stands(&test.nominal) && !improves;
     let explained = !no_gap && !effects.is_empty() && stands(&test.corrected);
     let names: Vec<String> = effects
