@@ -151,26 +151,36 @@ fn bad_gap_input_fails_with_one_line_and_no_report() {
     let data = tmp.path().join("real");
     generate(&data, None, 2, 40, 1);
     let out = tmp.path().join("report");
-    let fail = |scene: &str, extra: &[&str], what: &str| {
+    let refused = |real: &Path, scene: &str, extra: &[&str], what: &str| {
         closedloop()
             .args(["gap", "diagnose", "--scene", scene, "--real"])
-            .arg(&data)
+            .arg(real)
             .arg("--out")
             .arg(&out)
             .args(extra)
             .assert()
             .failure()
             .stderr(contains(what));
+    };
+    let fail = |real: &Path, scene: &str, extra: &[&str], what: &str| {
+        refused(real, scene, extra, what);
         assert!(!out.exists(), "a failed diagnosis left {:?}", entries(&out));
     };
     fail(
+        &data,
         "gap_arm_v1",
         &["--holdout", "0.1"],
         "held-out split is empty",
     );
-    fail("gap_push_v1", &[], "lacks");
-    fail("gap_arm_v1", &["--horizons", "40"], "fewer than the 80");
+    fail(&data, "gap_push_v1", &[], "lacks");
     fail(
+        &data,
+        "gap_arm_v1",
+        &["--horizons", "40"],
+        "fewer than the 80",
+    );
+    fail(
+        &data,
         "gap_arm_v1",
         &["--holdout", "1.5"],
         "--holdout must be in (0, 1)",
@@ -178,26 +188,16 @@ fn bad_gap_input_fails_with_one_line_and_no_report() {
     // Episodes shorter than the burn-in (the longest candidate delay) plus one segment.
     let short = tmp.path().join("short");
     generate(&short, None, 2, 15, 2);
-    closedloop()
-        .args(["gap", "diagnose", "--scene", "gap_arm_v1", "--real"])
-        .arg(&short)
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .failure()
-        .stderr(contains("the shortest episode has 15 frames"));
-    assert!(!out.exists(), "a failed diagnosis left {:?}", entries(&out));
+    fail(
+        &short,
+        "gap_arm_v1",
+        &[],
+        "the shortest episode has 15 frames",
+    );
     // A non-empty --out is kept as it is unless --overwrite is given.
     std::fs::create_dir_all(&out).expect("mkdir");
     std::fs::write(out.join("notes.txt"), "mine").expect("write");
-    closedloop()
-        .args(["gap", "diagnose", "--scene", "gap_arm_v1", "--real"])
-        .arg(&data)
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .failure()
-        .stderr(contains("pass --overwrite"));
+    refused(&data, "gap_arm_v1", &[], "pass --overwrite");
     assert_eq!(
         std::fs::read_to_string(out.join("notes.txt")).expect("kept"),
         "mine"

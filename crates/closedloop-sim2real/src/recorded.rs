@@ -31,8 +31,9 @@ pub struct RealEpisode {
     pub initial_qvel: Option<Vec<f64>>,
     /// Where the re-simulation's anchors are read from instead of `obs` (same shape): a
     /// bootstrap recording scores synthetic frames while anchoring on the real ones plus
-    /// fresh noise, so that anchors built from past frames (position-only velocities,
-    /// delayed sensors) see no seams between synthetic segments. `None` for real data.
+    /// fresh noise, or, where anchors are built from past frames (position-only
+    /// velocities, delayed sensors), on each segment's simulated lead-in, so that they see
+    /// no seams between synthetic segments. `None` for real data.
     pub anchor_obs: Option<Vec<Vec<f64>>>,
 }
 

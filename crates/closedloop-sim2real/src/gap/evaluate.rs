@@ -15,7 +15,7 @@
 //! true model (an impact that a noisy anchor shifts) must not outweigh the rest.
 
 use super::hypothesis::{Hypothesis, realize};
-use super::score::{add_noise, residuals};
+use super::score::{add_noise, residuals, robust_variance};
 use super::shoot::{Commands, Prediction, Runtime, ShootConfig, predict};
 use crate::Sim2RealError;
 use crate::recorded::{RealData, RealEpisode};
@@ -238,9 +238,12 @@ impl<'a> Evaluator<'a> {
         }
         let var1: Vec<f64> = err
             .into_iter()
-            .map(|mut v| {
-                v.sort_by(f64::total_cmp);
-                (v.get(v.len() / 2).copied().unwrap_or(f64::INFINITY) / 0.6745).powi(2)
+            .map(|v| {
+                if v.is_empty() {
+                    f64::INFINITY
+                } else {
+                    robust_variance(v)
+                }
             })
             .collect();
         let mut sigma: Vec<f64> = ceiling.to_vec();
@@ -272,9 +275,7 @@ impl<'a> Evaluator<'a> {
                     // The carried share by the same robust estimator as `var1`: under
                     // contact a perturbed anchor gives a few large errors whose mean
                     // square would exceed the typical one.
-                    let mut all: Vec<f64> = carried.iter().flatten().map(|row| row[k]).collect();
-                    all.sort_by(f64::total_cmp);
-                    let c = (all.get(all.len() / 2).copied().unwrap_or(0.0) / 0.6745).powi(2);
+                    let c = robust_variance(carried.iter().flatten().map(|row| row[k]).collect());
                     // var1 = σ² + carried(σ): a damped fixed-point step (carried noise can
                     // come from other dimensions, e.g. a contact turning position noise
                     // into velocity).

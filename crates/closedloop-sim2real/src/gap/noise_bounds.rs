@@ -16,8 +16,8 @@
 //! It does not fit anything.
 
 use super::evaluate::Evaluator;
-use super::quantise;
-use closedloop_sim::Shooter;
+use super::noise_model;
+use super::quantise::{self, Grid};
 
 /// Lower bound on a dimension's measurement noise, relative to the smaller direct estimate.
 pub const LOW: f64 = 0.7;
@@ -36,6 +36,8 @@ pub struct NoiseBounds {
     pub measurement: Vec<(f64, f64)>,
     /// Per dof: the largest process-noise force (N or N·m).
     pub process: Vec<f64>,
+    /// Per observed dimension: the grid its readings sit on, if any.
+    pub grid: Vec<Option<Grid>>,
 }
 
 /// The bounds from the model-free levels `model_free` and the one-frame levels
@@ -60,14 +62,7 @@ pub fn bounds(ev: &Evaluator<'_>, model_free: &[f64], one_step: &[f64]) -> Optio
         .zip(&grids)
         .map(|(a, g)| g.map_or(*a, |g| a.max(g.step)))
         .collect();
-    let ep = data.episodes.first()?;
-    let mut sim = Shooter::new(ev.scene, &[], &data.names).ok()?;
-    sim.start(
-        ep.initial_qpos.as_deref(),
-        ep.initial_qvel.as_deref(),
-        &ep.obs[0],
-    )
-    .ok()?;
+    let sim = noise_model::started(ev, 0)?;
     let nv = sim.nv();
     let m = sim.mass_matrix();
     let frame_s = 1.0 / data.fps;
@@ -92,5 +87,6 @@ pub fn bounds(ev: &Evaluator<'_>, model_free: &[f64], one_step: &[f64]) -> Optio
     Some(NoiseBounds {
         measurement,
         process,
+        grid: grids,
     })
 }

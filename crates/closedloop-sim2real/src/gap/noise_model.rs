@@ -26,7 +26,7 @@
 use super::evaluate::{Evaluator, Realized};
 use super::noise_bounds::NoiseBounds;
 use super::quantise::{self, Grid};
-use super::score::add_noise;
+use super::score::{add_noise, robust_variance};
 use super::shoot::{Disturbance, ShootConfig, predict_disturbed};
 use crate::recorded::RealData;
 use closedloop_core::seed::{rng_from_seed, standard_normal};
@@ -245,22 +245,15 @@ pub fn fit(
     Some(NoiseModel {
         measurement,
         process,
-        grid: quantise::detect(data),
+        grid: bounds.grid.clone(),
     })
 }
 
-/// Variance of a zero-mean normal from its absolute values' median, (median / 0.6745)².
-fn robust_variance(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    (v.get(v.len() / 2).copied().unwrap_or(0.0) / 0.6745).powi(2)
-}
-
-/// Per dof: M_jj × (a velocity-noise level) / frame time — a generalised force that
-/// changes the velocity by about one noise level per frame, from the first episode's
-/// initial state; `None` if the scene cannot be loaded.
-fn unit_forces(ev: &Evaluator<'_>, e: usize) -> Option<Vec<f64>> {
+/// The nominal scene started at episode `e`'s initial state (for its mass matrix and
+/// dof maps); `None` if the scene cannot be loaded.
+pub(super) fn started(ev: &Evaluator<'_>, e: usize) -> Option<Shooter> {
     let data = ev.data;
-    let ep = &data.episodes[e];
+    let ep = data.episodes.get(e)?;
     let mut sim = Shooter::new(ev.scene, &[], &data.names).ok()?;
     sim.start(
         ep.initial_qpos.as_deref(),
@@ -268,6 +261,15 @@ fn unit_forces(ev: &Evaluator<'_>, e: usize) -> Option<Vec<f64>> {
         &ep.obs[0],
     )
     .ok()?;
+    Some(sim)
+}
+
+/// Per dof: M_jj × (a velocity-noise level) / frame time — a generalised force that
+/// changes the velocity by about one noise level per frame, from the first episode's
+/// initial state; `None` if the scene cannot be loaded.
+fn unit_forces(ev: &Evaluator<'_>, e: usize) -> Option<Vec<f64>> {
+    let data = ev.data;
+    let sim = started(ev, e)?;
     let nv = sim.nv();
     let m = sim.mass_matrix();
     let frame_s = 1.0 / data.fps;

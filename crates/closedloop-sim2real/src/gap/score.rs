@@ -63,6 +63,13 @@ fn binomial_row(k: usize) -> Vec<f64> {
     row
 }
 
+/// Variance of a zero-mean normal from its absolute values' median (the upper middle one
+/// of an even count), (median / 0.6745)²; 0 for none.
+pub fn robust_variance(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    (v.get(v.len() / 2).copied().unwrap_or(0.0) / 0.6745).powi(2)
+}
+
 fn median(v: &mut [f64]) -> f64 {
     if v.is_empty() {
         return 0.0;
