@@ -53,6 +53,10 @@ class Plant:
         self.sensor = []  # (kind, column name, value)
         for name, target, value in effects:
             self.apply(name, target, value)
+        # Masses, inertias and armatures feed MuJoCo's derived constants (the invweights that
+        # scale every constraint's softness); left stale, a heavier puck slides with about a
+        # quarter of its friction, which no real heavier puck does. Recompute them.
+        mujoco.mj_setConst(self.m, self.d)
 
     def _ids(self, obj, target, count):
         if target == "all":
