@@ -136,11 +136,22 @@ impl Checkpoint {
                     ),
                 ));
             }
-            let values = view
+            let values: Vec<f32> = view
                 .data()
                 .chunks_exact(4)
                 .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
                 .collect();
+            if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+                let count = values.iter().filter(|v| !v.is_finite()).count();
+                return Err(cerr(
+                    dir,
+                    format!(
+                        "tensor '{name}' holds {count} non-finite value(s) (the first, {}, at \
+                         flat index {i}): the run that wrote it diverged",
+                        values[i]
+                    ),
+                ));
+            }
             tensors.insert(name, (view.shape().to_vec(), values));
         }
         Ok(Self {

@@ -1,7 +1,7 @@
 //! Run folders: `checkpoints/<run>/` for checkpoints and reports. This is the only place
 //! where run paths are built; algorithms receive a [`RunDir`] and ask it for paths.
 
-use crate::DataError;
+use crate::{DataError, atomic};
 use std::path::{Path, PathBuf};
 
 /// A run's folder under a checkpoints root.
@@ -35,8 +35,9 @@ impl RunDir {
         &self.root
     }
 
-    /// Errors when the folder already exists, unless `overwrite`: the check a command makes
-    /// before any work, so that a refused run costs nothing.
+    /// Errors when the folder already exists, unless `overwrite` and it is a run folder
+    /// closedloop wrote: the check a command makes before any work, so that a refused run
+    /// costs nothing.
     pub fn check_replaceable(&self, overwrite: bool) -> Result<(), DataError> {
         if self.root.exists() && !overwrite {
             return Err(DataError::Usage(format!(
@@ -44,20 +45,22 @@ impl RunDir {
                 self.root.display()
             )));
         }
-        Ok(())
+        atomic::check_replaceable(&self.root)
     }
 
-    /// Replaces the folder with an empty one (an old run in it is removed); called once the
-    /// request is known to be valid.
+    /// Replaces the folder with an empty, marked one (an old run in it is removed, and only
+    /// if closedloop wrote it); called once the request is known to be valid.
     pub fn recreate(&self) -> Result<(), DataError> {
         let io = |source| DataError::Io {
             path: self.root.clone(),
             source,
         };
+        atomic::check_replaceable(&self.root)?;
         if self.root.exists() {
             std::fs::remove_dir_all(&self.root).map_err(io)?;
         }
-        std::fs::create_dir_all(&self.root).map_err(io)
+        std::fs::create_dir_all(&self.root).map_err(io)?;
+        atomic::mark(&self.root)
     }
 
     /// The checkpoint folder of a named stage (`final`, `iter-0010`, ...).

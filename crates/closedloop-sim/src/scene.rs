@@ -136,6 +136,16 @@ impl Scene {
                 other => other.to_string(),
             },
         })?;
+        let timestep = model.opt().timestep;
+        if !(timestep.is_finite() && timestep > 0.0) {
+            return Err(SimError::Compile {
+                path: path.to_path_buf(),
+                message: format!(
+                    "<option timestep=\"{timestep}\">: the simulator timestep must be a \
+                     positive number of seconds"
+                ),
+            });
+        }
         let name = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())

@@ -113,7 +113,9 @@ fn record(g: Global, a: RecordArgs) -> Result<()> {
     let mut env = MujocoEnv::new(&scene, &a.overrides)?;
     let spec = env.spec().clone();
     let fps = (1.0 / spec.dt_s).round();
-    if (fps * spec.dt_s - 1.0).abs() > 1e-9 {
+    if !(fps.is_finite() && fps >= 1.0 && fps <= f64::from(u32::MAX))
+        || (fps * spec.dt_s - 1.0).abs() > 1e-9
+    {
         anyhow::bail!(
             "control period {} s is not 1/integer; LeRobot needs an integer fps",
             spec.dt_s

@@ -86,6 +86,8 @@ fn run_diagnose(g: Global, a: DiagnoseArgs) -> Result<()> {
             a.out.display()
         );
     }
+    // Before the work, not after it: --overwrite replaces only a folder closedloop wrote.
+    closedloop_data::atomic::check_replaceable(&a.out)?;
     let started = Instant::now();
     let scene = Scene::load(&a.scene)?;
     let min_horizon = a.horizons.iter().copied().min().unwrap_or(5).max(2);

@@ -270,15 +270,19 @@ pub fn from_arrow(
     Ok(match feature.dtype {
         Dtype::Float32 | Dtype::Float64 => Column::Float {
             width,
-            values: match values.data_type() {
-                DataType::Float32 => values
+            // Exactly the declared width: a float64 column declared float32 would be read
+            // by LeRobot (through Hugging Face `datasets`) as another type than it says.
+            values: match (feature.dtype, values.data_type()) {
+                (Dtype::Float32, DataType::Float32) => values
                     .as_primitive::<Float32Type>()
                     .values()
                     .iter()
                     .map(|v| *v as f64)
                     .collect(),
-                DataType::Float64 => values.as_primitive::<Float64Type>().values().to_vec(),
-                other => return Err(mismatch(other)),
+                (Dtype::Float64, DataType::Float64) => {
+                    values.as_primitive::<Float64Type>().values().to_vec()
+                }
+                (_, other) => return Err(mismatch(other)),
             },
         },
         Dtype::Int64 => Column::Int {

@@ -45,6 +45,9 @@ pub struct Feature {
     /// Shape per frame: `[n]` for vectors, `[height, width, 3]` for images.
     pub shape: Vec<usize>,
     /// Dimension names (`qpos:joint0`, ...) or, for images, `["height", "width", "channels"]`.
+    /// LeRobot also writes a dict of lists (`{"motors": [...]}`); it is read as the lists'
+    /// names in order.
+    #[serde(default, deserialize_with = "names_list_or_dict")]
     pub names: Option<Vec<String>>,
     /// Extra information (LeRobot stores video codec details here).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -103,10 +106,13 @@ pub struct DatasetInfo {
     pub total_tasks: usize,
     /// Files per chunk folder.
     pub chunks_size: usize,
-    /// Target size of a data file before a new one is started.
-    pub data_files_size_in_mb: usize,
+    /// Target size of a data file before a new one is started (LeRobot writes an integer or
+    /// a float).
+    #[serde(serialize_with = "whole_as_int")]
+    pub data_files_size_in_mb: f64,
     /// Target size of a video file.
-    pub video_files_size_in_mb: usize,
+    #[serde(serialize_with = "whole_as_int")]
+    pub video_files_size_in_mb: f64,
     /// Frames per second (the control rate).
     pub fps: u32,
     /// Named episode ranges, e.g. `{"train": "0:5"}`.
@@ -129,13 +135,7 @@ impl DatasetInfo {
                 path: root.to_path_buf(),
             });
         }
-        let text = std::fs::read_to_string(&path).map_err(|e| match e.kind() {
-            std::io::ErrorKind::NotFound => DataError::Missing {
-                what: "meta/info.json",
-                path: path.clone(),
-            },
-            _ => DataError::io(&path, e),
-        })?;
+        let text = super::paths::read_metadata(root, &path, "meta/info.json")?;
         serde_json::from_str(&text).map_err(|e| DataError::Json {
             path,
             message: e.to_string(),
@@ -149,10 +149,96 @@ impl DatasetInfo {
             .replace("{file_index:03d}", &format!("{file:03}"))
     }
 
+    /// Checks the header fields that everything else relies on: a positive frame rate and
+    /// chunk size, well-formed `splits` within the episodes, and one name per dimension.
+    pub fn check(&self, path: &Path) -> Result<(), DataError> {
+        let bad = |message: String| DataError::Invalid {
+            path: path.to_path_buf(),
+            message,
+        };
+        if self.fps == 0 {
+            return Err(bad("fps is 0: the frame rate must be positive".into()));
+        }
+        if self.chunks_size == 0 {
+            return Err(bad(
+                "chunks_size is 0: a chunk holds at least one file".into()
+            ));
+        }
+        for (name, range) in &self.splits {
+            let parsed = range.split_once(':').and_then(|(a, b)| {
+                Some((
+                    a.trim().parse::<usize>().ok()?,
+                    b.trim().parse::<usize>().ok()?,
+                ))
+            });
+            match parsed {
+                Some((a, b)) if a <= b && b <= self.total_episodes => {}
+                _ => {
+                    return Err(bad(format!(
+                        "split '{name}' is \"{range}\": expected \"start:end\" with 0 <= start <= \
+                         end <= total_episodes ({})",
+                        self.total_episodes
+                    )));
+                }
+            }
+        }
+        for (name, f) in &self.features {
+            if f.shape.is_empty() || f.shape.contains(&0) {
+                return Err(bad(format!("feature '{name}' has shape {:?}", f.shape)));
+            }
+            if matches!(f.dtype, Dtype::Image | Dtype::Video) {
+                if f.shape.len() != 3 || f.shape[2] != 3 {
+                    return Err(bad(format!(
+                        "feature '{name}': a camera's shape is [height, width, 3], found {:?}",
+                        f.shape
+                    )));
+                }
+                continue;
+            }
+            if let Some(names) = &f.names
+                && names.len() != f.width()
+            {
+                return Err(bad(format!(
+                    "feature '{name}' has {} name(s) for shape {:?} ({} values per frame)",
+                    names.len(),
+                    f.shape,
+                    f.width()
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// Non-standard features (everything but timestamp and the indices).
     pub fn user_features(&self) -> impl Iterator<Item = (&String, &Feature)> {
         self.features
             .iter()
             .filter(|(k, _)| !STANDARD_FEATURES.iter().any(|(s, _)| s == k))
+    }
+}
+
+/// `names` as LeRobot writes them: null, a list of strings, or a dict of such lists.
+fn names_list_or_dict<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Option<Vec<String>>, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Names {
+        List(Vec<String>),
+        Dict(BTreeMap<String, Vec<String>>),
+    }
+    Ok(match Option::<Names>::deserialize(d)? {
+        None => None,
+        Some(Names::List(v)) => Some(v),
+        Some(Names::Dict(m)) => Some(m.into_values().flatten().collect()),
+    })
+}
+
+/// A size written as an integer when it is whole (as LeRobot writes its defaults).
+fn whole_as_int<S: serde::Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if v.fract() == 0.0 && v.abs() < 1e15 {
+        s.serialize_i64(*v as i64)
+    } else {
+        s.serialize_f64(*v)
     }
 }

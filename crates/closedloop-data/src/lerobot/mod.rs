@@ -19,6 +19,7 @@
 mod columns;
 mod info;
 mod meta;
+mod paths;
 mod reader;
 mod stats;
 mod tables;
@@ -27,6 +28,7 @@ mod writer;
 
 pub use columns::Column;
 pub use info::{DatasetInfo, Dtype, Feature, STANDARD_FEATURES};
+pub use paths::MAX_METADATA_BYTES;
 pub use reader::{Dataset, EpisodeMeta};
 pub use stats::FeatureStats;
 pub use validate::ValidationReport;
@@ -34,3 +36,5 @@ pub use writer::{DatasetWriter, FeatureValue};
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_safety;

@@ -3,7 +3,7 @@
 
 use super::columns::{Column, from_arrow};
 use super::info::DatasetInfo;
-use super::{tables, validate};
+use super::{paths, tables, validate};
 use crate::DataError;
 use arrow::array::{Array, AsArray, RecordBatch};
 use arrow::datatypes::{DataType, Int64Type};
@@ -118,6 +118,7 @@ impl Dataset {
                 ),
             });
         }
+        info.check(&root.join("meta/info.json"))?;
         let tasks = Self::read_tasks(root)?;
         let episodes = Self::read_episodes(root)?;
         let mut files: Vec<(usize, usize)> = episodes.iter().map(|e| e.data_file).collect();
@@ -125,7 +126,7 @@ impl Dataset {
         files.dedup();
         let mut columns: BTreeMap<String, Column> = BTreeMap::new();
         for (chunk, file) in files {
-            let path = root.join(info.data_file(chunk, file));
+            let path = paths::inside(root, &info.data_file(chunk, file))?;
             let batch = tables::read(&path)?;
             for (name, feature) in &info.features {
                 let array = batch
@@ -156,7 +157,7 @@ impl Dataset {
     }
 
     fn read_tasks(root: &Path) -> Result<Vec<String>, DataError> {
-        let path = root.join("meta/tasks.parquet");
+        let path = paths::inside(root, "meta/tasks.parquet")?;
         let batch = tables::read(&path)?;
         let names = string_col(&batch, &path, &["task", "__index_level_0__"])?;
         let idx = int_col(&batch, &path, "task_index")?;
@@ -172,7 +173,7 @@ impl Dataset {
     }
 
     fn read_episodes(root: &Path) -> Result<Vec<EpisodeMeta>, DataError> {
-        let dir = root.join("meta/episodes");
+        let dir = paths::inside(root, "meta/episodes")?;
         if !dir.is_dir() {
             return Err(DataError::Missing {
                 what: "meta/episodes folder",
@@ -201,6 +202,7 @@ impl Dataset {
         }
         let mut out = Vec::new();
         for path in files {
+            paths::confined(root, &path)?;
             let b = tables::read(&path)?;
             let (ep, len, from, to) = (
                 int_col(&b, &path, "episode_index")?,

@@ -5,7 +5,7 @@ use crate::DataError;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-fn write_small(root: &Path) {
+pub(super) fn write_small(root: &Path) {
     let mut feats = BTreeMap::new();
     feats.insert(
         "observation.state".to_string(),

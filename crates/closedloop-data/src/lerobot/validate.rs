@@ -95,6 +95,12 @@ pub fn check_content(ds: &Dataset) -> Result<(), DataError> {
             ds.info.total_tasks
         )));
     }
+    if ds.episodes.is_empty() || n == 0 {
+        return Err(bad(format!(
+            "the dataset holds no frames ({} episodes, {n} frames): nothing to read",
+            ds.episodes.len()
+        )));
+    }
     let ints = |name: &str| {
         ds.column(name)
             .and_then(Column::ints)
@@ -111,8 +117,14 @@ pub fn check_content(ds: &Dataset) -> Result<(), DataError> {
         .ok_or_else(|| bad("no timestamp column".into()))?;
     let mut next = 0;
     for (k, e) in ds.episodes.iter().enumerate() {
-        if e.index != k || e.from != next || e.to < e.from || e.to - e.from != e.length || e.to > n
-        {
+        if e.index != k {
+            return Err(bad(format!(
+                "meta/episodes row {k} has episode_index {}: episodes must be numbered 0, 1, \
+                 2, ... without gaps",
+                e.index
+            )));
+        }
+        if e.from != next || e.to < e.from || e.to - e.from != e.length || e.to > n {
             return Err(bad(format!(
                 "episode {k}: index/range [{}, {}) length {} does not continue at frame {next}",
                 e.from, e.to, e.length
@@ -178,41 +190,48 @@ fn check_images(
     shape: &[usize],
     pngs: &[Vec<u8>],
 ) -> Result<(), DataError> {
-    const PNG_MAGIC: &[u8] = b"\x89PNG\r\n\x1a\n";
-    let bad = |message: String| DataError::Invalid {
-        path: ds.root.clone(),
-        message,
+    use rayon::prelude::*;
+    let first_bad = pngs
+        .par_iter()
+        .enumerate()
+        .find_map_first(|(row, png)| check_png(png, shape).err().map(|why| (row, why)));
+    let Some((row, why)) = first_bad else {
+        return Ok(());
     };
-    for (row, png) in pngs.iter().enumerate() {
-        if !png.starts_with(PNG_MAGIC) {
-            return Err(bad(format!("feature '{name}' frame {row}: not PNG bytes")));
-        }
+    let ep = ds
+        .episodes
+        .iter()
+        .find(|e| (e.from..e.to).contains(&row))
+        .map_or((0, row), |e| (e.index, row - e.from));
+    Err(DataError::Invalid {
+        path: ds.root.clone(),
+        message: format!("feature '{name}' episode {} frame {}: {why}", ep.0, ep.1),
+    })
+}
+
+/// Decodes one PNG fully (every chunk's CRC, every row), after checking from its header
+/// that it has the declared size, so a forged header claiming a huge image is refused
+/// without allocating for it.
+fn check_png(png: &[u8], shape: &[usize]) -> Result<(), String> {
+    const PNG_MAGIC: &[u8] = b"\x89PNG\r\n\x1a\n";
+    if !png.starts_with(PNG_MAGIC) {
+        return Err("not PNG bytes".into());
     }
-    for e in &ds.episodes {
-        let Some(png) = pngs.get(e.from) else {
-            continue;
-        };
-        let img = image::load_from_memory_with_format(png, image::ImageFormat::Png)
-            .map_err(|err| bad(format!("feature '{name}' episode {}: {err}", e.index)))?;
-        if shape.len() == 3 && (img.height() as usize, img.width() as usize) != (shape[0], shape[1])
-        {
-            return Err(bad(format!(
-                "feature '{name}': image is {}x{}, info.json declares {:?}",
-                img.width(),
-                img.height(),
-                shape
-            )));
-        }
+    let reader =
+        || image::ImageReader::with_format(std::io::Cursor::new(png), image::ImageFormat::Png);
+    let (w, h) = reader().into_dimensions().map_err(|e| e.to_string())?;
+    if shape.len() == 3 && (h as usize, w as usize) != (shape[0], shape[1]) {
+        return Err(format!(
+            "image is {h}x{w} (height x width), info.json declares {:?}",
+            shape
+        ));
     }
-    Ok(())
+    reader().decode().map(|_| ()).map_err(|e| e.to_string())
 }
 
 fn check_stats(ds: &Dataset) -> Result<(), DataError> {
     let path = ds.root.join("meta/stats.json");
-    let text = std::fs::read_to_string(&path).map_err(|_| DataError::Missing {
-        what: "meta/stats.json",
-        path: path.clone(),
-    })?;
+    let text = super::paths::read_metadata(&ds.root, &path, "meta/stats.json")?;
     let stats: serde_json::Value = serde_json::from_str(&text).map_err(|e| DataError::Json {
         path: path.clone(),
         message: e.to_string(),
