@@ -56,6 +56,21 @@ tasks = pq.read_table(f"{root}/meta/tasks.parquet").to_pylist()
 assert tasks[0]["task_index"] == 0 and "reacher_v1" in tasks[0]["task"]
 stats = json.load(open(f"{root}/meta/stats.json"))
 assert len(stats["observation.state"]["mean"]) == 12 and stats["observation.images.top"]["mean"][0][0][0] > 0
+# LeRobot's conventions: quantiles everywhere, image count in frames, bools counted as 0/1.
+for key in ["observation.state", "action", "observation.images.top", "next.success"]:
+    for q in ["q01", "q10", "q50", "q90", "q99"]:
+        assert q in stats[key], (key, q)
+img = stats["observation.images.top"]
+assert img["count"] == [150], img["count"]
+assert all(img["q01"][c][0][0] <= img["q50"][c][0][0] <= img["q99"][c][0][0] for c in range(3))
+st = stats["observation.state"]
+assert all(st["min"][d] <= st["q10"][d] <= st["q90"][d] <= st["max"][d] for d in range(12))
+assert stats["next.success"]["max"] == [1.0] and stats["next.success"]["min"] == [0.0]
+et = pq.read_table(f"{root}/meta/episodes/chunk-000/file-000.parquet")
+assert str(et.schema.field("stats/observation.images.top/mean").type) == "list<item: list<item: list<item: double>>>", et.schema
+assert str(et.schema.field("stats/action/count").type) == "list<item: int64>", et.schema
+assert et.column("stats/observation.images.top/count").to_pylist() == [[50], [50], [50]]
+assert len(et.column("stats/observation.images.top/q50").to_pylist()[0]) == 3
 print("ok")
 "#;
     run_python_check("pyarrow check", script, &[&ds]);

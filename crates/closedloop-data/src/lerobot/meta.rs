@@ -3,11 +3,13 @@
 //! Hugging Face `datasets` feature metadata embedded in the data file's schema.
 
 use super::info::{DatasetInfo, Dtype};
+use super::stats::QUANTILES;
 use super::tables;
 use super::writer::EpisodeRecord;
 use crate::DataError;
 use arrow::array::{ArrayRef, Int64Array, ListArray, RecordBatch, StringArray};
-use arrow::datatypes::{DataType, Field, Float64Type, Schema};
+use arrow::array::builder::{Float64Builder, ListBuilder};
+use arrow::datatypes::{DataType, Field, Float64Type, Int64Type, Schema};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -58,30 +60,25 @@ pub(super) fn write_episodes<'a>(
         ("meta/episodes/file_index".into(), int(&|_, _| 0)),
     ];
     for name in stat_keys {
-        if info.features[name].dtype == Dtype::Image {
-            continue;
+        let image = info.features[name].dtype == Dtype::Image;
+        let all: Vec<_> = episodes.iter().map(|e| e.stats[name].finish()).collect();
+        let mut named: Vec<(&str, Vec<&Vec<f64>>)> = vec![
+            ("min", all.iter().map(|s| &s.min).collect()),
+            ("max", all.iter().map(|s| &s.max).collect()),
+            ("mean", all.iter().map(|s| &s.mean).collect()),
+            ("std", all.iter().map(|s| &s.std).collect()),
+        ];
+        for (k, (key, _)) in QUANTILES.iter().enumerate() {
+            named.push((key, all.iter().map(|s| &s.quantiles[k]).collect()));
         }
-        for (stat, pick) in [("min", 0), ("max", 1), ("mean", 2), ("std", 3)] {
-            let rows = episodes.iter().map(|e| {
-                let s = e.stats[name].finish();
-                Some(
-                    [s.min, s.max, s.mean, s.std][pick]
-                        .iter()
-                        .map(|v| Some(*v))
-                        .collect::<Vec<_>>(),
-                )
-            });
-            cols.push((
-                format!("stats/{name}/{stat}"),
-                Arc::new(ListArray::from_iter_primitive::<Float64Type, _, _>(rows)),
-            ));
+        for (stat, rows) in named {
+            cols.push((format!("stats/{name}/{stat}"), stat_column(&rows, image)));
         }
-        let counts = episodes
-            .iter()
-            .map(|e| Some(vec![Some(e.stats[name].finish().count as f64)]));
+        // LeRobot's per-episode count: list<int64> of one value, frames for images too.
+        let counts = all.iter().map(|s| Some(vec![Some(s.count as i64)]));
         cols.push((
             format!("stats/{name}/count"),
-            Arc::new(ListArray::from_iter_primitive::<Float64Type, _, _>(counts)),
+            Arc::new(ListArray::from_iter_primitive::<Int64Type, _, _>(counts)),
         ));
     }
     let schema = Schema::new(
@@ -153,4 +150,26 @@ pub(super) fn hf_metadata(info: &DatasetInfo) -> String {
         })
         .collect();
     serde_json::json!({"info": {"features": feats}}).to_string()
+}
+
+/// One statistic over episodes: `list<double>` per episode, or for images LeRobot's
+/// `[3, 1, 1]` nest, `list<list<list<double>>>`.
+fn stat_column(rows: &[&Vec<f64>], image: bool) -> ArrayRef {
+    if !image {
+        let it = rows
+            .iter()
+            .map(|r| Some(r.iter().map(|v| Some(*v)).collect::<Vec<_>>()));
+        return Arc::new(ListArray::from_iter_primitive::<Float64Type, _, _>(it));
+    }
+    let mut b = ListBuilder::new(ListBuilder::new(ListBuilder::new(Float64Builder::new())));
+    for r in rows {
+        for v in r.iter() {
+            let channel = b.values();
+            channel.values().values().append_value(*v);
+            channel.values().append(true);
+            channel.append(true);
+        }
+        b.append(true);
+    }
+    Arc::new(b.finish())
 }

@@ -76,7 +76,9 @@ fn empty_column(f: &Feature) -> Column {
 
 fn acc_for(f: &Feature) -> Option<StatsAcc> {
     match f.dtype {
-        Dtype::Float32 | Dtype::Float64 | Dtype::Int64 => Some(StatsAcc::new(f.width(), false)),
+        Dtype::Float32 | Dtype::Float64 | Dtype::Int64 | Dtype::Bool => {
+            Some(StatsAcc::new(f.width(), false))
+        }
         Dtype::Image => Some(StatsAcc::new(3, true)),
         _ => None,
     }
@@ -213,7 +215,14 @@ impl DatasetWriter {
                 }
             }
             (FeatureValue::Bools(v), Column::Bool { values, .. }) if v.len() == width => {
-                values.extend_from_slice(v)
+                values.extend_from_slice(v);
+                let f: Vec<f64> = v.iter().map(|x| f64::from(u8::from(*x))).collect();
+                for acc in [self.stats.get_mut(name), self.episode_stats.get_mut(name)]
+                    .into_iter()
+                    .flatten()
+                {
+                    acc.push(&f);
+                }
             }
             (
                 FeatureValue::Rgb {
