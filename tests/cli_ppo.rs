@@ -87,6 +87,66 @@ fn train_eval_export_round_trip() {
     assert!(ck.tensors.contains_key("policy.mean.layers.0.weight"));
     assert_eq!(ck.tensors["policy.mean.layers.0.weight"].0, vec![64, 6]);
     assert!(!ck.tensors.keys().any(|k| k.starts_with("value.")));
+    // A user with numpy alone rebuilds the policy from config.json's architecture block and
+    // the safetensors file, and gets what `policy act` prints.
+    let obs = "[0.1, -0.2, 0.3, 0.05, -0.4, 0.2]";
+    let printed = closedloop()
+        .args(["policy", "act", "--obs", obs, "--checkpoint"])
+        .arg(&out)
+        .output()
+        .expect("policy act");
+    assert!(
+        printed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&printed.stderr)
+    );
+    let script = r#"
+import json, struct, sys
+import numpy as np
+root, obs, printed = sys.argv[1], json.loads(sys.argv[2]), json.loads(sys.argv[3])
+raw = open(f"{root}/model.safetensors", "rb").read()
+n = struct.unpack("<Q", raw[:8])[0]
+header = json.loads(raw[8:8 + n])
+def t(name):
+    h = header[name]; a, b = h["data_offsets"]
+    return np.frombuffer(raw[8 + n + a: 8 + n + b], dtype="<f4").reshape(h["shape"]).astype(np.float64)
+cfg = json.load(open(f"{root}/config.json"))
+arch = cfg["architecture"]
+assert arch["input"]["size"] == len(obs) == len(arch["input"]["names"])
+x = np.clip((np.array(obs) - t("obs_norm.mean")) / np.sqrt(t("obs_norm.var") + 1e-8),
+            -cfg["obs_norm_clip"], cfg["obs_norm_clip"])
+for layer in arch["policy"]["layers"]:
+    x = t(layer["weight"]) @ x + t(layer["bias"])
+    if layer["activation"] == "tanh":
+        x = np.tanh(x)
+    else:
+        assert layer["activation"] is None, layer
+assert len(x) == len(arch["policy"]["action_names"]) == len(printed)
+assert np.allclose(x, printed, atol=1e-5), (x, printed)
+print("ok")
+"#;
+    let printed = String::from_utf8_lossy(&printed.stdout).trim().to_string();
+    closedloop_e2e::run_python_check(
+        "numpy rebuild of the exported policy",
+        script,
+        &[out.to_str().expect("utf8"), obs, &printed],
+    );
+    // JSONL on stdin: one action per line; a wrong width is one clear line.
+    closedloop()
+        .args(["policy", "act", "--checkpoint"])
+        .arg(&out)
+        .write_stdin(format!("{obs}\n{obs}\n"))
+        .assert()
+        .success()
+        .stdout(predicates::function::function(|s: &str| {
+            s.lines().count() == 2
+        }));
+    closedloop()
+        .args(["policy", "act", "--obs", "[1, 2]", "--checkpoint"])
+        .arg(&out)
+        .assert()
+        .code(1)
+        .stderr(contains("2 values, the policy observes 6"));
 
     // The run folder is not replaced without --overwrite.
     train(root.path(), &[])

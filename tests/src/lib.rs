@@ -56,12 +56,14 @@ pub fn run_python_check<A: AsRef<std::ffi::OsStr>>(what: &str, script: &str, arg
     );
 }
 
-/// The folder's entries (to check that failures leave no partial output).
+/// The folder's entries (to check that failures leave no partial output), without the
+/// `.closedloop` marker every folder closedloop writes carries.
 pub fn entries(dir: &std::path::Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
         .map(|r| {
             r.flatten()
                 .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n != closedloop_data::atomic::MARKER_FILE)
                 .collect()
         })
         .unwrap_or_default();

@@ -43,6 +43,9 @@ enum Command {
     Demos(cmd::imitation::DemosArgs),
     /// Evaluate a trained checkpoint without exploration noise.
     Eval(cmd::eval::EvalArgs),
+    /// A trained policy's actions for given observations (`policy act`).
+    #[command(subcommand)]
+    Policy(cmd::policy::PolicyCmd),
     /// SimOpt (thesis ch. 7): learn the simulation-parameter distribution from a held-out
     /// reality while training a policy on it.
     Simopt(cmd::simopt::SimOptArgs),
@@ -93,6 +96,7 @@ fn main() {
         Command::Scenes(c) => cmd::scenes::run(g, c),
         Command::Train(c) => cmd::train::run(g, c),
         Command::Eval(a) => cmd::eval::run(g, a),
+        Command::Policy(c) => cmd::policy::run(g, c),
         Command::Demos(a) => cmd::imitation::demos(g, a),
         Command::Experiment(a) => cmd::experiment::run(g, a),
         Command::Simopt(a) => cmd::simopt::run(g, a),

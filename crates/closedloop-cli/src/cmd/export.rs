@@ -30,6 +30,7 @@ pub fn export(
                 ck.tensors.retain(|n, _| !n.starts_with("value."));
                 ck.config["exported"] = "policy".into();
             }
+            super::policy::with_architecture(&mut ck.config, &ck.tensors);
             Ok(Checkpoint::save(out, &ck.tensors, &ck.config, &ck.metrics)?)
         }
         (None, Some(name)) => {

@@ -44,7 +44,7 @@ pub fn save(
     let d = normalizer.mean.len();
     tensors.insert("obs_norm.mean".into(), (vec![d], f32s(&normalizer.mean)));
     tensors.insert("obs_norm.var".into(), (vec![d], f32s(&normalizer.var)));
-    let cfg = serde_json::json!({
+    let mut cfg = serde_json::json!({
         "kind": "ppo",
         "algo": algo,
         "task": task,
@@ -56,6 +56,7 @@ pub fn save(
         "obs_norm_clip": normalizer.clip,
         "train": config,
     });
+    super::policy::with_architecture(&mut cfg, &tensors);
     Ok(Checkpoint::save(dir, &tensors, &cfg, metrics)?)
 }
 

@@ -1,6 +1,7 @@
 //! `closedloop render`: frames from a scene's camera. One frame → PNG; `--frames N` → an
 //! animated GIF (or, with an output containing `{}`, numbered PNGs) of the task's scripted
-//! controller (or zero controls with `--policy zero`) from `reset(--seed)`.
+//! controller (or zero controls with `--policy zero`, or a trained PPO/TRPO policy's
+//! deterministic actions with `--checkpoint RUN/final`) from `reset(--seed)`.
 
 use crate::Global;
 use anyhow::{Context, Result, bail};
@@ -29,6 +30,10 @@ pub struct RenderArgs {
     /// Controls while rendering several frames.
     #[arg(long, value_enum, default_value_t = RenderPolicy::Scripted)]
     pub policy: RenderPolicy,
+    /// Or a PPO/TRPO checkpoint (e.g. checkpoints/RUN/final) whose deterministic actions
+    /// drive the scene (it must have been trained on this scene).
+    #[arg(long, conflicts_with = "policy")]
+    pub checkpoint: Option<PathBuf>,
     /// Also write the depth image (metres mapped to 8-bit grey, near = white) here.
     #[arg(long)]
     pub depth: Option<PathBuf>,
@@ -87,21 +92,39 @@ pub fn run(g: Global, a: RenderArgs) -> Result<()> {
     }
     let scene = Scene::load(&a.scene)?;
     let mut env = MujocoEnv::new(&scene, &a.overrides)?;
+    let trained = match &a.checkpoint {
+        None => None,
+        Some(dir) => {
+            let p = super::ppo_run::load(dir)?;
+            if p.task != scene.name {
+                bail!(
+                    "{} was trained on '{}', not on the scene '{}'",
+                    dir.display(),
+                    p.task,
+                    scene.name
+                );
+            }
+            Some(p)
+        }
+    };
     let cam_sel = CameraSel::by_name(env.model(), &a.camera)?;
     let (w, h) = a.size;
     let mut cam = OffscreenCamera::new(env.model(), w, h, a.depth.is_some())?;
-    env.reset(g.seed)?;
+    let mut obs = env.reset(g.seed)?;
     let pb = crate::progress::bar(a.frames as u64, "render", g.quiet || a.frames < 30);
     let mut frames = Vec::with_capacity(a.frames);
     let mut first_depth = None;
     for i in 0..a.frames {
         if i > 0 {
-            let action = match a.policy {
-                RenderPolicy::Scripted => env.scripted_action(),
-                RenderPolicy::Zero => vec![0.0; env.spec().action.dim()],
+            let action = match (&trained, a.policy) {
+                (Some(p), _) => closedloop_rl::eval::act(&p.model, &p.normalizer, &obs)?,
+                (None, RenderPolicy::Scripted) => env.scripted_action(),
+                (None, RenderPolicy::Zero) => vec![0.0; env.spec().action.dim()],
             };
-            if env.step(&action)?.outcome.is_done() {
-                env.reset(g.seed.wrapping_add(i as u64))?;
+            let step = env.step(&action)?;
+            obs = step.obs.clone();
+            if step.outcome.is_done() {
+                obs = env.reset(g.seed.wrapping_add(i as u64))?;
             }
         }
         let img = cam.render(env.data_mut(), cam_sel)?;

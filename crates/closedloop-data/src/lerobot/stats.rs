@@ -161,7 +161,10 @@ impl StatsAcc {
             for (k, (_, q)) in QUANTILES.iter().enumerate() {
                 let pos = q * (pixels - 1) as f64;
                 let lo = pos.floor() as u64;
-                let (a, b) = (rank_value(&h[c], lo), rank_value(&h[c], (lo + 1).min(pixels - 1)));
+                let (a, b) = (
+                    rank_value(&h[c], lo),
+                    rank_value(&h[c], (lo + 1).min(pixels - 1)),
+                );
                 s.quantiles[k][c] = (a + (pos - lo as f64) * (b - a)) / 255.0;
             }
         }
@@ -224,7 +227,10 @@ mod tests {
         a.push_rgb(&[102, 10, 20, 255, 10, 20]);
         let s = a.finish();
         assert_eq!(s.count, 2, "frames, not pixels");
-        let red: Vec<f64> = [0.0, 51.0, 102.0, 255.0].iter().map(|v| v / 255.0).collect();
+        let red: Vec<f64> = [0.0, 51.0, 102.0, 255.0]
+            .iter()
+            .map(|v| v / 255.0)
+            .collect();
         let mean = red.iter().sum::<f64>() / 4.0;
         assert!((s.mean[0] - mean).abs() < 1e-12);
         assert_eq!((s.min[0], s.max[0]), (0.0, 1.0));
