@@ -42,7 +42,7 @@ fn train_eval_export_round_trip() {
     );
     assert_eq!(
         entries(&run),
-        ["final", "latest", "metrics.jsonl", "training.png"]
+        ["final", "latest", "metrics.jsonl", "state", "training.png"]
     );
     let lines = std::fs::read_to_string(run.join("metrics.jsonl")).expect("metrics");
     assert_eq!(lines.lines().count(), 2);
@@ -347,4 +347,98 @@ fn mdgps_with_an_mlp_global_policy() {
     train(&["--iterations", "1", "--policy", "rbf", "--run", "bad"])
         .failure()
         .stderr(contains("unknown --policy 'rbf'"));
+}
+
+/// A run killed (SIGKILL) mid-training and resumed ends exactly as the unkilled run of the
+/// same seed: the same metrics line for every iteration (none twice) and the same weights.
+#[test]
+fn a_killed_ppo_run_resumes_to_the_same_result() {
+    let root = tempfile::tempdir().expect("tempdir");
+    let args = |run: &str, iterations: &str| -> Vec<String> {
+        [
+            "-q",
+            "--seed",
+            "4",
+            "train",
+            "ppo",
+            "--task",
+            "point_mass_v1",
+            "--iterations",
+            iterations,
+            "--agents",
+            "2",
+            "--steps",
+            "200",
+            "--epochs",
+            "2",
+            "--eval-episodes",
+            "2",
+            "--save-every",
+            "1",
+            "--run",
+            run,
+            "--checkpoints",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .chain([root.path().display().to_string()])
+        .collect()
+    };
+    closedloop().args(args("straight", "8")).assert().success();
+    // The same run, killed once its third iteration is logged (mid-way through a later one,
+    // or between the log line and the save: either way the resume redoes what was lost).
+    let exe = closedloop().get_program().to_owned();
+    let mut child = std::process::Command::new(&exe)
+        .args(args("killed", "8"))
+        .current_dir(closedloop_e2e::root())
+        .spawn()
+        .expect("spawn");
+    let log = root.path().join("killed/metrics.jsonl");
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(&log).map_or(0, |t| t.lines().count()) < 3 {
+        assert!(started.elapsed().as_secs() < 120, "run did not progress");
+        assert!(
+            child.try_wait().expect("wait").is_none(),
+            "run ended before the kill"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().expect("SIGKILL");
+    child.wait().expect("reap");
+    assert!(
+        !root.path().join("killed/final").exists(),
+        "killed before the end"
+    );
+    let mut resume = args("killed", "8");
+    resume.push("--resume".into());
+    closedloop().args(&resume).assert().success();
+    let read = |run: &str| std::fs::read_to_string(root.path().join(run).join("metrics.jsonl"));
+    assert_eq!(read("straight").expect("log"), read("killed").expect("log"));
+    let w = |run: &str| std::fs::read(root.path().join(run).join("final/model.safetensors"));
+    assert!(w("straight").expect("weights") == w("killed").expect("weights"));
+    // Bad resumes: another algorithm, other settings, a run that does not exist.
+    let mut trpo = resume.clone();
+    trpo[4] = "trpo".into();
+    let out = closedloop().args(&trpo).output().expect("run");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("is a ppo run"));
+    let mut agents = resume.clone();
+    let at = agents
+        .iter()
+        .position(|a| a == "--agents")
+        .expect("--agents")
+        + 1;
+    agents[at] = "3".into();
+    closedloop()
+        .args(&agents)
+        .assert()
+        .code(1)
+        .stderr(contains("agents: the run has 2, this command 3"));
+    let mut missing = args("nothing-here", "8");
+    missing.push("--resume".into());
+    closedloop()
+        .args(&missing)
+        .assert()
+        .code(1)
+        .stderr(contains("no run folder"));
 }

@@ -184,6 +184,22 @@ impl OnPolicy {
         }
     }
 
+    /// The complete state between two iterations (see [`crate::resume`]).
+    pub fn snapshot(&self) -> Result<crate::resume::Snapshot, RlError> {
+        match self {
+            Self::Ppo(p) => p.snapshot(),
+            Self::Trpo(t) => t.snapshot(),
+        }
+    }
+
+    /// Continues from a snapshot of a learner with the same settings.
+    pub fn restore(&mut self, snap: &crate::resume::Snapshot) -> Result<(), RlError> {
+        match self {
+            Self::Ppo(p) => p.restore(snap),
+            Self::Trpo(t) => t.restore(snap),
+        }
+    }
+
     /// The current policy, detached from training.
     pub fn policy(&self) -> Policy {
         Policy {

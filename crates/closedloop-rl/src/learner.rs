@@ -15,6 +15,8 @@ use closedloop_nets::device::seeded;
 use closedloop_nets::{Activation, Backend, NamedTensors, named_tensors};
 use rand_chacha::ChaCha8Rng;
 
+use crate::resume::{LearnerState, Snapshot, param_ids, with_param_ids};
+
 /// The nets' shape: hidden widths, nonlinearity, initial log standard deviation.
 pub(crate) struct NetShape<'a> {
     pub hidden: &'a [usize],
@@ -127,5 +129,42 @@ impl OnPolicy {
     /// The actor-critic's parameters under PyTorch-style names.
     pub fn named_tensors(&self) -> Result<NamedTensors, RlError> {
         Ok(named_tensors(&self.model.valid())?)
+    }
+
+    /// The shared part of a resumable state (the engines add theirs).
+    pub fn state(&self) -> LearnerState {
+        LearnerState {
+            iteration: self.iteration,
+            env_steps: self.env_steps,
+            normalizer: self.normalizer.clone(),
+            agents: self.agents.clone(),
+            noise_rngs: self.noise_rngs.clone(),
+            shuffle_rng: self.shuffle_rng.clone(),
+            param_ids: param_ids(&self.model),
+            learning_rate: None,
+            normalizer_frozen: false,
+        }
+    }
+
+    /// Restores the shared part of `snap`: the nets' values and ids, the normaliser, the
+    /// agents, the generators and the counters.
+    pub fn restore(&mut self, snap: &Snapshot) -> Result<(), RlError> {
+        let s = &snap.state;
+        if s.noise_rngs.len() != self.noise_rngs.len() {
+            return Err(RlError::Config(format!(
+                "the saved state has {} agents, this learner {}",
+                s.noise_rngs.len(),
+                self.noise_rngs.len()
+            )));
+        }
+        let model = closedloop_nets::load_named(self.model.clone(), &snap.tensors)?;
+        self.model = with_param_ids(model, &s.param_ids)?;
+        self.normalizer = s.normalizer.clone();
+        self.agents = s.agents.clone();
+        self.noise_rngs = s.noise_rngs.clone();
+        self.shuffle_rng = s.shuffle_rng.clone();
+        self.iteration = s.iteration;
+        self.env_steps = s.env_steps;
+        Ok(())
     }
 }

@@ -11,6 +11,7 @@
 //! - [`agent`]: the Gaussian actor-critic both engines train;
 //! - [`global_policy`]: an MLP global policy for MDGPS (closedloop-traj's `GlobalPolicy`);
 //! - [`eval`]: deterministic evaluation;
+//! - [`resume`]: a learner's complete state between iterations, for `--resume`;
 //! - [`supervised`]: pose pre-training of the visuomotor trunk (Sec. 2.4.4).
 //!
 //! Not here: tasks and scenes (closedloop-sim), files (closedloop-data).
@@ -24,6 +25,9 @@ pub mod global_policy;
 mod learner;
 pub mod normalizer;
 pub mod ppo;
+pub mod resume;
+#[cfg(test)]
+mod resume_tests;
 pub mod rollout;
 pub mod supervised;
 #[cfg(test)]

@@ -14,7 +14,7 @@ use rayon::prelude::*;
 const HALF_LOG_2PI: f64 = 0.918_938_533_204_672_8;
 
 /// One agent's running episode.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AgentState {
     /// Current raw observation.
     pub obs: Vec<f64>,

@@ -16,6 +16,7 @@ pub mod gap_report;
 pub mod imitation;
 pub mod imitation_gan;
 pub mod policy;
+pub mod ppo_resume;
 pub mod ppo_run;
 pub mod randomize;
 pub mod render;

@@ -3,7 +3,8 @@
 //! The run folder holds `metrics.jsonl` (one line per iteration), `latest/` (a checkpoint
 //! every `--save-every` iterations and whenever training stops, including on a non-finite
 //! update, so the last good policy is kept), `final/` on completion and `training.png`
-//! (mean episode return per iteration).
+//! (mean episode return per iteration). `state/`, saved with `latest/`, lets `--resume`
+//! continue a killed run exactly (see [`super::ppo_resume`]).
 
 use super::ppo_run;
 use crate::Global;
@@ -80,10 +81,20 @@ pub struct PpoArgs {
     /// Replace an existing run folder.
     #[arg(long)]
     pub overwrite: bool,
+    /// Continue the run from its last save (`state/`), with its settings; `--iterations`
+    /// is the total to reach.
+    #[arg(long, conflicts_with = "overwrite")]
+    pub resume: bool,
 }
 
-/// The engine `algo` names with the settings the arguments give.
-fn engine_config(algo: &str, g: Global, a: &PpoArgs) -> Result<OnPolicyConfig> {
+/// The engine `algo` names with the settings the arguments give, starting from `base` (a
+/// resumed run's settings) or the defaults.
+fn engine_config(
+    algo: &str,
+    g: Global,
+    a: &PpoArgs,
+    base: Option<&OnPolicyConfig>,
+) -> Result<OnPolicyConfig> {
     Ok(match algo {
         "trpo" => {
             if a.preset != "default"
@@ -96,9 +107,12 @@ fn engine_config(algo: &str, g: Global, a: &PpoArgs) -> Result<OnPolicyConfig> {
                     "--preset, --epochs, --lr, --entropy and --target-kl are PPO settings; TRPO takes --max-kl"
                 );
             }
-            let mut c = TrpoConfig {
-                seed: g.seed,
-                ..TrpoConfig::default()
+            let mut c = match base {
+                Some(OnPolicyConfig::Trpo(c)) => c.clone(),
+                _ => TrpoConfig {
+                    seed: g.seed,
+                    ..TrpoConfig::default()
+                },
             };
             c.agents = a.agents.unwrap_or(c.agents);
             c.steps_per_agent = a.steps.unwrap_or(c.steps_per_agent);
@@ -110,18 +124,24 @@ fn engine_config(algo: &str, g: Global, a: &PpoArgs) -> Result<OnPolicyConfig> {
             c.validate()?;
             OnPolicyConfig::Trpo(c)
         }
-        _ => OnPolicyConfig::Ppo(config_of(g, a)?),
+        _ => OnPolicyConfig::Ppo(config_of(g, a, base)?),
     })
 }
 
-fn config_of(g: Global, a: &PpoArgs) -> Result<PpoConfig> {
-    let mut c = PpoConfig::preset(&a.preset).with_context(|| {
-        format!(
-            "unknown preset '{}': expected default, drawer or peg",
-            a.preset
-        )
-    })?;
-    c.seed = g.seed;
+fn config_of(g: Global, a: &PpoArgs, base: Option<&OnPolicyConfig>) -> Result<PpoConfig> {
+    let mut c = match base {
+        Some(OnPolicyConfig::Ppo(c)) if a.preset == "default" => c.clone(),
+        _ => {
+            let mut c = PpoConfig::preset(&a.preset).with_context(|| {
+                format!(
+                    "unknown preset '{}': expected default, drawer or peg",
+                    a.preset
+                )
+            })?;
+            c.seed = g.seed;
+            c
+        }
+    };
     if let Some(v) = a.agents {
         c.agents = v;
     }
@@ -161,10 +181,45 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
         .clone()
         .unwrap_or_else(|| format!("{algo}-{}", scene.name));
     let run = RunDir::new(&a.checkpoints, &run_name)?;
-    run.check_replaceable(a.overwrite)?;
+    let resumed = if a.resume {
+        Some(super::ppo_resume::load(&run)?)
+    } else {
+        run.check_replaceable(a.overwrite)?;
+        None
+    };
     let probe = MujocoEnv::new(&scene, &[])?;
     let spec = closedloop_core::Env::spec(&probe).clone();
-    let config = engine_config(algo, g, &a)?;
+    let config = match &resumed {
+        None => engine_config(algo, g, &a, None)?,
+        Some((saved, _)) => {
+            let saved_algo = match saved.config {
+                OnPolicyConfig::Ppo(_) => "ppo",
+                OnPolicyConfig::Trpo(_) => "trpo",
+            };
+            if saved_algo != algo || saved.task != scene.name || saved.effects != a.effects {
+                bail!(
+                    "--resume: {} is a {saved_algo} run on '{}' (effects {:?}); this command is \
+                     {algo} on '{}' (effects {:?})",
+                    run.path().display(),
+                    saved.task,
+                    saved.effects,
+                    scene.name,
+                    a.effects
+                );
+            }
+            let mut c = engine_config(algo, g, &a, Some(&saved.config))?;
+            // The global --seed defaults to 0: read as "not given" here.
+            if g.seed == 0 {
+                match (&mut c, &saved.config) {
+                    (OnPolicyConfig::Ppo(c), OnPolicyConfig::Ppo(s)) => c.seed = s.seed,
+                    (OnPolicyConfig::Trpo(c), OnPolicyConfig::Trpo(s)) => c.seed = s.seed,
+                    _ => {}
+                }
+            }
+            super::ppo_resume::check_same(&saved.config, &c)?;
+            c
+        }
+    };
     let mut learner = OnPolicy::new(
         &config,
         spec.observation.dim(),
@@ -174,8 +229,35 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
     let mut envs: Vec<MujocoEnv> = (0..config.agents())
         .map(|_| MujocoEnv::new(&scene, &[]))
         .collect::<Result<_, _>>()?;
-    run.recreate()?;
-    let mut metrics = std::fs::File::create(run.path().join("metrics.jsonl"))?;
+    let metrics_path = run.path().join("metrics.jsonl");
+    let (mut xs, mut returns) = (Vec::new(), Vec::new());
+    let start = match &resumed {
+        None => {
+            run.recreate()?;
+            std::fs::File::create(&metrics_path)?;
+            0
+        }
+        Some((saved, snap)) => {
+            super::ppo_resume::restore(saved, snap, &mut learner, &mut envs)?;
+            let done = saved.learner.iteration;
+            for (i, line) in super::ppo_resume::truncate_history(&metrics_path, done)?
+                .iter()
+                .enumerate()
+            {
+                if let Some(r) = line["mean_return"].as_f64().filter(|r| r.is_finite()) {
+                    xs.push(i as f64);
+                    returns.push(r);
+                }
+            }
+            if !g.quiet {
+                eprintln!("resuming {} at iteration {done}", run.path().display());
+            }
+            done
+        }
+    };
+    let mut metrics = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&metrics_path)?;
     let train_json = config.settings_json();
     let save = |l: &OnPolicy, name: &str, m: &serde_json::Value| -> Result<PathBuf> {
         ppo_run::save(
@@ -193,9 +275,9 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
         .iterations
         .unwrap_or_else(|| default_iterations(&scene.name));
     let pb = crate::progress::bar(iterations as u64, "iterations", g.quiet);
-    let (mut xs, mut returns) = (Vec::new(), Vec::new());
+    pb.set_position(start as u64);
     let mut last = serde_json::Value::Null;
-    for i in 0..iterations {
+    for i in start..iterations {
         let stats = match learner.iteration(&mut envs) {
             Ok(s) => s,
             Err(e @ RlError::NonFinite { .. }) => {
@@ -222,9 +304,13 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
         }
         if a.save_every > 0 && (i + 1) % a.save_every == 0 {
             save(&learner, "latest", &last)?;
+            super::ppo_resume::save(&run, &learner, &envs, &scene.name, a.effects.as_deref())?;
         }
     }
     pb.finish_and_clear();
+    // Before the evaluation resets the agents' environments: a later `--resume` with more
+    // --iterations continues the training episodes where they were.
+    super::ppo_resume::save(&run, &learner, &envs, &scene.name, a.effects.as_deref())?;
     let mut final_metrics = serde_json::json!({ "last_iteration": last });
     if a.eval_episodes > 0 {
         let policy = learner.policy();

@@ -142,28 +142,28 @@ impl StatsAcc {
             quantiles: vec![vec![0.0; 3]; QUANTILES.len()],
             count: self.frames,
         };
-        for c in 0..3 {
-            let pixels: u64 = h[c].iter().sum();
+        for (c, hist) in h.iter().enumerate() {
+            let pixels: u64 = hist.iter().sum();
             if pixels == 0 {
                 continue;
             }
             let at = |v: usize| v as f64 / 255.0;
             let (mut sum, mut sumsq) = (0.0, 0.0);
-            for (v, n) in h[c].iter().enumerate() {
+            for (v, n) in hist.iter().enumerate() {
                 sum += *n as f64 * at(v);
                 sumsq += *n as f64 * at(v) * at(v);
             }
             let mean = sum / pixels as f64;
             s.mean[c] = mean;
             s.std[c] = (sumsq / pixels as f64 - mean * mean).max(0.0).sqrt();
-            s.min[c] = at(h[c].iter().position(|n| *n > 0).unwrap_or(0));
-            s.max[c] = at(h[c].iter().rposition(|n| *n > 0).unwrap_or(0));
+            s.min[c] = at(hist.iter().position(|n| *n > 0).unwrap_or(0));
+            s.max[c] = at(hist.iter().rposition(|n| *n > 0).unwrap_or(0));
             for (k, (_, q)) in QUANTILES.iter().enumerate() {
                 let pos = q * (pixels - 1) as f64;
                 let lo = pos.floor() as u64;
                 let (a, b) = (
-                    rank_value(&h[c], lo),
-                    rank_value(&h[c], (lo + 1).min(pixels - 1)),
+                    rank_value(hist, lo),
+                    rank_value(hist, (lo + 1).min(pixels - 1)),
                 );
                 s.quantiles[k][c] = (a + (pos - lo as f64) * (b - a)) / 255.0;
             }

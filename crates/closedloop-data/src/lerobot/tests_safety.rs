@@ -22,6 +22,9 @@ fn edit_info(root: &Path, f: impl FnOnce(&mut serde_json::Value)) {
     std::fs::write(&p, serde_json::to_string_pretty(&v).expect("ser")).expect("write");
 }
 
+/// A named damage to a dataset and the words its refusal must contain.
+type Case<T> = (&'static str, fn(&mut T), &'static str);
+
 fn refusal(root: &Path) -> String {
     match Dataset::open(root) {
         Ok(_) => panic!("{} must be refused", root.display()),
@@ -57,7 +60,7 @@ fn data_path_outside_the_root_is_refused() {
 #[test]
 fn header_fields_are_checked() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let cases: [(&str, fn(&mut serde_json::Value), &str); 5] = [
+    let cases: [Case<serde_json::Value>; 5] = [
         (
             "splits",
             |v| v["splits"] = serde_json::json!({"train": "5:-3"}),
@@ -175,7 +178,7 @@ fn damage_frame(root: &Path, row: usize, damage: fn(&mut Vec<u8>)) {
 fn every_image_is_decoded_not_only_the_first_of_each_episode() {
     let dir = tempfile::tempdir().expect("tempdir");
     // Row 6 is the third frame of episode 1 (episode 0 has 4 frames).
-    let cases: [(&str, fn(&mut Vec<u8>), &str); 4] = [
+    let cases: [Case<Vec<u8>>; 4] = [
         (
             // The image data chunk's CRC (not IEND's, which decoders may never reach).
             "crc",

@@ -110,14 +110,15 @@ impl DatasetWriter {
                     f.dtype
                 )));
             }
-            if let Some(n) = &f.names {
-                if f.dtype != Dtype::Image && n.len() != f.width() {
-                    return Err(DataError::Usage(format!(
-                        "feature '{name}': {} names for shape {:?}",
-                        n.len(),
-                        f.shape
-                    )));
-                }
+            if let Some(n) = &f.names
+                && f.dtype != Dtype::Image
+                && n.len() != f.width()
+            {
+                return Err(DataError::Usage(format!(
+                    "feature '{name}': {} names for shape {:?}",
+                    n.len(),
+                    f.shape
+                )));
             }
         }
         for (name, dtype) in STANDARD_FEATURES {

@@ -16,6 +16,7 @@ use crate::RlError;
 use crate::agent::ActorCritic;
 use crate::learner::{NetShape, OnPolicy};
 use crate::normalizer::ObsNormalizer;
+use crate::resume::{self, Snapshot};
 use burn::module::Module;
 use burn::optim::grad_clipping::GradientClippingConfig;
 use burn::optim::{AdamConfig, ModuleOptimizer};
@@ -172,6 +173,27 @@ impl Ppo {
     /// The actor-critic's parameters under PyTorch-style names.
     pub fn named_tensors(&self) -> Result<NamedTensors, RlError> {
         self.core.named_tensors()
+    }
+
+    /// The complete state between two iterations (see [`crate::resume`]).
+    pub fn snapshot(&self) -> Result<Snapshot, RlError> {
+        let mut state = self.core.state();
+        state.learning_rate = Some(self.learning_rate);
+        state.normalizer_frozen = self.normalizer_frozen;
+        Ok(Snapshot {
+            state,
+            tensors: self.core.named_tensors()?,
+            optimizer: resume::optimizer_bytes(&self.optim)?,
+        })
+    }
+
+    /// Continues from `snap` (a snapshot of a learner with the same settings).
+    pub fn restore(&mut self, snap: &Snapshot) -> Result<(), RlError> {
+        self.core.restore(snap)?;
+        self.optim = resume::optimizer_from(self.optim.clone(), &snap.optimizer)?;
+        self.learning_rate = snap.state.learning_rate.unwrap_or(self.learning_rate);
+        self.normalizer_frozen = snap.state.normalizer_frozen;
+        Ok(())
     }
 }
 

@@ -17,6 +17,7 @@ use crate::RlError;
 use crate::agent::ActorCritic;
 use crate::learner::{NetShape, OnPolicy};
 use crate::normalizer::ObsNormalizer;
+use crate::resume::{self, Snapshot};
 use crate::rollout::Batch;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
@@ -193,6 +194,22 @@ impl Trpo {
     /// The actor-critic's parameters under PyTorch-style names.
     pub fn named_tensors(&self) -> Result<NamedTensors, RlError> {
         self.core.named_tensors()
+    }
+
+    /// The complete state between two iterations (see [`crate::resume`]).
+    pub fn snapshot(&self) -> Result<Snapshot, RlError> {
+        Ok(Snapshot {
+            state: self.core.state(),
+            tensors: self.core.named_tensors()?,
+            optimizer: resume::optimizer_bytes(&self.value_optim)?,
+        })
+    }
+
+    /// Continues from `snap` (a snapshot of a learner with the same settings).
+    pub fn restore(&mut self, snap: &Snapshot) -> Result<(), RlError> {
+        self.core.restore(snap)?;
+        self.value_optim = resume::optimizer_from(self.value_optim.clone(), &snap.optimizer)?;
+        Ok(())
     }
 }
 

@@ -1,0 +1,173 @@
+//! `train ppo|trpo --resume`: the run folder's `state/` (written with `latest/`, every
+//! `--save-every` iterations) holds the learner's complete state (closedloop-rl's
+//! `resume::Snapshot`: nets, optimiser moments, normaliser, agents, generators, counters),
+//! every agent's simulator state and the settings; a resumed run continues bit for bit as
+//! the uninterrupted one would, losing at most the iterations since the last save.
+
+use anyhow::{Context, Result, bail};
+use closedloop_core::{Env, EnvState};
+use closedloop_data::atomic::write_file;
+use closedloop_data::{Checkpoint, RunDir};
+use closedloop_rl::resume::{LearnerState, Snapshot};
+use closedloop_rl::{OnPolicy, OnPolicyConfig};
+use closedloop_sim::MujocoEnv;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// What `state/config.json` holds besides the nets.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SavedRun {
+    /// `ppo` or `trpo` with its settings.
+    pub config: OnPolicyConfig,
+    /// The task (scene name).
+    pub task: String,
+    /// The `--effects` file the run trained with, as given.
+    pub effects: Option<PathBuf>,
+    /// The learner's state.
+    pub learner: LearnerState,
+    /// Every agent's simulator state, in agent order.
+    pub envs: Vec<EnvState>,
+    /// The optimiser's record, hex-encoded.
+    pub optimizer_hex: String,
+}
+
+fn state_dir(run: &RunDir) -> PathBuf {
+    run.path().join("state")
+}
+
+/// Writes `state/` atomically.
+pub fn save(
+    run: &RunDir,
+    learner: &OnPolicy,
+    envs: &[MujocoEnv],
+    task: &str,
+    effects: Option<&Path>,
+) -> Result<()> {
+    let snap = learner.snapshot()?;
+    let saved = SavedRun {
+        config: learner.config(),
+        task: task.to_string(),
+        effects: effects.map(Path::to_path_buf),
+        learner: snap.state,
+        envs: envs.iter().map(Env::get_state).collect(),
+        optimizer_hex: snap.optimizer.iter().map(|b| format!("{b:02x}")).collect(),
+    };
+    Checkpoint::save(
+        &state_dir(run),
+        &snap.tensors,
+        &serde_json::to_value(&saved)?,
+        &serde_json::json!({}),
+    )?;
+    Ok(())
+}
+
+/// Reads `state/`; a run without one is an error that says why.
+pub fn load(run: &RunDir) -> Result<(SavedRun, Snapshot)> {
+    let dir = state_dir(run);
+    if !run.path().is_dir() {
+        bail!(
+            "--resume: there is no run folder {} to resume",
+            run.path().display()
+        );
+    }
+    if !dir.is_dir() {
+        bail!(
+            "--resume: {} has no state/ (a run saves it with latest/, every --save-every \
+             iterations; this one was stopped before its first save or written by an older \
+             closedloop)",
+            run.path().display()
+        );
+    }
+    let ck = Checkpoint::load(&dir)?;
+    let saved: SavedRun = serde_json::from_value(ck.config.clone())
+        .with_context(|| format!("{}: not a PPO/TRPO run state", dir.display()))?;
+    let hex = saved.optimizer_hex.as_bytes();
+    if !hex.len().is_multiple_of(2) {
+        bail!("{}: damaged optimiser state", dir.display());
+    }
+    let optimizer = hex
+        .chunks(2)
+        .map(|p| {
+            std::str::from_utf8(p)
+                .ok()
+                .and_then(|s| u8::from_str_radix(s, 16).ok())
+        })
+        .collect::<Option<Vec<u8>>>()
+        .with_context(|| format!("{}: damaged optimiser state", dir.display()))?;
+    let snap = Snapshot {
+        state: saved.learner.clone(),
+        tensors: ck.tensors,
+        optimizer,
+    };
+    Ok((saved, snap))
+}
+
+/// Refuses a resume whose settings differ from the run's, naming each difference.
+pub fn check_same(saved: &OnPolicyConfig, now: &OnPolicyConfig) -> Result<()> {
+    let (a, b) = (serde_json::to_value(saved)?, serde_json::to_value(now)?);
+    let (Some(a), Some(b)) = (a.as_object(), b.as_object()) else {
+        return Ok(());
+    };
+    let diffs: Vec<String> = a
+        .iter()
+        .filter(|(k, v)| b.get(*k) != Some(v))
+        .map(|(k, v)| {
+            format!(
+                "{k}: the run has {v}, this command {}",
+                b.get(k).cloned().unwrap_or_default()
+            )
+        })
+        .collect();
+    if !diffs.is_empty() {
+        bail!(
+            "--resume keeps the run's settings; this command changes them ({}): drop those \
+             flags, or start a new run",
+            diffs.join("; ")
+        );
+    }
+    Ok(())
+}
+
+/// Puts the learner and the environments back into the saved state.
+pub fn restore(
+    saved: &SavedRun,
+    snap: &Snapshot,
+    learner: &mut OnPolicy,
+    envs: &mut [MujocoEnv],
+) -> Result<()> {
+    if saved.envs.len() != envs.len() {
+        bail!(
+            "the saved run has {} agents, this command {}",
+            saved.envs.len(),
+            envs.len()
+        );
+    }
+    learner.restore(snap)?;
+    for (e, s) in envs.iter_mut().zip(&saved.envs) {
+        e.set_state(s)?;
+    }
+    Ok(())
+}
+
+/// Keeps the first `n` lines of `metrics.jsonl` (the iterations the state covers; lines of
+/// iterations redone after the resume would otherwise appear twice) and returns them.
+pub fn truncate_history(path: &Path, n: usize) -> Result<Vec<serde_json::Value>> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
+    if lines.len() < n {
+        bail!(
+            "{} has {} iterations, the saved state {n}: the run folder was edited",
+            path.display(),
+            lines.len()
+        );
+    }
+    let kept = &lines[..n];
+    let mut out = kept.join("\n");
+    if !out.is_empty() {
+        out.push('\n');
+    }
+    write_file(path, out.as_bytes())?;
+    kept.iter()
+        .map(|l| serde_json::from_str(l).with_context(|| path.display().to_string()))
+        .collect()
+}
