@@ -86,6 +86,45 @@ fn a_killed_run_resumes_from_its_last_iteration() {
         .collect();
     assert_eq!(its, [0, 1, 2, 3]);
     assert_eq!(h[3]["samples_total"].as_u64(), Some(16));
+    // A line logged after the last saved state (a kill between the two) is not kept twice.
+    let log = tmp.path().join("r/history.jsonl");
+    let mut text = std::fs::read_to_string(&log).expect("history");
+    text.push_str(&format!("{}\n", serde_json::json!({"iteration": 4})));
+    std::fs::write(&log, text).expect("append");
+    train(
+        tmp.path(),
+        &[&base[..], &["--iterations", "5", "--resume"]].concat(),
+    )
+    .success();
+    let its: Vec<u64> = history(&tmp.path().join("r"))
+        .iter()
+        .map(|s| s["iteration"].as_u64().expect("it"))
+        .collect();
+    assert_eq!(its, [0, 1, 2, 3, 4]);
+    // A resume with another algorithm, or of a run that does not exist, is refused.
+    let mut lqr = base.to_vec();
+    lqr[1] = "lqr";
+    train(
+        tmp.path(),
+        &[&lqr[..], &["--iterations", "6", "--resume"]].concat(),
+    )
+    .failure()
+    .stderr(contains("a resume keeps the run's algorithm"));
+    train(
+        tmp.path(),
+        &[
+            "--task",
+            "point_mass_v1",
+            "--run",
+            "nope",
+            "--iterations",
+            "2",
+            "--resume",
+        ],
+    )
+    .failure()
+    .stderr(contains("no state.json to continue"));
+    assert!(!tmp.path().join("nope").exists());
 }
 
 #[test]

@@ -13,6 +13,7 @@ pub mod experiment;
 pub mod export;
 pub mod gap;
 pub mod gap_report;
+pub mod history;
 pub mod imitation;
 pub mod imitation_gan;
 pub mod policy;

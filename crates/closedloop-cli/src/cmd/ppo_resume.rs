@@ -6,7 +6,6 @@
 
 use anyhow::{Context, Result, bail};
 use closedloop_core::{Env, EnvState};
-use closedloop_data::atomic::write_file;
 use closedloop_data::{Checkpoint, RunDir};
 use closedloop_rl::resume::{LearnerState, Snapshot};
 use closedloop_rl::{OnPolicy, OnPolicyConfig};
@@ -147,27 +146,4 @@ pub fn restore(
         e.set_state(s)?;
     }
     Ok(())
-}
-
-/// Keeps the first `n` lines of `metrics.jsonl` (the iterations the state covers; lines of
-/// iterations redone after the resume would otherwise appear twice) and returns them.
-pub fn truncate_history(path: &Path, n: usize) -> Result<Vec<serde_json::Value>> {
-    let text = std::fs::read_to_string(path).unwrap_or_default();
-    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
-    if lines.len() < n {
-        bail!(
-            "{} has {} iterations, the saved state {n}: the run folder was edited",
-            path.display(),
-            lines.len()
-        );
-    }
-    let kept = &lines[..n];
-    let mut out = kept.join("\n");
-    if !out.is_empty() {
-        out.push('\n');
-    }
-    write_file(path, out.as_bytes())?;
-    kept.iter()
-        .map(|l| serde_json::from_str(l).with_context(|| path.display().to_string()))
-        .collect()
 }

@@ -243,7 +243,17 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
         .unwrap_or_else(|| format!("{}-{}", format!("{:?}", a.algo).to_lowercase(), scene.name));
     let run = RunDir::new(&a.checkpoints, &run_name)?;
     let state_path = run.path().join("state.json");
-    let mut state = if a.resume && state_path.exists() {
+    if a.resume && a.overwrite {
+        bail!("--resume continues a run and --overwrite replaces it: pass one");
+    }
+    if a.resume && !state_path.exists() {
+        bail!(
+            "--resume: {} has no state.json to continue (no such run, or it was stopped \
+             before its first iteration ended)",
+            run.path().display()
+        );
+    }
+    let mut state = if a.resume {
         let text = std::fs::read_to_string(&state_path)
             .with_context(|| format!("reading {}", state_path.display()))?;
         let mut s: RunState = serde_json::from_str(&text)
@@ -251,7 +261,21 @@ fn traj(g: Global, a: TrajArgs) -> Result<()> {
         if s.task != scene.name {
             bail!("run {run_name} trains {}, not {}", s.task, scene.name);
         }
+        let asked = config_of(g, &a);
+        let have = &s.trainer.config;
+        if (asked.algo, asked.scheme) != (have.algo, have.scheme) {
+            bail!(
+                "--resume: run {run_name} trains {:?} under {:?}, this command asks for {:?} \
+                 under {:?}: a resume keeps the run's algorithm (pass its --algo/--scheme, or \
+                 start a new run)",
+                have.algo,
+                have.scheme,
+                asked.algo,
+                asked.scheme
+            );
+        }
         s.trainer.after_load();
+        super::history::truncate(&run.path().join("history.jsonl"), s.trainer.iteration)?;
         s
     } else {
         if run.path().exists() && !a.overwrite && !a.resume {

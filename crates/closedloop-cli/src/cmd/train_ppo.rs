@@ -240,7 +240,7 @@ pub fn run(g: Global, a: PpoArgs, algo: &str) -> Result<()> {
         Some((saved, snap)) => {
             super::ppo_resume::restore(saved, snap, &mut learner, &mut envs)?;
             let done = saved.learner.iteration;
-            for (i, line) in super::ppo_resume::truncate_history(&metrics_path, done)?
+            for (i, line) in super::history::truncate(&metrics_path, done)?
                 .iter()
                 .enumerate()
             {
