@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Idempotent set-up of everything closedloop needs on a fresh Debian machine:
-#   - Mesa's EGL (software offscreen rendering) from Debian,
+#   - Mesa's EGL (software offscreen rendering) and FFmpeg's libraries from Debian,
 #   - libmujoco.so.3.17.0 unpacked from PyPI's mujoco==3.17.0 wheel into vendor/mujoco,
 #   - the Python reference packages used by tests and benchmarks (mujoco, pyarrow, numpy),
 #     in a project venv at .venv.
@@ -13,9 +13,11 @@ vendor="$root/vendor/mujoco"
 say() { [ "${CLOSEDLOOP_SETUP_VERBOSE:-0}" = 1 ] && echo "setup: $*" >&2 || true; }
 note() { echo "setup: $*" >&2; }
 
-# 1. Debian packages (EGL + Mesa drivers; python venv support; DejaVu for plot text).
+# 1. Debian packages (EGL + Mesa drivers; python venv support; DejaVu for plot text;
+#    FFmpeg's libraries, pkg-config and libclang for the video features of datasets).
 need_pkgs=()
-for p in libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 python3-venv fonts-dejavu-core; do
+for p in libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 python3-venv fonts-dejavu-core \
+         libavcodec-dev libavformat-dev libavutil-dev libswscale-dev pkg-config libclang-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need_pkgs+=("$p")
 done
 if [ ${#need_pkgs[@]} -gt 0 ]; then
@@ -58,3 +60,19 @@ PY
 fi
 ln -sfn "libmujoco.so.$MUJOCO_VERSION" "$vendor/libmujoco.so"
 say "ready: $vendor"
+
+# 4. LeRobot 0.4.4 (with PyTorch, ~6 GB, of which ~3 GB CUDA libraries PyPI's torch wheel
+#    pulls even for CPU use) for the interoperability tests (tests/cli_lerobot.rs), in a
+#    venv outside the clone so a machine installs it once: $CLOSEDLOOP_LEROBOT_VENV, by
+#    default ~/.cache/closedloop/lerobot-0.4.4. LeRobot needs Python >= 3.10 (this
+#    machine's python3 is 3.11). CLOSEDLOOP_SKIP_LEROBOT=1 leaves it out (those tests then
+#    fail and say so).
+LEROBOT_VERSION=0.4.4
+lerobot_venv="${CLOSEDLOOP_LEROBOT_VENV:-$HOME/.cache/closedloop/lerobot-$LEROBOT_VERSION}"
+if [ "${CLOSEDLOOP_SKIP_LEROBOT:-0}" != 1 ] && ! "$lerobot_venv/bin/python" -c \
+    "import importlib.metadata as m, torch; assert m.version('lerobot') == '$LEROBOT_VERSION'" 2>/dev/null; then
+  note "installing lerobot==$LEROBOT_VERSION with PyTorch into $lerobot_venv (once per machine; ~6 GB)"
+  mkdir -p "$(dirname "$lerobot_venv")"
+  [ -x "$lerobot_venv/bin/python" ] || "$py" -m venv "$lerobot_venv"
+  "$lerobot_venv/bin/python" -m pip install -q --disable-pip-version-check "lerobot==$LEROBOT_VERSION" >/dev/null
+fi

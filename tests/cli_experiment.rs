@@ -50,7 +50,59 @@ fn gripper_pusher_comparison_runs_at_the_tiny_budget() {
 
 #[test]
 fn point_mass_comparison_runs_at_the_tiny_budget() {
-    check("fig2.6-point-mass", &["PI-GPS", "PI-GPS-W", "REPS"]);
+    let (_tmp, out) = check("fig2.6-point-mass", &["PI-GPS", "PI-GPS-W", "REPS"]);
+    // The report is ours (marked), so a second run replaces it only with --overwrite.
+    let before = std::fs::read(out.join("results.json")).expect("json");
+    let again = |extra: &[&str]| {
+        let mut c = closedloop();
+        c.args([
+            "--quiet",
+            "experiment",
+            "fig2.6-point-mass",
+            "--budget",
+            "tiny",
+        ])
+        .args(extra)
+        .arg("--out")
+        .arg(&out);
+        c.assert()
+    };
+    again(&[])
+        .failure()
+        .stderr(contains("already holds a report (pass --overwrite"));
+    assert_eq!(
+        std::fs::read(out.join("results.json")).expect("kept"),
+        before
+    );
+    again(&["--overwrite", "--seed", "5"]).success();
+    assert!(out.join("report.md").is_file() && out.join(".closedloop").is_file());
+    let siblings: Vec<String> = std::fs::read_dir(out.parent().expect("parent"))
+        .expect("ls")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        siblings,
+        ["fig2.6-point-mass"],
+        "no temporary left beside it"
+    );
+    // A folder closedloop did not write is never replaced.
+    let mine = out.parent().expect("parent").join("notes");
+    std::fs::create_dir_all(&mine).expect("mkdir");
+    std::fs::write(mine.join("draft.md"), b"mine").expect("write");
+    closedloop()
+        .args([
+            "--quiet",
+            "experiment",
+            "fig2.6-point-mass",
+            "--overwrite",
+            "--out",
+        ])
+        .arg(&mine)
+        .assert()
+        .failure()
+        .stderr(contains("not a folder closedloop wrote"));
+    assert_eq!(std::fs::read(mine.join("draft.md")).expect("kept"), b"mine");
 }
 
 #[test]

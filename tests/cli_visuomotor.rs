@@ -115,6 +115,24 @@ fn the_visuomotor_pipeline_runs_resumes_and_refuses_bad_input() {
     assert_eq!(cfg["kind"], "visuomotor-policy");
     let state = cfg["inputs"]["state"].as_array().expect("state names");
     assert_eq!(state.len(), 25);
+    // The input layout a PyTorch user needs: points, first points, state, summing to the
+    // head's first layer.
+    let layout = &cfg["input_layout"];
+    assert_eq!(
+        layout["order"],
+        serde_json::json!(["points", "first_points", "state"])
+    );
+    let sizes: Vec<u64> = layout["sizes"]
+        .as_array()
+        .expect("sizes")
+        .iter()
+        .map(|v| v.as_u64().expect("size"))
+        .collect();
+    assert_eq!(sizes[2], 25);
+    assert_eq!(sizes[0], sizes[1]);
+    assert_eq!(layout["total"].as_u64(), Some(sizes.iter().sum()));
+    assert_eq!(cfg["head"]["layers"][0]["in"], layout["total"]);
+    assert_eq!(layout["state"], cfg["inputs"]["state"]);
     assert!(
         state
             .iter()

@@ -10,7 +10,9 @@ would:
     meta/episodes/chunk-000/file-000.parquet  one row per episode (+ optional extra columns)
     data/chunk-000/file-000.parquet           one row per frame
 
-Vector features are float32 `fixed_size_list`s; the standard columns `timestamp`,
+Vector features are float32 `fixed_size_list`s, except one of a single value, which is a
+plain float32 column as LeRobot writes shape [1] (its loader refuses a list of one); the
+standard columns `timestamp`,
 `frame_index`, `episode_index`, `index`, `task_index` are filled here.
 """
 
@@ -56,7 +58,8 @@ def _write(root, fps, features, episodes, task, robot_type, episode_columns):
     for key, names in features.items():
         data = np.concatenate([np.asarray(ep[key], dtype=np.float64) for ep in episodes])
         assert data.shape == (total, len(names)), (key, data.shape, len(names))
-        cols[key] = _fixed_list(data, len(names))
+        cols[key] = (pa.array(data[:, 0].astype(np.float32), type=pa.float32())
+                     if len(names) == 1 else _fixed_list(data, len(names)))
     frame_index = np.concatenate([np.arange(n) for n in lengths]).astype(np.int64)
     episode_index = np.concatenate([np.full(n, i) for i, n in enumerate(lengths)]).astype(np.int64)
     cols["timestamp"] = pa.array((frame_index / fps).astype(np.float32))
@@ -82,8 +85,21 @@ def _write(root, fps, features, episodes, task, robot_type, episode_columns):
                                  type=pa.list_(pa.float64()))
     os.makedirs(os.path.join(root, "meta/episodes/chunk-000"))
     pq.write_table(pa.table(ep_cols), os.path.join(root, "meta/episodes/chunk-000/file-000.parquet"))
-    pq.write_table(pa.table({"task": pa.array([task]), "task_index": pa.array([0], type=pa.int64())}),
-                   os.path.join(root, "meta/tasks.parquet"))
+    # pandas index metadata: LeRobot reads tasks.parquet with pandas and takes the task
+    # strings from the index (without it they would come back as 0, 1, ...).
+    pandas_meta = {
+        "index_columns": ["task"], "column_indexes": [],
+        "columns": [
+            {"name": "task_index", "field_name": "task_index", "pandas_type": "int64",
+             "numpy_type": "int64", "metadata": None},
+            {"name": "task", "field_name": "task", "pandas_type": "unicode",
+             "numpy_type": "object", "metadata": None},
+        ],
+        "creator": {"library": "pyarrow", "version": pa.__version__}, "pandas_version": "2.2.0",
+    }
+    tasks = pa.table({"task_index": pa.array([0], type=pa.int64()), "task": pa.array([task])})
+    tasks = tasks.replace_schema_metadata({"pandas": json.dumps(pandas_meta)})
+    pq.write_table(tasks, os.path.join(root, "meta/tasks.parquet"))
 
     stats = {}
     for key in features:

@@ -40,6 +40,29 @@ pub fn python() -> std::process::Command {
     std::process::Command::new(py)
 }
 
+/// The Python of LeRobot's venv (installed outside the clone by scripts/setup.sh:
+/// `$CLOSEDLOOP_LEROBOT_VENV`, by default `~/.cache/closedloop/lerobot-0.4.4`).
+pub fn lerobot_python() -> std::process::Command {
+    let venv = std::env::var_os("CLOSEDLOOP_LEROBOT_VENV")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(std::env::var_os("HOME").unwrap_or_default())
+                .join(".cache/closedloop/lerobot-0.4.4")
+        });
+    let py = venv.join("bin/python");
+    assert!(
+        py.exists(),
+        "{} missing: scripts/setup.sh installs LeRobot there (unless CLOSEDLOOP_SKIP_LEROBOT=1)",
+        py.display()
+    );
+    let mut c = std::process::Command::new(py);
+    c.current_dir(root())
+        .env("HF_HUB_OFFLINE", "1")
+        .env("HF_DATASETS_OFFLINE", "1")
+        .env("HF_HOME", std::env::temp_dir().join("closedloop-hf-home"));
+    c
+}
+
 /// Runs `python -c script args…` with the project's Python and asserts that it succeeded
 /// (the failure names `what` and shows Python's stderr).
 pub fn run_python_check<A: AsRef<std::ffi::OsStr>>(what: &str, script: &str, args: &[A]) {

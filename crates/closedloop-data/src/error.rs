@@ -70,6 +70,9 @@ pub enum DataError {
     /// An image could not be encoded or decoded.
     #[error("image: {0}")]
     Image(String),
+    /// The video libraries failed or lack a codec.
+    #[error("video: {0}")]
+    Video(String),
 }
 
 impl DataError {

@@ -172,9 +172,39 @@ impl VisionPolicy {
                 .map(|&i| observation_names.get(i).cloned().unwrap_or_default())
                 .collect()
         };
+        let np = self.config.feature_points();
+        let (sd, du) = (self.config.state_dim, self.cov.nrows());
+        let mut widths = vec![self.config.policy_input()];
+        widths.extend(self.config.hidden.iter().copied());
+        widths.push(du);
+        let layers: Vec<serde_json::Value> = widths
+            .windows(2)
+            .enumerate()
+            .map(|(k, w)| {
+                serde_json::json!({
+                    "name": format!("policy.{k}"), "in": w[0], "out": w[1],
+                    "activation": if k + 2 < widths.len() { "relu" } else { "none" },
+                })
+            })
+            .collect();
         serde_json::json!({
             "kind": "visuomotor-policy",
             "architecture": self.config,
+            "head": {
+                "layers": layers,
+                "layout": "nn.Linear: weight [out, in], y = x W^T + b",
+            },
+            "input_layout": {
+                "order": ["points", "first_points", "state"],
+                "sizes": [np, np, sd],
+                "total": np + np + sd,
+                "points": format!(
+                    "spatial soft-argmax of the current frame: {} maps as (x_0, y_0, x_1, y_1, ...), \
+                     in [-1, 1], x left to right, y top to bottom", np / 2
+                ),
+                "first_points": "the same points, of the episode's first frame",
+                "state": names(&self.inputs.state),
+            },
             "inputs": {
                 "state": names(&self.inputs.state),
                 "points": "feature points of the current frame (from the trunk)",

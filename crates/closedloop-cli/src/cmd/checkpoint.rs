@@ -3,7 +3,7 @@
 //! list of `{"name", "shape"}`) has.
 
 use crate::Global;
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Subcommand;
 use closedloop_data::{Checkpoint, TensorSpec};
 use std::path::{Path, PathBuf};
@@ -36,6 +36,9 @@ pub enum CheckpointCmd {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
+        /// Replace an existing export (one closedloop wrote).
+        #[arg(long)]
+        overwrite: bool,
     },
 }
 
@@ -74,7 +77,14 @@ pub fn run(g: Global, c: CheckpointCmd) -> Result<()> {
             model,
             policy_only,
             out,
+            overwrite,
         } => {
+            if std::fs::read_dir(&out).is_ok_and(|mut d| d.next().is_some()) && !overwrite {
+                bail!(
+                    "{} already exists (pass --overwrite to replace it)",
+                    out.display()
+                );
+            }
             let dir = super::export::export(
                 from.as_deref(),
                 model.as_deref(),

@@ -1,9 +1,15 @@
 //! `closedloop experiment <name> --budget tiny|small|full`: a thesis reproduction
 //! (closedloop-repro), written as report.md + results.json + PNG plots into `--out`.
+//!
+//! The report folder is built under a temporary sibling and moved into place when the
+//! experiment has finished, so a killed or failed run leaves the previous report (or
+//! nothing) behind; an existing report is replaced only with `--overwrite`, and only when
+//! closedloop wrote it (its `.closedloop` marker).
 
 use crate::Global;
 use anyhow::Result;
 use clap::Args;
+use closedloop_data::atomic::AtomicDir;
 use closedloop_repro::tcn_imitation::PouringOptions;
 use closedloop_repro::{Budget, EXPERIMENTS, SceneChoice, run_experiment};
 use closedloop_tcn::domain::RewardNorm;
@@ -37,6 +43,9 @@ pub struct ExperimentArgs {
     /// model, run with its settings; fig3.3-gripper).
     #[arg(long, default_value = "project", value_parser = parse_scene)]
     pub scene: SceneChoice,
+    /// Replace an existing report folder (one closedloop wrote).
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 fn parse_scene(s: &str) -> Result<SceneChoice, String> {
@@ -67,6 +76,22 @@ pub fn run(g: Global, a: ExperimentArgs) -> Result<()> {
         };
         PathBuf::from("docs/results").join(format!("{}{suffix}", a.name))
     });
+    if !EXPERIMENTS.iter().any(|(n, _)| *n == a.name) {
+        let known: Vec<&str> = EXPERIMENTS.iter().map(|(n, _)| *n).collect();
+        anyhow::bail!(
+            "unknown experiment '{}'; known: {}",
+            a.name,
+            known.join(", ")
+        );
+    }
+    let non_empty = std::fs::read_dir(&out).is_ok_and(|mut d| d.next().is_some());
+    if non_empty && !a.overwrite {
+        anyhow::bail!(
+            "{} already holds a report (pass --overwrite to replace it)",
+            out.display()
+        );
+    }
+    let dir = AtomicDir::create(&out, true)?;
     let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
     let start = std::time::Instant::now();
     let progress = |msg: &str| {
@@ -79,7 +104,7 @@ pub fn run(g: Global, a: ExperimentArgs) -> Result<()> {
         a.budget,
         g.seed,
         threads,
-        &out,
+        dir.path(),
         &PouringOptions {
             checkpoints: a.checkpoints.clone(),
             reward_norm: a.reward_norm,
@@ -87,10 +112,12 @@ pub fn run(g: Global, a: ExperimentArgs) -> Result<()> {
         a.scene,
         &progress,
     )?;
-    let files = report.write(&out)?;
+    let files = report.write(dir.path())?;
+    let written = dir.commit()?;
     if !g.quiet {
         for f in files {
-            println!("wrote {}", f.display());
+            let name = f.file_name().unwrap_or_default();
+            println!("wrote {}", written.join(name).display());
         }
     }
     Ok(())

@@ -7,7 +7,7 @@
 use crate::Global;
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use closedloop_data::lerobot::{Column, Dataset};
+use closedloop_data::lerobot::Dataset;
 use closedloop_data::{Checkpoint, RunDir};
 use closedloop_nets::{Backend, VisuomotorConfig};
 use closedloop_repro::plot::{LinePlot, Series};
@@ -70,12 +70,15 @@ fn load(a: &PoseArgs) -> Result<Loaded> {
         None => ds
             .columns
             .iter()
-            .find(|(_, c)| matches!(c, Column::Image(_)))
+            .find(|(_, c)| c.is_camera())
             .map(|(n, _)| n.clone())
-            .with_context(|| format!("{} has no image feature", a.dataset.display()))?,
+            .with_context(|| format!("{} has no image or video feature", a.dataset.display()))?,
     };
-    let Some(Column::Image(pngs)) = ds.columns.get(&image) else {
-        bail!("{}: '{image}' is not an image feature", a.dataset.display());
+    let Some(camera) = ds.columns.get(&image).filter(|c| c.is_camera()) else {
+        bail!(
+            "{}: '{image}' is not an image or video feature",
+            a.dataset.display()
+        );
     };
     let feature = ds
         .info
@@ -99,12 +102,12 @@ fn load(a: &PoseArgs) -> Result<Loaded> {
         .map(|&i| names.get(i).cloned().unwrap_or_default())
         .collect();
     let col = ds.column(&a.label).context("label column")?;
-    let mut images = Vec::with_capacity(pngs.len());
+    let mut images = Vec::with_capacity(camera.len());
     let mut size = None;
-    for (i, png) in pngs.iter().enumerate() {
-        let img = image::load_from_memory(png)
-            .with_context(|| format!("frame {i}: decoding '{image}'"))?
-            .to_rgb8();
+    for i in 0..camera.len() {
+        let img = camera
+            .rgb_frame(i)
+            .with_context(|| format!("frame {i}: decoding '{image}'"))?;
         let (w, h) = (img.width() as usize, img.height() as usize);
         if *size.get_or_insert((h, w)) != (h, w) {
             bail!("frame {i}: image is {w}x{h}, earlier frames differ");

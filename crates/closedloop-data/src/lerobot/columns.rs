@@ -38,6 +38,15 @@ pub enum Column {
     },
     /// PNG bytes, one image per frame.
     Image(Vec<Vec<u8>>),
+    /// Frames decoded from a video feature: RGB8, `height × width × 3` bytes each.
+    Video {
+        /// Frame height in pixels.
+        height: usize,
+        /// Frame width in pixels.
+        width: usize,
+        /// One frame per row.
+        frames: Vec<Vec<u8>>,
+    },
 }
 
 impl Column {
@@ -48,6 +57,7 @@ impl Column {
             Column::Int { width, values } => values.len() / (*width).max(1),
             Column::Bool { width, values } => values.len() / (*width).max(1),
             Column::Image(v) => v.len(),
+            Column::Video { frames, .. } => frames.len(),
         }
     }
 
@@ -61,6 +71,37 @@ impl Column {
         match self {
             Column::Float { width, values } => values.get(i * width..(i + 1) * width),
             _ => None,
+        }
+    }
+
+    /// Whether the column holds camera frames (PNG images or decoded video).
+    pub fn is_camera(&self) -> bool {
+        matches!(self, Column::Image(_) | Column::Video { .. })
+    }
+
+    /// Frame `i` of a camera column as an RGB image (PNGs decoded, video frames copied).
+    pub fn rgb_frame(&self, i: usize) -> Result<image::RgbImage, DataError> {
+        match self {
+            Column::Image(pngs) => {
+                let png = pngs
+                    .get(i)
+                    .ok_or_else(|| DataError::Usage(format!("no frame {i}")))?;
+                image::load_from_memory_with_format(png, image::ImageFormat::Png)
+                    .map(|im| im.to_rgb8())
+                    .map_err(|e| DataError::Image(format!("frame {i}: {e}")))
+            }
+            Column::Video {
+                height,
+                width,
+                frames,
+            } => {
+                let f = frames
+                    .get(i)
+                    .ok_or_else(|| DataError::Usage(format!("no frame {i}")))?;
+                image::RgbImage::from_raw(*width as u32, *height as u32, f.clone())
+                    .ok_or_else(|| DataError::Image(format!("frame {i}: wrong size")))
+            }
+            _ => Err(DataError::Usage("not a camera column".into())),
         }
     }
 
@@ -79,6 +120,7 @@ impl Column {
             (Column::Int { values, .. }, Column::Int { values: v, .. }) => values.extend(v),
             (Column::Bool { values, .. }, Column::Bool { values: v, .. }) => values.extend(v),
             (Column::Image(a), Column::Image(b)) => a.extend(b),
+            (Column::Video { frames, .. }, Column::Video { frames: f, .. }) => frames.extend(f),
             _ => return Err(DataError::Usage("column kinds differ".into())),
         }
         Ok(())

@@ -31,7 +31,8 @@ pub enum Dtype {
     Bool,
     /// PNG-encoded image (`struct<bytes, path>`).
     Image,
-    /// MP4 video (LeRobot's default for cameras; not supported here).
+    /// A camera stored as MP4 video files (LeRobot's default for cameras; read through
+    /// FFmpeg, see [`super::video`]).
     Video,
     /// UTF-8 string.
     String,
@@ -119,7 +120,8 @@ pub struct DatasetInfo {
     pub splits: BTreeMap<String, String>,
     /// Template of data file paths.
     pub data_path: String,
-    /// Template of video file paths (unused here).
+    /// Template of video file paths (`videos/{video_key}/chunk-{chunk_index:03d}/...`);
+    /// needed when a feature has `dtype: video`.
     pub video_path: Option<String>,
     /// Features by name.
     pub features: BTreeMap<String, Feature>,
@@ -147,6 +149,15 @@ impl DatasetInfo {
         self.data_path
             .replace("{chunk_index:03d}", &format!("{chunk:03}"))
             .replace("{file_index:03d}", &format!("{file:03}"))
+    }
+
+    /// The video file of feature `key`, chunk `c`, file `f`, relative to the root.
+    pub fn video_file(&self, key: &str, chunk: usize, file: usize) -> Option<String> {
+        self.video_path.as_ref().map(|t| {
+            t.replace("{video_key}", key)
+                .replace("{chunk_index:03d}", &format!("{chunk:03}"))
+                .replace("{file_index:03d}", &format!("{file:03}"))
+        })
     }
 
     /// Checks the header fields that everything else relies on: a positive frame rate and

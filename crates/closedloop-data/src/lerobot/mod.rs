@@ -14,7 +14,9 @@
 //! shape `[1]` is a scalar column, shape `[n]` a `fixed_size_list<n>`, and an image
 //! (`dtype: image`) a `struct<bytes: binary, path: string>` holding PNG bytes. The standard
 //! columns `timestamp`, `frame_index`, `episode_index`, `index`, `task_index` are filled by
-//! the writer. Videos (`dtype: video`) are not supported: images are stored inline.
+//! the writer. Cameras stored as videos (`dtype: video`, LeRobot's default) are read from
+//! `videos/<key>/chunk-XXX/file-YYY.mp4` through FFmpeg ([`video`]); the writer stores
+//! images inline, and [`video::encode`] writes LeRobot-style AV1 files.
 
 mod columns;
 mod info;
@@ -24,6 +26,8 @@ mod reader;
 mod stats;
 mod tables;
 mod validate;
+pub mod video;
+mod video_rows;
 mod writer;
 
 pub use columns::Column;
@@ -32,9 +36,12 @@ pub use paths::MAX_METADATA_BYTES;
 pub use reader::{Dataset, EpisodeMeta};
 pub use stats::FeatureStats;
 pub use validate::ValidationReport;
+pub use video_rows::VideoSpan;
 pub use writer::{DatasetWriter, FeatureValue};
 
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
 mod tests_safety;
+#[cfg(test)]
+mod tests_video;

@@ -3,6 +3,7 @@
 
 use super::columns::{Column, from_arrow};
 use super::info::DatasetInfo;
+use super::video_rows::{self, VideoSpan};
 use super::{paths, tables, validate};
 use crate::DataError;
 use arrow::array::{Array, AsArray, RecordBatch};
@@ -29,6 +30,8 @@ pub struct EpisodeMeta {
     /// Other per-episode float-list columns of the episode table (e.g. `initial_qpos`),
     /// by name; LeRobot's own `stats/...` columns are left out.
     pub float_lists: BTreeMap<String, Vec<f64>>,
+    /// Where each video feature's frames of the episode are, by feature name.
+    pub videos: BTreeMap<String, VideoSpan>,
 }
 
 /// An opened dataset with all frames in memory.
@@ -46,7 +49,7 @@ pub struct Dataset {
     pub columns: BTreeMap<String, Column>,
 }
 
-fn int_col(batch: &RecordBatch, path: &Path, name: &str) -> Result<Vec<i64>, DataError> {
+pub(super) fn int_col(batch: &RecordBatch, path: &Path, name: &str) -> Result<Vec<i64>, DataError> {
     let col = batch
         .column_by_name(name)
         .ok_or_else(|| DataError::Schema {
@@ -120,7 +123,7 @@ impl Dataset {
         }
         info.check(&root.join("meta/info.json"))?;
         let tasks = Self::read_tasks(root)?;
-        let episodes = Self::read_episodes(root)?;
+        let episodes = Self::read_episodes(root, &info)?;
         let mut files: Vec<(usize, usize)> = episodes.iter().map(|e| e.data_file).collect();
         files.sort_unstable();
         files.dedup();
@@ -129,6 +132,9 @@ impl Dataset {
             let path = paths::inside(root, &info.data_file(chunk, file))?;
             let batch = tables::read(&path)?;
             for (name, feature) in &info.features {
+                if feature.dtype == super::Dtype::Video {
+                    continue;
+                }
                 let array = batch
                     .column_by_name(name)
                     .ok_or_else(|| DataError::Schema {
@@ -144,6 +150,10 @@ impl Dataset {
                     }
                 }
             }
+        }
+        if let Some(Column::Float { values, .. }) = columns.get("timestamp") {
+            let videos = video_rows::read_columns(root, &info, &episodes, values)?;
+            columns.extend(videos);
         }
         let ds = Self {
             root: root.to_path_buf(),
@@ -172,7 +182,7 @@ impl Dataset {
         Ok(tasks)
     }
 
-    fn read_episodes(root: &Path) -> Result<Vec<EpisodeMeta>, DataError> {
+    fn read_episodes(root: &Path, info: &DatasetInfo) -> Result<Vec<EpisodeMeta>, DataError> {
         let dir = paths::inside(root, "meta/episodes")?;
         if !dir.is_dir() {
             return Err(DataError::Missing {
@@ -228,6 +238,7 @@ impl Dataset {
                     Some((f.name().clone(), list_of_floats(col.as_ref())?))
                 })
                 .collect();
+            let spans = video_rows::read_spans(&b, &path, info)?;
             for i in 0..b.num_rows() {
                 out.push(EpisodeMeta {
                     index: to_usize(ep[i], &path, "episode_index")?,
@@ -242,6 +253,10 @@ impl Dataset {
                     float_lists: extra
                         .iter()
                         .map(|(n, rows)| (n.clone(), rows[i].clone()))
+                        .collect(),
+                    videos: spans
+                        .iter()
+                        .map(|(n, v)| (n.clone(), v[i].clone()))
                         .collect(),
                 });
             }
