@@ -225,3 +225,43 @@ fn every_image_is_decoded_not_only_the_first_of_each_episode() {
         assert!(e.contains(expect), "{name}: {e}");
     }
 }
+
+/// Rewrites the episode table with `column` replaced by `f(old column)`.
+fn rewrite_episodes(root: &Path, column: &str, f: impl FnOnce(&dyn Array) -> ArrayRef) {
+    let path = root.join("meta/episodes/chunk-000/file-000.parquet");
+    let b = tables::read(&path).expect("read");
+    let i = b.schema().index_of(column).expect("column");
+    let mut cols = b.columns().to_vec();
+    cols[i] = f(cols[i].as_ref());
+    let b = RecordBatch::try_new(b.schema(), cols).expect("batch");
+    tables::write(&path, &b, &[]).expect("write");
+}
+
+#[test]
+fn a_renumbered_episode_and_an_empty_data_file_are_named_as_such() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let root = fresh(dir.path(), "renumbered");
+    rewrite_episodes(&root, "episode_index", |a| {
+        let v: Vec<i64> = a
+            .as_primitive::<arrow::datatypes::Int64Type>()
+            .values()
+            .iter()
+            .map(|&e| if e == 1 { 7 } else { e })
+            .collect();
+        Arc::new(arrow::array::Int64Array::from(v))
+    });
+    let e = refusal(&root);
+    assert!(
+        e.contains("episode_index") && e.contains("numbered 0, 1, 2"),
+        "{e}"
+    );
+    let root = fresh(dir.path(), "empty");
+    let path = root.join("data/chunk-000/file-000.parquet");
+    let b = tables::read(&path).expect("read");
+    tables::write(&path, &b.slice(0, 0), &[]).expect("write");
+    let e = refusal(&root);
+    assert!(e.contains("data files hold 0 frames"), "{e}");
+    edit_info(&root, |v| v["total_frames"] = 0.into());
+    let e = refusal(&root);
+    assert!(e.contains("holds no frames"), "{e}");
+}
