@@ -174,4 +174,94 @@ fn multiview_data_training_and_evaluation_run_and_refuse_bad_input() {
         .assert()
         .failure()
         .stderr(contains("at least two views"));
+    killed_runs_resume_to_the_same_result(&p("data"), &p("resume"));
+}
+
+/// `train tcn` SIGKILLed after its second validation and resumed ends with the same
+/// validation points and selected nets as the run that was not killed.
+fn killed_runs_resume_to_the_same_result(data: &std::path::Path, runs: &std::path::Path) {
+    let args = |run: &str| -> Vec<std::ffi::OsString> {
+        let mut v: Vec<std::ffi::OsString> = [
+            "-q",
+            "--seed",
+            "3",
+            "train",
+            "tcn",
+            "--steps",
+            "6",
+            "--batch",
+            "4",
+            "--eval-every",
+            "1",
+            "--run",
+            run,
+            "--checkpoints",
+        ]
+        .iter()
+        .map(|s| s.into())
+        .collect();
+        v.push(runs.into());
+        v.extend(["--train".into(), data.join("train").into()]);
+        v.extend(["--val".into(), data.join("val").into()]);
+        v
+    };
+    closedloop().args(args("straight")).assert().success();
+    let exe = closedloop().get_program().to_owned();
+    let mut child = std::process::Command::new(&exe)
+        .args(args("killed"))
+        .current_dir(closedloop_e2e::root())
+        .spawn()
+        .expect("spawn");
+    let log = runs.join("killed/metrics.jsonl");
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(&log).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(started.elapsed().as_secs() < 300, "run did not progress");
+        assert!(
+            child.try_wait().expect("wait").is_none(),
+            "run ended before the kill"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().expect("SIGKILL");
+    child.wait().expect("reap");
+    assert!(
+        !runs.join("killed/best_loss").exists(),
+        "killed before the end"
+    );
+    let mut resume = args("killed");
+    resume.push("--resume".into());
+    closedloop().args(&resume).assert().success();
+    let read = |f: &str| std::fs::read(runs.join(f)).expect(f);
+    assert_eq!(read("straight/metrics.jsonl"), read("killed/metrics.jsonl"));
+    assert_eq!(
+        read("straight/metrics.jsonl")
+            .iter()
+            .filter(|b| **b == b'\n')
+            .count(),
+        6
+    );
+    for sel in ["best_loss", "best_classification"] {
+        let f = format!("{sel}/model.safetensors");
+        assert!(
+            read(&format!("straight/{f}")) == read(&format!("killed/{f}")),
+            "{sel}"
+        );
+    }
+    // Bad resumes: other settings, a run that does not exist.
+    let mut other = resume.clone();
+    let at = other.iter().position(|a| a == "--batch").expect("--batch") + 1;
+    other[at] = "8".into();
+    closedloop()
+        .args(&other)
+        .assert()
+        .code(1)
+        .stderr(contains("batch: the run has 4, this command 8"));
+    let mut missing = resume.clone();
+    let at = missing.iter().position(|a| a == "--run").expect("--run") + 1;
+    missing[at] = "nothing-here".into();
+    closedloop()
+        .args(&missing)
+        .assert()
+        .code(1)
+        .stderr(contains("there is no run folder"));
 }

@@ -25,6 +25,7 @@ pub mod losses;
 pub mod mlp;
 pub mod spatial_softmax;
 pub mod tcn;
+pub mod train_state;
 pub mod visuomotor;
 
 pub use checkpoint::{NamedTensors, load_named, named_tensors};

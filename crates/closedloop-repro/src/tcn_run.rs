@@ -15,7 +15,8 @@ use closedloop_tcn::TcnError;
 use closedloop_tcn::dataset::SequenceSet;
 use closedloop_tcn::evaluate::pca2;
 use closedloop_tcn::model::{SetEmbeddings, save_tcn};
-use closedloop_tcn::train::{EvalPoint, TrainConfig, TrainOutcome, train};
+use closedloop_tcn::train::{EvalPoint, TrainConfig, TrainOutcome, train_from};
+use closedloop_tcn::train_resume::TrainSnapshot;
 use serde::Serialize;
 use std::path::Path;
 
@@ -68,7 +69,32 @@ pub fn train_run(
     dir: &Path,
     progress: &mut dyn FnMut(usize, usize, &EvalPoint),
 ) -> Result<(TrainSummary, TrainOutcome), ReproError> {
-    let out = train(train_set, val_set, config, backend, progress)?;
+    train_run_from(
+        train_set,
+        val_set,
+        config,
+        backend,
+        dir,
+        None,
+        progress,
+        &mut |_| Ok(()),
+    )
+}
+
+/// As [`train_run`], continuing from `resume` and handing `save` a snapshot after every
+/// validation (see closedloop-tcn's `train_from`).
+#[allow(clippy::too_many_arguments)]
+pub fn train_run_from(
+    train_set: &SequenceSet,
+    val_set: &SequenceSet,
+    config: &TrainConfig,
+    backend: Backend,
+    dir: &Path,
+    resume: Option<&TrainSnapshot>,
+    progress: &mut dyn FnMut(usize, usize, &EvalPoint),
+    save: &mut dyn FnMut(TrainSnapshot) -> Result<(), TcnError>,
+) -> Result<(TrainSummary, TrainOutcome), ReproError> {
+    let out = train_from(train_set, val_set, config, backend, resume, progress, save)?;
     for (name, selected) in [
         ("best_loss", &out.best_loss),
         ("best_classification", &out.best_classification),

@@ -11,9 +11,7 @@ use crate::RlError;
 use crate::agent::ActorCritic;
 use crate::normalizer::ObsNormalizer;
 use crate::rollout::AgentState;
-use burn::module::{Module, ModuleMapper, ModuleVisitor, Param, ParamId};
 use burn::optim::ModuleOptimizer;
-use burn::tensor::{Bytes, Tensor};
 use closedloop_nets::NamedTensors;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -52,54 +50,19 @@ pub struct Snapshot {
     pub optimizer: Vec<u8>,
 }
 
-struct Ids(Vec<u64>);
-
-impl ModuleVisitor for Ids {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        self.0.push(param.id.val());
-    }
-}
-
 /// The model's parameter ids in visiting order.
 pub(crate) fn param_ids(model: &ActorCritic) -> Vec<u64> {
-    let mut ids = Ids(Vec::new());
-    model.visit(&mut ids);
-    ids.0
+    closedloop_nets::train_state::param_ids(model)
 }
 
-struct SetIds<'a> {
-    ids: &'a [u64],
-    next: usize,
-}
-
-impl ModuleMapper for SetIds<'_> {
-    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
-        let (id, value, mapper) = param.consume();
-        let id = self.ids.get(self.next).map_or(id, |v| ParamId::from(*v));
-        self.next += 1;
-        Param::from_mapped_value(id, value, mapper)
-    }
-}
-
-/// `model` with its parameters' ids replaced by `ids` (visiting order); the count must
-/// match.
+/// `model` with its parameters' ids replaced by `ids` (visiting order).
 pub(crate) fn with_param_ids(model: ActorCritic, ids: &[u64]) -> Result<ActorCritic, RlError> {
-    let have = param_ids(&model).len();
-    if have != ids.len() {
-        return Err(RlError::Config(format!(
-            "the saved state has {} parameters, the nets {have}",
-            ids.len()
-        )));
-    }
-    Ok(model.map(&mut SetIds { ids, next: 0 }))
+    Ok(closedloop_nets::train_state::with_param_ids(model, ids)?)
 }
 
 /// The optimiser's record as bytes.
 pub(crate) fn optimizer_bytes(optim: &ModuleOptimizer) -> Result<Vec<u8>, RlError> {
-    optim
-        .into_bytes()
-        .map(|b| b.to_vec())
-        .map_err(|e| RlError::Config(format!("optimiser state: {e}")))
+    Ok(closedloop_nets::train_state::optimizer_bytes(optim)?)
 }
 
 /// `optim` with the record `bytes` loaded.
@@ -107,7 +70,5 @@ pub(crate) fn optimizer_from(
     optim: ModuleOptimizer,
     bytes: &[u8],
 ) -> Result<ModuleOptimizer, RlError> {
-    optim
-        .from_bytes(Bytes::from_bytes_vec(bytes.to_vec()))
-        .map_err(|e| RlError::Config(format!("optimiser state: {e}")))
+    Ok(closedloop_nets::train_state::optimizer_from(optim, bytes)?)
 }

@@ -43,6 +43,8 @@ pub mod sampling;
 pub mod store;
 pub mod tcn_env;
 pub mod train;
+mod train_loss;
+pub mod train_resume;
 
 pub use error::TcnError;
 

@@ -10,20 +10,17 @@ use crate::TcnError;
 use crate::batches::Batch;
 use crate::dataset::SequenceSet;
 use crate::metrics::classification_error;
-use crate::model::{Embedder, TcnModel, images};
-use crate::sampling::FrameRef;
+use crate::model::{Embedder, TcnModel};
+use crate::train_resume::{TrainProgress, TrainSnapshot};
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams};
-use burn::tensor::activation::log_softmax;
-use burn::tensor::{Device, Int, Tensor};
 use closedloop_core::seed::{SeedSeq, rng_from_seed};
 use closedloop_nets::convert::values;
 use closedloop_nets::device::try_seeded;
-use closedloop_nets::losses::{
-    LIFTED_MARGIN, NPAIRS_REG, TRIPLET_MARGIN, lifted_structured_loss, npairs_loss,
-    triplet_margin_loss, triplet_semihard_loss,
+use closedloop_nets::train_state::{optimizer_bytes, optimizer_from, param_ids, with_param_ids};
+use closedloop_nets::{
+    Backend, NamedTensors, OrderClassifierConfig, TcnConfig, load_named, named_tensors,
 };
-use closedloop_nets::{Backend, NamedTensors, OrderClassifierConfig, TcnConfig, named_tensors};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -190,69 +187,6 @@ impl TrainConfig {
         let mut rng = rng_from_seed(0);
         self.sample(set, &mut rng).map(|_| ())
     }
-
-    fn loss(
-        &self,
-        model: &TcnModel,
-        set: &SequenceSet,
-        batch: &Batch,
-        device: &Device,
-    ) -> Result<(Tensor<1>, usize), TcnError> {
-        match batch {
-            Batch::Pairs(groups) => {
-                // One forward pass over every group's anchors then positives; one loss per
-                // group (its sequence's instants are each other's negatives), averaged.
-                let all: Vec<FrameRef> = groups
-                    .iter()
-                    .flat_map(|b| b.anchors.iter().chain(&b.positives))
-                    .copied()
-                    .collect();
-                let e = model.tcn.forward(images(set, &all, device)?)?;
-                let mut total: Option<Tensor<1>> = None;
-                let mut at = 0;
-                for b in groups {
-                    let n = b.anchors.len();
-                    let g = e.clone().slice(at..at + 2 * n);
-                    at += 2 * n;
-                    let labels: Vec<i64> = b.labels.iter().chain(&b.labels).copied().collect();
-                    let loss = match self.method {
-                        Method::MvNpairs => npairs_loss(
-                            g.clone().slice(0..n),
-                            g.slice(n..2 * n),
-                            &b.labels,
-                            NPAIRS_REG,
-                        )?,
-                        Method::MvLifted => lifted_structured_loss(g, &labels, LIFTED_MARGIN)?,
-                        _ => triplet_semihard_loss(g, &labels, TRIPLET_MARGIN)?,
-                    };
-                    total = Some(match total {
-                        Some(t) => t + loss,
-                        None => loss,
-                    });
-                }
-                let total = total.ok_or_else(|| TcnError::Config("an empty batch".into()))?;
-                Ok((total / groups.len() as f32, all.len()))
-            }
-            Batch::Tuples(b) => {
-                let n = b.rows.len();
-                let all: Vec<FrameRef> = (0..3)
-                    .flat_map(|k| b.rows.iter().map(move |r| r[k]))
-                    .collect();
-                let e = model.tcn.forward(images(set, &all, device)?)?;
-                let part = |k: usize| e.clone().slice(k * n..(k + 1) * n);
-                let loss = match (&model.order, self.method) {
-                    (Some(order), Method::ShuffleLearn) => {
-                        let logp = log_softmax(order.forward(part(0), part(1), part(2)), 1);
-                        let target = Tensor::<1, Int>::from_data(b.classes.as_slice(), device)
-                            .reshape([n, 1]);
-                        logp.gather(1, target).mean().neg()
-                    }
-                    _ => triplet_margin_loss(part(0), part(1), part(2), TRIPLET_MARGIN)?,
-                };
-                Ok((loss, 3 * n))
-            }
-        }
-    }
 }
 
 /// Trains on `train`, selecting on `val`; `progress(step, total, last point)` after every
@@ -263,6 +197,20 @@ pub fn train(
     config: &TrainConfig,
     backend: Backend,
     progress: &mut dyn FnMut(usize, usize, &EvalPoint),
+) -> Result<TrainOutcome, TcnError> {
+    train_from(train, val, config, backend, None, progress, &mut |_| Ok(()))
+}
+
+/// As [`train`], continuing from `resume` (a snapshot of a run with the same settings and
+/// data) when given, and handing `save` a snapshot after every validation.
+pub fn train_from(
+    train: &SequenceSet,
+    val: &SequenceSet,
+    config: &TrainConfig,
+    backend: Backend,
+    resume: Option<&TrainSnapshot>,
+    progress: &mut dyn FnMut(usize, usize, &EvalPoint),
+    save: &mut dyn FnMut(TrainSnapshot) -> Result<(), TcnError>,
 ) -> Result<TrainOutcome, TcnError> {
     if config.steps == 0
         || config.batch < 2
@@ -304,7 +252,27 @@ pub fn train(
     let (mut best_loss, mut best_class) = ((f64::INFINITY, 0, None), (f64::INFINITY, 0, None));
     let (mut train_s, mut train_images) = (0.0, 0usize);
     let (mut acc, mut acc_n) = (0.0, 0usize);
-    for step in 1..=config.steps {
+    let (mut first, mut wall_before) = (1, 0.0);
+    if let Some(snap) = resume {
+        let p = &snap.progress;
+        if p.step >= config.steps {
+            return Err(TcnError::Config(format!(
+                "the saved run is at step {}, the run has {} steps: nothing to resume",
+                p.step, config.steps
+            )));
+        }
+        model = with_param_ids(load_named(model, &snap.model)?, &p.param_ids)?;
+        optim = optimizer_from(optim, &snap.optimizer)?;
+        rng = p.rng.clone();
+        curve.clone_from(&p.curve);
+        best_loss = (p.best_loss.0, p.best_loss.1, Some(snap.best_loss.clone()));
+        if let (Some((c, at)), Some(t)) = (p.best_classification, &snap.best_classification) {
+            best_class = (c, at, Some(t.clone()));
+        }
+        (train_s, train_images, wall_before, first) =
+            (p.train_s, p.train_images, p.wall_s, p.step + 1);
+    }
+    for step in first..=config.steps {
         let batch = config.sample(train, &mut rng)?;
         let t0 = Instant::now();
         let (loss, n_images) = config.loss(&model, train, &batch, &device)?;
@@ -350,6 +318,26 @@ pub fn train(
             }
             progress(step, config.steps, &point);
             curve.push(point);
+            save(TrainSnapshot {
+                progress: TrainProgress {
+                    step,
+                    rng: rng.clone(),
+                    curve: curve.clone(),
+                    best_loss: (best_loss.0, best_loss.1),
+                    best_classification: best_class
+                        .2
+                        .is_some()
+                        .then_some((best_class.0, best_class.1)),
+                    train_s,
+                    train_images,
+                    wall_s: wall_before + started.elapsed().as_secs_f64(),
+                    param_ids: param_ids(&model),
+                },
+                model: named_tensors(&model)?,
+                best_loss: best_loss.2.clone().unwrap_or_default(),
+                best_classification: best_class.2.clone(),
+                optimizer: optimizer_bytes(&optim)?,
+            })?;
         }
     }
     let loss_pick = (best_loss.1, best_loss.2.unwrap_or_default());
@@ -363,6 +351,6 @@ pub fn train(
         best_loss: loss_pick,
         best_classification: class_pick,
         images_per_s: train_images as f64 / train_s.max(1e-9),
-        wall_s: started.elapsed().as_secs_f64(),
+        wall_s: wall_before + started.elapsed().as_secs_f64(),
     })
 }

@@ -70,3 +70,83 @@ fn a_multi_view_tcn_fits_a_tiny_set_and_round_trips_through_its_checkpoint() {
         .to_string();
     assert!(e.contains("32 dimensions, 16 were expected"), "{e}");
 }
+
+#[test]
+fn a_run_stopped_at_a_validation_point_resumes_to_the_same_result() {
+    use crate::train::train_from;
+    use crate::train_resume::TrainSnapshot;
+    let scene = Scene::load("pour_v1").expect("scene");
+    let cfg = RenderConfig {
+        width: 96,
+        height: 96,
+        stride: 5,
+        ..RenderConfig::default()
+    };
+    let comp = Composition {
+        pour_human: 1,
+        pour_robot: 1,
+        other_human: 0,
+        other_robot: 0,
+    };
+    let seqs = render_all(&scene, &specs("train", comp, 1), &cfg, &|_, _| {}).expect("render");
+    let set = SequenceSet::from_rendered(seqs, &cfg).expect("set");
+    let config = TrainConfig {
+        method: Method::MvTriplet,
+        steps: 6,
+        batch: 4,
+        eval_every: 2,
+        val_batches: 2,
+        ..TrainConfig::default()
+    };
+    let straight = train(&set, &set, &config, Backend::Flex, &mut |_, _, _| {}).expect("train");
+    // The same run, stopped right after its first save (step 2) as a kill would stop it.
+    let mut saved: Option<TrainSnapshot> = None;
+    let stopped = train_from(
+        &set,
+        &set,
+        &config,
+        Backend::Flex,
+        None,
+        &mut |_, _, _| {},
+        &mut |snap| {
+            saved = Some(snap);
+            Err(crate::TcnError::Config("killed".into()))
+        },
+    );
+    assert!(stopped.is_err());
+    let snap = saved.expect("a snapshot at step 2");
+    assert_eq!(snap.progress.step, 2);
+    let resumed = train_from(
+        &set,
+        &set,
+        &config,
+        Backend::Flex,
+        Some(&snap),
+        &mut |_, _, _| {},
+        &mut |_| Ok(()),
+    )
+    .expect("resume");
+    assert_eq!(resumed.curve, straight.curve, "the same validation points");
+    assert_eq!(
+        resumed.best_loss, straight.best_loss,
+        "the same selected net"
+    );
+    // Resuming a finished run, or one with fewer steps, is refused.
+    let done = TrainConfig {
+        steps: 2,
+        ..config.clone()
+    };
+    let e = train_from(
+        &set,
+        &set,
+        &done,
+        Backend::Flex,
+        Some(&snap),
+        &mut |_, _, _| {},
+        &mut |_| Ok(()),
+    )
+    .err()
+    .expect("nothing to resume")
+    .to_string();
+    assert!(e.contains("nothing to resume"), "{e}");
+}

@@ -28,6 +28,7 @@ pub mod tactile;
 mod tactile_io;
 mod tactile_policy;
 pub mod tcn;
+pub mod tcn_resume;
 pub mod train;
 pub mod train_pose;
 pub mod train_ppo;

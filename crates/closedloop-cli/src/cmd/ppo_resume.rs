@@ -30,6 +30,27 @@ pub struct SavedRun {
     pub optimizer_hex: String,
 }
 
+/// Bytes as lower-case hex (the optimiser's record inside a JSON state file).
+pub fn to_hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The bytes of [`to_hex`]'s text; damaged text is an error naming `dir`.
+pub fn from_hex(text: &str, dir: &Path) -> Result<Vec<u8>> {
+    let hex = text.as_bytes();
+    if !hex.len().is_multiple_of(2) {
+        bail!("{}: damaged optimiser state", dir.display());
+    }
+    hex.chunks(2)
+        .map(|p| {
+            std::str::from_utf8(p)
+                .ok()
+                .and_then(|s| u8::from_str_radix(s, 16).ok())
+        })
+        .collect::<Option<Vec<u8>>>()
+        .with_context(|| format!("{}: damaged optimiser state", dir.display()))
+}
+
 fn state_dir(run: &RunDir) -> PathBuf {
     run.path().join("state")
 }
@@ -49,7 +70,7 @@ pub fn save(
         effects: effects.map(Path::to_path_buf),
         learner: snap.state,
         envs: envs.iter().map(Env::get_state).collect(),
-        optimizer_hex: snap.optimizer.iter().map(|b| format!("{b:02x}")).collect(),
+        optimizer_hex: to_hex(&snap.optimizer),
     };
     Checkpoint::save(
         &state_dir(run),
@@ -80,19 +101,7 @@ pub fn load(run: &RunDir) -> Result<(SavedRun, Snapshot)> {
     let ck = Checkpoint::load(&dir)?;
     let saved: SavedRun = serde_json::from_value(ck.config.clone())
         .with_context(|| format!("{}: not a PPO/TRPO run state", dir.display()))?;
-    let hex = saved.optimizer_hex.as_bytes();
-    if !hex.len().is_multiple_of(2) {
-        bail!("{}: damaged optimiser state", dir.display());
-    }
-    let optimizer = hex
-        .chunks(2)
-        .map(|p| {
-            std::str::from_utf8(p)
-                .ok()
-                .and_then(|s| u8::from_str_radix(s, 16).ok())
-        })
-        .collect::<Option<Vec<u8>>>()
-        .with_context(|| format!("{}: damaged optimiser state", dir.display()))?;
+    let optimizer = from_hex(&saved.optimizer_hex, &dir)?;
     let snap = Snapshot {
         state: saved.learner.clone(),
         tensors: ck.tensors,

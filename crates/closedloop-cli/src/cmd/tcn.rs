@@ -1,6 +1,9 @@
 //! The TCN commands (thesis ch. 5): `dataset multiview` renders the multi-view pouring
 //! sequences, `train tcn` trains one objective with model selection on a validation set,
 //! `eval tcn` measures a checkpoint or a baseline on a test set.
+//!
+//! `train tcn` logs every validation to `metrics.jsonl` and saves `state/` with it, so
+//! `--resume` continues a killed run exactly ([`super::tcn_resume`]).
 
 use crate::Global;
 use anyhow::{Context, Result, bail};
@@ -8,7 +11,7 @@ use clap::{Args, ValueEnum};
 use closedloop_data::RunDir;
 use closedloop_data::atomic::write_file;
 use closedloop_nets::Backend;
-use closedloop_repro::tcn_run::{neighbour_strip, projections, train_run};
+use closedloop_repro::tcn_run::{neighbour_strip, projections, train_run_from};
 use closedloop_sim::Scene;
 use closedloop_tcn::TcnError;
 use closedloop_tcn::dataset::SequenceSet;
@@ -140,6 +143,20 @@ pub struct TcnTrainArgs {
     /// Replace an existing run folder.
     #[arg(long)]
     pub overwrite: bool,
+    /// Continue the run from its last validation (`state/`), with its settings and data.
+    #[arg(long, conflicts_with = "overwrite")]
+    pub resume: bool,
+}
+
+/// The settings a resume must not change: the training config, the data and the backend.
+fn settings(config: &TrainConfig, a: &TcnTrainArgs) -> Result<serde_json::Value> {
+    let mut v = serde_json::to_value(config)?;
+    if let Some(o) = v.as_object_mut() {
+        o.insert("train".into(), serde_json::to_value(&a.train)?);
+        o.insert("val".into(), serde_json::to_value(&a.val)?);
+        o.insert("backend".into(), a.backend.clone().into());
+    }
+    Ok(v)
 }
 
 /// Runs `train tcn`.
@@ -151,7 +168,7 @@ pub fn train(g: Global, a: TcnTrainArgs) -> Result<()> {
         LossArg::Shuffle => "shuffle",
     };
     let method = Method::parse(&a.views, loss)?;
-    let config = TrainConfig {
+    let mut config = TrainConfig {
         method,
         steps: a.steps,
         batch: a.batch,
@@ -170,16 +187,47 @@ pub fn train(g: Global, a: TcnTrainArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| format!("tcn-{}", method.label()));
     let run = RunDir::new(&a.checkpoints, &name)?;
-    run.check_replaceable(a.overwrite)?;
-    run.recreate()?;
+    let metrics = run.path().join("metrics.jsonl");
+    let resumed = if a.resume {
+        let (saved, snap) = super::tcn_resume::load(&run)?;
+        // The global --seed defaults to 0: read as "not given" here.
+        if g.seed == 0
+            && let Some(seed) = saved.get("seed").and_then(serde_json::Value::as_u64)
+        {
+            config.seed = seed;
+        }
+        super::tcn_resume::check_same(&saved, &settings(&config, &a)?)?;
+        super::history::truncate(&metrics, snap.progress.curve.len())?;
+        Some(snap)
+    } else {
+        run.check_replaceable(a.overwrite)?;
+        run.recreate()?;
+        std::fs::File::create(&metrics)?;
+        None
+    };
+    let saved_settings = settings(&config, &a)?;
     let pb = crate::progress::bar(a.steps as u64, "steps", g.quiet);
-    let (summary, _) = train_run(
+    if let Some(snap) = &resumed {
+        pb.set_position(snap.progress.step as u64);
+    }
+    let log_line = |p: &closedloop_tcn::train::EvalPoint| -> Result<()> {
+        use std::io::Write;
+        let mut f = std::fs::OpenOptions::new().append(true).open(&metrics)?;
+        writeln!(f, "{}", serde_json::to_string(p)?)?;
+        Ok(())
+    };
+    let mut log_error = None;
+    let (summary, _) = train_run_from(
         &train_set,
         &val_set,
         &config,
         backend,
         run.path(),
+        resumed.as_ref(),
         &mut |s, total, p| {
+            if let Err(e) = log_line(p) {
+                log_error.get_or_insert(e);
+            }
             pb.set_position(s as u64);
             pb.set_message(format!("val {:.3}", p.val_loss));
             let class = p.val_classification.map_or(String::new(), |c| {
@@ -194,7 +242,14 @@ pub fn train(g: Global, a: TcnTrainArgs) -> Result<()> {
                 ),
             );
         },
+        &mut |snap| {
+            super::tcn_resume::save(&run, &saved_settings, &snap)
+                .map_err(|e| TcnError::Config(format!("saving the run state: {e:#}")))
+        },
     )?;
+    if let Some(e) = log_error {
+        return Err(e.context(format!("writing {}", metrics.display())));
+    }
     pb.finish_and_clear();
     if !g.quiet {
         println!(
