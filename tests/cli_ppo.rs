@@ -243,7 +243,7 @@ fn train_pose_on_a_recorded_image_dataset_and_its_errors() {
         .stderr(contains("no dimension 'site:elbow:x'"));
     pose(&["--image", "observation.state", "--run", "bad2"])
         .failure()
-        .stderr(contains("not an image feature"));
+        .stderr(contains("not an image or video feature"));
 }
 
 #[test]
