@@ -13,6 +13,7 @@ import shutil
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 import av
@@ -34,7 +35,7 @@ def main(src, work, binary="target/debug/closedloop", runs=7):
     out = os.path.join(work, "video")
     if os.path.exists(out):
         shutil.rmtree(out)
-    convert_image_to_video_dataset(LeRobotDataset("local/src", root=src), output_dir=out, num_workers=2)
+    convert_image_to_video_dataset(LeRobotDataset("local/src", root=src), output_dir=Path(out), num_workers=2)
     files = sorted(glob.glob(os.path.join(out, "videos", "*", "*", "*.mp4")))
     frames = [0]
 
