@@ -179,3 +179,97 @@ fn simopt_on_swing_peg_uses_its_presets() {
         13
     );
 }
+
+#[test]
+fn a_killed_simopt_run_resumes_to_the_same_result() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let args = |run: &str, iterations: &str| -> Vec<String> {
+        [
+            "--quiet",
+            "--seed",
+            "2",
+            "simopt",
+            "--reality",
+            "drawer_v1",
+            "--reality-override",
+            "body.pos:cabinet=0.1,0.85,0",
+            "--init-std",
+            "0.05",
+            "--iterations",
+            iterations,
+            "--rl-first",
+            "2",
+            "--rl-warm",
+            "1",
+            "--updates",
+            "2",
+            "--samples",
+            "8",
+            "--real-episodes",
+            "1",
+            "--agents",
+            "4",
+            "--run",
+            run,
+            "--checkpoints",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .chain([tmp.path().display().to_string()])
+        .collect()
+    };
+    closedloop().args(args("straight", "3")).assert().success();
+    // Killed once its first iteration is recorded; the resume redoes what was lost.
+    let exe = closedloop().get_program().to_owned();
+    let mut child = std::process::Command::new(&exe)
+        .args(args("killed", "3"))
+        .current_dir(closedloop_e2e::root())
+        .spawn()
+        .expect("spawn");
+    let log = tmp.path().join("killed/iterations.jsonl");
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(&log).map_or(0, |t| t.lines().count()) < 1 {
+        assert!(started.elapsed().as_secs() < 300, "run did not progress");
+        assert!(
+            child.try_wait().expect("wait").is_none(),
+            "run ended before the kill"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().expect("SIGKILL");
+    child.wait().expect("reap");
+    assert!(
+        !tmp.path().join("killed/summary.json").exists(),
+        "killed before the end"
+    );
+    let mut resume = args("killed", "3");
+    resume.push("--resume".into());
+    closedloop().args(&resume).assert().success();
+    let read = |f: &str| std::fs::read(tmp.path().join(f)).expect(f);
+    assert_eq!(
+        read("straight/iterations.jsonl"),
+        read("killed/iterations.jsonl")
+    );
+    assert_eq!(read("straight/summary.json"), read("killed/summary.json"));
+    assert!(
+        read("straight/policy-2/model.safetensors") == read("killed/policy-2/model.safetensors")
+    );
+    // Other settings, or a run that does not exist, are refused.
+    let mut other = resume.clone();
+    let at = other
+        .iter()
+        .position(|a| a == "--samples")
+        .expect("samples")
+        + 1;
+    other[at] = "9".into();
+    closedloop().args(&other).assert().code(1).stderr(contains(
+        "samples_per_update: the run has 8, this command 9",
+    ));
+    let mut missing = args("nothing-here", "3");
+    missing.push("--resume".into());
+    closedloop()
+        .args(&missing)
+        .assert()
+        .code(1)
+        .stderr(contains("no run folder"));
+}

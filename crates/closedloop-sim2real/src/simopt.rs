@@ -154,6 +154,24 @@ impl SimOpt {
         self.policy.as_mut()
     }
 
+    /// Continues a run whose first `iteration` iterations are done, from their outcome:
+    /// p_iteration (`distribution`) and the policy trained last. Every iteration's seeds
+    /// derive from the config's seed and the iteration's index, so the run then goes on
+    /// exactly as the uninterrupted one would.
+    pub fn resume_at(
+        &mut self,
+        iteration: usize,
+        distribution: ParamDistribution,
+        policy: MeanPolicy,
+    ) -> Result<(), Sim2RealError> {
+        // Checked on a copy: the iteration itself adds (and records) any jitter.
+        distribution.clone().validate(&self.world.space)?;
+        self.world.distribution = distribution;
+        self.policy = Some(policy);
+        self.iteration = iteration;
+        Ok(())
+    }
+
     /// Takes the current policy out (the next iteration then trains from scratch).
     pub fn take_policy(&mut self) -> Option<MeanPolicy> {
         self.policy.take()

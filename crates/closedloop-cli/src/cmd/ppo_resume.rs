@@ -112,8 +112,12 @@ pub fn load(run: &RunDir) -> Result<(SavedRun, Snapshot)> {
 
 /// Refuses a resume whose settings differ from the run's, naming each difference.
 pub fn check_same(saved: &OnPolicyConfig, now: &OnPolicyConfig) -> Result<()> {
-    let (a, b) = (serde_json::to_value(saved)?, serde_json::to_value(now)?);
-    let (Some(a), Some(b)) = (a.as_object(), b.as_object()) else {
+    check_same_json(&serde_json::to_value(saved)?, &serde_json::to_value(now)?)
+}
+
+/// As [`check_same`] for settings as JSON objects (top-level keys compared).
+pub fn check_same_json(saved: &serde_json::Value, now: &serde_json::Value) -> Result<()> {
+    let (Some(a), Some(b)) = (saved.as_object(), now.as_object()) else {
         return Ok(());
     };
     let diffs: Vec<String> = a
@@ -128,8 +132,8 @@ pub fn check_same(saved: &OnPolicyConfig, now: &OnPolicyConfig) -> Result<()> {
         .collect();
     if !diffs.is_empty() {
         bail!(
-            "--resume keeps the run's settings; this command changes them ({}): drop those \
-             flags, or start a new run",
+            "--resume keeps the run's settings and data; this command changes them ({}): \
+             drop those flags, or start a new run",
             diffs.join("; ")
         );
     }

@@ -8,7 +8,10 @@
 //! checkpoint trained on p_i), `real-<i>.json` (the real episodes' observations and
 //! actions), `sim-<i>.json` (the policy simulated at p_{i+1}'s mean from the same starts),
 //! `summary.json`, `distribution.png` (each parameter's mean ± std per update) and
-//! `discrepancy.png` (mean sample discrepancy per update).
+//! `discrepancy.png` (mean sample discrepancy per update). `--resume` continues a killed
+//! run after its last complete iteration (its distribution, policy and `state-<i>.json`,
+//! the policy's exact normaliser): every iteration's seeds derive from the seed and the
+//! iteration's index, so the resumed run ends as the uninterrupted one.
 
 use super::ppo_run;
 use super::simopt_io::{
@@ -95,6 +98,63 @@ pub struct SimOptArgs {
     /// Replace an existing run folder.
     #[arg(long)]
     pub overwrite: bool,
+    /// Continue the run after its last complete iteration, with its settings;
+    /// `--iterations` is the total to reach.
+    #[arg(long, conflicts_with = "overwrite")]
+    pub resume: bool,
+}
+
+/// Where a resumed run stands: its outputs, reopened, and the iterations already done.
+fn resume(
+    run: &RunDir,
+    space: &ParamSpace,
+    config: &serde_json::Value,
+    opt: &mut SimOpt,
+) -> Result<(Outputs, usize)> {
+    let saved_path = run.path().join("config.json");
+    if !run.path().is_dir() {
+        bail!(
+            "--resume: there is no run folder {} to resume",
+            run.path().display()
+        );
+    }
+    let text = std::fs::read_to_string(&saved_path)
+        .with_context(|| format!("--resume: {} is not a SimOpt run", run.path().display()))?;
+    let mut saved: serde_json::Value =
+        serde_json::from_str(&text).with_context(|| format!("{}", saved_path.display()))?;
+    // The number of iterations is the total to reach, so it may change.
+    saved["simopt"]["iterations"] = config["simopt"]["iterations"].clone();
+    super::ppo_resume::check_same_json(&saved["simopt"], &config["simopt"])?;
+    super::ppo_resume::check_same_json(&saved, config)?;
+    let (out, records) = Outputs::resume(run.path(), space)?;
+    let done = records.len();
+    if done == 0 {
+        bail!(
+            "--resume: {} has no complete iteration to continue from; start it again with \
+             --overwrite",
+            run.path().display()
+        );
+    }
+    let last = done - 1;
+    let file = |name: String| run.path().join(name);
+    let dist: closedloop_sim2real::ParamDistribution = serde_json::from_str(
+        &std::fs::read_to_string(file(format!("distribution-{last}.json")))
+            .context("the last iteration's distribution")?,
+    )?;
+    let policy = ppo_run::load(&file(format!("policy-{last}")))?;
+    let normalizer: closedloop_rl::ObsNormalizer = serde_json::from_str(
+        &std::fs::read_to_string(file(format!("state-{last}.json")))
+            .context("the last iteration's normaliser (state-<i>.json)")?,
+    )?;
+    opt.resume_at(
+        done,
+        dist,
+        closedloop_sim2real::MeanPolicy {
+            model: policy.model,
+            normalizer,
+        },
+    )?;
+    Ok((out, done))
 }
 
 fn reality(a: &SimOptArgs, task: &Scene) -> Result<Box<dyn Reality>> {
@@ -128,7 +188,9 @@ pub fn run(g: Global, a: SimOptArgs) -> Result<()> {
             .as_deref()
             .unwrap_or(&format!("simopt-{}", scene.name)),
     )?;
-    run.check_replaceable(a.overwrite)?;
+    if !a.resume {
+        run.check_replaceable(a.overwrite)?;
+    }
     let space = ParamSpace::new(load_params(&a.params)?, &scene)?;
     let init = initial_distribution(
         &space,
@@ -160,15 +222,21 @@ pub fn run(g: Global, a: SimOptArgs) -> Result<()> {
     };
     let mut reality = reality(&a, &scene)?;
     let mut opt = SimOpt::new(cfg.clone(), scene.clone(), space.clone(), Vec::new(), init)?;
-    run.recreate()?;
-    let mut out = Outputs::new(run.path(), &space)?;
-    out.write_json(
-        "config.json",
-        &serde_json::json!({
-            "task": scene.name, "reality": reality.describe(), "params": space.specs, "simopt": cfg,
-        }),
-    )?;
-    for i in 0..a.iterations {
+    let config = serde_json::json!({
+        "task": scene.name, "reality": reality.describe(), "params": space.specs, "simopt": cfg,
+    });
+    let (mut out, start) = if a.resume {
+        resume(&run, &space, &config, &mut opt)?
+    } else {
+        run.recreate()?;
+        let out = Outputs::new(run.path(), &space)?;
+        out.write_json("config.json", &config)?;
+        (out, 0)
+    };
+    if start >= a.iterations && a.resume && !g.quiet {
+        eprintln!("all {} iterations were done already", a.iterations);
+    }
+    for i in start..a.iterations {
         if !g.quiet {
             eprintln!("SimOpt iteration {i}: {}", out.describe(opt.distribution()));
         }
@@ -207,6 +275,8 @@ pub fn run(g: Global, a: SimOptArgs) -> Result<()> {
                 &p.normalizer,
                 &serde_json::json!({ "simopt_iteration": i, "real_success": record.real_success }),
             )?;
+            // The checkpoint stores the normaliser in f32; a resume needs it exactly.
+            out.write_json(&format!("state-{i}.json"), &p.normalizer)?;
         }
         out.record(&record)?;
         if !g.quiet {

@@ -176,14 +176,47 @@ impl Outputs {
         )?)
     }
 
-    /// Appends an iteration's record and writes its distribution and real episodes.
+    /// `iterations.jsonl`'s complete records of a killed run (a torn last line is cut off),
+    /// reopened for appending, with the plots' traces replayed from them.
+    pub fn resume(root: &Path, space: &ParamSpace) -> Result<(Self, Vec<IterationRecord>)> {
+        let path = root.join("iterations.jsonl");
+        let text = std::fs::read_to_string(&path).unwrap_or_default();
+        let mut records: Vec<IterationRecord> = Vec::new();
+        for line in text.lines() {
+            match serde_json::from_str::<IterationRecord>(line) {
+                Ok(r) if r.iteration == records.len() => records.push(r),
+                _ => break,
+            }
+        }
+        super::history::truncate(&path, records.len())?;
+        let mut out = Self {
+            root: root.to_path_buf(),
+            names: space.names(),
+            jsonl: std::fs::OpenOptions::new().append(true).open(&path)?,
+            trace: Vec::new(),
+            costs: Vec::new(),
+        };
+        for r in &records {
+            out.trace_updates(r);
+        }
+        Ok((out, records))
+    }
+
+    /// Writes an iteration's distribution and episodes, then appends its record (last, so
+    /// a record in `iterations.jsonl` means its files are complete).
     pub fn record(&mut self, r: &IterationRecord) -> Result<()> {
-        writeln!(self.jsonl, "{}", serde_json::to_string(r)?)?;
         let i = r.iteration;
         let next = r.updates.last().map_or(&r.trained_on, |u| &u.distribution);
         self.write_json(&format!("distribution-{i}.json"), next)?;
         self.write_json(&format!("real-{i}.json"), &r.real)?;
         self.write_json(&format!("sim-{i}.json"), &r.sim_at_mean)?;
+        writeln!(self.jsonl, "{}", serde_json::to_string(r)?)?;
+        self.jsonl.sync_data()?;
+        self.trace_updates(r);
+        Ok(())
+    }
+
+    fn trace_updates(&mut self, r: &IterationRecord) {
         if self.trace.is_empty() {
             self.trace
                 .push((0.0, r.trained_on.mean.clone(), r.trained_on.std()));
@@ -194,7 +227,6 @@ impl Outputs {
                 .push((k, u.distribution.mean.clone(), u.distribution.std()));
             self.costs.push((k, u.mean_cost));
         }
-        Ok(())
     }
 
     /// Writes `summary.json` and the plots.

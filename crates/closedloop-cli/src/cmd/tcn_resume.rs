@@ -4,6 +4,7 @@
 //! a resumed run ends with the same validation points and selected nets as the
 //! uninterrupted one, losing at most the steps since the last validation.
 
+pub use super::ppo_resume::check_same_json as check_same;
 use super::ppo_resume::{from_hex, to_hex};
 use anyhow::{Context, Result, bail};
 use closedloop_data::{Checkpoint, RunDir};
@@ -95,29 +96,4 @@ pub fn load(run: &RunDir) -> Result<(serde_json::Value, TrainSnapshot)> {
         best_classification: (!best_classification.is_empty()).then_some(best_classification),
     };
     Ok((saved.settings, snap))
-}
-
-/// Refuses a resume whose settings differ from the run's, naming each difference.
-pub fn check_same(saved: &serde_json::Value, now: &serde_json::Value) -> Result<()> {
-    let (Some(a), Some(b)) = (saved.as_object(), now.as_object()) else {
-        return Ok(());
-    };
-    let diffs: Vec<String> = a
-        .iter()
-        .filter(|(k, v)| b.get(*k) != Some(v))
-        .map(|(k, v)| {
-            format!(
-                "{k}: the run has {v}, this command {}",
-                b.get(k).cloned().unwrap_or_default()
-            )
-        })
-        .collect();
-    if !diffs.is_empty() {
-        bail!(
-            "--resume keeps the run's settings and data; this command changes them ({}): \
-             drop those flags, or start a new run",
-            diffs.join("; ")
-        );
-    }
-    Ok(())
 }
