@@ -117,6 +117,7 @@ fn experts_demos_intention_gan_and_evaluation() {
     )
     .success();
     assert!(root.join("warm/discriminator/model.safetensors").exists());
+    killed_runs_resume_to_the_same_result(root);
 
     // Bad input: each refused with its reason.
     gan(
@@ -344,4 +345,92 @@ fn gripper_experts_from_their_own_starts_demos_and_intention_gan() {
         .stdout(
             contains("gripper_pusher with a categorical:2 latent").and(contains("skills covered")),
         );
+}
+
+/// `train intention-gan` SIGKILLed after its third iteration and resumed logs the same
+/// diagnostics (timings aside) and ends with byte-identical generator and judge weights.
+fn killed_runs_resume_to_the_same_result(root: &Path) {
+    let args = |run: &str| -> Vec<std::ffi::OsString> {
+        let mut v: Vec<std::ffi::OsString> = [
+            "-q",
+            "--seed",
+            "5",
+            "train",
+            "intention-gan",
+            "--latent",
+            "categorical:2",
+            "--iterations",
+            "12",
+            "--agents",
+            "2",
+            "--steps",
+            "50",
+            "--run",
+            run,
+            "--demos",
+        ]
+        .iter()
+        .map(|s| s.into())
+        .collect();
+        v.push(root.join("demos").into());
+        v.extend(["--checkpoints".into(), root.into()]);
+        v
+    };
+    closedloop().args(args("ig-straight")).assert().success();
+    let exe = closedloop().get_program().to_owned();
+    let mut child = std::process::Command::new(&exe)
+        .args(args("ig-killed"))
+        .current_dir(closedloop_e2e::root())
+        .spawn()
+        .expect("spawn");
+    let log = root.join("ig-killed/metrics.jsonl");
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(&log).map_or(0, |t| t.lines().count()) < 3 {
+        assert!(started.elapsed().as_secs() < 300, "run did not progress");
+        assert!(
+            child.try_wait().expect("wait").is_none(),
+            "run ended before the kill"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().expect("SIGKILL");
+    child.wait().expect("reap");
+    assert!(
+        !root.join("ig-killed/final").exists(),
+        "killed before the end"
+    );
+    let mut resume = args("ig-killed");
+    resume.push("--resume".into());
+    closedloop().args(&resume).assert().success();
+    let lines = |run: &str| -> Vec<serde_json::Value> {
+        std::fs::read_to_string(root.join(run).join("metrics.jsonl"))
+            .expect("metrics")
+            .lines()
+            .map(|l| {
+                let mut v: serde_json::Value = serde_json::from_str(l).expect("json");
+                for timing in ["generator_seconds", "judges_seconds"] {
+                    v.as_object_mut().expect("object").remove(timing);
+                }
+                v
+            })
+            .collect()
+    };
+    assert_eq!(lines("ig-straight").len(), 12);
+    assert_eq!(lines("ig-straight"), lines("ig-killed"));
+    for f in ["final/model.safetensors", "discriminator/model.safetensors"] {
+        let read = |run: &str| std::fs::read(root.join(run).join(f)).expect(f);
+        assert!(read("ig-straight") == read("ig-killed"), "{f}");
+    }
+    let mut other = resume.clone();
+    let at = other
+        .iter()
+        .position(|a| a == "--agents")
+        .expect("--agents")
+        + 1;
+    other[at] = "3".into();
+    closedloop()
+        .args(&other)
+        .assert()
+        .code(1)
+        .stderr(contains("agents: the run has 2, this command 3"));
 }

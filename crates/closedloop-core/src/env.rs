@@ -73,6 +73,35 @@ pub struct EnvState {
     pub step_index: usize,
 }
 
+impl EnvState {
+    /// This state with a wrapper's own episode values (e.g. targets drawn at the reset)
+    /// appended, so that restoring it restores the wrapper too.
+    pub fn with_extra(mut self, extra: &[f64]) -> Self {
+        self.values.extend_from_slice(extra);
+        self
+    }
+
+    /// The inner state and the last `n` values a wrapper appended with
+    /// [`EnvState::with_extra`].
+    pub fn split_extra(&self, n: usize) -> Result<(EnvState, &[f64]), CoreError> {
+        let cut = self
+            .values
+            .len()
+            .checked_sub(n)
+            .ok_or(CoreError::StateDim {
+                expected: n,
+                got: self.values.len(),
+            })?;
+        Ok((
+            EnvState {
+                values: self.values[..cut].to_vec(),
+                step_index: self.step_index,
+            },
+            &self.values[cut..],
+        ))
+    }
+}
+
 /// A reinforcement-learning environment.
 pub trait Env {
     /// Static description: spaces, control period, time limit.

@@ -69,6 +69,21 @@ pub struct GailDiscriminator {
 }
 
 impl GailDiscriminator {
+    /// The judge's exact state (see [`crate::resume`]).
+    pub fn snapshot(&self) -> Result<crate::resume::JudgeSnapshot, ImitationError> {
+        crate::resume::snapshot_judge(&self.net, &self.optim, &self.norm, &self.rng)
+    }
+
+    /// Continues from `snap`, a snapshot of a judge with the same settings.
+    pub fn restore(&mut self, snap: &crate::resume::JudgeSnapshot) -> Result<(), ImitationError> {
+        let (net, optim) =
+            crate::resume::restore_judge(self.net.clone(), self.optim.clone(), snap)?;
+        (self.net, self.optim) = (net, optim);
+        self.norm = snap.state.norm.clone();
+        self.rng = snap.state.rng.clone();
+        Ok(())
+    }
+
     /// A fresh discriminator for `expert`'s pairs (whose statistics standardise every
     /// input from now on).
     pub fn new(

@@ -244,6 +244,52 @@ impl<E: Env + Send> GanRun<E> {
         Ok(point)
     }
 
+    /// The run's exact state between two iterations (see [`crate::resume`]).
+    pub fn snapshot(&self) -> Result<crate::resume::GanSnapshot, ImitationError> {
+        Ok(crate::resume::GanSnapshot {
+            iteration: self.iteration,
+            generator: self.generator.snapshot()?,
+            discriminator: self.discriminator.snapshot()?,
+            predictor: self.predictor.as_ref().map(|p| p.snapshot()).transpose()?,
+            envs: self.envs.iter().map(Env::get_state).collect(),
+        })
+    }
+
+    /// Continues from `snap`, a snapshot of a run with the same settings, tasks and
+    /// demonstrations.
+    pub fn restore(&mut self, snap: &crate::resume::GanSnapshot) -> Result<(), ImitationError> {
+        if snap.envs.len() != self.envs.len()
+            || snap.predictor.is_some() != self.predictor.is_some()
+        {
+            return Err(ImitationError::Mismatch(format!(
+                "the saved run has {} agents{}, this one {}{}",
+                snap.envs.len(),
+                if snap.predictor.is_some() {
+                    " and an intention predictor"
+                } else {
+                    ""
+                },
+                self.envs.len(),
+                if self.predictor.is_some() {
+                    " and an intention predictor"
+                } else {
+                    ""
+                },
+            )));
+        }
+        self.generator.restore(&snap.generator)?;
+        self.discriminator.restore(&snap.discriminator)?;
+        if let (Some(p), Some(s)) = (self.predictor.as_mut(), &snap.predictor) {
+            p.restore(s)?;
+        }
+        for (e, s) in self.envs.iter_mut().zip(&snap.envs) {
+            e.set_state(s)
+                .map_err(|e| ImitationError::Config(format!("restoring an env: {e}")))?;
+        }
+        self.iteration = snap.iteration;
+        self.publish()
+    }
+
     /// The discriminator (for checkpoints).
     pub fn discriminator(&self) -> &GailDiscriminator {
         &self.discriminator

@@ -73,6 +73,21 @@ pub struct IntentionTrainer {
 }
 
 impl IntentionTrainer {
+    /// The judge's exact state (see [`crate::resume`]).
+    pub fn snapshot(&self) -> Result<crate::resume::JudgeSnapshot, ImitationError> {
+        crate::resume::snapshot_judge(&self.net, &self.optim, &self.norm, &self.rng)
+    }
+
+    /// Continues from `snap`, a snapshot of a judge with the same settings.
+    pub fn restore(&mut self, snap: &crate::resume::JudgeSnapshot) -> Result<(), ImitationError> {
+        let (net, optim) =
+            crate::resume::restore_judge(self.net.clone(), self.optim.clone(), snap)?;
+        (self.net, self.optim) = (net, optim);
+        self.norm = snap.state.norm.clone();
+        self.rng = snap.state.rng.clone();
+        Ok(())
+    }
+
     /// A fresh predictor of `latent` over pairs standardised by `norm` (the
     /// discriminator's statistics).
     pub fn new(

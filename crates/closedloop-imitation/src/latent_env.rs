@@ -131,11 +131,14 @@ impl<E: Env> Env for LatentEnv<E> {
         step.obs = self.full(&step.obs);
         Ok(step)
     }
+    /// The task's state with the episode's intention appended.
     fn get_state(&self) -> EnvState {
-        self.inner.get_state()
+        self.inner.get_state().with_extra(&self.intention)
     }
     fn set_state(&mut self, state: &EnvState) -> Result<(), CoreError> {
-        self.inner.set_state(state)?;
+        let (inner, intention) = state.split_extra(self.latent.dim())?;
+        self.inner.set_state(&inner)?;
+        self.intention = intention.to_vec();
         self.state = self.inner.observe();
         Ok(())
     }

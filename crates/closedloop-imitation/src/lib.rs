@@ -53,6 +53,7 @@ pub mod latent;
 pub mod latent_env;
 pub mod metrics;
 pub mod noise;
+pub mod resume;
 pub mod reward;
 pub mod scorer;
 pub mod switching;

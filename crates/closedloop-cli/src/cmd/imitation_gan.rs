@@ -5,6 +5,8 @@
 //! policy-gradient checkpoint whose inputs are the task's observation and the intention,
 //! with `imitation.json` beside it (task, latent, settings), and the discriminator in the
 //! run's `discriminator` folder (which `--discriminator` starts a later run from).
+//! `state/`, rewritten after every iteration, lets `--resume` continue a killed run
+//! exactly ([`super::gan_resume`]).
 //! Evaluation rolls the generator out with each intention of its latent's grid and reports
 //! which target each reaches, the targets covered (by index and per test reset), the
 //! mutual information and, for two intentions, the rule by which they share the targets.
@@ -109,6 +111,9 @@ pub struct GanArgs {
     /// Replace an existing run folder.
     #[arg(long)]
     pub overwrite: bool,
+    /// Continue the run from its last iteration (`state/`), with its settings and data.
+    #[arg(long, conflicts_with = "overwrite")]
+    pub resume: bool,
 }
 
 fn gan_config(g: Global, a: &GanArgs, latent: Option<LatentSpec>) -> Result<GanConfig> {
@@ -161,7 +166,36 @@ pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
         (Some(_), false) => bail!("gail has no latent; use `train intention-gan --latent ...`"),
         (None, false) => None,
     };
+    let algo = if intention { "intention-gan" } else { "gail" };
+    let run = RunDir::new(
+        &a.checkpoints,
+        &a.run
+            .clone()
+            .unwrap_or_else(|| format!("{algo}-{}", a.task.name())),
+    )?;
+    let resumed = if a.resume {
+        Some(super::gan_resume::load(&run)?)
+    } else {
+        run.check_replaceable(a.overwrite)?;
+        None
+    };
+    // The global --seed defaults to 0: read as "not given" on resume.
+    let g = match &resumed {
+        Some((saved, _)) if g.seed == 0 => Global {
+            seed: saved["seed"].as_u64().unwrap_or(0),
+            ..g
+        },
+        _ => g,
+    };
     let config = gan_config(g, &a, latent)?;
+    let settings = serde_json::json!({
+        "seed": g.seed, "algo": algo, "task": a.task.name(), "demos": a.demos,
+        "agents": a.agents, "discriminator": a.discriminator, "gan": config,
+    });
+    if let Some((saved, _)) = &resumed {
+        super::ppo_resume::check_same_json(&saved["gan"], &settings["gan"])?;
+        super::ppo_resume::check_same_json(saved, &settings)?;
+    }
     let tasks = a.task.build(None, a.agents)?;
     let spec = tasks[0].spec().clone();
     let (obs_dim, action_dim) = (spec.observation.dim(), spec.action.dim());
@@ -172,24 +206,32 @@ pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
         .transpose()?;
     let demos = read_demos(&a.demos, obs_dim, action_dim)
         .with_context(|| format!("demonstrations {} for {}", a.demos.display(), a.task.name()))?;
-    let algo = if intention { "intention-gan" } else { "gail" };
-    let run = RunDir::new(
-        &a.checkpoints,
-        &a.run
-            .clone()
-            .unwrap_or_else(|| format!("{algo}-{}", a.task.name())),
-    )?;
-    run.check_replaceable(a.overwrite)?;
     let mut gan = match judge {
         Some(d) => GanRun::with_discriminator(tasks, &demos.pairs, &config, d)?,
         None => GanRun::new(tasks, &demos.pairs, &config)?,
     };
-    run.recreate()?;
-    let mut metrics = std::fs::File::create(run.path().join("metrics.jsonl"))?;
+    let metrics_path = run.path().join("metrics.jsonl");
+    let (mut metrics, start) = match &resumed {
+        Some((_, snap)) => {
+            gan.restore(snap)?;
+            super::history::truncate(&metrics_path, snap.iteration)?;
+            let f = std::fs::OpenOptions::new()
+                .append(true)
+                .open(&metrics_path)?;
+            (f, snap.iteration)
+        }
+        None => {
+            run.recreate()?;
+            (std::fs::File::create(&metrics_path)?, 0)
+        }
+    };
     let pb = crate::progress::bar(a.iterations as u64, "iterations", g.quiet);
-    for _ in 0..a.iterations {
+    pb.set_position(start as u64);
+    for _ in start..a.iterations {
         let it = gan.iteration()?;
         writeln!(metrics, "{}", serde_json::to_string(&it)?)?;
+        metrics.sync_data()?;
+        super::gan_resume::save(&run, &settings, &gan.snapshot()?)?;
         let d = it.discriminator;
         pb.set_message(format!(
             "D {:.2}/{:.2}",

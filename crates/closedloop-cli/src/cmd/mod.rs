@@ -11,6 +11,7 @@ pub mod dataset;
 pub mod eval;
 pub mod experiment;
 pub mod export;
+pub mod gan_resume;
 pub mod gap;
 pub mod gap_report;
 pub mod history;

@@ -44,12 +44,15 @@ impl Env for GraspPush {
         }
         Ok(step)
     }
+    /// The simulator's state with the episode's start (which skill's) appended.
     fn get_state(&self) -> EnvState {
-        self.env.get_state()
+        self.env.get_state().with_extra(&[self.started as f64])
     }
-    /// Restores the simulator state; the episode's start is kept.
+    /// Restores the simulator state and the episode's start.
     fn set_state(&mut self, state: &EnvState) -> Result<(), CoreError> {
-        self.env.set_state(state)?;
+        let (inner, started) = state.split_extra(1)?;
+        self.env.set_state(&inner)?;
+        self.started = started[0] as usize;
         self.obs = self.full(&self.env.observe());
         Ok(())
     }

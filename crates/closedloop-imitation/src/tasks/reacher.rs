@@ -229,11 +229,15 @@ impl Env for MultiReacher {
         }
         Ok(step)
     }
+    /// The simulator's state with the episode's targets appended.
     fn get_state(&self) -> EnvState {
-        self.env.get_state()
+        let targets: Vec<f64> = self.targets.iter().flatten().copied().collect();
+        self.env.get_state().with_extra(&targets)
     }
     fn set_state(&mut self, state: &EnvState) -> Result<(), CoreError> {
-        self.env.set_state(state)?;
+        let (inner, targets) = state.split_extra(2 * self.config.targets)?;
+        self.env.set_state(&inner)?;
+        self.targets = targets.chunks(2).map(|t| [t[0], t[1]]).collect();
         self.obs = self.full();
         Ok(())
     }

@@ -134,3 +134,52 @@ fn the_latent_env_carries_the_intention_records_and_takes_the_slot_reward() {
     assert!(stats.mean_return.is_finite());
     assert_eq!(record.lock().expect("record").pairs.len(), 3 + 100);
 }
+
+/// A state taken mid-episode and restored into another env of the same task (reset to
+/// another episode) continues exactly: the task's own episode values (reacher targets,
+/// walker motion statistics, grasp-push start) travel with the simulator state.
+#[test]
+fn every_task_state_restores_the_episode_not_only_the_simulator() {
+    use super::{GraspPush, GraspPushConfig, Walker, WalkerConfig};
+    fn check<E: Env>(mut a: E, mut b: E, action: &[f64]) {
+        a.reset(3).expect("reset");
+        for _ in 0..5 {
+            a.step(action).expect("step");
+        }
+        b.reset(11).expect("reset");
+        b.set_state(&a.get_state()).expect("set_state");
+        // (Not `observe()` right after: a step's observation reads MuJoCo's kinematics of
+        // the step's last substep start, a restored state's the state itself.)
+        for _ in 0..5 {
+            let (sa, sb) = (a.step(action).expect("a"), b.step(action).expect("b"));
+            assert_eq!((sa.obs, sa.reward), (sb.obs, sb.reward));
+        }
+    }
+    let reacher = Scene::load("reacher_v1").expect("scene");
+    let rc = MultiReacherConfig {
+        targets: 3,
+        skill: Some(1),
+        ..MultiReacherConfig::default()
+    };
+    check(
+        MultiReacher::new(&reacher, rc.clone()).expect("env"),
+        MultiReacher::new(&reacher, rc).expect("env"),
+        &[0.3, -0.2],
+    );
+    let walker = Scene::load("walker2d_v1").expect("scene");
+    let wc = WalkerConfig {
+        skill: Some(2),
+        ..WalkerConfig::default()
+    };
+    let w = Walker::new(&walker, wc.clone()).expect("env");
+    let du = w.spec().action.dim();
+    check(w, Walker::new(&walker, wc).expect("env"), &vec![0.2; du]);
+    let gripper = Scene::load("gripper_pusher_v1").expect("scene");
+    let gc = GraspPushConfig {
+        skill: Some(0),
+        ..GraspPushConfig::default()
+    };
+    let g = GraspPush::new(&gripper, gc.clone()).expect("env");
+    let du = g.spec().action.dim();
+    check(g, GraspPush::new(&gripper, gc).expect("env"), &vec![0.1; du]);
+}

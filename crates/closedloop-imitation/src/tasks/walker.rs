@@ -169,12 +169,25 @@ impl Env for Walker {
         step.info.success = false;
         Ok(step)
     }
+    /// The simulator's state with the episode's motion statistics appended.
     fn get_state(&self) -> EnvState {
-        self.env.get_state()
+        let m = self.motion;
+        let extra = [m.vx, m.lift, m.x0, m.x, m.steps as f64, m.peak];
+        self.env.get_state().with_extra(&extra)
     }
-    /// Restores the simulator state; the episode's statistics (start, peak) are kept.
+    /// Restores the simulator state and the episode's statistics (start, peak).
     fn set_state(&mut self, state: &EnvState) -> Result<(), CoreError> {
-        self.env.set_state(state)
+        let (inner, m) = state.split_extra(6)?;
+        self.env.set_state(&inner)?;
+        self.motion = Motion {
+            vx: m[0],
+            lift: m[1],
+            x0: m[2],
+            x: m[3],
+            steps: m[4] as usize,
+            peak: m[5],
+        };
+        Ok(())
     }
     fn observe(&self) -> Vec<f64> {
         self.env.observe()
