@@ -181,5 +181,9 @@ fn every_task_state_restores_the_episode_not_only_the_simulator() {
     };
     let g = GraspPush::new(&gripper, gc.clone()).expect("env");
     let du = g.spec().action.dim();
-    check(g, GraspPush::new(&gripper, gc).expect("env"), &vec![0.1; du]);
+    check(
+        g,
+        GraspPush::new(&gripper, gc).expect("env"),
+        &vec![0.1; du],
+    );
 }
