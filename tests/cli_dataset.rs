@@ -158,3 +158,110 @@ json.dump(s, open(f"{root}/meta/stats.json", "w"))
 }
 
 use predicates::prelude::PredicateBooleanExt;
+
+/// Each damage of issue 32's probe, through the CLI: `dataset validate` exits 1 with one
+/// line naming what is wrong (header fields, a dtype other than declared, damaged images
+/// after an episode's first frame, an oversized info.json).
+#[test]
+fn validate_refuses_each_damaged_header_dtype_and_image_in_one_line() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let base = dir.path().join("base");
+    closedloop()
+        .args([
+            "-q",
+            "dataset",
+            "record",
+            "--scene",
+            "reacher_v1",
+            "--episodes",
+            "2",
+        ])
+        .args(["--camera", "top", "--size", "32x24", "--out"])
+        .arg(&base)
+        .assert()
+        .success();
+    let copy = |name: &str| {
+        let to = dir.path().join(name);
+        let o = std::process::Command::new("cp")
+            .arg("-r")
+            .arg(&base)
+            .arg(&to)
+            .output()
+            .expect("cp");
+        assert!(o.status.success());
+        to
+    };
+    let refused = |ds: &std::path::Path, needle: &str| {
+        let out = closedloop()
+            .args(["dataset", "validate"])
+            .arg(ds)
+            .output()
+            .expect("run");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{needle}: {err}");
+        assert!(err.contains(needle), "expected '{needle}' in: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+    };
+    let edit_info = |ds: &std::path::Path, f: &dyn Fn(&mut serde_json::Value)| {
+        let p = ds.join("meta/info.json");
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&p).expect("read")).expect("json");
+        f(&mut v);
+        std::fs::write(&p, serde_json::to_string(&v).expect("json")).expect("write");
+    };
+    let ds = copy("names");
+    edit_info(&ds, &|v| {
+        v["features"]["action"]["names"] = serde_json::json!(["ctrl:joint0"])
+    });
+    refused(&ds, "has 1 name(s) for shape [2]");
+    let ds = copy("splits");
+    edit_info(&ds, &|v| v["splits"]["train"] = "5:-3".into());
+    refused(&ds, "split 'train' is \"5:-3\"");
+    let ds = copy("chunks");
+    edit_info(&ds, &|v| v["chunks_size"] = 0.into());
+    refused(&ds, "chunks_size is 0");
+    let ds = copy("huge_info");
+    std::fs::write(ds.join("meta/info.json"), vec![b' '; 65 << 20]).expect("write");
+    refused(&ds, "capped at 64 MB");
+    // Data-file damage, written with pyarrow: a float64 action, a truncated PNG and a
+    // PNG whose header claims 60000 x 60000 pixels, each at episode 1 frame 3.
+    let script = r#"
+import sys, struct, zlib
+import pyarrow as pa, pyarrow.parquet as pq
+root, mode = sys.argv[1], sys.argv[2]
+path = f"{root}/data/chunk-000/file-000.parquet"
+t = pq.read_table(path)
+if mode == "f64":
+    i = t.schema.get_field_index("action")
+    col = t.column("action").cast(pa.list_(pa.float64(), 2))
+    t = t.set_column(i, pa.field("action", col.type), col)
+else:
+    ep = t.column("episode_index").to_pylist()
+    row = ep.index(1) + 3
+    i = t.schema.get_field_index("observation.images.top")
+    imgs = t.column(i).to_pylist()
+    png = imgs[row]["bytes"]
+    if mode == "truncated":
+        png = png[: len(png) // 2]
+    else:
+        ihdr = b"IHDR" + struct.pack(">II", 60000, 60000) + png[24:29]
+        png = png[:12] + ihdr + struct.pack(">I", zlib.crc32(ihdr)) + png[33:]
+    imgs[row] = {"bytes": png, "path": imgs[row]["path"]}
+    t = t.set_column(i, t.schema.field(i), pa.array(imgs, type=t.schema.field(i).type))
+pq.write_table(t, path)
+"#;
+    for (mode, needle) in [
+        ("f64", "'action'"),
+        ("truncated", "episode 1 frame 3"),
+        ("huge", "image is 60000x60000"),
+    ] {
+        let ds = copy(mode);
+        run_python_check(mode, script, &[ds.as_os_str(), mode.as_ref()]);
+        refused(&ds, needle);
+    }
+    closedloop()
+        .args(["dataset", "validate"])
+        .arg(&base)
+        .assert()
+        .success();
+}
