@@ -377,24 +377,8 @@ fn killed_runs_resume_to_the_same_result(root: &Path) {
         v
     };
     closedloop().args(args("ig-straight")).assert().success();
-    let exe = closedloop().get_program().to_owned();
-    let mut child = std::process::Command::new(&exe)
-        .args(args("ig-killed"))
-        .current_dir(closedloop_e2e::root())
-        .spawn()
-        .expect("spawn");
     let log = root.join("ig-killed/metrics.jsonl");
-    let started = std::time::Instant::now();
-    while std::fs::read_to_string(&log).map_or(0, |t| t.lines().count()) < 3 {
-        assert!(started.elapsed().as_secs() < 300, "run did not progress");
-        assert!(
-            child.try_wait().expect("wait").is_none(),
-            "run ended before the kill"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(2));
-    }
-    child.kill().expect("SIGKILL");
-    child.wait().expect("reap");
+    closedloop_e2e::kill_after_lines(args("ig-killed"), &log, 3, 300, 2);
     assert!(
         !root.join("ig-killed/final").exists(),
         "killed before the end"

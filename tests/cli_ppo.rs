@@ -387,24 +387,8 @@ fn a_killed_ppo_run_resumes_to_the_same_result() {
     closedloop().args(args("straight", "8")).assert().success();
     // The same run, killed once its third iteration is logged (mid-way through a later one,
     // or between the log line and the save: either way the resume redoes what was lost).
-    let exe = closedloop().get_program().to_owned();
-    let mut child = std::process::Command::new(&exe)
-        .args(args("killed", "8"))
-        .current_dir(closedloop_e2e::root())
-        .spawn()
-        .expect("spawn");
     let log = root.path().join("killed/metrics.jsonl");
-    let started = std::time::Instant::now();
-    while std::fs::read_to_string(&log).map_or(0, |t| t.lines().count()) < 3 {
-        assert!(started.elapsed().as_secs() < 120, "run did not progress");
-        assert!(
-            child.try_wait().expect("wait").is_none(),
-            "run ended before the kill"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    child.kill().expect("SIGKILL");
-    child.wait().expect("reap");
+    closedloop_e2e::kill_after_lines(args("killed", "8"), &log, 3, 120, 20);
     assert!(
         !root.path().join("killed/final").exists(),
         "killed before the end"

@@ -220,24 +220,8 @@ fn a_killed_simopt_run_resumes_to_the_same_result() {
     };
     closedloop().args(args("straight", "3")).assert().success();
     // Killed once its first iteration is recorded; the resume redoes what was lost.
-    let exe = closedloop().get_program().to_owned();
-    let mut child = std::process::Command::new(&exe)
-        .args(args("killed", "3"))
-        .current_dir(closedloop_e2e::root())
-        .spawn()
-        .expect("spawn");
     let log = tmp.path().join("killed/iterations.jsonl");
-    let started = std::time::Instant::now();
-    while std::fs::read_to_string(&log).map_or(0, |t| t.lines().count()) < 1 {
-        assert!(started.elapsed().as_secs() < 300, "run did not progress");
-        assert!(
-            child.try_wait().expect("wait").is_none(),
-            "run ended before the kill"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    child.kill().expect("SIGKILL");
-    child.wait().expect("reap");
+    closedloop_e2e::kill_after_lines(args("killed", "3"), &log, 1, 300, 20);
     assert!(
         !tmp.path().join("killed/summary.json").exists(),
         "killed before the end"

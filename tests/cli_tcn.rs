@@ -206,24 +206,8 @@ fn killed_runs_resume_to_the_same_result(data: &std::path::Path, runs: &std::pat
         v
     };
     closedloop().args(args("straight")).assert().success();
-    let exe = closedloop().get_program().to_owned();
-    let mut child = std::process::Command::new(&exe)
-        .args(args("killed"))
-        .current_dir(closedloop_e2e::root())
-        .spawn()
-        .expect("spawn");
     let log = runs.join("killed/metrics.jsonl");
-    let started = std::time::Instant::now();
-    while std::fs::read_to_string(&log).map_or(0, |t| t.lines().count()) < 2 {
-        assert!(started.elapsed().as_secs() < 300, "run did not progress");
-        assert!(
-            child.try_wait().expect("wait").is_none(),
-            "run ended before the kill"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    child.kill().expect("SIGKILL");
-    child.wait().expect("reap");
+    closedloop_e2e::kill_after_lines(args("killed"), &log, 2, 300, 20);
     assert!(
         !runs.join("killed/best_loss").exists(),
         "killed before the end"

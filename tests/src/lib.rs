@@ -111,3 +111,38 @@ pub fn traj_history(run: &std::path::Path) -> Vec<serde_json::Value> {
         .map(|l| serde_json::from_str(l).expect("json line"))
         .collect()
 }
+
+/// Runs `closedloop args…` and SIGKILLs it once the log at `log` has `lines` lines
+/// (checked every `poll_ms`); fails if the run ends first or makes no progress within
+/// `timeout_s` seconds.
+pub fn kill_after_lines<I, S>(
+    args: I,
+    log: &std::path::Path,
+    lines: usize,
+    timeout_s: u64,
+    poll_ms: u64,
+) where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    let exe = closedloop().get_program().to_owned();
+    let mut child = std::process::Command::new(&exe)
+        .args(args)
+        .current_dir(root())
+        .spawn()
+        .expect("spawn");
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(log).map_or(0, |t| t.lines().count()) < lines {
+        assert!(
+            started.elapsed().as_secs() < timeout_s,
+            "run did not progress"
+        );
+        assert!(
+            child.try_wait().expect("wait").is_none(),
+            "run ended before the kill"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(poll_ms));
+    }
+    child.kill().expect("SIGKILL");
+    child.wait().expect("reap");
+}

@@ -5,15 +5,14 @@
 //! ends with the same diagnostics and weights as the uninterrupted one, losing at most the
 //! iteration in progress.
 
-use super::ppo_resume::{from_hex, to_hex};
-use anyhow::{Context, Result, bail};
+use super::run_state::{from_hex, load_parts, save_parts, to_hex};
+use anyhow::{Context, Result};
 use closedloop_core::EnvState;
-use closedloop_data::{Checkpoint, RunDir};
+use closedloop_data::RunDir;
 use closedloop_imitation::resume::{GanSnapshot, JudgeSnapshot, JudgeState};
 use closedloop_nets::NamedTensors;
 use closedloop_rl::resume::{LearnerState, Snapshot};
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
 
 /// What `state/config.json` holds besides the tensors.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -36,23 +35,8 @@ pub struct SavedGanRun {
 
 const PARTS: [&str; 3] = ["generator", "discriminator", "predictor"];
 
-fn state_dir(run: &RunDir) -> PathBuf {
-    run.path().join("state")
-}
-
 /// Writes `state/` atomically.
 pub fn save(run: &RunDir, settings: &serde_json::Value, snap: &GanSnapshot) -> Result<()> {
-    let mut tensors = NamedTensors::new();
-    let parts = [
-        Some(&snap.generator.tensors),
-        Some(&snap.discriminator.tensors),
-        snap.predictor.as_ref().map(|p| &p.tensors),
-    ];
-    for (part, t) in PARTS.iter().zip(parts) {
-        for (name, v) in t.into_iter().flatten() {
-            tensors.insert(format!("{part}/{name}"), v.clone());
-        }
-    }
     let saved = SavedGanRun {
         settings: settings.clone(),
         iteration: snap.iteration,
@@ -68,44 +52,22 @@ pub fn save(run: &RunDir, settings: &serde_json::Value, snap: &GanSnapshot) -> R
                 .map_or(String::new(), |p| to_hex(&p.optimizer)),
         ],
     };
-    Checkpoint::save(
-        &state_dir(run),
-        &tensors,
-        &serde_json::to_value(&saved)?,
-        &serde_json::json!({}),
-    )?;
-    Ok(())
+    let parts = [
+        (PARTS[0], Some(&snap.generator.tensors)),
+        (PARTS[1], Some(&snap.discriminator.tensors)),
+        (PARTS[2], snap.predictor.as_ref().map(|p| &p.tensors)),
+    ];
+    save_parts(run, &parts, &serde_json::to_value(&saved)?)
 }
 
 /// Reads `state/`; a missing run or state is an error that says why.
 pub fn load(run: &RunDir) -> Result<(serde_json::Value, GanSnapshot)> {
-    let dir = state_dir(run);
-    if !run.path().is_dir() {
-        bail!(
-            "--resume: there is no run folder {} to resume",
-            run.path().display()
-        );
-    }
-    if !dir.is_dir() {
-        bail!(
-            "--resume: {} has no state/ (a run saves it after every iteration; this one was \
-             stopped before its first or written by an older closedloop)",
-            run.path().display()
-        );
-    }
-    let ck = Checkpoint::load(&dir)?;
-    let saved: SavedGanRun = serde_json::from_value(ck.config.clone())
+    let (dir, config, parts) = load_parts(run, &PARTS, "after every iteration")?;
+    let saved: SavedGanRun = serde_json::from_value(config)
         .with_context(|| format!("{}: not a GAIL / intention-GAN run state", dir.display()))?;
-    let mut parts: [NamedTensors; 3] = Default::default();
-    for (name, v) in ck.tensors {
-        let k = name
-            .split_once('/')
-            .and_then(|(part, _)| PARTS.iter().position(|p| *p == part))
-            .with_context(|| format!("{}: unexpected tensor '{name}'", dir.display()))?;
-        let rest = name[PARTS[k].len() + 1..].to_string();
-        parts[k].insert(rest, v);
-    }
-    let [generator, discriminator, predictor] = parts;
+    let [generator, discriminator, predictor]: [NamedTensors; 3] = parts
+        .try_into()
+        .map_err(|_| anyhow::anyhow!("{}: damaged state", dir.display()))?;
     let [g_hex, d_hex, p_hex] = &saved.optimizers_hex;
     let snap = GanSnapshot {
         iteration: saved.iteration,

@@ -193,8 +193,8 @@ pub fn train(g: Global, a: GanArgs, intention: bool) -> Result<()> {
         "agents": a.agents, "discriminator": a.discriminator, "gan": config,
     });
     if let Some((saved, _)) = &resumed {
-        super::ppo_resume::check_same_json(&saved["gan"], &settings["gan"])?;
-        super::ppo_resume::check_same_json(saved, &settings)?;
+        super::run_state::check_same_json(&saved["gan"], &settings["gan"])?;
+        super::run_state::check_same_json(saved, &settings)?;
     }
     let tasks = a.task.build(None, a.agents)?;
     let spec = tasks[0].spec().clone();

@@ -22,6 +22,7 @@ pub mod ppo_resume;
 pub mod ppo_run;
 pub mod randomize;
 pub mod render;
+pub mod run_state;
 pub mod scenes;
 pub mod simopt;
 pub mod simopt_io;

@@ -4,6 +4,7 @@
 //! every agent's simulator state and the settings; a resumed run continues bit for bit as
 //! the uninterrupted one would, losing at most the iterations since the last save.
 
+use super::run_state::{check_same_json, from_hex, open_state, state_dir, to_hex};
 use anyhow::{Context, Result, bail};
 use closedloop_core::{Env, EnvState};
 use closedloop_data::{Checkpoint, RunDir};
@@ -28,31 +29,6 @@ pub struct SavedRun {
     pub envs: Vec<EnvState>,
     /// The optimiser's record, hex-encoded.
     pub optimizer_hex: String,
-}
-
-/// Bytes as lower-case hex (the optimiser's record inside a JSON state file).
-pub fn to_hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
-}
-
-/// The bytes of [`to_hex`]'s text; damaged text is an error naming `dir`.
-pub fn from_hex(text: &str, dir: &Path) -> Result<Vec<u8>> {
-    let hex = text.as_bytes();
-    if !hex.len().is_multiple_of(2) {
-        bail!("{}: damaged optimiser state", dir.display());
-    }
-    hex.chunks(2)
-        .map(|p| {
-            std::str::from_utf8(p)
-                .ok()
-                .and_then(|s| u8::from_str_radix(s, 16).ok())
-        })
-        .collect::<Option<Vec<u8>>>()
-        .with_context(|| format!("{}: damaged optimiser state", dir.display()))
-}
-
-fn state_dir(run: &RunDir) -> PathBuf {
-    run.path().join("state")
 }
 
 /// Writes `state/` atomically.
@@ -83,22 +59,11 @@ pub fn save(
 
 /// Reads `state/`; a run without one is an error that says why.
 pub fn load(run: &RunDir) -> Result<(SavedRun, Snapshot)> {
-    let dir = state_dir(run);
-    if !run.path().is_dir() {
-        bail!(
-            "--resume: there is no run folder {} to resume",
-            run.path().display()
-        );
-    }
-    if !dir.is_dir() {
-        bail!(
-            "--resume: {} has no state/ (a run saves it with latest/, every --save-every \
-             iterations; this one was stopped before its first save or written by an older \
-             closedloop)",
-            run.path().display()
-        );
-    }
-    let ck = Checkpoint::load(&dir)?;
+    let (dir, ck) = open_state(
+        run,
+        "with latest/, every --save-every iterations; this one was stopped before its first \
+         save",
+    )?;
     let saved: SavedRun = serde_json::from_value(ck.config.clone())
         .with_context(|| format!("{}: not a PPO/TRPO run state", dir.display()))?;
     let optimizer = from_hex(&saved.optimizer_hex, &dir)?;
@@ -113,31 +78,6 @@ pub fn load(run: &RunDir) -> Result<(SavedRun, Snapshot)> {
 /// Refuses a resume whose settings differ from the run's, naming each difference.
 pub fn check_same(saved: &OnPolicyConfig, now: &OnPolicyConfig) -> Result<()> {
     check_same_json(&serde_json::to_value(saved)?, &serde_json::to_value(now)?)
-}
-
-/// As [`check_same`] for settings as JSON objects (top-level keys compared).
-pub fn check_same_json(saved: &serde_json::Value, now: &serde_json::Value) -> Result<()> {
-    let (Some(a), Some(b)) = (saved.as_object(), now.as_object()) else {
-        return Ok(());
-    };
-    let diffs: Vec<String> = a
-        .iter()
-        .filter(|(k, v)| b.get(*k) != Some(v))
-        .map(|(k, v)| {
-            format!(
-                "{k}: the run has {v}, this command {}",
-                b.get(k).cloned().unwrap_or_default()
-            )
-        })
-        .collect();
-    if !diffs.is_empty() {
-        bail!(
-            "--resume keeps the run's settings and data; this command changes them ({}): \
-             drop those flags, or start a new run",
-            diffs.join("; ")
-        );
-    }
-    Ok(())
 }
 
 /// Puts the learner and the environments back into the saved state.

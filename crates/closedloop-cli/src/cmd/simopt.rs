@@ -124,8 +124,8 @@ fn resume(
         serde_json::from_str(&text).with_context(|| format!("{}", saved_path.display()))?;
     // The number of iterations is the total to reach, so it may change.
     saved["simopt"]["iterations"] = config["simopt"]["iterations"].clone();
-    super::ppo_resume::check_same_json(&saved["simopt"], &config["simopt"])?;
-    super::ppo_resume::check_same_json(&saved, config)?;
+    super::run_state::check_same_json(&saved["simopt"], &config["simopt"])?;
+    super::run_state::check_same_json(&saved, config)?;
     let (out, records) = Outputs::resume(run.path(), space)?;
     let done = records.len();
     if done == 0 {
