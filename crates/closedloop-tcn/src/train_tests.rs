@@ -10,13 +10,13 @@ use crate::train::{Method, TrainConfig, train};
 use closedloop_nets::{Backend, load_named};
 use closedloop_sim::Scene;
 
-#[test]
-fn a_multi_view_tcn_fits_a_tiny_set_and_round_trips_through_its_checkpoint() {
+/// One human and one robot pour at 96 × 96, every `stride`-th control step.
+fn tiny_set(stride: usize) -> SequenceSet {
     let scene = Scene::load("pour_v1").expect("scene");
     let cfg = RenderConfig {
         width: 96,
         height: 96,
-        stride: 4,
+        stride,
         ..RenderConfig::default()
     };
     let comp = Composition {
@@ -26,7 +26,12 @@ fn a_multi_view_tcn_fits_a_tiny_set_and_round_trips_through_its_checkpoint() {
         other_robot: 0,
     };
     let seqs = render_all(&scene, &specs("train", comp, 1), &cfg, &|_, _| {}).expect("render");
-    let set = SequenceSet::from_rendered(seqs, &cfg).expect("set");
+    SequenceSet::from_rendered(seqs, &cfg).expect("set")
+}
+
+#[test]
+fn a_multi_view_tcn_fits_a_tiny_set_and_round_trips_through_its_checkpoint() {
+    let set = tiny_set(4);
     let config = TrainConfig {
         method: Method::MvTriplet,
         steps: 40,
@@ -75,21 +80,7 @@ fn a_multi_view_tcn_fits_a_tiny_set_and_round_trips_through_its_checkpoint() {
 fn a_run_stopped_at_a_validation_point_resumes_to_the_same_result() {
     use crate::train::train_from;
     use crate::train_resume::TrainSnapshot;
-    let scene = Scene::load("pour_v1").expect("scene");
-    let cfg = RenderConfig {
-        width: 96,
-        height: 96,
-        stride: 5,
-        ..RenderConfig::default()
-    };
-    let comp = Composition {
-        pour_human: 1,
-        pour_robot: 1,
-        other_human: 0,
-        other_robot: 0,
-    };
-    let seqs = render_all(&scene, &specs("train", comp, 1), &cfg, &|_, _| {}).expect("render");
-    let set = SequenceSet::from_rendered(seqs, &cfg).expect("set");
+    let set = tiny_set(5);
     let config = TrainConfig {
         method: Method::MvTriplet,
         steps: 6,
