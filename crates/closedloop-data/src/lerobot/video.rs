@@ -21,7 +21,7 @@ use ffmpeg::software::scaling::{context::Context as Scaler, flag::Flags};
 use ffmpeg::util::frame::video::Video as Frame;
 use ffmpeg_next as ffmpeg;
 use std::path::Path;
-use std::sync::Once;
+use std::sync::OnceLock;
 
 /// How far (s) a decoded frame's time may be from the time a data row asks for
 /// (LeRobot's default `tolerance_s`).
@@ -63,15 +63,18 @@ impl DecodedVideo {
     }
 }
 
+/// Starts FFmpeg once per process; every call reports the outcome of that start (a
+/// failed start is not forgotten by later calls).
 fn init() -> Result<(), DataError> {
-    static INIT: Once = Once::new();
-    let mut out = Ok(());
-    INIT.call_once(|| {
-        out = ffmpeg::init().map_err(|e| DataError::Video(format!("FFmpeg failed to start: {e}")));
+    static INIT: OnceLock<Result<(), String>> = OnceLock::new();
+    INIT.get_or_init(|| {
+        let started = ffmpeg::init().map_err(|e| format!("FFmpeg failed to start: {e}"));
         // Failures come back as errors naming the file; FFmpeg's own log would repeat them.
         ffmpeg::log::set_level(ffmpeg::log::Level::Quiet);
-    });
-    out
+        started
+    })
+    .clone()
+    .map_err(DataError::Video)
 }
 
 fn err(path: &Path, what: &str, e: ffmpeg::Error) -> DataError {
