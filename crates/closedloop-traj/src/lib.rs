@@ -31,6 +31,7 @@ pub mod eval;
 pub mod forward;
 pub mod init;
 pub mod lqr;
+pub mod noise;
 pub mod pi2;
 pub mod pilqr;
 pub mod policy;
@@ -44,9 +45,11 @@ pub mod trainer;
 pub use controller::Tvlg;
 pub use error::TrajError;
 pub use init::{InitController, InitLqr};
+pub use noise::Noise;
 pub use samples::{Condition, NoisyPolicy, Samples};
 pub use trainer::{
-    Algo, IterationStats, Linearization, LqrBound, PolicyWeights, Scheme, TrainConfig, Trainer,
+    Algo, GlobalTargets, IterationStats, Linearization, LqrBound, PolicyWeights, Scheme,
+    TrainConfig, Trainer,
 };
 
 #[cfg(test)]

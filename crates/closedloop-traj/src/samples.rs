@@ -9,7 +9,7 @@
 
 use crate::TrajError;
 use crate::cost::StageCost;
-use closedloop_core::seed::standard_normal;
+use crate::noise::Noise;
 use closedloop_core::{Env, EnvState, ResolvedCost, SeedSeq, rng_from_seed};
 use nalgebra::DVector;
 use rayon::prelude::*;
@@ -202,10 +202,11 @@ pub fn sample<E: Env + Send>(
         cost,
         seed,
         ActionRecord::Applied,
+        Noise::White,
     )
 }
 
-/// As [`sample`], recording the actions as `record` says.
+/// As [`sample`], recording the actions as `record` says, with `noise`'s draws.
 #[allow(clippy::too_many_arguments)]
 pub fn sample_with<E: Env + Send>(
     envs: &mut [E],
@@ -216,6 +217,7 @@ pub fn sample_with<E: Env + Send>(
     cost: &ResolvedCost,
     seed: u64,
     record: ActionRecord,
+    noise: Noise,
 ) -> Result<Samples, TrajError> {
     if envs.is_empty() {
         return Err(TrajError::Config("no environments to sample with".into()));
@@ -231,6 +233,7 @@ pub fn sample_with<E: Env + Send>(
             i,
             seeds.child(i as u64),
             record,
+            noise,
         )
     })?;
     let mut out = Samples {
@@ -296,17 +299,17 @@ fn rollout<E: Env>(
     index: usize,
     seed: u64,
     record: ActionRecord,
+    noise: Noise,
 ) -> Result<Rollout, TrajError> {
     let mut rng = rng_from_seed(seed);
+    let draws = noise.draw(&mut rng, horizon, policy.du());
     let space = env.spec().action.clone();
     let mut obs = condition.reset(env)?;
     let mut xs = vec![DVector::from_column_slice(&obs)];
     let (mut us, mut es) = (Vec::with_capacity(horizon), Vec::with_capacity(horizon));
     let mut success = false;
     for t in 0..horizon {
-        let eps: Vec<f64> = (0..policy.du())
-            .map(|_| standard_normal(&mut rng))
-            .collect();
+        let eps = draws[t].clone();
         let mut u = policy.act(t, &obs, &eps);
         if u.iter().any(|v| !v.is_finite()) {
             return Err(TrajError::NonFinite {

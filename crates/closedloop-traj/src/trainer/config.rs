@@ -35,6 +35,20 @@ pub enum Linearization {
     Regression,
 }
 
+/// What the global policy is regressed onto after a PI-GPS global-sampling step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, Hash)]
+#[serde(rename_all = "kebab-case")]
+pub enum GlobalTargets {
+    /// The new local controller's mean K_t x + k_t^new at each sampled state: the old
+    /// policy's linearisation with PI2's new feed-forward (Algorithm 1 read literally).
+    #[default]
+    Linearization,
+    /// π_old(x) + (k_t^new − k_t^old): the old policy itself shifted by PI2's change of the
+    /// feed-forward, so the policy's own non-linear feedback is kept where the linear
+    /// regression of π on 10 rollouts would replace it by its residual-laden fit.
+    PolicyShift,
+}
+
 /// The KL bound of an LQR-FLM step (`Algo::Lqr`; PILQR's LQR stage is always per step).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, Hash)]
 #[serde(rename_all = "kebab-case")]
@@ -158,6 +172,17 @@ pub struct TrainConfig {
     /// reference implementation).
     #[serde(default)]
     pub actions: crate::samples::ActionRecord,
+    /// Global sampling with PI2: the regression targets.
+    #[serde(default)]
+    pub global_targets: GlobalTargets,
+    /// Earlier fits replayed in every global-policy fit (0: the current iteration's data
+    /// only, the thesis; see `trainer::replay`).
+    #[serde(default)]
+    pub policy_replay: usize,
+    /// Exploration noise of the rollouts: white, or smoothed over time as the reference
+    /// implementation's agents draw it by default ([`crate::Noise::REFERENCE`]).
+    #[serde(default)]
+    pub noise: crate::Noise,
     /// Root seed.
     pub seed: u64,
 }
@@ -187,6 +212,9 @@ impl Default for TrainConfig {
             sample_on_policy: false,
             mdgps_shared_step: true,
             actions: crate::samples::ActionRecord::Commanded,
+            noise: crate::Noise::White,
+            policy_replay: 0,
+            global_targets: GlobalTargets::Linearization,
             seed: 0,
         }
     }

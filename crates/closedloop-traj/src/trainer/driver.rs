@@ -61,6 +61,9 @@ pub struct Trainer {
     pub history: Vec<IterationStats>,
     /// Whether the global policy has been fitted at least once.
     pub policy_fitted: bool,
+    /// The earlier fits' data the next policy fit replays ([`TrainConfig::policy_replay`]).
+    #[serde(default)]
+    pub(super) replay: super::replay::ReplayBuffer,
     /// The dynamics priors: one per condition, or one shared ([`PriorConfig::shared`]).
     #[serde(skip)]
     priors: Vec<DynamicsPrior>,
@@ -101,6 +104,7 @@ impl Trainer {
             samples_total: 0,
             history: Vec::new(),
             policy_fitted: false,
+            replay: Default::default(),
         })
     }
 
@@ -231,6 +235,7 @@ impl Trainer {
                 cost,
                 seed,
                 self.config.actions,
+                self.config.noise,
             )?);
         }
         self.samples_total += n * self.conditions.len();

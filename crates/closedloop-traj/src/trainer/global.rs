@@ -17,8 +17,9 @@
 //! - REPS: episode weights from the REPS dual on total costs; weighted regression onto the
 //!   sampled controls; Σ_π as for PI-GPS-W.
 
-use super::config::{Linearization, Scheme};
+use super::config::{GlobalTargets, Linearization, Scheme};
 use super::driver::{IterationStats, Trainer, mean_states};
+use super::replay::FitBatch;
 use crate::pi2::{feedforward, pi2_update};
 use crate::policy::{GlobalPolicy, NoisyGlobal, linearize};
 use crate::policy_fit::linearize_on_samples;
@@ -30,8 +31,9 @@ use nalgebra::{DMatrix, DVector};
 
 /// How an instance's rollouts are weighted for the policy fit.
 enum Weighting {
-    /// PI2's per-step P_{i,t} and its new local controller (PI-GPS, PI-GPS-W).
-    Pi2(crate::pi2::Pi2Result),
+    /// PI2's per-step P_{i,t}, its new local controller and the linearisation it started
+    /// from (PI-GPS, PI-GPS-W).
+    Pi2(crate::pi2::Pi2Result, crate::Tvlg),
     /// REPS episode weights.
     Episodes(Vec<f64>),
 }
@@ -65,12 +67,14 @@ pub(super) fn iterate<E: Env + Send>(
                 cost,
                 seed,
                 tr.config.actions,
+                tr.config.noise,
             )?);
         }
     }
     tr.samples_total += n * instances.len();
     let du = pi.du();
-    let (mut xs, mut ys, mut ws) = (Vec::new(), Vec::new(), Vec::new());
+    let mut batch = FitBatch::default();
+    let unit = batch.precision(DMatrix::identity(du, du));
     let mut cov = DMatrix::zeros(du, du);
     let mut cov_weight = 0.0;
     let scheme = tr.config.scheme;
@@ -86,39 +90,48 @@ pub(super) fn iterate<E: Env + Send>(
                 Linearization::Regression => linearize_on_samples(&*pi, &s.x, 1.0),
             };
             let ffw = feedforward(&lin, &s.x, &s.u);
-            Weighting::Pi2(pi2_update(&lin, &ffw, &s.cost_to_go(), None, &pi2))
+            let r = pi2_update(&lin, &ffw, &s.cost_to_go(), None, &pi2);
+            Weighting::Pi2(r, lin)
         };
         for i in 0..s.len() {
             for t in 0..tr.horizon {
                 let x = &s.x[i][t];
-                xs.push(x.clone());
                 match (&update, scheme) {
-                    (Weighting::Pi2(r), Scheme::GlobalSampling) => {
-                        ys.push(r.controller.mean_action(t, x.as_slice()));
-                        ws.push(1.0);
+                    (Weighting::Pi2(r, lin), Scheme::GlobalSampling) => {
+                        let y = match tr.config.global_targets {
+                            GlobalTargets::Linearization => {
+                                r.controller.mean_action(t, x.as_slice())
+                            }
+                            GlobalTargets::PolicyShift => {
+                                DVector::from_vec(pi.mean(x.as_slice())) + &r.controller.offsets[t]
+                                    - &lin.offsets[t]
+                            }
+                        };
+                        batch.push(x.clone(), y, unit);
                     }
                     _ => {
                         let w = match &update {
-                            Weighting::Pi2(r) => r.weights[t][i],
+                            Weighting::Pi2(r, _) => r.weights[t][i],
                             Weighting::Episodes(e) => e[i],
                         };
                         let d = &s.u[i][t] - DVector::from_vec(pi.mean(x.as_slice()));
                         cov += &d * d.transpose() * w;
                         cov_weight += w;
-                        ys.push(s.u[i][t].clone());
-                        ws.push(w);
+                        let p = batch.precision(DMatrix::identity(du, du) * w);
+                        batch.push(x.clone(), s.u[i][t].clone(), p);
                     }
                 }
             }
         }
-        if let (Weighting::Pi2(r), Scheme::GlobalSampling) = (&update, scheme) {
+        if let (Weighting::Pi2(r, _), Scheme::GlobalSampling) = (&update, scheme) {
             for c in r.controller.covs() {
                 cov += c;
                 cov_weight += 1.0;
             }
         }
     }
-    let loss = pi.fit(&xs, &ys, &ws, tr.iteration_seed(3));
+    let (keep, seed) = (tr.config.policy_replay, tr.iteration_seed(3));
+    let loss = tr.replay.fit(keep, false, pi, batch, seed);
     pi.set_covariance(crate::spd::floor_eigenvalues(
         &(cov / cov_weight.max(1e-300)),
         tr.config.min_variance,

@@ -5,6 +5,7 @@
 use super::config::PolicyWeights;
 use super::driver::Trainer;
 use super::local;
+use super::replay::FitBatch;
 use crate::Samples;
 use crate::cost::QuadraticCost;
 use crate::policy::GlobalPolicy;
@@ -44,12 +45,17 @@ impl Trainer {
     /// C_t⁻¹ with Σ_π = diag(1 / mean diag C_t⁻¹) (`PolicyWeights::Precision`, the
     /// reference's `_update_policy` and `policy_opt.update`), or uniformly with
     /// Σ_π = mean C_t (`PolicyWeights::Uniform`).
-    pub(super) fn fit_policy_to_locals(&self, pi: &mut dyn GlobalPolicy, all: &[Samples]) -> f64 {
-        let (mut xs, mut ys, mut ps) = (Vec::new(), Vec::new(), Vec::new());
+    pub(super) fn fit_policy_to_locals(
+        &mut self,
+        pi: &mut dyn GlobalPolicy,
+        all: &[Samples],
+    ) -> f64 {
         let du = pi.du();
         let precision = self.config.policy_weights == PolicyWeights::Precision;
         let (mut cov, mut prc) = (DMatrix::zeros(du, du), DMatrix::zeros(du, du));
         let mut count = 0.0;
+        let mut batch = FitBatch::default();
+        let identity = batch.precision(DMatrix::identity(du, du));
         for (s, l) in all.iter().zip(&self.locals) {
             let inv: Vec<DMatrix<f64>> = l
                 .controller
@@ -57,11 +63,15 @@ impl Trainer {
                 .iter()
                 .map(|c| crate::spd::cholesky_jitter(c).0.inverse())
                 .collect();
+            let which: Vec<usize> = if precision {
+                inv.iter().map(|p| batch.precision(p.clone())).collect()
+            } else {
+                vec![identity; self.horizon]
+            };
             for i in 0..s.len() {
-                for t in 0..self.horizon {
-                    xs.push(s.x[i][t].clone());
-                    ys.push(l.controller.mean_action(t, s.x[i][t].as_slice()));
-                    ps.push(inv[t].clone());
+                for (t, &w) in which.iter().enumerate() {
+                    let x = &s.x[i][t];
+                    batch.push(x.clone(), l.controller.mean_action(t, x.as_slice()), w);
                 }
             }
             for (c, p) in l.controller.covs().iter().zip(&inv) {
@@ -71,14 +81,13 @@ impl Trainer {
             }
         }
         let seed = self.iteration_seed(3);
-        let (loss, sigma) = if precision {
+        let keep = self.config.policy_replay;
+        let loss = self.replay.fit(keep, precision, pi, batch, seed);
+        let sigma = if precision {
             let var = (prc / count).diagonal().map(|p| 1.0 / p.max(1e-300));
-            (
-                pi.fit_precision(&xs, &ys, &ps, seed),
-                DMatrix::from_diagonal(&var),
-            )
+            DMatrix::from_diagonal(&var)
         } else {
-            (pi.fit(&xs, &ys, &vec![1.0; xs.len()], seed), cov / count)
+            cov / count
         };
         pi.set_covariance(crate::spd::floor_eigenvalues(
             &sigma,

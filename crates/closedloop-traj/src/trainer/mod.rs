@@ -20,7 +20,11 @@ mod driver;
 mod global;
 mod local;
 mod mdgps;
+mod replay;
 
-pub use config::{Algo, Linearization, LqrBound, PolicyWeights, Scheme, TrainConfig};
+pub use config::{
+    Algo, GlobalTargets, Linearization, LqrBound, PolicyWeights, Scheme, TrainConfig,
+};
 pub use driver::{IterationStats, Trainer};
 pub use local::{LocalState, LocalStats};
+pub use replay::{FitBatch, ReplayBuffer};
