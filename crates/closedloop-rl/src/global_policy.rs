@@ -113,6 +113,12 @@ impl MlpGlobalPolicy {
             .collect()
     }
 
+    /// Sets the Adam step size of the next fits (the thesis lowers it after initialisation,
+    /// Sec. 2.5.3).
+    pub fn set_learning_rate(&mut self, learning_rate: f64) {
+        self.config.learning_rate = learning_rate;
+    }
+
     /// The net's parameters under PyTorch-style names (`layers.{k}.weight|bias`).
     pub fn named_tensors(&self) -> NamedTensors {
         named_tensors(&self.inference).unwrap_or_default()
