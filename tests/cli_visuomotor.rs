@@ -95,6 +95,18 @@ fn the_visuomotor_pipeline_runs_resumes_and_refuses_bad_input() {
     assert_eq!(lines("metrics.jsonl"), 1);
     assert!(run.join("state.json").is_file() && run.join("iter_0/model.safetensors").is_file());
     assert!(!run.join("final").exists());
+    // Resuming with other settings (another phase after the initialisation, other head
+    // epochs) is refused in one line naming them, and leaves the run as it was.
+    gps(&["--resume", "--after-init", "local", "--head-epochs", "7"])
+        .assert()
+        .failure()
+        .stderr(
+            contains("--resume keeps the run's settings")
+                .and(contains("after_init"))
+                .and(contains("head"))
+                .and(predicate::function(|s: &str| s.trim().lines().count() == 1)),
+        );
+    assert_eq!(lines("metrics.jsonl"), 1);
     gps(&["--resume"]).assert().success();
     assert_eq!(
         lines("metrics.jsonl"),
@@ -165,7 +177,10 @@ fn the_visuomotor_pipeline_runs_resumes_and_refuses_bad_input() {
         .arg(p("ck"))
         .assert()
         .failure()
-        .stderr(contains("observation.state").and(contains("differ")));
+        .stderr(
+            contains("demonstrations of arm7_door_v1, not arm7_pickplace_v1")
+                .and(predicate::function(|s: &str| s.trim().lines().count() == 1)),
+        );
     // Pose images of another size than the run asks for.
     closedloop()
         .args([

@@ -23,7 +23,7 @@ use closedloop_nets::VisuomotorConfig;
 use closedloop_sim::{MujocoEnv, Scene};
 use closedloop_traj::policy::GlobalPolicy;
 use closedloop_visuomotor::{
-    AfterInit, FrozenTrunk, GpsVisionRun, IterationRecord, Timers, VisualEnv, demos,
+    AfterInit, FrozenTrunk, GpsVisionRun, IterationRecord, Timers, VisualEnv, placement,
 };
 use serde_json::json;
 use std::sync::Arc;
@@ -111,7 +111,7 @@ pub fn run(
     let state_dim = closedloop_sim::task::robot_state_names().len();
     let global_cfg = gps_config(scene_name, budget, AfterInit::Global, seed);
     progress("demonstrations");
-    let (demo_list, tried) = demos::record(&scene, global_cfg.demos, 50, seed)?;
+    let (demo_list, tried) = placement::record_spread(&scene, global_cfg.demos, 64, seed)?;
     progress("pose data and pre-training");
     let (trunk, pre) = pretrain(&scene, budget, state_dim, du, seed, progress)?;
     let trunk = Arc::new(trunk);

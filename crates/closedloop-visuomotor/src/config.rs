@@ -2,6 +2,7 @@
 //! and the two task presets live here only.
 
 use crate::policy::HeadTrainConfig;
+use closedloop_traj::Noise;
 use serde::{Deserialize, Serialize};
 
 /// What follows the initialisation iterations.
@@ -33,8 +34,21 @@ pub struct GpsVisionConfig {
     pub samples: usize,
     /// Initial exploration noise of the arm torques as an angular acceleration (rad/s²):
     /// each joint's torque noise is its inertia times this, so light wrist joints are not
-    /// shaken harder than the shoulder ([`crate::demos::exploration_variance`]).
+    /// shaken harder than the shoulder ([`crate::demos::exploration_variance`]). Default 2:
+    /// with smoothed noise, 1 left the door's full-state probe at 23 % of the test poses
+    /// (3 seeds) against 30 % with 2 and the rest of the defaults below.
     pub arm_accel_std: f64,
+    /// How the rollouts' noise is drawn: the reference implementation's smoothed noise
+    /// (σ = 2 steps, renormalised) by default; white noise left the door's full-state
+    /// probe at 11 % of the test poses and 13 % of the demonstrated instances (3 seeds),
+    /// smoothed 23 % / 40 % (`docs/results/visuomotor.md`, issue-33 table).
+    pub noise: Noise,
+    /// Earlier policy fits replayed in every head fit (the thesis' "experience replay"
+    /// future work, Sec. 2.5.3; `closedloop_traj::ReplayBuffer`): with 6, 2 rad/s² noise and
+    /// the 0.5-nat step, the probe's policy solved 87 % of the demonstrated instances at
+    /// the end instead of 40 % (3 seeds), so the fresh instances no longer push the old
+    /// ones out; 0 fits on the current iteration only.
+    pub policy_replay: usize,
     /// Initial exploration variance of the gripper command.
     pub gripper_variance: f64,
     /// Factor on Σ_π when global sampling starts (the thesis raises the control noise so
@@ -46,7 +60,9 @@ pub struct GpsVisionConfig {
     pub lr_global: f64,
     /// Head training (epochs, batch); its learning rate is set from the two above.
     pub head: HeadTrainConfig,
-    /// PI2's KL bound per step (nats).
+    /// PI2's KL bound per step (nats). 0.5: the reference's default of 1 ended the door
+    /// probe (with the noise and replay above) at 23 % of the test poses, 0.5 at 43 %
+    /// (3 seeds each).
     pub kl_step: f64,
     /// Weight of MDGPS-PI2's −log π(u|x) cost term during initialisation.
     pub policy_cost_weight: f64,
@@ -71,13 +87,15 @@ impl Default for GpsVisionConfig {
             after_init: AfterInit::Global,
             iterations_after_init: 5,
             samples: 10,
-            arm_accel_std: 1.0,
+            arm_accel_std: 2.0,
+            noise: Noise::REFERENCE,
+            policy_replay: 6,
             gripper_variance: 1e-4,
             global_noise_scale: 2.0,
             lr_init: 5e-3,
             lr_global: 1e-3,
             head: HeadTrainConfig::default(),
-            kl_step: 1.0,
+            kl_step: 0.5,
             policy_cost_weight: 0.01,
             curriculum_start: None,
             test_instances: 30,

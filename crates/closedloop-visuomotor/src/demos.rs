@@ -135,6 +135,20 @@ pub fn read(dir: &Path, env: &MujocoEnv) -> Result<Vec<Demonstration>, Visuomoto
     let ds = Dataset::open(dir)?;
     let spec = env.spec();
     let bad = |m: String| VisuomotorError::Mismatch(format!("{}: {m}", dir.display()));
+    // [`write`] records the task as the dataset's robot type: one naming another of our
+    // scenes is refused by name; one from elsewhere is checked by its features below.
+    if let Some(r) = &ds.info.robot_type
+        && r != &spec.name
+        && closedloop_sim::scene::list_scenes()
+            .iter()
+            .any(|e| &e.name == r)
+    {
+        return Err(bad(format!(
+            "these are demonstrations of {r}, not {}; record them with `visuomotor demos \
+             --scene {}`",
+            spec.name, spec.name
+        )));
+    }
     for (key, want) in [
         ("observation.state", &spec.observation.names),
         ("action", &spec.action.names),
@@ -261,6 +275,18 @@ pub fn tvlg(
     dx: usize,
     variance: &[f64],
 ) -> Result<Tvlg, VisuomotorError> {
+    tvlg_with_bandwidth(demo, env, dx, variance, 1.0)
+}
+
+/// [`tvlg`] with the PD loop's natural frequency scaled by `bandwidth` (1: ωn = 1/(4 dt);
+/// the loop stays critically damped: Kp = s² M/(16 dt²), Kd = s M/(2 dt)).
+pub fn tvlg_with_bandwidth(
+    demo: &Demonstration,
+    env: &mut MujocoEnv,
+    dx: usize,
+    variance: &[f64],
+    bandwidth: f64,
+) -> Result<Tvlg, VisuomotorError> {
     let spec = env.spec().clone();
     let (du, horizon) = (spec.action.dim(), demo.actions.len());
     if variance.len() != du {
@@ -289,7 +315,10 @@ pub fn tvlg(
     let n = pd.len();
     // Kd = M/(2 dt), Kp = M/(16 dt²) with M at each demonstrated pose: every mode of the
     // sampled loop gets kd·dt/m = ½ and critical damping (ωn = 1/(4 dt)).
-    let (kd, kp) = (0.5 / dt, 1.0 / (16.0 * dt * dt));
+    let (kd, kp) = (
+        0.5 * bandwidth / dt,
+        bandwidth * bandwidth / (16.0 * dt * dt),
+    );
     let mut gains = Vec::with_capacity(horizon);
     let mut offsets = Vec::with_capacity(horizon);
     for (x, u) in demo.states.iter().zip(&demo.actions) {

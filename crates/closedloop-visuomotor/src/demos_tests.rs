@@ -34,14 +34,16 @@ fn demonstrations_round_trip_and_their_tvlg_replays_them() {
     }
     assert!(env.task().success(env.data()), "the TVLG replay failed");
 
-    // The pick-and-place task refuses door demonstrations, naming the first difference.
+    // The pick-and-place task refuses door demonstrations, naming both scenes and the fix.
     let other =
         MujocoEnv::new(&Scene::load("arm7_pickplace_v1").expect("scene"), &[]).expect("env");
     let e = demos::read(&path, &other)
         .expect_err("wrong scene")
         .to_string();
     assert!(
-        e.contains("observation.state") && e.contains("differ"),
+        e.contains("demonstrations of arm7_door_v1, not arm7_pickplace_v1")
+            && e.contains("--scene arm7_pickplace_v1")
+            && !e.contains('\n'),
         "{e}"
     );
 }

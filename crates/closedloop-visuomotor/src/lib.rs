@@ -21,6 +21,7 @@
 pub mod config;
 pub mod demos;
 mod error;
+pub mod placement;
 pub mod policy;
 mod policy_store;
 pub mod pose_data;

@@ -124,6 +124,8 @@ impl GpsVisionRun {
                 ..Pi2Config::default()
             },
             policy_cost_weight: config.policy_cost_weight,
+            noise: config.noise,
+            policy_replay: config.policy_replay,
             seed: config.seed,
             ..TrainConfig::default()
         };

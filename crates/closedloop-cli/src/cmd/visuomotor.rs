@@ -8,7 +8,7 @@ use clap::{Args, Subcommand};
 use closedloop_repro::{Budget, visuomotor_budget};
 use closedloop_sim::{MujocoEnv, Scene};
 use closedloop_visuomotor::demos;
-use closedloop_visuomotor::pose_data;
+use closedloop_visuomotor::{placement, pose_data};
 use std::path::PathBuf;
 
 /// `visuomotor` subcommands.
@@ -36,9 +36,15 @@ pub struct DemosArgs {
     /// Successful demonstrations to record.
     #[arg(long, default_value_t = 5)]
     pub count: usize,
-    /// Instances to try at most (failed demonstrations are skipped).
+    /// Instances to try at most (failed demonstrations are skipped); with `--placement
+    /// spread` also the candidates the spread poses are chosen from.
     #[arg(long, default_value_t = 50)]
     pub max_attempts: usize,
+    /// Where the demonstrated instances lie: `spread` over the training area (the first
+    /// nearest its middle, each next farthest from those chosen, as a person would place
+    /// the object) or `random` draws.
+    #[arg(long, default_value = "spread")]
+    pub placement: String,
     /// Replace an existing dataset.
     #[arg(long)]
     pub overwrite: bool,
@@ -83,7 +89,11 @@ fn record_demos(g: Global, a: DemosArgs) -> Result<()> {
     }
     let scene = Scene::load(&a.scene)?;
     let env = MujocoEnv::new(&scene, &[])?;
-    let (list, tried) = demos::record(&scene, a.count, a.max_attempts, g.seed)?;
+    let (list, tried) = match a.placement.as_str() {
+        "spread" => placement::record_spread(&scene, a.count, a.max_attempts, g.seed)?,
+        "random" => demos::record(&scene, a.count, a.max_attempts, g.seed)?,
+        o => bail!("--placement must be spread or random, not '{o}'"),
+    };
     let dir = demos::write(&list, &env, &a.out, a.overwrite)?;
     if !g.quiet {
         println!(

@@ -181,6 +181,11 @@ pub fn gps(g: Global, a: GpsArgs) -> Result<()> {
                 scene.name
             );
         }
+        // The budget, --after-init, the seed and --head-epochs make the run's settings.
+        super::run_state::check_same_json(
+            &serde_json::to_value(&r.config)?,
+            &serde_json::to_value(&config)?,
+        )?;
         if r.policy.config().sizes()? != trunk.config().sizes()?
             || r.policy.inputs().points.len() != trunk.points()
         {
