@@ -187,6 +187,18 @@ impl Variant {
             ..Self::default()
         }
     }
+
+    /// The issue-33 settings as the pick-and-place preset takes them: half the arm noise
+    /// (2 rad/s² smoothed left the demonstrations' controllers placing the bottle in
+    /// 32-40 % of their rollouts) and the thesis' 1e-4 learning rate after initialisation.
+    pub(crate) fn issue33_pickplace() -> Self {
+        Self {
+            name: "issue-33-pickplace",
+            accel_std: 1.0,
+            lr_after: 1e-4,
+            ..Self::issue33()
+        }
+    }
 }
 
 /// One iteration's measurements: sampled success, noise-free test and demonstrated
@@ -360,10 +372,17 @@ fn door_state_probe() {
 }
 
 #[test]
-#[ignore = "diagnostic, about a minute per variant and arm"]
+#[ignore = "diagnostic, about a minute per variant and arm (4 minutes in all)"]
 fn pickplace_state_probe() {
-    for (_, _, r) in table::table("arm7_pickplace_v1", 20, table::variants()) {
+    // The door's list (PROBE_SET for others) is door-tuned; pick-and-place runs the baseline
+    // and its own issue-33 preset (1 seed: test 0-3 % -> 17-33 %, final 20 %).
+    let list = vec![Variant::default(), Variant::issue33_pickplace()];
+    for (name, global, r) in table::table("arm7_pickplace_v1", 20, list) {
         // The demonstrations' controllers place the bottle in most of their noisy rollouts.
         assert!(r[0].0 >= 0.5, "{r:?}");
+        if name == "issue-33-pickplace" && global {
+            // ... and the policy keeps most demonstrated instances (measured 80 %).
+            assert!(r.last().expect("iterations").2 >= 0.6, "{r:?}");
+        }
     }
 }

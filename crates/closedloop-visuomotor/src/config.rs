@@ -107,10 +107,15 @@ impl Default for GpsVisionConfig {
 
 impl GpsVisionConfig {
     /// The thesis' settings for a task: `arm7_door_v1` (2 + 5 iterations, lr 5e-3 → 1e-3)
-    /// or `arm7_pickplace_v1` (2 + 20 iterations, lr 5e-3 → 1e-4, widening curriculum).
+    /// or `arm7_pickplace_v1` (2 + 20 iterations, lr 5e-3 → 1e-4, widening curriculum, and
+    /// half the door's initial arm noise).
     pub fn for_task(scene: &str) -> Self {
         match scene {
+            // 1 rad/s²: with smoothed noise, 2 left the demonstrations' controllers
+            // placing the bottle in 32-40 % of their rollouts and the full-state probe's
+            // policy at 0-17 % of the test poses; 1 keeps 82-86 % and 17-33 % (issue 33).
             "arm7_pickplace_v1" => Self {
+                arm_accel_std: 1.0,
                 iterations_after_init: 20,
                 lr_global: 1e-4,
                 curriculum_start: Some(0.25),
