@@ -48,12 +48,28 @@ pub fn record(
 ) -> Result<(Vec<Demonstration>, usize), VisuomotorError> {
     let mut env = MujocoEnv::new(scene, &[])?;
     let seeds = SeedSeq::new(seed);
+    record_on(
+        &mut env,
+        (0..max_attempts as u64).map(|i| seeds.child(i)),
+        count,
+    )
+}
+
+/// Demonstrates the instances `seeds` in order until `count` succeeded; returns the
+/// successful ones and the number tried, or an error naming how many of how many succeeded.
+pub fn record_on(
+    env: &mut MujocoEnv,
+    seeds: impl IntoIterator<Item = u64>,
+    count: usize,
+) -> Result<(Vec<Demonstration>, usize), VisuomotorError> {
     let mut out = Vec::new();
     let mut tried = 0;
-    while out.len() < count && tried < max_attempts {
-        let s = seeds.child(tried as u64);
+    for s in seeds {
+        if out.len() == count {
+            break;
+        }
         tried += 1;
-        let demo = demonstrate(&mut env, s)?;
+        let demo = demonstrate(env, s)?;
         if demo.success {
             out.push(demo);
         }
@@ -62,7 +78,7 @@ pub fn record(
         return Err(VisuomotorError::Config(format!(
             "the scripted demonstrator solved {} of {tried} instances of {}; {count} were asked for",
             out.len(),
-            scene.name
+            env.spec().name
         )));
     }
     Ok((out, tried))

@@ -8,7 +8,7 @@
 //! Not here: the demonstrator itself and the dataset format ([`crate::demos`]).
 
 use crate::VisuomotorError;
-use crate::demos::{Demonstration, demonstrate};
+use crate::demos::{Demonstration, record_on};
 use closedloop_core::{Env, SeedSeq};
 use closedloop_sim::{MujocoEnv, Scene};
 
@@ -93,26 +93,12 @@ pub fn record_spread(
         let x = env.reset(seeds.child(i as u64))?;
         poses.push(idx.iter().map(|&j| x[j]).collect::<Vec<f64>>());
     }
-    let mut out = Vec::new();
-    let mut tried = 0;
-    for c in spread_order(&poses) {
-        if out.len() == count {
-            break;
-        }
-        tried += 1;
-        let demo = demonstrate(&mut env, seeds.child(c as u64))?;
-        if demo.success {
-            out.push(demo);
-        }
-    }
-    if out.len() < count {
-        return Err(VisuomotorError::Config(format!(
-            "the scripted demonstrator solved {} of {tried} instances of {}; {count} were asked for",
-            out.len(),
-            scene.name
-        )));
-    }
-    Ok((out, tried))
+    let order = spread_order(&poses);
+    record_on(
+        &mut env,
+        order.into_iter().map(|c| seeds.child(c as u64)),
+        count,
+    )
 }
 
 #[cfg(test)]
